@@ -1,0 +1,35 @@
+//! Subcommands: one file each. They read files and arguments, call the library and print.
+
+mod design_args;
+mod model;
+
+use clap::{Parser, Subcommand};
+
+/// Design-space exploration for near-eye holographic displays.
+#[derive(Debug, Parser)]
+#[command(name = "holodesign", version, about, allow_negative_numbers = true)]
+pub struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+enum Command {
+    /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
+    Model(model::ModelArgs),
+}
+
+/// How a successful run ended.
+pub enum Outcome {
+    /// Everything asked for was done and passed.
+    Success,
+    /// A check the user asked for failed (`--check` with unmet requirements).
+    CheckFailed,
+}
+
+/// Run the parsed command.
+pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
+    match cli.command {
+        Command::Model(args) => model::run(args),
+    }
+}

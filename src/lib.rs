@@ -1,0 +1,7 @@
+//! holodesign: design-space exploration for near-eye holographic displays, after Shi et al.,
+//! "Near-eye Light Field Holographic Rendering with Spherical Waves" (SIGGRAPH Asia 2017).
+//!
+//! The core does no I/O: it takes values and returns values. The command line sits in the
+//! binary and calls it.
+
+pub mod display;
