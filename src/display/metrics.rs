@@ -7,7 +7,7 @@
 
 use serde::Serialize;
 
-use super::design::{Design, EffectiveSlm, FocalLengthSource, Grid, Illumination};
+use super::design::{Design, EffectiveSlm, FocalLengthSource, Grid};
 use super::layout::{HogelLayout, LayoutInputs};
 use super::optics::{self, ResolutionCase, ZoneSide};
 
@@ -215,6 +215,12 @@ pub struct Report {
 
 const MM: f64 = 1e3;
 
+/// Whether `actual` misses `required` by more than rounding: a design sized exactly to a
+/// requirement (the automatic focal length) meets it.
+fn falls_short(actual: f64, required: f64) -> bool {
+    actual < required * (1.0 - 1e-9)
+}
+
 /// The layout inputs of a design at one wavelength.
 pub fn layout_inputs(design: &Design, eff: &EffectiveSlm, wavelength_m: f64) -> LayoutInputs {
     LayoutInputs {
@@ -389,7 +395,7 @@ pub fn evaluate(design: &Design) -> Report {
     let required_mm = design.eye_box_m * MM;
     for m in &per {
         if let Some(actual) = m.eye_box_mm {
-            if actual < required_mm {
+            if falls_short(actual, required_mm) {
                 unmet.push(Unmet {
                     requirement: "eye_box",
                     wavelength_nm: Some(m.wavelength_nm),
@@ -423,7 +429,7 @@ pub fn evaluate(design: &Design) -> Report {
         }
     }
     if let Some(f_number) = per[0].f_number {
-        if f_number < design.f_number_min {
+        if falls_short(f_number, design.f_number_min) {
             unmet.push(Unmet {
                 requirement: "f_number",
                 wavelength_nm: None,
@@ -492,13 +498,16 @@ pub fn evaluate(design: &Design) -> Report {
 }
 
 impl Report {
-    /// Whether a design with this report's illumination uses a plane wave.
+    /// Whether the effective SLM is lit by a plane wave.
     pub fn is_plane(&self) -> bool {
         self.illumination == "plane"
     }
 }
 
-/// Re-exported for callers that match on the physical illumination.
-pub fn is_spherical(design: &Design) -> bool {
-    matches!(design.illumination, Illumination::Spherical { .. }) || design.eyepiece.is_some()
+/// The top-level metrics are the first wavelength's: `report.fov_deg` reads them.
+impl std::ops::Deref for Report {
+    type Target = WavelengthMetrics;
+    fn deref(&self) -> &WavelengthMetrics {
+        &self.first
+    }
 }
