@@ -40,7 +40,12 @@ fn sec3_1_max_deflection_8um_532nm() {
 fn eq3_min_eye_relief_diagonal_265mm_width_231mm() {
     let r = report(spec(8.0, "1920x1080"));
     assert_close(r.eye_relief_min_mm, 265.0, 0.5, "diagonal eye relief");
-    assert_close(r.eye_relief_min_width_mm.unwrap(), 231.0, 0.5, "width eye relief");
+    assert_close(
+        r.eye_relief_min_width_mm.unwrap(),
+        231.0,
+        0.5,
+        "width eye relief",
+    );
     assert_close(r.effective_slm.diagonal_mm, 17.62, 0.005, "diagonal");
 }
 
@@ -56,9 +61,21 @@ fn eq22_depth_of_field_231mm() {
 #[test]
 fn eq26_points_inside_dof_resolve_to_one_pixel() {
     for depth in [50.0, 75.0, 100.0] {
-        let r = report(DesignSpec { point_depth_mm: Some(depth), ..spec(8.0, "1920x1080") });
-        assert_eq!(r.point_resolution_case, Some(ResolutionCase::FrequencyLimited), "{depth} mm");
-        assert_close(r.point_resolution_um.unwrap(), 8.0, 1e-9, "resolution inside the DoF");
+        let r = report(DesignSpec {
+            point_depth_mm: Some(depth),
+            ..spec(8.0, "1920x1080")
+        });
+        assert_eq!(
+            r.point_resolution_case,
+            Some(ResolutionCase::FrequencyLimited),
+            "{depth} mm"
+        );
+        assert_close(
+            r.point_resolution_um.unwrap(),
+            8.0,
+            1e-9,
+            "resolution inside the DoF",
+        );
     }
 }
 
@@ -66,20 +83,46 @@ fn eq26_points_inside_dof_resolve_to_one_pixel() {
 /// 4 um SLM at 2 m gives the same 69.3 um (Fig. 14 c).
 #[test]
 fn eq25_resolution_outside_dof() {
-    for (depth_mm, expected_um, tol) in [(1000.0, 34.6, 0.05), (2000.0, 69.3, 0.05), (4000.0, 139.0, 0.5)] {
-        let r = report(DesignSpec { point_depth_mm: Some(depth_mm), ..spec(8.0, "1920x1080") });
-        assert_eq!(r.point_resolution_case, Some(ResolutionCase::SpatiallyLimited));
-        assert_close(r.point_resolution_um.unwrap(), expected_um, tol, "resolution outside the DoF");
+    for (depth_mm, expected_um, tol) in [
+        (1000.0, 34.6, 0.05),
+        (2000.0, 69.3, 0.05),
+        (4000.0, 139.0, 0.5),
+    ] {
+        let r = report(DesignSpec {
+            point_depth_mm: Some(depth_mm),
+            ..spec(8.0, "1920x1080")
+        });
+        assert_eq!(
+            r.point_resolution_case,
+            Some(ResolutionCase::SpatiallyLimited)
+        );
+        assert_close(
+            r.point_resolution_um.unwrap(),
+            expected_um,
+            tol,
+            "resolution outside the DoF",
+        );
     }
-    let r = report(DesignSpec { point_depth_mm: Some(2000.0), ..spec(4.0, "3840x2160") });
-    assert_close(r.point_resolution_um.unwrap(), 69.3, 0.05, "4 um SLM at 2 m");
+    let r = report(DesignSpec {
+        point_depth_mm: Some(2000.0),
+        ..spec(4.0, "3840x2160")
+    });
+    assert_close(
+        r.point_resolution_um.unwrap(),
+        69.3,
+        0.05,
+        "4 um SLM at 2 m",
+    );
 }
 
 /// Eq. 10 and Fig. 11: with 1920/16 = 120-pixel hogels (0.96 mm) on an 8 um SLM at 532 nm,
 /// d_min = 14.4 mm, and the spring of Fig. 11 spans 0.9·d_min ≈ 13 mm to 2.1·d_min ≈ 30 mm.
 #[test]
 fn eq10_clipping_depth_14_4mm() {
-    let r = report(DesignSpec { hogels: Some("16x9".into()), ..spec(8.0, "1920x1080") });
+    let r = report(DesignSpec {
+        hogels: Some("16x9".into()),
+        ..spec(8.0, "1920x1080")
+    });
     assert_eq!(r.hogel_px, [120, 120]);
     let d_min = r.camera_offset_z_mm;
     assert_close(d_min, 14.4, 0.05, "d_min");
@@ -113,16 +156,42 @@ fn sec7_7_three_tiled_gaeas() {
     assert_close(r.fov_deg, 66.5, 0.1, "FoV (NOTES.md)");
     assert_close(r.fov_deg, 66.7, 0.3, "FoV (paper)");
     assert_close(r.f_number.unwrap(), 0.76, 0.005, "f-number");
-    assert_close(r.eye_box_mm.unwrap(), 5.0, 1e-9, "eye box at the shortest focal length");
-    let f_unmet: Vec<_> = r.unmet.iter().filter(|u| u.requirement == "f_number").collect();
-    assert_eq!(f_unmet.len(), 1, "f/# below 1 must be reported: {:?}", r.unmet);
+    assert_close(
+        r.eye_box_mm.unwrap(),
+        5.0,
+        1e-9,
+        "eye box at the shortest focal length",
+    );
+    let f_unmet: Vec<_> = r
+        .unmet
+        .iter()
+        .filter(|u| u.requirement == "f_number")
+        .collect();
+    assert_eq!(
+        f_unmet.len(),
+        1,
+        "f/# below 1 must be reported: {:?}",
+        r.unmet
+    );
     assert_eq!(r.unmet.len(), 1);
-    assert_eq!(r.regime, Some(Regime::Lens), "45.9 mm exceeds the f/1 pitch-bound width");
+    assert_eq!(
+        r.regime,
+        Some(Regime::Lens),
+        "45.9 mm exceeds the f/1 pitch-bound width"
+    );
 
-    let hoe = report(DesignSpec { f_number_min: Some(0.75), ..tiled });
+    let hoe = report(DesignSpec {
+        f_number_min: Some(0.75),
+        ..tiled
+    });
     assert!(hoe.unmet.is_empty(), "{:?}", hoe.unmet);
     assert_eq!(hoe.regime, Some(Regime::Pitch));
-    assert_close(hoe.eye_relief_min_mm, hoe.eye_relief_mm.unwrap(), 1e-9, "pitch-bound eye relief");
+    assert_close(
+        hoe.eye_relief_min_mm,
+        hoe.eye_relief_mm.unwrap(),
+        1e-9,
+        "pitch-bound eye relief",
+    );
 }
 
 /// Fig. 9 states 128×128 (plane) and 160×160 (spherical) elemental images for about 30 px per
@@ -134,7 +203,10 @@ fn sec7_7_three_tiled_gaeas() {
 #[test]
 fn fig9_elemental_resolution_versus_paper() {
     let half = (0.532f64 / 16.0).asin();
-    let plane = report(DesignSpec { hogels: Some("16x9".into()), ..spec(8.0, "1920x1080") });
+    let plane = report(DesignSpec {
+        hogels: Some("16x9".into()),
+        ..spec(8.0, "1920x1080")
+    });
     let expected_plane = ((2.0 * half).to_degrees() * 30.0).ceil() as u32;
     assert_eq!(plane.elemental_px, expected_plane);
     assert_eq!(plane.elemental_px, 115);
@@ -146,7 +218,12 @@ fn fig9_elemental_resolution_versus_paper() {
         ..spec(8.0, "1920x1080")
     });
     let d_f = 10.0 / (2.0 * half.tan());
-    assert_close(sph.focal_length_mm.unwrap(), d_f, 1e-9, "shortest focal length for 10 mm");
+    assert_close(
+        sph.focal_length_mm.unwrap(),
+        d_f,
+        1e-9,
+        "shortest focal length for 10 mm",
+    );
     let cone = 2.0 * ((10.0 + 0.96) / (2.0 * d_f)).atan();
     assert_eq!(sph.elemental_px, (cone.to_degrees() * 30.0).ceil() as u32);
     assert_eq!(sph.elemental_px, 126);
@@ -167,17 +244,39 @@ fn prototype_virtual_slm_matches_eyepiece_ray_trace() {
     let r = report(DesignSpec::prototype());
     let f = 75.0;
     let half_width: f64 = 3840.0 * 3.74e-3 / 2.0;
-    assert_close(r.fov_deg, 2.0 * (half_width / f).atan().to_degrees(), 1e-9, "FoV through the eyepiece");
-    assert_close(r.effective_slm.eyepiece_eye_relief_mm.unwrap(), f, 1e-9, "eye at the back focal point");
+    assert_close(
+        r.fov_deg,
+        2.0 * (half_width / f).atan().to_degrees(),
+        1e-9,
+        "FoV through the eyepiece",
+    );
+    assert_close(
+        r.effective_slm.eyepiece_eye_relief_mm.unwrap(),
+        f,
+        1e-9,
+        "eye at the back focal point",
+    );
     for m in &r.per_wavelength {
         let s = m.wavelength_nm * 1e-3 / (2.0 * 3.74);
         let expected = 2.0 * s.asin().tan() * f;
         let third_order = s * s / 2.0 * (1.0 - 1.0 / 9.0);
         let relative = (m.eye_box_mm.unwrap() - expected) / expected;
-        assert!(relative < 0.0 && -relative <= s * s / 2.0, "eye box {relative} vs {third_order}");
-        assert_close(-relative, third_order, 0.05 * third_order, "third-order term");
+        assert!(
+            relative < 0.0 && -relative <= s * s / 2.0,
+            "eye box {relative} vs {third_order}"
+        );
+        assert_close(
+            -relative,
+            third_order,
+            0.05 * third_order,
+            "third-order term",
+        );
     }
-    let blue: Vec<_> = r.unmet.iter().filter(|u| u.requirement == "eye_box").collect();
+    let blue: Vec<_> = r
+        .unmet
+        .iter()
+        .filter(|u| u.requirement == "eye_box")
+        .collect();
     assert_eq!(blue.len(), 1, "{:?}", r.unmet);
     assert_eq!(blue[0].wavelength_nm, Some(442.0));
     assert_close(blue[0].actual.unwrap(), 8.87, 0.005, "442 nm eye box");

@@ -184,7 +184,7 @@ proptest! {
             pixels,
             hogels: Grid { x: hx, y: hy },
             wavelength_m: wavelength_nm * NM,
-            focal_length_m: spherical.then(|| f_over_w * pixels.x as f64 * p),
+            focal_length_m: spherical.then_some(f_over_w * pixels.x as f64 * p),
             depth_near_m: near_mm * MM,
             depth_far_m: near_mm * span * MM,
             angular_sampling_per_rad: 30.0f64.to_degrees(),

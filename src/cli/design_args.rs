@@ -38,7 +38,12 @@ pub struct DesignArgs {
     #[arg(long, value_name = "MM")]
     pub focal_length_mm: Option<f64>,
     /// Thin-lens eyepiece: focal length and distance from the SLM, mm.
-    #[arg(long, value_name = "F,S", value_delimiter = ',', conflicts_with = "no_eyepiece")]
+    #[arg(
+        long,
+        value_name = "F,S",
+        value_delimiter = ',',
+        conflicts_with = "no_eyepiece"
+    )]
     pub eyepiece_mm: Option<Vec<f64>>,
     /// Remove the eyepiece of --design.
     #[arg(long)]
@@ -74,11 +79,17 @@ impl DesignArgs {
     fn flags(&self) -> Result<DesignSpec, InputError> {
         let eyepiece = match self.eyepiece_mm.as_deref() {
             None => None,
-            Some(&[focal_length_mm, distance_mm]) => Some(EyepieceSpec { focal_length_mm, distance_mm }),
+            Some(&[focal_length_mm, distance_mm]) => Some(EyepieceSpec {
+                focal_length_mm,
+                distance_mm,
+            }),
             Some(v) => {
                 return Err(InputError::new(
                     "eyepiece_mm",
-                    format!("needs two values F,S (focal length, distance), got {}", v.len()),
+                    format!(
+                        "needs two values F,S (focal length, distance), got {}",
+                        v.len()
+                    ),
                 ));
             }
         };
@@ -135,8 +146,10 @@ fn load(name_or_path: &str) -> anyhow::Result<DesignSpec> {
             DesignSpec::BUILTINS.join(", ")
         );
     }
-    let text = std::fs::read_to_string(path).with_context(|| format!("design: reading {}", path.display()))?;
-    let mut spec = DesignSpec::from_toml(&text).with_context(|| format!("design file {}", path.display()))?;
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("design: reading {}", path.display()))?;
+    let mut spec =
+        DesignSpec::from_toml(&text).with_context(|| format!("design file {}", path.display()))?;
     if spec.name.is_none() {
         spec.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     }

@@ -30,7 +30,11 @@ pub fn run(args: ModelArgs) -> anyhow::Result<Outcome> {
     } else {
         print!("{}", table(&report));
     }
-    Ok(if args.check && !report.unmet.is_empty() { Outcome::CheckFailed } else { Outcome::Success })
+    Ok(if args.check && !report.unmet.is_empty() {
+        Outcome::CheckFailed
+    } else {
+        Outcome::Success
+    })
 }
 
 fn num(v: f64, decimals: usize) -> String {
@@ -85,7 +89,11 @@ pub fn table(r: &Report) -> String {
         (false, source) => format!(
             "converging at d_F = {:.1} mm from the {}SLM ({})",
             r.first.focal_length_mm.unwrap_or_default(),
-            if e.behind_eyepiece_mm.is_some() { "virtual " } else { "" },
+            if e.behind_eyepiece_mm.is_some() {
+                "virtual "
+            } else {
+                ""
+            },
             match source {
                 Some("eyepiece") => format!(
                     "eyepiece focus, {:.1} mm past the eyepiece",
@@ -112,84 +120,169 @@ pub fn table(r: &Report) -> String {
     let _ = writeln!(
         out,
         "  Hogels         {}x{} of {}x{} px ({:.3} x {:.3} mm)",
-        r.hogels_x, r.hogels_y, r.hogel_px[0], r.hogel_px[1], r.hogel_size_mm[0], r.hogel_size_mm[1]
+        r.hogels_x,
+        r.hogels_y,
+        r.hogel_px[0],
+        r.hogel_px[1],
+        r.hogel_size_mm[0],
+        r.hogel_size_mm[1]
     );
     out.push('\n');
 
     let plane = r.is_plane();
-    let mut rows: Vec<(&str, &str, Cell)> = vec![
-        ("Max deflection, full angle (eq. 2)", "deg", |m| num(m.max_deflection_deg, 3)),
-    ];
+    let mut rows: Vec<(&str, &str, Cell)> =
+        vec![("Max deflection, full angle (eq. 2)", "deg", |m| {
+            num(m.max_deflection_deg, 3)
+        })];
     if plane {
         rows.extend([
             ("FoV, max (eq. 4)", "deg", (|m| num(m.fov_deg, 3)) as Cell),
-            ("Min eye relief, diagonal (eq. 3)", "mm", |m| num(m.eye_relief_min_mm, 1)),
-            ("Min eye relief, width (eq. 3)", "mm", |m| opt(m.eye_relief_min_width_mm, 1)),
-            ("Min eye relief, height (eq. 3)", "mm", |m| opt(m.eye_relief_min_height_mm, 1)),
-            ("Eye relief for the eye box (eq. 5)", "mm", |m| opt(m.eye_relief_for_eye_box_mm, 1)),
-            ("Eye box at the eye relief (eq. 5)", "mm", |m| opt(m.eye_box_mm, 2)),
+            ("Min eye relief, diagonal (eq. 3)", "mm", |m| {
+                num(m.eye_relief_min_mm, 1)
+            }),
+            ("Min eye relief, width (eq. 3)", "mm", |m| {
+                opt(m.eye_relief_min_width_mm, 1)
+            }),
+            ("Min eye relief, height (eq. 3)", "mm", |m| {
+                opt(m.eye_relief_min_height_mm, 1)
+            }),
+            ("Eye relief for the eye box (eq. 5)", "mm", |m| {
+                opt(m.eye_relief_for_eye_box_mm, 1)
+            }),
+            ("Eye box at the eye relief (eq. 5)", "mm", |m| {
+                opt(m.eye_box_mm, 2)
+            }),
             ("Depth of field (eq. 22)", "mm", |m| opt(m.dof_mm, 1)),
         ]);
     } else {
         rows.extend([
-            ("FoV at the focus, horizontal (eq. 9)", "deg", (|m| num(m.fov_deg, 2)) as Cell),
-            ("FoV at the focus, vertical", "deg", |m| num(m.fov_vert_deg, 2)),
-            ("FoV at the focus, diagonal", "deg", |m| num(m.fov_diag_deg, 2)),
-            ("Eye box at the focus (eq. 9)", "mm", |m| opt(m.eye_box_mm, 2)),
+            (
+                "FoV at the focus, horizontal (eq. 9)",
+                "deg",
+                (|m| num(m.fov_deg, 2)) as Cell,
+            ),
+            ("FoV at the focus, vertical", "deg", |m| {
+                num(m.fov_vert_deg, 2)
+            }),
+            ("FoV at the focus, diagonal", "deg", |m| {
+                num(m.fov_diag_deg, 2)
+            }),
+            ("Eye box at the focus (eq. 9)", "mm", |m| {
+                opt(m.eye_box_mm, 2)
+            }),
             ("f-number d_F / w_s", "", |m| opt(m.f_number, 3)),
-            ("Viewing zone, near side (eq. 8)", "mm", |m| zone(m.viewing_zone_near_mm, m.viewing_zone_near_status)),
-            ("Viewing zone, far side (eq. 8)", "mm", |m| zone(m.viewing_zone_far_mm, m.viewing_zone_far_status)),
-            ("Eye relief bound, pitch (eq. 38)", "mm", |m| opt(m.eye_relief_pitch_mm, 1)),
-            ("Eye relief bound, lens at d_F (eq. 39)", "mm", |m| opt(m.eye_relief_lens_mm, 1)),
+            ("Viewing zone, near side (eq. 8)", "mm", |m| {
+                zone(m.viewing_zone_near_mm, m.viewing_zone_near_status)
+            }),
+            ("Viewing zone, far side (eq. 8)", "mm", |m| {
+                zone(m.viewing_zone_far_mm, m.viewing_zone_far_status)
+            }),
+            ("Eye relief bound, pitch (eq. 38)", "mm", |m| {
+                opt(m.eye_relief_pitch_mm, 1)
+            }),
+            ("Eye relief bound, lens at d_F (eq. 39)", "mm", |m| {
+                opt(m.eye_relief_lens_mm, 1)
+            }),
             ("Pitch-bound SLM width (eq. 31)", "mm", |m| {
-                m.pitch_bound_width_mm.map_or("unbounded".into(), |v| num(v, 1))
+                m.pitch_bound_width_mm
+                    .map_or("unbounded".into(), |v| num(v, 1))
             }),
             ("Regime", "", |m| match m.regime {
                 Some(Regime::Pitch) => "pitch".into(),
                 Some(Regime::Lens) => "lens".into(),
                 None => "-".into(),
             }),
-            ("Fig. 16: shortest focal length", "mm", |m| opt(m.focal_length_min_mm, 1)),
-            ("Fig. 16: min eye relief", "mm", |m| num(m.eye_relief_min_mm, 1)),
+            ("Fig. 16: shortest focal length", "mm", |m| {
+                opt(m.focal_length_min_mm, 1)
+            }),
+            ("Fig. 16: min eye relief", "mm", |m| {
+                num(m.eye_relief_min_mm, 1)
+            }),
             ("Fig. 16: max FoV", "deg", |m| opt(m.fov_max_deg, 2)),
             ("Depth of field (eqs. 22, 27)", "mm", |m| {
-                if m.dof_unlimited { "unlimited".into() } else { opt(m.dof_mm, 1) }
+                if m.dof_unlimited {
+                    "unlimited".into()
+                } else {
+                    opt(m.dof_mm, 1)
+                }
             }),
-            ("Angular resolution, max (eq. 40)", "arcmin", |m| opt(m.angular_resolution_arcmin, 3)),
+            ("Angular resolution, max (eq. 40)", "arcmin", |m| {
+                opt(m.angular_resolution_arcmin, 3)
+            }),
         ]);
     }
-    if r.first.point_resolution_case.is_some() || r.per_wavelength.iter().any(|m| m.point_resolution_um.is_some()) {
+    if r.first.point_resolution_case.is_some()
+        || r.per_wavelength
+            .iter()
+            .any(|m| m.point_resolution_um.is_some())
+    {
         rows.push(("Point resolution (eqs. 25-28, 36)", "um", |m| {
-            m.point_resolution_um.map_or("not reproduced".into(), |v| num(v, 2))
+            m.point_resolution_um
+                .map_or("not reproduced".into(), |v| num(v, 2))
         }));
         rows.push(("  case", "", |m| {
             m.point_resolution_case.map_or("-".into(), |c| {
-                serde_json::to_value(c).ok().and_then(|v| v.as_str().map(String::from)).unwrap_or_default()
+                serde_json::to_value(c)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default()
             })
         }));
         if !plane {
-            rows.push(("  plane-wave equivalent depth (App. C)", "mm", |m| opt(m.point_plane_equivalent_depth_mm, 2)));
-            rows.push(("  angular resolution (eq. 40)", "arcmin", |m| opt(m.point_angular_resolution_arcmin, 3)));
+            rows.push(("  plane-wave equivalent depth (App. C)", "mm", |m| {
+                opt(m.point_plane_equivalent_depth_mm, 2)
+            }));
+            rows.push(("  angular resolution (eq. 40)", "arcmin", |m| {
+                opt(m.point_angular_resolution_arcmin, 3)
+            }));
         }
     }
     rows.extend([
-        ("Camera offset d_cz (eqs. 10, 12)", "mm", (|m| num(m.camera_offset_z_mm, 3)) as Cell),
-        ("Hogel viewing cone x, y (eq. 29)", "deg", |m| format!("{:.2}, {:.2}", m.hogel_cone_deg, m.hogel_cone_y_deg)),
-        ("Elemental image P_w1 (eq. 30)", "px", |m| format!("{}x{}", m.elemental_px, m.elemental_px_y)),
-        ("  most worth rendering (eq. 30)", "px", |m| num(m.elemental_px_max, 0)),
-        ("Sliding window w2/w1 (eqs. 11, 15)", "", |m| num(m.window_fraction, 3)),
-        ("Sliding window P_w2", "px", |m| format!("{}x{}", m.window_px, m.window_px_y)),
-        ("Error-free fraction w3/w2 (eq. 16)", "", |m| num(m.error_free_fraction, 4)),
-        ("  as a 2-D area, (w3/w2)^2", "", |m| num(m.error_free_fraction_2d, 4)),
+        (
+            "Camera offset d_cz (eqs. 10, 12)",
+            "mm",
+            (|m| num(m.camera_offset_z_mm, 3)) as Cell,
+        ),
+        ("Hogel viewing cone x, y (eq. 29)", "deg", |m| {
+            format!("{:.2}, {:.2}", m.hogel_cone_deg, m.hogel_cone_y_deg)
+        }),
+        ("Elemental image P_w1 (eq. 30)", "px", |m| {
+            format!("{}x{}", m.elemental_px, m.elemental_px_y)
+        }),
+        ("  most worth rendering (eq. 30)", "px", |m| {
+            num(m.elemental_px_max, 0)
+        }),
+        ("Sliding window w2/w1 (eqs. 11, 15)", "", |m| {
+            num(m.window_fraction, 3)
+        }),
+        ("Sliding window P_w2", "px", |m| {
+            format!("{}x{}", m.window_px, m.window_px_y)
+        }),
+        ("Error-free fraction w3/w2 (eq. 16)", "", |m| {
+            num(m.error_free_fraction, 4)
+        }),
+        ("  as a 2-D area, (w3/w2)^2", "", |m| {
+            num(m.error_free_fraction_2d, 4)
+        }),
         ("Rendered views", "", |m| m.rendered_views.to_string()),
         ("Light-field pixels", "", |m| sci(m.light_field_px)),
-        ("Point-pixel pairs per hologram", "", |m| sci(m.pairs_per_hologram)),
+        ("Point-pixel pairs per hologram", "", |m| {
+            sci(m.pairs_per_hologram)
+        }),
     ]);
 
     let label_width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
-    let cells: Vec<Vec<String>> =
-        rows.iter().map(|(_, _, f)| r.per_wavelength.iter().map(f).collect()).collect();
-    let col = cells.iter().flatten().map(|c| c.len()).max().unwrap_or(0).max(9);
+    let cells: Vec<Vec<String>> = rows
+        .iter()
+        .map(|(_, _, f)| r.per_wavelength.iter().map(f).collect())
+        .collect();
+    let col = cells
+        .iter()
+        .flatten()
+        .map(|c| c.len())
+        .max()
+        .unwrap_or(0)
+        .max(9);
     let _ = write!(out, "  {:label_width$}  {:6}", "", "");
     for m in &r.per_wavelength {
         let _ = write!(out, "  {:>col$}", format!("{} nm", num(m.wavelength_nm, 0)));
@@ -202,7 +295,11 @@ pub fn table(r: &Report) -> String {
         }
         out.push('\n');
     }
-    let _ = writeln!(out, "\n  Pairs per frame (all wavelengths): {}", sci(r.pairs_per_frame));
+    let _ = writeln!(
+        out,
+        "\n  Pairs per frame (all wavelengths): {}",
+        sci(r.pairs_per_frame)
+    );
     let _ = writeln!(out, "  Error-free fraction: {ERROR_FREE_DEFINITION}.");
     let b = &r.binding;
     let mut binds = Vec::new();
@@ -227,5 +324,9 @@ pub fn table(r: &Report) -> String {
 }
 
 fn sci(v: u64) -> String {
-    if v < 100_000 { v.to_string() } else { format!("{:.3e}", v as f64) }
+    if v < 100_000 {
+        v.to_string()
+    } else {
+        format!("{:.3e}", v as f64)
+    }
 }

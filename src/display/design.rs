@@ -113,9 +113,22 @@ impl DesignSpec {
             ($($f:ident),*) => { $( if over.$f.is_some() { self.$f = over.$f.clone(); } )* };
         }
         take!(
-            name, pitch_um, resolution, tiles, wavelength_nm, illumination, focal_length_mm,
-            eyepiece, eye_box_mm, f_number_min, hogels, depth_range_mm, eye_relief_mm,
-            point_depth_mm, point_x_mm, angular_sampling_ppd
+            name,
+            pitch_um,
+            resolution,
+            tiles,
+            wavelength_nm,
+            illumination,
+            focal_length_mm,
+            eyepiece,
+            eye_box_mm,
+            f_number_min,
+            hogels,
+            depth_range_mm,
+            eye_relief_mm,
+            point_depth_mm,
+            point_x_mm,
+            angular_sampling_ppd
         );
         self
     }
@@ -269,7 +282,10 @@ impl Design {
 
         let wavelengths_nm = spec.wavelength_nm.clone().unwrap_or_else(|| vec![532.0]);
         if wavelengths_nm.is_empty() {
-            return Err(InputError::new("wavelength_nm", "needs at least one wavelength"));
+            return Err(InputError::new(
+                "wavelength_nm",
+                "needs at least one wavelength",
+            ));
         }
         let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
         for &nm in &wavelengths_nm {
@@ -293,7 +309,8 @@ impl Design {
         let eyepiece = match spec.eyepiece {
             None => None,
             Some(e) => {
-                let focal_length_m = positive("eyepiece_mm", e.focal_length_mm, "mm (focal length)")? * MM;
+                let focal_length_m =
+                    positive("eyepiece_mm", e.focal_length_mm, "mm (focal length)")? * MM;
                 let distance_m = non_negative("eyepiece_mm", e.distance_mm, "mm (distance)")? * MM;
                 if distance_m >= focal_length_m {
                     return Err(InputError::new(
@@ -305,7 +322,10 @@ impl Design {
                         ),
                     ));
                 }
-                Some(Eyepiece { focal_length_m, distance_m })
+                Some(Eyepiece {
+                    focal_length_m,
+                    distance_m,
+                })
             }
         };
 
@@ -323,7 +343,10 @@ impl Design {
             "spherical" => match spec.focal_length_mm {
                 Some(f) => {
                     let focal_length_m = positive("focal_length_mm", f, "mm")? * MM;
-                    (Illumination::Spherical { focal_length_m }, Some(FocalLengthSource::Given))
+                    (
+                        Illumination::Spherical { focal_length_m },
+                        Some(FocalLengthSource::Given),
+                    )
                 }
                 None => {
                     if eyepiece.is_some() {
@@ -351,11 +374,14 @@ impl Design {
             }
         };
 
-        let pixels = Grid { x: panel.x * tiles.x, y: panel.y * tiles.y };
+        let pixels = Grid {
+            x: panel.x * tiles.x,
+            y: panel.y * tiles.y,
+        };
         let hogels = match spec.hogels.as_deref() {
             Some(text) => {
                 let h = parse_grid("hogels", text)?;
-                if pixels.x % h.x != 0 || pixels.y % h.y != 0 {
+                if !pixels.x.is_multiple_of(h.x) || !pixels.y.is_multiple_of(h.y) {
                     return Err(InputError::new(
                         "hogels",
                         format!(
@@ -369,7 +395,10 @@ impl Design {
             None => default_hogels(pixels, pitch_m),
         };
 
-        let range = spec.depth_range_mm.clone().unwrap_or_else(|| vec![10.0, 1000.0]);
+        let range = spec
+            .depth_range_mm
+            .clone()
+            .unwrap_or_else(|| vec![10.0, 1000.0]);
         let [d1, d2] = range[..] else {
             return Err(InputError::new(
                 "depth_range_mm",
@@ -401,14 +430,21 @@ impl Design {
         let point = match (spec.point_depth_mm, spec.point_x_mm) {
             (None, None) => None,
             (None, Some(_)) => {
-                return Err(InputError::new("point_x_mm", "needs point_depth_mm as well"));
+                return Err(InputError::new(
+                    "point_x_mm",
+                    "needs point_depth_mm as well",
+                ));
             }
             (Some(z), x) => Some(ScenePoint {
                 depth_m: positive("point_depth_mm", z, "mm")? * MM,
                 x_m: finite("point_x_mm", x.unwrap_or(0.0))? * MM,
             }),
         };
-        let ppd = positive("angular_sampling_ppd", spec.angular_sampling_ppd.unwrap_or(30.0), "px/deg")?;
+        let ppd = positive(
+            "angular_sampling_ppd",
+            spec.angular_sampling_ppd.unwrap_or(30.0),
+            "px/deg",
+        )?;
 
         let design = Design {
             name,
@@ -496,18 +532,24 @@ pub fn default_hogels(pixels: Grid, pitch_m: f64) -> Grid {
     let off = |d: u32| (d as f64 / target).ln().abs();
     let nearest = |n: u32, candidates: &mut dyn Iterator<Item = u32>| -> u32 {
         candidates
-            .filter(|d| n % d == 0)
+            .filter(|d| n.is_multiple_of(*d))
             .min_by(|a, b| off(*a).total_cmp(&off(*b)))
             .unwrap_or(1)
     };
     let g = gcd(pixels.x, pixels.y);
     let common = nearest(g, &mut (1..=g));
     if off(common) <= std::f64::consts::SQRT_2.ln() {
-        return Grid { x: pixels.x / common, y: pixels.y / common };
+        return Grid {
+            x: pixels.x / common,
+            y: pixels.y / common,
+        };
     }
     let hx = nearest(pixels.x, &mut (1..=pixels.x));
     let hy = nearest(pixels.y, &mut (1..=pixels.y));
-    Grid { x: pixels.x / hx, y: pixels.y / hy }
+    Grid {
+        x: pixels.x / hx,
+        y: pixels.y / hy,
+    }
 }
 
 fn gcd(a: u32, b: u32) -> u32 {
@@ -517,12 +559,20 @@ fn gcd(a: u32, b: u32) -> u32 {
 /// Parse "WxH" (also "W×H" or "W,H") into a grid of positive counts.
 pub fn parse_grid(field: &'static str, text: &str) -> Result<Grid, InputError> {
     let parts: Vec<&str> = text.split(['x', 'X', '×', ',']).map(str::trim).collect();
-    let bad = || InputError::new(field, format!("'{text}' is not of the form WxH with whole numbers"));
+    let bad = || {
+        InputError::new(
+            field,
+            format!("'{text}' is not of the form WxH with whole numbers"),
+        )
+    };
     let [a, b] = parts[..] else { return Err(bad()) };
     let x: u32 = a.parse().map_err(|_| bad())?;
     let y: u32 = b.parse().map_err(|_| bad())?;
     if x == 0 || y == 0 {
-        return Err(InputError::new(field, format!("'{text}' has a zero count; both must be at least 1")));
+        return Err(InputError::new(
+            field,
+            format!("'{text}' has a zero count; both must be at least 1"),
+        ));
     }
     Ok(Grid { x, y })
 }
@@ -531,7 +581,10 @@ fn finite(field: &'static str, value: f64) -> Result<f64, InputError> {
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(InputError::new(field, format!("{value} is not a finite number")))
+        Err(InputError::new(
+            field,
+            format!("{value} is not a finite number"),
+        ))
     }
 }
 
@@ -540,7 +593,10 @@ fn positive(field: &'static str, value: f64, unit: &str) -> Result<f64, InputErr
     if value > 0.0 {
         Ok(value)
     } else {
-        Err(InputError::new(field, format!("{value} {unit} must be greater than zero")))
+        Err(InputError::new(
+            field,
+            format!("{value} {unit} must be greater than zero"),
+        ))
     }
 }
 
@@ -549,6 +605,9 @@ fn non_negative(field: &'static str, value: f64, unit: &str) -> Result<f64, Inpu
     if value >= 0.0 {
         Ok(value)
     } else {
-        Err(InputError::new(field, format!("{value} {unit} must not be negative")))
+        Err(InputError::new(
+            field,
+            format!("{value} {unit} must not be negative"),
+        ))
     }
 }

@@ -14,6 +14,9 @@ pub struct InputError {
 impl InputError {
     /// An error for `field`.
     pub fn new(field: &'static str, reason: impl Into<String>) -> Self {
-        InputError { field, reason: reason.into() }
+        InputError {
+            field,
+            reason: reason.into(),
+        }
     }
 }

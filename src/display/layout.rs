@@ -91,15 +91,27 @@ pub struct HogelLayout {
 impl HogelLayout {
     /// Build the layout.
     pub fn new(inputs: LayoutInputs) -> HogelLayout {
-        let LayoutInputs { pitch_m, pixels, hogels, wavelength_m: l, focal_length_m, .. } = inputs;
-        let hogel_px = Grid { x: pixels.x / hogels.x, y: pixels.y / hogels.y };
+        let LayoutInputs {
+            pitch_m,
+            pixels,
+            hogels,
+            wavelength_m: l,
+            focal_length_m,
+            ..
+        } = inputs;
+        let hogel_px = Grid {
+            x: pixels.x / hogels.x,
+            y: pixels.y / hogels.y,
+        };
         let size = Vector2::new(hogel_px.x as f64 * pitch_m, hogel_px.y as f64 * pitch_m);
         let narrow = size.x.min(size.y);
         let d_cz = match focal_length_m {
             None => optics::cone_crossing_distance(narrow, l, pitch_m),
-            Some(f) => {
-                optics::spherical_camera_distance(f, optics::spherical_eye_box(f, l, pitch_m), narrow)
-            }
+            Some(f) => optics::spherical_camera_distance(
+                f,
+                optics::spherical_eye_box(f, l, pitch_m),
+                narrow,
+            ),
         };
         let (d1, d2) = (inputs.depth_near_m, inputs.depth_far_m);
         let cone = size.map(|w| optics::hogel_cone(w, d_cz));
@@ -109,9 +121,17 @@ impl HogelLayout {
             None => (1.0f64 / 60.0).to_radians(),
         };
         let elemental = cone.map(|c| (c * inputs.angular_sampling_per_rad).ceil().max(1.0));
-        let elemental_px = Grid { x: elemental.x as u32, y: elemental.y as u32 };
-        let window = elemental.component_mul(&window_fraction).map(|p| p.ceil().max(1.0));
-        let window_px = Grid { x: window.x as u32, y: window.y as u32 };
+        let elemental_px = Grid {
+            x: elemental.x as u32,
+            y: elemental.y as u32,
+        };
+        let window = elemental
+            .component_mul(&window_fraction)
+            .map(|p| p.ceil().max(1.0));
+        let window_px = Grid {
+            x: window.x as u32,
+            y: window.y as u32,
+        };
 
         let mut list = Vec::with_capacity((hogels.x * hogels.y) as usize);
         for j in 0..hogels.y {

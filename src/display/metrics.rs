@@ -139,8 +139,8 @@ pub struct Unmet {
     pub requirement: &'static str,
     /// The wavelength it fails at; null when it does not depend on one.
     pub wavelength_nm: Option<f64>,
-    /// The required value.
-    pub required: f64,
+    /// The required value (null when the requirement is that something exist).
+    pub required: Option<f64>,
     /// The design's value (null when it does not exist).
     pub actual: Option<f64>,
     /// How far short, in `unit`.
@@ -237,7 +237,9 @@ pub fn layout_inputs(design: &Design, eff: &EffectiveSlm, wavelength_m: f64) -> 
 
 /// The hogel layout at one wavelength.
 pub fn hogel_layout(design: &Design, wavelength_m: f64) -> HogelLayout {
-    let eff = design.effective().expect("a validated design has an effective SLM");
+    let eff = design
+        .effective()
+        .expect("a validated design has an effective SLM");
     HogelLayout::new(layout_inputs(design, &eff, wavelength_m))
 }
 
@@ -320,11 +322,11 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
                 m.eye_box_mm = Some(mm(optics::plane_eye_box(d_e, relief_w, w)));
             }
             m.dof_mm = Some(mm(dof_plane));
-            if let Some(pt) = design.point {
-                if let Some(r) = optics::point_resolution(pt.x_m, pt.depth_m, w, l, p) {
-                    m.point_resolution_um = Some(r.delta_x * 1e6);
-                    m.point_resolution_case = Some(r.case);
-                }
+            if let Some(pt) = design.point
+                && let Some(r) = optics::point_resolution(pt.x_m, pt.depth_m, w, l, p)
+            {
+                m.point_resolution_um = Some(r.delta_x * 1e6);
+                m.point_resolution_case = Some(r.case);
             }
         }
         Some(f) => {
@@ -346,7 +348,8 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
             m.viewing_zone_far_mm = zone.far.distance().map(mm);
             m.viewing_zone_near_status = Some(status(zone.near));
             m.viewing_zone_far_status = Some(status(zone.far));
-            let bound = optics::min_eye_relief_spherical(w, design.eye_box_m, design.f_number_min, l, p);
+            let bound =
+                optics::min_eye_relief_spherical(w, design.eye_box_m, design.f_number_min, l, p);
             m.eye_relief_min_mm = mm(bound.eye_relief);
             m.eye_relief_pitch_mm = Some(mm(bound.pitch_bound));
             m.eye_relief_lens_mm =
@@ -362,7 +365,8 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
             let dof = optics::depth_of_field_spherical(dof_plane, f);
             m.dof_mm = dof.map(mm);
             m.dof_unlimited = dof.is_none();
-            m.angular_resolution_arcmin = Some(optics::angular_resolution(p, f).to_degrees() * 60.0);
+            m.angular_resolution_arcmin =
+                Some(optics::angular_resolution(p, f).to_degrees() * 60.0);
             if let Some(pt) = design.point {
                 let (z0, mag) = optics::spherical_to_plane_equivalent(pt.depth_m, f);
                 m.point_plane_equivalent_depth_mm = Some(mm(z0));
@@ -380,9 +384,14 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
 
 /// Evaluate a validated design.
 pub fn evaluate(design: &Design) -> Report {
-    let eff = design.effective().expect("a validated design has an effective SLM");
-    let per: Vec<WavelengthMetrics> =
-        design.wavelengths_m.iter().map(|&l| metrics_at(design, &eff, l)).collect();
+    let eff = design
+        .effective()
+        .expect("a validated design has an effective SLM");
+    let per: Vec<WavelengthMetrics> = design
+        .wavelengths_m
+        .iter()
+        .map(|&l| metrics_at(design, &eff, l))
+        .collect();
     let nm = |l: f64| l * 1e9;
     let argmin = |key: &dyn Fn(&WavelengthMetrics) -> Option<f64>| -> Option<f64> {
         per.iter()
@@ -394,28 +403,28 @@ pub fn evaluate(design: &Design) -> Report {
     let mut unmet = Vec::new();
     let required_mm = design.eye_box_m * MM;
     for m in &per {
-        if let Some(actual) = m.eye_box_mm {
-            if falls_short(actual, required_mm) {
-                unmet.push(Unmet {
-                    requirement: "eye_box",
-                    wavelength_nm: Some(m.wavelength_nm),
-                    required: required_mm,
-                    actual: Some(actual),
-                    short_by: Some(required_mm - actual),
-                    unit: "mm",
-                    message: format!(
-                        "eye box {actual:.2} mm at {} nm is {:.2} mm short of the required {required_mm:.2} mm",
-                        m.wavelength_nm,
-                        required_mm - actual
-                    ),
-                });
-            }
+        if let Some(actual) = m.eye_box_mm
+            && falls_short(actual, required_mm)
+        {
+            unmet.push(Unmet {
+                requirement: "eye_box",
+                wavelength_nm: Some(m.wavelength_nm),
+                required: Some(required_mm),
+                actual: Some(actual),
+                short_by: Some(required_mm - actual),
+                unit: "mm",
+                message: format!(
+                    "eye box {actual:.2} mm at {} nm is {:.2} mm short of the required {required_mm:.2} mm",
+                    m.wavelength_nm,
+                    required_mm - actual
+                ),
+            });
         }
         if m.viewing_zone_near_status == Some(ZoneStatus::Undefined) {
             unmet.push(Unmet {
                 requirement: "viewing_zone_near",
                 wavelength_nm: Some(m.wavelength_nm),
-                required: 1.0,
+                required: None,
                 actual: None,
                 short_by: None,
                 unit: "",
@@ -428,22 +437,22 @@ pub fn evaluate(design: &Design) -> Report {
             });
         }
     }
-    if let Some(f_number) = per[0].f_number {
-        if falls_short(f_number, design.f_number_min) {
-            unmet.push(Unmet {
-                requirement: "f_number",
-                wavelength_nm: None,
-                required: design.f_number_min,
-                actual: Some(f_number),
-                short_by: Some(design.f_number_min - f_number),
-                unit: "",
-                message: format!(
-                    "f/{f_number:.3} is below the f/{} limit of the optics (a pupil-forming or HOE \
-                     eyepiece can go lower: lower the limit with --f-number-min)",
-                    design.f_number_min
-                ),
-            });
-        }
+    if let Some(f_number) = per[0].f_number
+        && falls_short(f_number, design.f_number_min)
+    {
+        unmet.push(Unmet {
+            requirement: "f_number",
+            wavelength_nm: None,
+            required: Some(design.f_number_min),
+            actual: Some(f_number),
+            short_by: Some(design.f_number_min - f_number),
+            unit: "",
+            message: format!(
+                "f/{f_number:.3} is below the f/{} limit of the optics (a pupil-forming or HOE \
+                 eyepiece can go lower: lower the limit with --f-number-min)",
+                design.f_number_min
+            ),
+        });
     }
 
     let binding = Binding {
@@ -453,18 +462,28 @@ pub fn evaluate(design: &Design) -> Report {
             _ => None,
         },
         pitch_bound_width_nm: argmin(&|m| m.pitch_bound_width_mm),
-        eye_relief_min_nm: argmin(&|m| Some(-m.eye_relief_min_mm)).expect("at least one wavelength"),
+        eye_relief_min_nm: argmin(&|m| Some(-m.eye_relief_min_mm))
+            .expect("at least one wavelength"),
         layout_nm: nm(layout_wavelength(design)),
     };
     let layout0 = HogelLayout::new(layout_inputs(design, &eff, design.wavelengths_m[0]));
-    let physical_pixels = Grid { x: design.panel.x * design.tiles.x, y: design.panel.y * design.tiles.y };
+    let physical_pixels = Grid {
+        x: design.panel.x * design.tiles.x,
+        y: design.panel.y * design.tiles.y,
+    };
     Report {
         design: design.name.clone(),
-        illumination: if eff.focal_length_m.is_some() { "spherical" } else { "plane" },
+        illumination: if eff.focal_length_m.is_some() {
+            "spherical"
+        } else {
+            "plane"
+        },
         focal_length_source: match (design.focal_length_source, design.eyepiece) {
             (_, Some(_)) => Some("eyepiece"),
             (Some(FocalLengthSource::Given), None) => Some("given"),
-            (Some(FocalLengthSource::ShortestForEyeBox { .. }), None) => Some("shortest-for-eye-box"),
+            (Some(FocalLengthSource::ShortestForEyeBox { .. }), None) => {
+                Some("shortest-for-eye-box")
+            }
             (None, None) => None,
         },
         pitch_um: design.pitch_m * 1e6,

@@ -121,7 +121,8 @@ pub fn lens_bound_eye_relief(
     wavelength: f64,
     pitch: f64,
 ) -> Option<f64> {
-    let arg = (slm_width / (2.0 * focal_length)).atan().sin() + sin_max_deflection(wavelength, pitch);
+    let arg =
+        (slm_width / (2.0 * focal_length)).atan().sin() + sin_max_deflection(wavelength, pitch);
     (arg < 1.0).then(|| (slm_width + eye_box) / (2.0 * arg.asin().tan()))
 }
 
@@ -131,8 +132,7 @@ pub fn lens_bound_eye_relief(
 /// reaches 1: no width is lens-bound.
 pub fn pitch_bound_width(eye_box: f64, f_number: f64, wavelength: f64, pitch: f64) -> Option<f64> {
     let arg = (1.0 / (2.0 * f_number)).atan().sin() + sin_max_deflection(wavelength, pitch);
-    (arg < 1.0)
-        .then(|| (arg.asin().tan() / tan_max_deflection(wavelength, pitch) - 1.0) * eye_box)
+    (arg < 1.0).then(|| (arg.asin().tan() / tan_max_deflection(wavelength, pitch) - 1.0) * eye_box)
 }
 
 /// The Fig. 16 model (appendix B): the shortest focal length allowed by the f-number limit
@@ -257,7 +257,11 @@ pub fn angular_resolution(delta_x_plane: f64, focal_length: f64) -> f64 {
 /// Eq. 12: the distance d_cz from the SLM (on the eye's side) of the spherical-case camera:
 /// the crossing point of the rays that join each edge of the eye box to the opposite edge of
 /// a hogel of width `hogel_width`.
-pub fn spherical_camera_distance(focal_length: f64, eye_box_at_focus: f64, hogel_width: f64) -> f64 {
+pub fn spherical_camera_distance(
+    focal_length: f64,
+    eye_box_at_focus: f64,
+    hogel_width: f64,
+) -> f64 {
     focal_length * hogel_width / (eye_box_at_focus + hogel_width)
 }
 
@@ -272,7 +276,13 @@ pub fn camera_displacement(hogel_center: f64, camera_distance: f64, focal_length
 /// (plane wave: its diffraction cone; spherical: the rays through the eye box of eq. 9, since
 /// w_e(d_F)/d_F = κ), and the frustum is w_h·(depth + d_cz)/d_cz wide.
 /// Eqs. 11 and 15 are this at the far plane, eq. 16's w3 at the near plane.
-pub fn window_fraction(depth: f64, camera_distance: f64, hogel_width: f64, wavelength: f64, pitch: f64) -> f64 {
+pub fn window_fraction(
+    depth: f64,
+    camera_distance: f64,
+    hogel_width: f64,
+    wavelength: f64,
+    pitch: f64,
+) -> f64 {
     2.0 * tan_max_deflection(wavelength, pitch) * depth * camera_distance
         / (hogel_width * (depth + camera_distance))
 }
