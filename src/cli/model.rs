@@ -3,7 +3,9 @@
 use std::fmt::Write as _;
 
 use clap::Args;
-use holodesign::display::metrics::{ERROR_FREE_DEFINITION, Regime, ZoneStatus};
+use holodesign::display::metrics::{
+    ERROR_FREE_DEFINITION, LayoutReport, Regime, ZoneStatus, layout_report,
+};
 use holodesign::display::{Report, WavelengthMetrics, evaluate};
 
 use super::Outcome;
@@ -20,11 +22,17 @@ pub struct ModelArgs {
     /// Exit with status 1 when the design misses a requirement.
     #[arg(long)]
     check: bool,
+    /// Also list every hogel's camera position and projection matrix (eqs. 12–14).
+    #[arg(long)]
+    layout: bool,
 }
 
 pub fn run(args: ModelArgs) -> anyhow::Result<Outcome> {
     let design = args.design.design()?;
-    let report = evaluate(&design);
+    let mut report = evaluate(&design);
+    if args.layout {
+        report.hogel_layout = Some(layout_report(&design));
+    }
     if args.json {
         println!("{}", serde_json::to_string_pretty(&report)?);
     } else {
@@ -113,8 +121,8 @@ pub fn table(r: &Report) -> String {
         "  Requires       eye box >= {} mm, f/# >= {}; scene {}-{} mm from the SLM; {} px/deg",
         num(r.eye_box_required_mm, 2),
         r.f_number_min,
-        r.depth_range_mm[0],
-        r.depth_range_mm[1],
+        num(r.depth_range_mm[0], 1),
+        num(r.depth_range_mm[1], 1),
         r.angular_sampling_ppd
     );
     let _ = writeln!(
@@ -136,7 +144,11 @@ pub fn table(r: &Report) -> String {
         })];
     if plane {
         rows.extend([
-            ("FoV, max (eq. 4)", "deg", (|m| num(m.fov_deg, 3)) as Cell),
+            (
+                "FoV, horizontal (eq. 4)",
+                "deg",
+                (|m| num(m.fov_deg, 3)) as Cell,
+            ),
             ("Min eye relief, diagonal (eq. 3)", "mm", |m| {
                 num(m.eye_relief_min_mm, 1)
             }),
@@ -312,6 +324,9 @@ pub fn table(r: &Report) -> String {
     binds.push(format!("min eye relief {:.0} nm", b.eye_relief_min_nm));
     binds.push(format!("light-field layout {:.0} nm", b.layout_nm));
     let _ = writeln!(out, "  Binding wavelengths: {}.", binds.join(", "));
+    if let Some(layout) = &r.hogel_layout {
+        out.push_str(&layout_table(layout));
+    }
     if r.unmet.is_empty() {
         let _ = writeln!(out, "  All requirements met.");
     } else {
@@ -329,4 +344,35 @@ fn sci(v: u64) -> String {
     } else {
         format!("{:.3e}", v as f64)
     }
+}
+
+/// Every hogel's camera, one line each.
+fn layout_table(l: &LayoutReport) -> String {
+    let mut out = String::new();
+    let _ = writeln!(
+        out,
+        "\n  Hogel cameras at {:.0} nm (mm; SLM at z = 0, eye at +z; d_cz = {:.3} mm; clip planes {:.1}-{:.1} mm from the camera):",
+        l.wavelength_nm, l.camera_offset_z_mm, l.clip_planes_mm[0], l.clip_planes_mm[1]
+    );
+    let _ = writeln!(
+        out,
+        "    {:>9}  {:>21}  {:>30}  {:>19}",
+        "hogel", "centre x, y", "camera x, y, z", "offset d_cx, d_cy"
+    );
+    for h in &l.hogels {
+        let _ = writeln!(
+            out,
+            "    {:>4},{:<4}  {:>10.4},{:>10.4}  {:>9.4},{:>9.4},{:>10.4}  {:>9.4},{:>9.4}",
+            h.index[0],
+            h.index[1],
+            h.center_mm[0],
+            h.center_mm[1],
+            h.camera_mm[0],
+            h.camera_mm[1],
+            h.camera_mm[2],
+            h.offset_mm[0],
+            h.offset_mm[1]
+        );
+    }
+    out
 }

@@ -260,6 +260,10 @@ impl EffectiveSlm {
     }
 }
 
+/// Said when a required field is missing: the user may have meant to modify a built-in.
+const FROM_SCRATCH: &str = "design flags without --design describe a design from scratch \
+(add --design prototype to change the built-in one instead)";
+
 const MM: f64 = 1e-3;
 const UM: f64 = 1e-6;
 const NM: f64 = 1e-9;
@@ -268,15 +272,21 @@ impl Design {
     /// Validate a spec, fill the plain defaults, convert to SI.
     pub fn from_spec(spec: &DesignSpec) -> Result<Design, InputError> {
         let name = spec.name.clone().unwrap_or_else(|| "custom".into());
-        let pitch_um = spec
-            .pitch_um
-            .ok_or_else(|| InputError::new("pitch_um", "is required (the SLM pixel pitch, um)"))?;
+        let pitch_um = spec.pitch_um.ok_or_else(|| {
+            InputError::new(
+                "pitch_um",
+                format!("is required (the SLM pixel pitch, um); {FROM_SCRATCH}"),
+            )
+        })?;
         let pitch_m = positive("pitch_um", pitch_um, "um")? * UM;
         let panel = parse_grid(
             "resolution",
-            spec.resolution
-                .as_deref()
-                .ok_or_else(|| InputError::new("resolution", "is required (WxH pixels)"))?,
+            spec.resolution.as_deref().ok_or_else(|| {
+                InputError::new(
+                    "resolution",
+                    format!("is required (WxH pixels); {FROM_SCRATCH}"),
+                )
+            })?,
         )?;
         let tiles = parse_grid("tiles", spec.tiles.as_deref().unwrap_or("1x1"))?;
 

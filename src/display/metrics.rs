@@ -44,7 +44,9 @@ pub struct WavelengthMetrics {
     pub wavelength_nm: f64,
     /// Eq. 2: full maximum deflection angle 2·asin(λ/2Δp).
     pub max_deflection_deg: f64,
-    /// Horizontal FoV: eq. 4 (plane) or eq. 9 at the focus (spherical).
+    /// Horizontal FoV. Plane: eq. 4, the full deflection angle (seen from the width's
+    /// minimum eye relief), or with an eye relief given, what the width subtends there, capped
+    /// by that angle. Spherical: eq. 9, seen from the focus.
     pub fov_deg: f64,
     /// Vertical FoV.
     pub fov_vert_deg: f64,
@@ -182,6 +184,61 @@ pub struct SlmReport {
     pub eyepiece_eye_relief_mm: Option<f64>,
 }
 
+/// One hogel's camera, for renderers (`model --layout`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct HogelReport {
+    /// Column from −x, row from +y.
+    pub index: [u32; 2],
+    /// Hogel centre on the SLM, mm (world frame of `layout`).
+    pub center_mm: [f64; 3],
+    /// Camera position, mm.
+    pub camera_mm: [f64; 3],
+    /// Eq. 13: (d_cx, d_cy), mm.
+    pub offset_mm: [f64; 2],
+    /// Eq. 14, row-major, camera space in metres → clip space.
+    pub projection: [[f64; 4]; 4],
+}
+
+/// The hogel layout of the shared light field (`model --layout`).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct LayoutReport {
+    /// The wavelength it is laid out for (the widest cones).
+    pub wavelength_nm: f64,
+    pub camera_offset_z_mm: f64,
+    pub elemental_px: [u32; 2],
+    pub window_px: [u32; 2],
+    /// Near and far planes as camera distances D = d + d_cz, mm.
+    pub clip_planes_mm: [f64; 2],
+    pub hogels: Vec<HogelReport>,
+}
+
+/// The layout of the shared light field, as reported.
+pub fn layout_report(design: &Design) -> LayoutReport {
+    let layout = hogel_layout(design, layout_wavelength(design));
+    let mm3 = |p: nalgebra::Point3<f64>| [p.x * MM, p.y * MM, p.z * MM];
+    LayoutReport {
+        wavelength_nm: layout.inputs.wavelength_m * 1e9,
+        camera_offset_z_mm: layout.camera_distance_m * MM,
+        elemental_px: [layout.elemental_px.x, layout.elemental_px.y],
+        window_px: [layout.window_px.x, layout.window_px.y],
+        clip_planes_mm: [
+            (layout.inputs.depth_near_m + layout.camera_distance_m) * MM,
+            (layout.inputs.depth_far_m + layout.camera_distance_m) * MM,
+        ],
+        hogels: layout
+            .hogels
+            .iter()
+            .map(|h| HogelReport {
+                index: [h.index.0, h.index.1],
+                center_mm: mm3(h.center),
+                camera_mm: mm3(h.camera),
+                offset_mm: [h.offset.x * MM, h.offset.y * MM],
+                projection: std::array::from_fn(|r| std::array::from_fn(|c| h.projection[(r, c)])),
+            })
+            .collect(),
+    }
+}
+
 /// The whole evaluation of a design. Top-level metric keys repeat the first wavelength's.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
@@ -211,6 +268,9 @@ pub struct Report {
     pub binding: Binding,
     pub unmet: Vec<Unmet>,
     pub error_free_fraction_definition: &'static str,
+    /// Every hogel's camera and projection; only when asked for (`model --layout`).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub hogel_layout: Option<LayoutReport>,
 }
 
 const MM: f64 = 1e3;
@@ -308,10 +368,16 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
     match eff.focal_length_m {
         None => {
             // Eqs. 3–5.
-            let fov = (2.0 * half).to_degrees();
-            m.fov_deg = fov;
-            m.fov_vert_deg = fov;
-            m.fov_diag_deg = fov;
+            // Eq. 4: each extent at its own minimum eye relief subtends the full deflection
+            // angle; at a given eye relief, what the eye sees of it, capped by that angle.
+            let full = 2.0 * half;
+            let seen = |extent: f64| match design.eye_relief_m {
+                Some(d_e) => optics::subtended_angle(extent, d_e).min(full).to_degrees(),
+                None => full.to_degrees(),
+            };
+            m.fov_deg = seen(w);
+            m.fov_vert_deg = seen(h);
+            m.fov_diag_deg = seen(diag);
             let relief_w = optics::cone_crossing_distance(w, l, p);
             m.eye_relief_min_mm = mm(optics::cone_crossing_distance(diag, l, p));
             m.eye_relief_min_width_mm = Some(mm(relief_w));
@@ -513,6 +579,7 @@ pub fn evaluate(design: &Design) -> Report {
         binding,
         unmet,
         error_free_fraction_definition: ERROR_FREE_DEFINITION,
+        hogel_layout: None,
     }
 }
 
