@@ -191,7 +191,7 @@ proptest! {
         };
         let layout = HogelLayout::new(inputs);
         let (w, h) = (px as f64 * p, py as f64 * p);
-        for hogel in &layout.hogels {
+        for hogel in layout.hogels() {
             let (i, j) = (hogel.index.0 as f64, hogel.index.1 as f64);
             let cx = -(pixels.x as f64 * p) / 2.0 + (i + 0.5) * w;
             let cy = (pixels.y as f64 * p) / 2.0 - (j + 0.5) * h;

@@ -16,6 +16,7 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 enum Command {
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
+    #[command(allow_negative_numbers = true)]
     Model(model::ModelArgs),
 }
 

@@ -2,6 +2,7 @@
 
 use std::fmt::Write as _;
 
+use anyhow::bail;
 use clap::Args;
 use holodesign::display::metrics::{
     ERROR_FREE_DEFINITION, LayoutReport, Regime, ZoneStatus, layout_report,
@@ -27,10 +28,17 @@ pub struct ModelArgs {
     layout: bool,
 }
 
+/// `--layout` lists at most this many hogels.
+const MAX_LISTED_HOGELS: u64 = 100_000;
+
 pub fn run(args: ModelArgs) -> anyhow::Result<Outcome> {
     let design = args.design.design()?;
     let mut report = evaluate(&design);
     if args.layout {
+        let count = design.hogels.x as u64 * design.hogels.y as u64;
+        if count > MAX_LISTED_HOGELS {
+            bail!("layout: {count} hogels are too many to list (at most {MAX_LISTED_HOGELS})");
+        }
         report.hogel_layout = Some(layout_report(&design));
     }
     if args.json {
@@ -223,11 +231,7 @@ pub fn table(r: &Report) -> String {
             }),
         ]);
     }
-    if r.first.point_resolution_case.is_some()
-        || r.per_wavelength
-            .iter()
-            .any(|m| m.point_resolution_um.is_some())
-    {
+    if r.point_depth_mm.is_some() {
         rows.push(("Point resolution (eqs. 25-28, 36)", "um", |m| {
             m.point_resolution_um
                 .map_or("not reproduced".into(), |v| num(v, 2))

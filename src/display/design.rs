@@ -300,12 +300,12 @@ impl Design {
         let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
         for &nm in &wavelengths_nm {
             let m = positive("wavelength_nm", nm, "nm")? * NM;
-            if pitch_m < m / 2.0 {
+            if pitch_m <= m / 2.0 {
                 return Err(InputError::new(
                     "pitch_um",
                     format!(
-                        "{pitch_um} um is below half the wavelength ({:.4} um at {nm} nm): \
-                         no diffraction angle exists (eq. 2)",
+                        "{pitch_um} um is not above half the wavelength ({:.4} um at {nm} nm): \
+                         no diffraction angle exists (eq. 2 needs λ/2Δp < 1)",
                         m / 2.0 / UM
                     ),
                 ));
@@ -384,10 +384,7 @@ impl Design {
             }
         };
 
-        let pixels = Grid {
-            x: panel.x * tiles.x,
-            y: panel.y * tiles.y,
-        };
+        let pixels = total_pixels(panel, tiles)?;
         let hogels = match spec.hogels.as_deref() {
             Some(text) => {
                 let h = parse_grid("hogels", text)?;
@@ -484,10 +481,7 @@ impl Design {
     /// which the incident wave would have focused (∞ for a plane wave), so the virtual SLM is
     /// lit by a wave converging at d_F = v + b.
     pub fn effective(&self) -> Result<EffectiveSlm, InputError> {
-        let pixels = Grid {
-            x: self.panel.x * self.tiles.x,
-            y: self.panel.y * self.tiles.y,
-        };
+        let pixels = total_pixels(self.panel, self.tiles)?;
         let physical_focus = match self.illumination {
             Illumination::Plane => None,
             Illumination::Spherical { focal_length_m } => Some(focal_length_m),
@@ -560,6 +554,30 @@ pub fn default_hogels(pixels: Grid, pitch_m: f64) -> Grid {
         x: pixels.x / hx,
         y: pixels.y / hy,
     }
+}
+
+/// The most pixels along one axis of the whole (tiled) SLM: a metre of 1 um pixels.
+pub const MAX_PIXELS_PER_AXIS: u32 = 1_000_000;
+
+/// The finest target sampling accepted, px per degree.
+pub const MAX_PPD: f64 = 3600.0;
+
+/// Pixels of all tiles together, refusing sizes beyond [`MAX_PIXELS_PER_AXIS`].
+fn total_pixels(panel: Grid, tiles: Grid) -> Result<Grid, InputError> {
+    let axis = |p: u32, t: u32, name: &str| -> Result<u32, InputError> {
+        p.checked_mul(t).filter(|&n| n <= MAX_PIXELS_PER_AXIS).ok_or_else(|| {
+            InputError::new(
+                if t == 1 { "resolution" } else { "tiles" },
+                format!(
+                    "{t} tile(s) of {p} px give more than {MAX_PIXELS_PER_AXIS} px along the {name}"
+                ),
+            )
+        })
+    };
+    Ok(Grid {
+        x: axis(panel.x, tiles.x, "width")?,
+        y: axis(panel.y, tiles.y, "height")?,
+    })
 }
 
 fn gcd(a: u32, b: u32) -> u32 {

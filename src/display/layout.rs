@@ -84,8 +84,6 @@ pub struct HogelLayout {
     pub window_px: Grid,
     /// Eq. 16: w3/w2, the error-free part of the window along one axis.
     pub error_free_fraction: f64,
-    /// Every hogel, row by row from the top.
-    pub hogels: Vec<Hogel>,
 }
 
 impl HogelLayout {
@@ -133,27 +131,6 @@ impl HogelLayout {
             y: window.y as u32,
         };
 
-        let mut list = Vec::with_capacity((hogels.x * hogels.y) as usize);
-        for j in 0..hogels.y {
-            for i in 0..hogels.x {
-                let cx = (i as f64 - (hogels.x as f64 - 1.0) / 2.0) * size.x;
-                let cy = ((hogels.y as f64 - 1.0) / 2.0 - j as f64) * size.y;
-                let offset = match focal_length_m {
-                    None => Vector2::zeros(),
-                    Some(f) => Vector2::new(
-                        optics::camera_displacement(cx, d_cz, f),
-                        optics::camera_displacement(cy, d_cz, f),
-                    ),
-                };
-                list.push(Hogel {
-                    index: (i, j),
-                    center: Point3::new(cx, cy, 0.0),
-                    camera: Point3::new(cx - offset.x, cy - offset.y, d_cz),
-                    offset,
-                    projection: projection(size, d_cz, offset, d1 + d_cz, d2 + d_cz),
-                });
-            }
-        }
         HogelLayout {
             inputs,
             hogel_px,
@@ -165,26 +142,60 @@ impl HogelLayout {
             window_fraction,
             window_px,
             error_free_fraction: optics::error_free_fraction(d1, d2, d_cz),
-            hogels: list,
         }
+    }
+
+    /// Hogel (i, j): its centre, its camera (eqs. 10, 12, 13) and its projection (eq. 14).
+    pub fn hogel(&self, i: u32, j: u32) -> Hogel {
+        let (grid, size, d_cz) = (
+            self.inputs.hogels,
+            self.hogel_size_m,
+            self.camera_distance_m,
+        );
+        let cx = (i as f64 - (grid.x as f64 - 1.0) / 2.0) * size.x;
+        let cy = ((grid.y as f64 - 1.0) / 2.0 - j as f64) * size.y;
+        let offset = match self.inputs.focal_length_m {
+            None => Vector2::zeros(),
+            Some(f) => Vector2::new(
+                optics::camera_displacement(cx, d_cz, f),
+                optics::camera_displacement(cy, d_cz, f),
+            ),
+        };
+        let (near, far) = (
+            self.inputs.depth_near_m + d_cz,
+            self.inputs.depth_far_m + d_cz,
+        );
+        Hogel {
+            index: (i, j),
+            center: Point3::new(cx, cy, 0.0),
+            camera: Point3::new(cx - offset.x, cy - offset.y, d_cz),
+            offset,
+            projection: projection(size, d_cz, offset, near, far),
+        }
+    }
+
+    /// Every hogel, row by row from the top. Built on demand: a layout of one-pixel hogels
+    /// (the reference kernel's) has as many as the SLM has pixels.
+    pub fn hogels(&self) -> impl Iterator<Item = Hogel> + '_ {
+        let grid = self.inputs.hogels;
+        (0..grid.y).flat_map(move |j| (0..grid.x).map(move |i| self.hogel(i, j)))
     }
 
     /// Rendered views: one per hogel.
     pub fn views(&self) -> u64 {
-        self.hogels.len() as u64
+        self.inputs.hogels.x as u64 * self.inputs.hogels.y as u64
     }
 
     /// Light-field pixels: views × P_w1 × P_w1.
     pub fn light_field_px(&self) -> u64 {
-        self.views() * self.elemental_px.x as u64 * self.elemental_px.y as u64
+        self.views()
+            .saturating_mul(self.elemental_px.x as u64 * self.elemental_px.y as u64)
     }
 
     /// Point-pixel pairs per hologram at this wavelength: P_ws × P_w2 × P_w2.
     pub fn pairs(&self) -> u64 {
-        self.inputs.pixels.x as u64
-            * self.inputs.pixels.y as u64
-            * self.window_px.x as u64
-            * self.window_px.y as u64
+        (self.inputs.pixels.x as u64 * self.inputs.pixels.y as u64)
+            .saturating_mul(self.window_px.x as u64 * self.window_px.y as u64)
     }
 }
 

@@ -226,8 +226,7 @@ pub fn layout_report(design: &Design) -> LayoutReport {
             (layout.inputs.depth_far_m + layout.camera_distance_m) * MM,
         ],
         hogels: layout
-            .hogels
-            .iter()
+            .hogels()
             .map(|h| HogelReport {
                 index: [h.index.0, h.index.1],
                 center_mm: mm3(h.center),
@@ -258,6 +257,10 @@ pub struct Report {
     pub hogel_px: [u32; 2],
     pub hogel_size_mm: [f64; 2],
     pub angular_sampling_ppd: f64,
+    /// The point whose resolution is reported (`--point-depth-mm`), mm from the SLM.
+    pub point_depth_mm: Option<f64>,
+    /// Its lateral offset, mm.
+    pub point_x_mm: Option<f64>,
     /// The display the eye sees (the virtual SLM when an eyepiece is present).
     pub effective_slm: SlmReport,
     #[serde(flatten)]
@@ -435,6 +438,7 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
                 Some(optics::angular_resolution(p, f).to_degrees() * 60.0);
             if let Some(pt) = design.point {
                 let (z0, mag) = optics::spherical_to_plane_equivalent(pt.depth_m, f);
+                debug_assert!(mag.is_finite());
                 m.point_plane_equivalent_depth_mm = Some(mm(z0));
                 if let Some(r) = optics::point_resolution(pt.x_m / mag, z0, w, l, p) {
                     m.point_resolution_um = Some(mag * r.delta_x * 1e6);
@@ -563,6 +567,8 @@ pub fn evaluate(design: &Design) -> Report {
         hogel_px: [layout0.hogel_px.x, layout0.hogel_px.y],
         hogel_size_mm: [layout0.hogel_size_m.x * MM, layout0.hogel_size_m.y * MM],
         angular_sampling_ppd: design.angular_sampling_per_rad * std::f64::consts::PI / 180.0,
+        point_depth_mm: design.point.map(|p| p.depth_m * MM),
+        point_x_mm: design.point.map(|p| p.x_m * MM),
         effective_slm: SlmReport {
             pitch_um: eff.pitch_m * 1e6,
             resolution: [eff.pixels.x, eff.pixels.y],

@@ -243,10 +243,11 @@ pub fn spatially_limited_resolution(z0: f64, slm_width: f64, wavelength: f64) ->
 
 /// Appendix C: a point perceived at depth `perceived_depth` behind an SLM lit by a wave
 /// converging at d_F is the virtual image of a point at z0 = z̄·d_F / (d_F + z̄) under plane
-/// illumination, magnified by d_F / (d_F − z0). Returns (z0, magnification).
+/// illumination, magnified by d_F / (d_F − z0) = (d_F + z̄) / d_F (written so, since z0 rounds
+/// to d_F for a distant point). Returns (z0, magnification).
 pub fn spherical_to_plane_equivalent(perceived_depth: f64, focal_length: f64) -> (f64, f64) {
     let z0 = perceived_depth * focal_length / (focal_length + perceived_depth);
-    (z0, focal_length / (focal_length - z0))
+    (z0, (focal_length + perceived_depth) / focal_length)
 }
 
 /// Eq. 40: the angular resolution Δx_min / d_F seen from the focus.
