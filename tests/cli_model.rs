@@ -259,10 +259,8 @@ const SPHERICAL_ONLY: &[&str] = &[
 /// Every number in the tree is finite (paths of the ones that are not).
 fn non_finite(v: &Value, path: &str, out: &mut Vec<String>) {
     match v {
-        Value::Number(n) => {
-            if !n.as_f64().is_some_and(f64::is_finite) {
-                out.push(format!("{path} = {n}"));
-            }
+        Value::Number(n) if !n.as_f64().is_some_and(f64::is_finite) => {
+            out.push(format!("{path} = {n}"));
         }
         Value::Array(items) => {
             for (i, x) in items.iter().enumerate() {
@@ -346,7 +344,7 @@ fn check_metrics(m: &Value, spherical: bool, path: &str, problems: &mut Vec<Stri
         );
         for side in ["near", "far"] {
             let status = m
-                .get(&format!("viewing_zone_{side}_status"))
+                .get(format!("viewing_zone_{side}_status"))
                 .and_then(Value::as_str);
             need(
                 matches!(status, Some("bounded" | "unbounded" | "undefined")),
@@ -367,7 +365,7 @@ fn check_metrics(m: &Value, spherical: bool, path: &str, problems: &mut Vec<Stri
             ),
         );
         need(
-            number("point_plane_equivalent_depth_mm") == !null("point_plane_equivalent_depth_mm"),
+            number("point_plane_equivalent_depth_mm") != null("point_plane_equivalent_depth_mm"),
             "point_plane_equivalent_depth_mm is a number or null".into(),
         );
         need(
