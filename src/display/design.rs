@@ -639,3 +639,79 @@ fn non_negative(field: &'static str, value: f64, unit: &str) -> Result<f64, Inpu
         ))
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grids_parse_in_every_written_form() {
+        for text in [
+            "1920x1080",
+            "1920X1080",
+            "1920×1080",
+            "1920,1080",
+            " 1920 x 1080 ",
+        ] {
+            assert_eq!(
+                parse_grid("resolution", text).unwrap(),
+                Grid { x: 1920, y: 1080 },
+                "{text}"
+            );
+        }
+        for text in [
+            "1920x",
+            "x1080",
+            "1920",
+            "1920x1080x3",
+            "-1x5",
+            "1.5x2",
+            "0x1080",
+            "axb",
+        ] {
+            let err = parse_grid("resolution", text).unwrap_err();
+            assert_eq!(err.field, "resolution", "{text}");
+        }
+    }
+
+    /// Sec. 7.6 picks w_h ≈ 1 mm. Square hogels when a common divisor is near 1 mm; otherwise,
+    /// as for a GAEA (4094 = 2·23·89 px, whose only common divisor with 2464 is 2), the divisor
+    /// nearest 1 mm on each axis: 178 px (0.67 mm; the next, 2047 px, is 7.7 mm) and 308 px
+    /// (1.15 mm, nearer than 224 px, 0.84 mm, in ratio).
+    #[test]
+    fn default_hogels_are_nearest_one_millimetre() {
+        assert_eq!(
+            default_hogels(Grid { x: 1920, y: 1080 }, 8e-6),
+            Grid { x: 16, y: 9 }
+        );
+        assert_eq!(
+            default_hogels(Grid { x: 4094, y: 2464 }, 3.74e-6),
+            Grid { x: 23, y: 8 }
+        );
+        // A one-pixel-wide SLM still gets a grid that divides it.
+        assert_eq!(
+            default_hogels(Grid { x: 1, y: 1 }, 8e-6),
+            Grid { x: 1, y: 1 }
+        );
+    }
+
+    #[test]
+    fn eyepiece_forms_the_virtual_slm_of_the_thin_lens_equation() {
+        let design = Design::from_spec(&DesignSpec::prototype()).unwrap();
+        let eff = design.effective().unwrap();
+        // 1/v = 1/s − 1/f with s = 50, f = 75: v = 150 mm, magnification v/s = 3.
+        assert!((eff.behind_eyepiece_m.unwrap() - 0.150).abs() < 1e-12);
+        assert!((eff.magnification - 3.0).abs() < 1e-12);
+        // Plane light focuses at the back focal point: d_F = v + f = 225 mm.
+        assert!((eff.focal_length_m.unwrap() - 0.225).abs() < 1e-12);
+        // A wave converging 100 mm from the SLM (50 mm past the lens) focuses at
+        // 1/b = 1/75 + 1/50, b = 30 mm past the lens: d_F = 150 + 30 mm.
+        let converging = DesignSpec {
+            illumination: Some("spherical".into()),
+            focal_length_mm: Some(100.0),
+            ..DesignSpec::prototype()
+        };
+        let eff = Design::from_spec(&converging).unwrap().effective().unwrap();
+        assert!((eff.focal_length_m.unwrap() - 0.180).abs() < 1e-12);
+    }
+}
