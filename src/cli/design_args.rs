@@ -85,7 +85,7 @@ impl DesignArgs {
             }),
             Some(v) => {
                 return Err(InputError::new(
-                    "eyepiece_mm",
+                    "eyepiece",
                     format!(
                         "needs two values F,S (focal length, distance), got {}",
                         v.len()

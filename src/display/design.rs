@@ -320,11 +320,11 @@ impl Design {
             None => None,
             Some(e) => {
                 let focal_length_m =
-                    positive("eyepiece_mm", e.focal_length_mm, "mm (focal length)")? * MM;
-                let distance_m = non_negative("eyepiece_mm", e.distance_mm, "mm (distance)")? * MM;
+                    positive("eyepiece", e.focal_length_mm, "mm (focal length)")? * MM;
+                let distance_m = non_negative("eyepiece", e.distance_mm, "mm (distance)")? * MM;
                 if distance_m >= focal_length_m {
                     return Err(InputError::new(
-                        "eyepiece_mm",
+                        "eyepiece",
                         format!(
                             "the SLM is {} mm from a {} mm eyepiece: it must sit inside the focal \
                              length for the eyepiece to form a magnified virtual SLM",
@@ -452,6 +452,14 @@ impl Design {
             spec.angular_sampling_ppd.unwrap_or(30.0),
             "px/deg",
         )?;
+        if ppd > MAX_PPD {
+            return Err(InputError::new(
+                "angular_sampling_ppd",
+                format!(
+                    "{ppd} px/deg is beyond {MAX_PPD} (one pixel per arcsecond); the eye resolves about 60"
+                ),
+            ));
+        }
 
         let design = Design {
             name,

@@ -217,7 +217,7 @@ pub fn layout_report(design: &Design) -> LayoutReport {
     let layout = hogel_layout(design, layout_wavelength(design));
     let mm3 = |p: nalgebra::Point3<f64>| [p.x * MM, p.y * MM, p.z * MM];
     LayoutReport {
-        wavelength_nm: layout.inputs.wavelength_m * 1e9,
+        wavelength_nm: to_nm(layout.inputs.wavelength_m),
         camera_offset_z_mm: layout.camera_distance_m * MM,
         elemental_px: [layout.elemental_px.x, layout.elemental_px.y],
         window_px: [layout.window_px.x, layout.window_px.y],
@@ -244,7 +244,8 @@ pub struct Report {
     pub design: String,
     /// `plane` or `spherical`: the illumination of the effective SLM.
     pub illumination: &'static str,
-    /// `given`, `shortest-for-eye-box` or null.
+    /// `given`, `shortest-for-eye-box`, `eyepiece` (the eyepiece focuses the light), or null
+    /// (plane wave).
     pub focal_length_source: Option<&'static str>,
     pub pitch_um: f64,
     pub resolution: [u32; 2],
@@ -277,6 +278,12 @@ pub struct Report {
 }
 
 const MM: f64 = 1e3;
+
+/// A wavelength in nm as the user wrote it: the round trip through metres leaves digits like
+/// 642.0000000000001, so it is rounded to a millionth of a nanometre.
+fn to_nm(wavelength_m: f64) -> f64 {
+    (wavelength_m * 1e15).round() / 1e6
+}
 
 /// Whether `actual` misses `required` by more than rounding: a design sized exactly to a
 /// requirement (the automatic focal length) meets it.
@@ -321,7 +328,7 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
     let mm = |v: f64| v * MM;
 
     let mut m = WavelengthMetrics {
-        wavelength_nm: l * 1e9,
+        wavelength_nm: to_nm(l),
         max_deflection_deg: (2.0 * half).to_degrees(),
         fov_deg: 0.0,
         fov_vert_deg: 0.0,
@@ -462,7 +469,6 @@ pub fn evaluate(design: &Design) -> Report {
         .iter()
         .map(|&l| metrics_at(design, &eff, l))
         .collect();
-    let nm = |l: f64| l * 1e9;
     let argmin = |key: &dyn Fn(&WavelengthMetrics) -> Option<f64>| -> Option<f64> {
         per.iter()
             .filter_map(|m| key(m).map(|v| (v, m.wavelength_nm)))
@@ -528,13 +534,15 @@ pub fn evaluate(design: &Design) -> Report {
     let binding = Binding {
         eye_box_nm: argmin(&|m| m.eye_box_mm),
         focal_length_nm: match design.focal_length_source {
-            Some(FocalLengthSource::ShortestForEyeBox { wavelength_m }) => Some(nm(wavelength_m)),
+            Some(FocalLengthSource::ShortestForEyeBox { wavelength_m }) => {
+                Some(to_nm(wavelength_m))
+            }
             _ => None,
         },
         pitch_bound_width_nm: argmin(&|m| m.pitch_bound_width_mm),
         eye_relief_min_nm: argmin(&|m| Some(-m.eye_relief_min_mm))
             .expect("at least one wavelength"),
-        layout_nm: nm(layout_wavelength(design)),
+        layout_nm: to_nm(layout_wavelength(design)),
     };
     let layout0 = HogelLayout::new(layout_inputs(design, &eff, design.wavelengths_m[0]));
     let physical_pixels = Grid {
