@@ -5,3 +5,6 @@
 //! binary and calls it.
 
 pub mod display;
+pub mod optimize;
+pub mod plot;
+pub mod sweep;

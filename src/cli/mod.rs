@@ -2,6 +2,7 @@
 
 mod design_args;
 mod model;
+mod optimize;
 
 use clap::{Parser, Subcommand};
 
@@ -18,6 +19,9 @@ enum Command {
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
     #[command(allow_negative_numbers = true)]
     Model(model::ModelArgs),
+    /// Search designs with argmin: maximize or minimize an objective under constraints.
+    #[command(allow_negative_numbers = true)]
+    Optimize(optimize::OptimizeArgs),
 }
 
 /// How a successful run ended.
@@ -32,5 +36,6 @@ pub enum Outcome {
 pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Model(args) => model::run(args),
+        Command::Optimize(args) => optimize::run(args),
     }
 }

@@ -1,0 +1,1 @@
+//! Optimizing designs under constraints with argmin.
