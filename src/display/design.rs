@@ -542,26 +542,40 @@ impl Design {
 pub fn default_hogels(pixels: Grid, pitch_m: f64) -> Grid {
     let target = 1e-3 / pitch_m;
     let off = |d: u32| (d as f64 / target).ln().abs();
-    let nearest = |n: u32, candidates: &mut dyn Iterator<Item = u32>| -> u32 {
-        candidates
-            .filter(|d| n.is_multiple_of(*d))
+    let nearest = |n: u32| -> u32 {
+        divisors(n)
+            .into_iter()
             .min_by(|a, b| off(*a).total_cmp(&off(*b)))
             .unwrap_or(1)
     };
-    let g = gcd(pixels.x, pixels.y);
-    let common = nearest(g, &mut (1..=g));
+    let common = nearest(gcd(pixels.x, pixels.y));
     if off(common) <= std::f64::consts::SQRT_2.ln() {
         return Grid {
             x: pixels.x / common,
             y: pixels.y / common,
         };
     }
-    let hx = nearest(pixels.x, &mut (1..=pixels.x));
-    let hy = nearest(pixels.y, &mut (1..=pixels.y));
     Grid {
-        x: pixels.x / hx,
-        y: pixels.y / hy,
+        x: pixels.x / nearest(pixels.x),
+        y: pixels.y / nearest(pixels.y),
     }
+}
+
+/// The divisors of n, in increasing order (O(√n)).
+pub fn divisors(n: u32) -> Vec<u32> {
+    let (mut small, mut large) = (Vec::new(), Vec::new());
+    let mut d = 1u32;
+    while (d as u64) * (d as u64) <= n as u64 {
+        if n.is_multiple_of(d) {
+            small.push(d);
+            if d != n / d {
+                large.push(n / d);
+            }
+        }
+        d += 1;
+    }
+    small.extend(large.into_iter().rev());
+    small
 }
 
 /// The most pixels along one axis of the whole (tiled) SLM: a metre of 1 um pixels.
@@ -701,6 +715,14 @@ mod tests {
             default_hogels(Grid { x: 1, y: 1 }, 8e-6),
             Grid { x: 1, y: 1 }
         );
+    }
+
+    #[test]
+    fn divisors_match_trial_division() {
+        for n in [1u32, 2, 12, 97, 240, 1080, 4094, 2464, 65536, 999_983] {
+            let slow: Vec<u32> = (1..=n).filter(|d| n.is_multiple_of(*d)).collect();
+            assert_eq!(divisors(n), slow, "{n}");
+        }
     }
 
     #[test]
