@@ -4,6 +4,7 @@
 //! The core does no I/O: it takes values and returns values. The command line sits in the
 //! binary and calls it.
 
+pub mod catalogue;
 pub mod display;
 pub mod optimize;
 pub mod plot;

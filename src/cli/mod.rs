@@ -3,6 +3,7 @@
 mod design_args;
 mod model;
 mod optimize;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 
@@ -15,6 +16,7 @@ pub struct Cli {
 }
 
 #[derive(Debug, Subcommand)]
+#[allow(clippy::large_enum_variant)] // parsed once per run
 enum Command {
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
     #[command(allow_negative_numbers = true)]
@@ -22,6 +24,10 @@ enum Command {
     /// Search designs with argmin: maximize or minimize an objective under constraints.
     #[command(allow_negative_numbers = true)]
     Optimize(optimize::OptimizeArgs),
+    /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
+    Sweep(sweep::SweepArgs),
+    /// Join the shards of a sweep run with --shard into the file a single run writes.
+    Merge(sweep::MergeArgs),
 }
 
 /// How a successful run ended.
@@ -37,5 +43,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Model(args) => model::run(args),
         Command::Optimize(args) => optimize::run(args),
+        Command::Sweep(args) => sweep::run(args),
+        Command::Merge(args) => sweep::merge(args),
     }
 }

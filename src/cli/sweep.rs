@@ -1,0 +1,455 @@
+//! `holodesign sweep` and `holodesign merge`: run sweep specs into `results/<name>/`, resume
+//! interrupted runs, split them into shards and join the shards.
+//!
+//! Files of a sweep `NAME` in `results/NAME/`:
+//! - `data.csv`: header and one row per point, in point order; written when the sweep is
+//!   complete, atomically (a temporary file, then a rename), as are the charts (`*.png`);
+//! - `.data.csv.partial`: while running, a `# spec <hash>` line, the header and each finished
+//!   row as one appended line. A killed run leaves whole rows (and at most one cut-off line,
+//!   dropped on resume); the next run computes only the points it lacks.
+//! - `shard-K-of-N.csv` (and `.shard-K-of-N.csv.partial` while running): with `--shard K/N`,
+//!   the points whose index is K modulo N, with the spec line. `merge` checks that all N
+//!   shards of the same spec are there and writes exactly the `data.csv` a single run writes.
+
+use std::collections::BTreeMap;
+use std::fs::{self, File, OpenOptions};
+use std::io::{IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::sync::Mutex;
+use std::time::Instant;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use holodesign::catalogue;
+use holodesign::sweep::table::{self, Row};
+use holodesign::sweep::{Plan, SweepSpec, charts, run};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+
+use super::Outcome;
+
+/// Arguments of `sweep`.
+#[derive(Debug, Args)]
+pub struct SweepArgs {
+    /// Sweep specs (TOML), e.g. `sweeps/*.toml`.
+    #[arg(required = true, value_name = "SPEC")]
+    specs: Vec<PathBuf>,
+    /// Folder that receives `<name>/`.
+    #[arg(long, default_value = "results", value_name = "DIR")]
+    results: PathBuf,
+    /// Compute only the points whose index is K modulo N (K from 0 to N−1), into
+    /// `shard-K-of-N.csv`; join the shards with `merge`.
+    #[arg(long, value_name = "K/N")]
+    shard: Option<String>,
+    /// Ignore an interrupted run's rows and start over.
+    #[arg(long)]
+    fresh: bool,
+    /// No progress bar (it is also hidden when stderr is not a terminal).
+    #[arg(long, short)]
+    quiet: bool,
+    /// Write the CSV only, no charts.
+    #[arg(long)]
+    no_charts: bool,
+}
+
+/// Arguments of `merge`.
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The sweep spec the shards were computed from.
+    #[arg(value_name = "SPEC")]
+    spec: PathBuf,
+    /// Folder holding `<name>/`.
+    #[arg(long, default_value = "results", value_name = "DIR")]
+    results: PathBuf,
+    /// Write the CSV only, no charts.
+    #[arg(long)]
+    no_charts: bool,
+}
+
+/// A spec loaded and expanded, with where its files go.
+struct Loaded {
+    plan: Plan,
+    name: String,
+    dir: PathBuf,
+    hash: String,
+    columns: Vec<String>,
+}
+
+fn load(path: &Path, results: &Path) -> anyhow::Result<Loaded> {
+    let text =
+        fs::read_to_string(path).with_context(|| format!("sweep spec {}", path.display()))?;
+    let spec: SweepSpec =
+        toml::from_str(&text).with_context(|| format!("sweep spec {}", path.display()))?;
+    let name = match &spec.name {
+        Some(n) => n.clone(),
+        None => path
+            .file_stem()
+            .map(|s| s.to_string_lossy().into_owned())
+            .context("sweep spec: the file has no name")?,
+    };
+    if name.is_empty() || name.contains(['/', '\\']) || name.starts_with('.') {
+        bail!(
+            "sweep spec {}: name '{name}' is not a plain folder name",
+            path.display()
+        );
+    }
+    // The hash covers the spec as parsed and the tool's version: rows from another spec or
+    // another model are not resumed.
+    let canonical = toml::to_string(&spec).context("sweep spec: re-serializing")?;
+    let hash = table::fnv1a_hex(format!("{}\n{canonical}", env!("CARGO_PKG_VERSION")).as_bytes());
+    let plan = Plan::new(spec, catalogue::builtin())
+        .with_context(|| format!("sweep spec {}", path.display()))?;
+    let columns = plan.columns();
+    Ok(Loaded {
+        plan,
+        dir: results.join(&name),
+        name,
+        hash,
+        columns,
+    })
+}
+
+/// Write `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
+fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = path.parent().unwrap_or(Path::new("."));
+    let file_name = path.file_name().context("a file name")?.to_string_lossy();
+    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))
+}
+
+fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
+    let bad = || anyhow::anyhow!("shard: '{text}' is not K/N with 0 <= K < N");
+    let (k, n) = text.split_once('/').ok_or_else(bad)?;
+    let (k, n): (usize, usize) = (
+        k.trim().parse().map_err(|_| bad())?,
+        n.trim().parse().map_err(|_| bad())?,
+    );
+    if n == 0 || k >= n {
+        return Err(bad());
+    }
+    Ok((k, n))
+}
+
+/// Test hook: after this many rows a run stops writing and hangs, so that a test can kill it
+/// at a known point (`HOLODESIGN_TEST_HALT_AFTER`). Unset in normal use.
+fn halt_after() -> Option<usize> {
+    std::env::var("HOLODESIGN_TEST_HALT_AFTER")
+        .ok()?
+        .parse()
+        .ok()
+}
+
+/// Rows of an interrupted run that can be kept, or none (with the reason on stderr).
+fn resume(partial: &Path, loaded: &Loaded, quiet: bool) -> anyhow::Result<BTreeMap<usize, Row>> {
+    let Ok(bytes) = fs::read(partial) else {
+        return Ok(BTreeMap::new());
+    };
+    let say = |m: String| {
+        if !quiet {
+            eprintln!("{m}");
+        }
+    };
+    match table::read_rows(&bytes, &loaded.columns) {
+        Ok(back) if back.spec_hash.as_deref() == Some(&loaded.hash) => {
+            if !back.rows.is_empty() {
+                say(format!(
+                    "{}: resuming: {} finished points kept{}",
+                    loaded.name,
+                    back.rows.len(),
+                    if back.dropped > 0 {
+                        format!(", {} cut-off line dropped", back.dropped)
+                    } else {
+                        String::new()
+                    }
+                ));
+            }
+            Ok(back.rows)
+        }
+        Ok(_) => {
+            say(format!(
+                "{}: the interrupted run was for another spec or version; starting over",
+                loaded.name
+            ));
+            Ok(BTreeMap::new())
+        }
+        Err(e) => {
+            say(format!(
+                "{}: the interrupted run's file is unusable ({e}); starting over",
+                loaded.name
+            ));
+            Ok(BTreeMap::new())
+        }
+    }
+}
+
+/// Compute every point of `todo` in parallel, appending each finished row to `partial`.
+fn compute(
+    loaded: &Loaded,
+    todo: &[usize],
+    partial: &mut File,
+    bar: &ProgressBar,
+) -> anyhow::Result<Vec<Row>> {
+    let halt = halt_after();
+    let sink = Mutex::new((partial, 0usize, None::<std::io::Error>));
+    let rows: Vec<Row> = todo
+        .par_iter()
+        .map(|&i| {
+            let row = run::compute(&loaded.plan, i);
+            let line = table::row_line(&row);
+            let mut guard = sink.lock().expect("no writer panics");
+            let (file, written, error) = &mut *guard;
+            if error.is_none() {
+                // One write of the whole line: a kill leaves whole rows and at most one cut line.
+                if let Err(e) = file.write_all(&line) {
+                    *error = Some(e);
+                }
+                *written += 1;
+                if halt == Some(*written) {
+                    let _ = file.sync_all();
+                    loop {
+                        std::thread::park();
+                    }
+                }
+            }
+            drop(guard);
+            bar.inc(1);
+            row
+        })
+        .collect();
+    let (_, _, error) = sink.into_inner().expect("no writer panics");
+    if let Some(e) = error {
+        return Err(e).context("appending to the sweep's partial file");
+    }
+    Ok(rows)
+}
+
+fn write_outputs(
+    loaded: &Loaded,
+    rows: &BTreeMap<usize, Row>,
+    charts: bool,
+) -> anyhow::Result<Vec<PathBuf>> {
+    let mut written = Vec::new();
+    let data = loaded.dir.join("data.csv");
+    write_atomic(&data, &table::data_file(&loaded.columns, rows.values()))?;
+    written.push(data);
+    if charts {
+        let rows: Vec<Row> = rows.values().cloned().collect();
+        for spec in &loaded.plan.spec.figures {
+            let figure = charts::figure(&loaded.plan, spec, &rows);
+            let png = render_png(&figure).with_context(|| format!("figure {}", spec.file))?;
+            let path = loaded.dir.join(&spec.file);
+            write_atomic(&path, &png)?;
+            written.push(path);
+        }
+    }
+    Ok(written)
+}
+
+fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyhow::Result<()> {
+    let start = Instant::now();
+    let loaded = load(path, &args.results)?;
+    fs::create_dir_all(&loaded.dir)
+        .with_context(|| format!("creating {}", loaded.dir.display()))?;
+    let (partial, target) = match shard {
+        None => (
+            loaded.dir.join(".data.csv.partial"),
+            loaded.dir.join("data.csv"),
+        ),
+        Some((k, n)) => (
+            loaded.dir.join(format!(".shard-{k}-of-{n}.csv.partial")),
+            loaded.dir.join(format!("shard-{k}-of-{n}.csv")),
+        ),
+    };
+    let mut rows = if args.fresh {
+        BTreeMap::new()
+    } else {
+        resume(&partial, &loaded, args.quiet)?
+    };
+    let mine: Vec<usize> = (0..loaded.plan.len())
+        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+        .collect();
+    rows.retain(|i, _| shard.is_none_or(|(k, n)| i % n == k));
+    let todo: Vec<usize> = mine
+        .iter()
+        .copied()
+        .filter(|i| !rows.contains_key(i))
+        .collect();
+
+    // Start the partial file afresh with the rows kept, so that a cut-off line never sits in
+    // the middle of it.
+    let mut head = table::spec_line(&loaded.hash);
+    head.extend(table::header_line(&loaded.columns));
+    for r in rows.values() {
+        head.extend(table::row_line(r));
+    }
+    write_atomic(&partial, &head)?;
+    let mut file = OpenOptions::new()
+        .append(true)
+        .open(&partial)
+        .with_context(|| format!("opening {}", partial.display()))?;
+
+    let bar = if args.quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(mine.len() as u64), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(mine.len() as u64)
+    };
+    bar.set_style(
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {pos}/{len} points, {elapsed} elapsed, eta {eta}",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(loaded.name.clone());
+    bar.set_position((mine.len() - todo.len()) as u64);
+    let computed = compute(&loaded, &todo, &mut file, &bar)?;
+    bar.finish_and_clear();
+    drop(file);
+    let fresh = computed.len();
+    for r in computed {
+        rows.insert(r.index, r);
+    }
+
+    let written = match shard {
+        None => write_outputs(&loaded, &rows, !args.no_charts)?,
+        Some(_) => {
+            let mut bytes = table::spec_line(&loaded.hash);
+            bytes.extend(table::data_file(&loaded.columns, rows.values()));
+            write_atomic(&target, &bytes)?;
+            vec![target]
+        }
+    };
+    fs::remove_file(&partial).with_context(|| format!("removing {}", partial.display()))?;
+    let errors = rows
+        .values()
+        .filter(|r| r.cells.last().is_some_and(|e| !e.is_empty()))
+        .count();
+    if !args.quiet {
+        eprintln!(
+            "{}: {} points ({} computed, {} resumed{}) in {:.2} s -> {}",
+            loaded.name,
+            rows.len(),
+            fresh,
+            rows.len() - fresh,
+            if errors > 0 {
+                format!(", {errors} refused by the model: see the error column")
+            } else {
+                String::new()
+            },
+            start.elapsed().as_secs_f64(),
+            written
+                .iter()
+                .map(|p| p.display().to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    Ok(())
+}
+
+pub fn run(args: SweepArgs) -> anyhow::Result<Outcome> {
+    let shard = args.shard.as_deref().map(parse_shard).transpose()?;
+    for spec in &args.specs {
+        run_one(spec, &args, shard)?;
+    }
+    Ok(Outcome::Success)
+}
+
+pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
+    let loaded = load(&args.spec, &args.results)?;
+    let entries =
+        fs::read_dir(&loaded.dir).with_context(|| format!("reading {}", loaded.dir.display()))?;
+    let mut shards: BTreeMap<usize, BTreeMap<usize, PathBuf>> = BTreeMap::new();
+    for entry in entries {
+        let path = entry?.path();
+        let Some(name) = path.file_name().map(|n| n.to_string_lossy().into_owned()) else {
+            continue;
+        };
+        let Some(kn) = name
+            .strip_prefix("shard-")
+            .and_then(|s| s.strip_suffix(".csv"))
+        else {
+            continue;
+        };
+        if let Some((k, n)) = kn.split_once("-of-")
+            && let (Ok(k), Ok(n)) = (k.parse::<usize>(), n.parse::<usize>())
+        {
+            shards.entry(n).or_default().insert(k, path);
+        }
+    }
+    let (n, files) = match shards.len() {
+        0 => bail!(
+            "merge: no shard-K-of-N.csv files in {}",
+            loaded.dir.display()
+        ),
+        1 => shards.pop_first().expect("one entry"),
+        _ => bail!(
+            "merge: {} holds shards of several splits ({}); remove the stale ones",
+            loaded.dir.display(),
+            shards
+                .keys()
+                .map(|n| format!("of-{n}"))
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    };
+    let missing: Vec<String> = (0..n)
+        .filter(|k| !files.contains_key(k))
+        .map(|k| k.to_string())
+        .collect();
+    if !missing.is_empty() {
+        bail!("merge: shards {} of {n} are missing", missing.join(", "));
+    }
+    let mut rows = BTreeMap::new();
+    for (k, path) in &files {
+        let bytes = fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+        let back = table::read_rows(&bytes, &loaded.columns)
+            .with_context(|| format!("merge: {}", path.display()))?;
+        if back.spec_hash.as_deref() != Some(&loaded.hash) {
+            bail!(
+                "merge: {} was computed from another spec or version",
+                path.display()
+            );
+        }
+        if back.dropped > 0 || back.rows.keys().any(|i| i % n != *k) {
+            bail!(
+                "merge: {} is damaged or not shard {k} of {n}",
+                path.display()
+            );
+        }
+        rows.extend(back.rows);
+    }
+    if rows.len() != loaded.plan.len() {
+        bail!(
+            "merge: the shards hold {} of the sweep's {} points",
+            rows.len(),
+            loaded.plan.len()
+        );
+    }
+    let written = write_outputs(&loaded, &rows, !args.no_charts)?;
+    eprintln!(
+        "{}: merged {n} shards, {} points -> {}",
+        loaded.name,
+        rows.len(),
+        written
+            .iter()
+            .map(|p| p.display().to_string())
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    Ok(Outcome::Success)
+}
+
+// Until the plot module's renderer lands.
+fn render_png(_figure: &holodesign::plot::Figure) -> anyhow::Result<Vec<u8>> {
+    bail!("charts are not drawn yet (use --no-charts)")
+}
