@@ -25,11 +25,21 @@ fn bench(c: &mut Criterion) {
     let points: Vec<usize> = (0..plan.len()).step_by(40).collect();
     group.throughput(Throughput::Elements(points.len() as u64));
     group.bench_function("sweep rows, 1 thread", |b| {
-        b.iter(|| points.iter().map(|&i| run::compute(&plan, i)).count())
+        b.iter(|| {
+            points
+                .iter()
+                .map(|&i| run::compute(&plan, i))
+                .collect::<Vec<_>>()
+        })
     });
     let threads = rayon::current_num_threads();
     group.bench_function(format!("sweep rows, {threads} threads"), |b| {
-        b.iter(|| points.par_iter().map(|&i| run::compute(&plan, i)).count())
+        b.iter(|| {
+            points
+                .par_iter()
+                .map(|&i| run::compute(&plan, i))
+                .collect::<Vec<_>>()
+        })
     });
     group.finish();
 }

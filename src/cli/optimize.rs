@@ -1,13 +1,312 @@
-//! `holodesign optimize`: search designs under constraints.
+//! `holodesign optimize`: search designs under constraints, print the best with its active
+//! constraints, write it as a design file, and optionally the Pareto front between two
+//! objectives as CSV.
 
+use std::fmt::Write as _;
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, anyhow, bail};
 use clap::Args;
+use holodesign::optimize::{
+    ConstraintStatus, Limit, Objective, ParetoError, Problem, ProblemSpec, Sense, SlmSpec,
+    Solution, pareto_front, parse_catalogue, solve,
+};
 
 use super::Outcome;
+use super::design_args::DesignArgs;
 
 /// Arguments of `optimize`.
 #[derive(Debug, Args)]
-pub struct OptimizeArgs {}
+pub struct OptimizeArgs {
+    /// The base design: fixes everything not optimized (wavelengths, eye box, f/# limit,
+    /// illumination, ...).
+    #[command(flatten)]
+    design: DesignArgs,
+    /// What to optimize: fov (max fov_deg), eye-relief (min eye_relief_mm), pairs (min
+    /// pairs_per_frame), error-free (max error_free_fraction, worst wavelength), width (max
+    /// slm_width_mm).
+    #[arg(long, value_name = "OBJECTIVE")]
+    objective: Objective,
+    /// Search the focal length d_F within these bounds, mm (converging wave, no eyepiece).
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
+    focal_length_mm_range: Option<Vec<f64>>,
+    /// Search the SLM pitch within these bounds, um (with a catalogue: keep only SLMs within).
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
+    pitch_um_range: Option<Vec<f64>>,
+    /// Search the SLM width within these bounds, mm; the pixel count follows, the height keeps
+    /// the base aspect ratio (with a catalogue: keep only SLMs within).
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
+    width_mm_range: Option<Vec<f64>>,
+    /// Enumerate hogel counts along x within these bounds that divide the SLM.
+    #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
+    hogels_range: Option<Vec<u32>>,
+    /// An off-the-shelf SLM to choose from (repeat for several; tiled as the base design).
+    #[arg(long = "slm", value_name = "NAME,PITCH_UM,WxH")]
+    slm: Vec<String>,
+    /// A catalogue of SLMs: TOML `[[slm]]` tables with name, pitch_um, resolution = "WxH".
+    #[arg(long, value_name = "FILE")]
+    slm_file: Option<PathBuf>,
+    /// Require the design to stay pitch-bound (w_s <= w̄_s, eq. 31) at every wavelength.
+    #[arg(long)]
+    pitch_bound: bool,
+    /// Write the best design here as a TOML design file (`model --design FILE` reads it).
+    #[arg(short = 'o', long, value_name = "FILE")]
+    output: Option<PathBuf>,
+    /// Also compute the Pareto front between two objectives (names as for --objective).
+    #[arg(
+        long,
+        value_name = "A,B",
+        value_delimiter = ',',
+        requires = "pareto_csv"
+    )]
+    pareto: Option<Vec<Objective>>,
+    /// Where to write the Pareto front (CSV, header with units).
+    #[arg(long, value_name = "FILE", requires = "pareto")]
+    pareto_csv: Option<PathBuf>,
+    /// Samples per continuous variable for the Pareto front.
+    #[arg(long, value_name = "N", default_value_t = 17)]
+    pareto_samples: usize,
+}
 
-pub fn run(_args: OptimizeArgs) -> anyhow::Result<Outcome> {
-    anyhow::bail!("optimize: not written yet")
+pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
+    let mut catalogue = Vec::new();
+    if let Some(path) = &args.slm_file {
+        let text = std::fs::read_to_string(path)
+            .with_context(|| format!("slm_file: reading {}", path.display()))?;
+        catalogue.extend(
+            parse_catalogue(&text)
+                .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
+        );
+    }
+    for text in &args.slm {
+        catalogue.push(SlmSpec::from_flag(text)?);
+    }
+    let spec = ProblemSpec {
+        base: args.design.spec()?,
+        objective: args.objective,
+        focal_length_mm_range: args.focal_length_mm_range.clone(),
+        pitch_um_range: args.pitch_um_range.clone(),
+        width_mm_range: args.width_mm_range.clone(),
+        hogels_range: args.hogels_range.clone(),
+        catalogue,
+        pitch_bound: args.pitch_bound,
+    };
+    let problem = Problem::from_spec(&spec)?;
+    let pareto = match args.pareto.as_deref() {
+        None => None,
+        Some(&[a, b]) => {
+            if a == b {
+                bail!(
+                    "pareto: needs two different objectives, got {} twice",
+                    a.key()
+                );
+            }
+            problem.with_objective(a)?;
+            problem.with_objective(b)?;
+            Some([a, b])
+        }
+        Some(v) => bail!("pareto: needs two objectives A,B, got {}", v.len()),
+    };
+
+    let solution = match solve(&problem) {
+        Ok(s) => s,
+        Err(infeasible) => {
+            println!("holodesign optimize: {}", goal(args.objective));
+            eprintln!("{infeasible}");
+            return Ok(Outcome::CheckFailed);
+        }
+    };
+    print!("{}", summary(&solution));
+    if let Some(path) = &args.output {
+        write_atomically(path, &solution.design_toml())?;
+        println!(
+            "  Wrote {} (holodesign model --design {} evaluates it).",
+            path.display(),
+            path.display()
+        );
+    }
+    if let (Some(axes), Some(path)) = (pareto, &args.pareto_csv) {
+        match pareto_front(&problem, axes, args.pareto_samples) {
+            Ok(front) => {
+                write_atomically(path, &front.csv())?;
+                println!(
+                    "  Pareto front {} vs {}: {} designs (of {} feasible sampled), wrote {}.",
+                    axes[0].key(),
+                    axes[1].key(),
+                    front.points.len(),
+                    front.sampled,
+                    path.display()
+                );
+            }
+            Err(ParetoError::Input(e)) => return Err(e.into()),
+            Err(ParetoError::Infeasible(e)) => {
+                eprintln!("pareto: {e}");
+                return Ok(Outcome::CheckFailed);
+            }
+        }
+    }
+    Ok(Outcome::Success)
+}
+
+fn goal(objective: Objective) -> String {
+    let verb = match objective.sense() {
+        Sense::Maximize => "maximize",
+        Sense::Minimize => "minimize",
+    };
+    format!("{verb} {}", objective.key())
+}
+
+/// Six significant digits, no exponent for everyday sizes.
+fn num(v: f64) -> String {
+    if !v.is_finite() {
+        return "unbounded".into();
+    }
+    let a = v.abs();
+    if a == 0.0 {
+        "0".into()
+    } else if (1e-3..1e7).contains(&a) {
+        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        if s.contains('.') {
+            s.trim_end_matches('0').trim_end_matches('.').to_string()
+        } else {
+            s
+        }
+    } else {
+        format!("{v:.5e}")
+    }
+}
+
+fn with_unit(v: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        num(v)
+    } else {
+        format!("{} {unit}", num(v))
+    }
+}
+
+/// The printed result: how it searched, the best design, the constraints.
+fn summary(s: &Solution) -> String {
+    let mut out = String::new();
+    let o = s.objective;
+    let b = &s.best;
+    let r = &b.report;
+    let d = &b.design;
+    let _ = writeln!(out, "holodesign optimize: {}", goal(o));
+    let _ = writeln!(out, "  Search");
+    for line in &s.search {
+        let _ = writeln!(out, "    - {line}");
+    }
+    let unit = if o.unit().is_empty() {
+        String::new()
+    } else {
+        format!(" {}", o.unit())
+    };
+    let _ = writeln!(out, "  Best {} = {}{unit}", o.key(), b.value);
+    let e = &r.effective_slm;
+    let _ = writeln!(
+        out,
+        "    SLM         {}{} um, {}x{} px{}, {} x {} mm",
+        b.slm_name
+            .as_deref()
+            .map(|n| format!("{n}: "))
+            .unwrap_or_default(),
+        num(r.pitch_um),
+        r.resolution[0],
+        r.resolution[1],
+        if r.tiles == [1, 1] {
+            String::new()
+        } else {
+            format!(" ({}x{} panels)", r.tiles[0], r.tiles[1])
+        },
+        num(e.width_mm / e.magnification),
+        num(e.height_mm / e.magnification)
+    );
+    match r.first.focal_length_mm {
+        Some(f) => {
+            let _ = writeln!(
+                out,
+                "    Focus       d_F = {} mm, f/# {}, FoV {} deg at the focus",
+                num(f),
+                r.first.f_number.map(num).unwrap_or_default(),
+                num(r.first.fov_deg)
+            );
+        }
+        None => {
+            let _ = writeln!(out, "    Illumination plane wave");
+        }
+    }
+    let _ = writeln!(
+        out,
+        "    Hogels      {}x{} of {}x{} px; pairs per frame {}; error-free fraction {} (worst \
+         wavelength; eq. 16, see `model`)",
+        d.hogels.x,
+        d.hogels.y,
+        r.hogel_px[0],
+        r.hogel_px[1],
+        r.pairs_per_frame,
+        Objective::ErrorFree.value(r).map(num).unwrap_or_default()
+    );
+    if let Some(c) = &s.continuous {
+        let _ = writeln!(
+            out,
+            "  Continuous optimum (before whole pixels): pitch {} um, width {} mm, d_F {} mm, {} = {}",
+            num(c.pitch_m * 1e6),
+            num(c.width_m * 1e3),
+            num(c.focal_length_m * 1e3),
+            o.key(),
+            with_unit(c.value, o.unit())
+        );
+    }
+    let _ = writeln!(out, "  Constraints (active first)");
+    let mut rows: Vec<&ConstraintStatus> = b.constraints.iter().filter(|c| c.active).collect();
+    rows.extend(b.constraints.iter().filter(|c| !c.active));
+    let width = rows
+        .iter()
+        .map(|c| c.requirement.chars().count())
+        .max()
+        .unwrap_or(0);
+    for c in rows {
+        let pad = width - c.requirement.chars().count();
+        let state = if c.active { "active" } else { "slack " };
+        let relation = match c.limit {
+            Limit::AtLeast => "above",
+            Limit::AtMost => "below",
+        };
+        let _ = writeln!(
+            out,
+            "    {state}  {}{:pad$}  value {}, {} {relation} the bound{}",
+            c.requirement,
+            "",
+            with_unit(c.value, c.unit),
+            with_unit(c.slack.max(0.0), c.unit),
+            c.note
+                .as_deref()
+                .map(|n| format!(" ({n})"))
+                .unwrap_or_default()
+        );
+    }
+    out
+}
+
+/// Write a file so that a reader never sees it half-written: a temporary file beside it, then
+/// a rename.
+fn write_atomically(path: &Path, contents: &str) -> anyhow::Result<()> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let tmp = dir.join(format!(
+        ".{}.tmp-{}",
+        name.to_string_lossy(),
+        std::process::id()
+    ));
+    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
+    std::fs::rename(&tmp, path).map_err(|e| {
+        let _ = std::fs::remove_file(&tmp);
+        anyhow!(e).context(format!("renaming {} to {}", tmp.display(), path.display()))
+    })
 }

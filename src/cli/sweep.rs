@@ -245,7 +245,8 @@ fn write_outputs(
         let rows: Vec<Row> = rows.values().cloned().collect();
         for spec in &loaded.plan.spec.figures {
             let figure = charts::figure(&loaded.plan, spec, &rows);
-            let png = render_png(&figure).with_context(|| format!("figure {}", spec.file))?;
+            let png = holodesign::plot::render_png(&figure)
+                .with_context(|| format!("figure {}", spec.file))?;
             let path = loaded.dir.join(&spec.file);
             write_atomic(&path, &png)?;
             written.push(path);
@@ -447,9 +448,4 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
             .join(", ")
     );
     Ok(Outcome::Success)
-}
-
-// Until the plot module's renderer lands.
-fn render_png(_figure: &holodesign::plot::Figure) -> anyhow::Result<Vec<u8>> {
-    bail!("charts are not drawn yet (use --no-charts)")
 }

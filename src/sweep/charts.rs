@@ -116,6 +116,7 @@ fn heatmap(plan: &Plan, panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Hea
         z,
         log_x: panel.log_x,
         log_y: panel.log_y,
+        log_z: panel.log_z,
         contours: panel.contours.clone(),
         curves,
         markers,
@@ -154,8 +155,9 @@ fn lines(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Lines {
         if let Some(vline) = &panel.vline {
             let cv = cols.index(vline);
             if let Some(v) = members.iter().find_map(|r| number(r, cv)) {
+                let prefix = panel.vline_label.as_deref().unwrap_or(vline);
                 vlines.push(Marker {
-                    label: format!("{vline} {text}"),
+                    label: format!("{prefix} {text}"),
                     x: v,
                     y: 0.0,
                 });

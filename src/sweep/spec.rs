@@ -134,6 +134,11 @@ pub struct PanelSpec {
     /// Logarithmic axes.
     #[serde(default)]
     pub log_y: bool,
+    /// Heatmap: logarithmic colour scale.
+    #[serde(default)]
+    pub log_z: bool,
+    /// Lines: legend text before each vertical line's curve label (default: the column).
+    pub vline_label: Option<String>,
     /// Heatmap: contour levels.
     #[serde(default)]
     pub contours: Vec<f64>,

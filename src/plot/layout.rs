@@ -1,0 +1,253 @@
+//! Panel layout shared by both chart kinds: the title strip, label areas sized from the
+//! tick labels they will hold, tick counts that keep labels apart, and the axes: plotters
+//! draws the axis lines, tick marks and grid, and this module the text (see [`font`]).
+
+use plotters::coord::cartesian::Cartesian2d;
+use plotters::prelude::*;
+
+use super::axis::Axis;
+use super::draw::{Area, DrawError, Frame, INK};
+use super::font::{self, Direction, Sizes};
+
+/// A chart on the bitmap with [`Axis`] coordinates.
+pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<Axis, Axis>>;
+
+/// Draws `title` centred at the top of `area` (shrunk to fit its width) and returns the
+/// area below it; an empty title takes no room.
+pub(crate) fn titled<'b>(
+    area: &Area<'b>,
+    title: &str,
+    size: f64,
+    sizes: &Sizes,
+) -> Result<Area<'b>, DrawError> {
+    if title.is_empty() {
+        return Ok(area.clone());
+    }
+    let (w, _) = area.dim_in_pixel();
+    let room = f64::from(w) - 2.0 * f64::from(sizes.px(8.0));
+    let natural = f64::from(font::width(title, size));
+    let size = if natural > room && natural > 0.0 {
+        (size * room / natural).max(8.0)
+    } else {
+        size
+    };
+    let top = sizes.px(8.0);
+    let tw = font::width(title, size);
+    font::draw_text(
+        area,
+        title,
+        size,
+        INK,
+        ((w as i32 - tw) / 2, font::anchor_y(top, size)),
+        Direction::Right,
+    )?;
+    let strip = top + font::ink_height(size) + sizes.px(4.0);
+    Ok(area.split_vertically(strip).1)
+}
+
+/// Label-area sizes, margins and tick counts for a chart on an area.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Layout {
+    /// Labelled ticks wanted along x.
+    pub nx: usize,
+    /// Labelled ticks wanted along y.
+    pub ny: usize,
+    /// Height of the label area under the chart.
+    pub x_area: i32,
+    /// Width of the label area left of the chart.
+    pub y_area: i32,
+    /// Margin above the chart.
+    pub top: i32,
+    /// Margin left of the y label area.
+    pub left: i32,
+    /// Margin right of the chart.
+    pub right: i32,
+    /// Tick mark length.
+    pub tick: i32,
+    /// Space between a tick mark and its label, and between tick labels and axis label.
+    pub gap: i32,
+}
+
+impl Layout {
+    /// The layout for axes `x`, `y` drawn on an area of `w` × `h` pixels.
+    pub fn new(x: &Axis, y: &Axis, (w, h): (u32, u32), sizes: &Sizes) -> Layout {
+        let tick = sizes.px(5.0);
+        let gap = sizes.px(5.0);
+        let top = sizes.px(10.0);
+        let left = sizes.px(8.0);
+        let right = sizes.px(18.0);
+        let x_area = tick
+            + gap
+            + font::ink_height(sizes.tick)
+            + gap
+            + font::ink_height(sizes.label)
+            + sizes.px(3.0);
+        let plot_h = h as i32 - top - x_area;
+        let ny = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
+        let y_labels_w = y
+            .major_ticks(ny)
+            .iter()
+            .map(|&v| font::width(&y.label(v), sizes.tick))
+            .max()
+            .unwrap_or(0);
+        let y_area = tick + gap + y_labels_w + 2 * gap + font::ink_height(sizes.label);
+        let plot_w = w as i32 - left - y_area - right;
+        let mut nx = ((f64::from(plot_w) / (5.0 * sizes.tick)) as usize).clamp(2, 12);
+        // Fewer ticks until their labels have room between them.
+        while nx > 2 {
+            let ticks = x.major_ticks(nx);
+            let widest = ticks
+                .iter()
+                .map(|&v| font::width(&x.label(v), sizes.tick))
+                .max()
+                .unwrap_or(0);
+            let spacing = if ticks.len() > 1 {
+                f64::from(plot_w) * (x.frac(ticks[1]) - x.frac(ticks[0])).abs()
+            } else {
+                f64::INFINITY
+            };
+            if spacing >= f64::from(widest) + 2.0 * sizes.tick {
+                break;
+            }
+            nx -= 1;
+        }
+        Layout {
+            nx,
+            ny,
+            x_area,
+            y_area,
+            top,
+            left,
+            right,
+            tick,
+            gap,
+        }
+    }
+
+    /// Builds the chart on `area`.
+    pub fn build<'a, 'b>(
+        &self,
+        area: &'a Area<'b>,
+        x: Axis,
+        y: Axis,
+    ) -> Result<Chart<'a, 'b>, DrawError> {
+        ChartBuilder::on(area)
+            .margin_top(self.top)
+            .margin_left(self.left)
+            .margin_right(self.right)
+            .x_label_area_size(self.x_area)
+            .y_label_area_size(self.y_area)
+            .build_cartesian_2d(x, y)
+    }
+
+    /// Draws axis lines, tick marks and (when `grid`) grid lines with plotters, then the
+    /// tick labels and axis labels on `area`, the area the chart was built on.
+    #[allow(clippy::too_many_arguments)]
+    pub fn draw_axes(
+        &self,
+        chart: &mut Chart,
+        area: &Area,
+        frame: &Frame,
+        x_label: &str,
+        y_label: &str,
+        grid: bool,
+        sizes: &Sizes,
+    ) -> Result<(), DrawError> {
+        let blank = |_: &f64| String::new();
+        let mut mesh = chart.configure_mesh();
+        mesh.x_labels(self.nx)
+            .y_labels(self.ny)
+            .x_label_formatter(&blank)
+            .y_label_formatter(&blank)
+            .axis_style(INK.stroke_width(1))
+            .set_all_tick_mark_size(self.tick)
+            .bold_line_style(RGBColor(200, 200, 200).stroke_width(1))
+            .light_line_style(RGBColor(236, 236, 236).stroke_width(1))
+            .max_light_lines(9);
+        if !grid {
+            mesh.disable_mesh();
+        }
+        mesh.draw()?;
+
+        let (ox, oy) = frame.origin;
+        let tick_ink = font::ink_height(sizes.tick);
+        let x_ink_top = oy + frame.h + self.tick + self.gap;
+        for v in frame.x.major_ticks(self.nx) {
+            let text = frame.x.label(v);
+            let cx = ox + frame.px_x(v).round() as i32;
+            let w = font::width(&text, sizes.tick);
+            font::draw_text(
+                area,
+                &text,
+                sizes.tick,
+                INK,
+                (cx - w / 2, font::anchor_y(x_ink_top, sizes.tick)),
+                Direction::Right,
+            )?;
+        }
+        let desc_w = font::width(x_label, sizes.label);
+        font::draw_text(
+            area,
+            x_label,
+            sizes.label,
+            INK,
+            (
+                ox + (frame.w - desc_w) / 2,
+                font::anchor_y(x_ink_top + tick_ink + self.gap, sizes.label),
+            ),
+            Direction::Right,
+        )?;
+        let right_edge = ox - self.tick - self.gap;
+        for v in frame.y.major_ticks(self.ny) {
+            let text = frame.y.label(v);
+            let cy = oy + frame.px_y(v).round() as i32;
+            tick_label_y(
+                area,
+                &text,
+                sizes.tick,
+                right_edge - font::width(&text, sizes.tick),
+                cy,
+            )?;
+        }
+        let desc_w = font::width(y_label, sizes.label);
+        vertical_text(
+            area,
+            y_label,
+            sizes.label,
+            self.left,
+            oy + (frame.h + desc_w) / 2,
+        )
+    }
+}
+
+/// Draws a tick label with its left end at `x`, its digits centred on `centre_y`.
+pub(crate) fn tick_label_y(
+    area: &Area,
+    text: &str,
+    size: f64,
+    x: i32,
+    centre_y: i32,
+) -> Result<(), DrawError> {
+    // Digits span from 0.126 · size above the anchor to 0.5 · size below it.
+    let anchor = centre_y - (0.187 * size).round() as i32;
+    font::draw_text(area, text, size, INK, (x, anchor), Direction::Right)
+}
+
+/// Draws `text` reading upwards with its ink's left edge at `ink_left` and its start
+/// (bottom end) at `bottom`.
+pub(crate) fn vertical_text(
+    area: &Area,
+    text: &str,
+    size: f64,
+    ink_left: i32,
+    bottom: i32,
+) -> Result<(), DrawError> {
+    font::draw_text(
+        area,
+        text,
+        size,
+        INK,
+        (ink_left + (font::INK_TOP * size).round() as i32, bottom),
+        Direction::Up,
+    )
+}
