@@ -796,6 +796,9 @@ fn pareto_csv_through_the_binary() {
             "{pair:?}"
         );
     }
+    // And its chart beside it, a PNG of the stated size.
+    let png = image::open(dir.path().join("front.png")).expect("the front's chart is a PNG");
+    assert_eq!((png.width(), png.height()), (800, 600));
 }
 
 /// An interior optimum for Nelder–Mead: with pitches near λ/2 a finer pitch widens the eye box

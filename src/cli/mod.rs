@@ -1,6 +1,7 @@
 //! Subcommands: one file each. They read files and arguments, call the library and print.
 
 mod design_args;
+mod files;
 mod model;
 mod optimize;
 mod sweep;

@@ -3,9 +3,9 @@
 //! objectives as CSV.
 
 use std::fmt::Write as _;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
-use anyhow::{Context, anyhow, bail};
+use anyhow::{Context, bail};
 use clap::Args;
 use holodesign::optimize::{
     ConstraintStatus, Limit, Objective, ParetoError, Problem, ProblemSpec, Sense, SlmSpec,
@@ -14,6 +14,7 @@ use holodesign::optimize::{
 
 use super::Outcome;
 use super::design_args::DesignArgs;
+use super::files::write_atomic;
 
 /// Arguments of `optimize`.
 #[derive(Debug, Args)]
@@ -40,9 +41,13 @@ pub struct OptimizeArgs {
     /// Enumerate hogel counts along x within these bounds that divide the SLM.
     #[arg(long, value_name = "MIN,MAX", value_delimiter = ',')]
     hogels_range: Option<Vec<u32>>,
-    /// An off-the-shelf SLM to choose from (repeat for several; tiled as the base design).
-    #[arg(long = "slm", value_name = "NAME,PITCH_UM,WxH")]
+    /// An off-the-shelf SLM to choose from: a built-in catalogue name, or NAME,PITCH_UM,WxH
+    /// (repeat for several; tiled as the base design).
+    #[arg(long = "slm", value_name = "NAME|NAME,PITCH_UM,WxH")]
     slm: Vec<String>,
+    /// Choose among every SLM of the built-in catalogue (catalogue/slms.toml).
+    #[arg(long)]
+    catalogue: bool,
     /// A catalogue of SLMs: TOML `[[slm]]` tables with name, pitch_um, resolution = "WxH".
     #[arg(long, value_name = "FILE")]
     slm_file: Option<PathBuf>,
@@ -69,17 +74,41 @@ pub struct OptimizeArgs {
 }
 
 pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
+    let as_spec = |s: &holodesign::catalogue::Slm| SlmSpec {
+        name: s.name.clone(),
+        pitch_um: s.pitch_um,
+        resolution: s.resolution.clone(),
+    };
+    let builtin = holodesign::catalogue::builtin();
     let mut catalogue = Vec::new();
+    if args.catalogue {
+        catalogue.extend(builtin.iter().map(as_spec));
+    }
     if let Some(path) = &args.slm_file {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("slm_file: reading {}", path.display()))?;
-        catalogue.extend(
-            parse_catalogue(&text)
-                .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
-        );
+        // The full catalogue format (catalogue/slms.toml), or just name, pitch and resolution.
+        match holodesign::catalogue::parse(&text) {
+            Ok(list) => catalogue.extend(list.iter().map(as_spec)),
+            Err(_) => catalogue.extend(
+                parse_catalogue(&text)
+                    .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
+            ),
+        }
     }
     for text in &args.slm {
-        catalogue.push(SlmSpec::from_flag(text)?);
+        if text.contains(',') {
+            catalogue.push(SlmSpec::from_flag(text)?);
+        } else {
+            let s = holodesign::catalogue::find(&builtin, text).ok_or_else(|| {
+                let names: Vec<&str> = builtin.iter().map(|s| s.name.as_str()).collect();
+                anyhow::anyhow!(
+                    "slm: '{text}' is not in the built-in catalogue ({}); give NAME,PITCH_UM,WxH",
+                    names.join(", ")
+                )
+            })?;
+            catalogue.push(as_spec(s));
+        }
     }
     let spec = ProblemSpec {
         base: args.design.spec()?,
@@ -118,7 +147,7 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
     };
     print!("{}", summary(&solution));
     if let Some(path) = &args.output {
-        write_atomically(path, &solution.design_toml())?;
+        write_atomic(path, solution.design_toml().as_bytes())?;
         println!(
             "  Wrote {} (holodesign model --design {} evaluates it).",
             path.display(),
@@ -128,14 +157,20 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
     if let (Some(axes), Some(path)) = (pareto, &args.pareto_csv) {
         match pareto_front(&problem, axes, args.pareto_samples) {
             Ok(front) => {
-                write_atomically(path, &front.csv())?;
+                write_atomic(path, front.csv().as_bytes())?;
+                let chart = path.with_extension("png");
+                write_atomic(
+                    &chart,
+                    &holodesign::plot::render_png(&pareto_figure(&front))?,
+                )?;
                 println!(
-                    "  Pareto front {} vs {}: {} designs (of {} feasible sampled), wrote {}.",
+                    "  Pareto front {} vs {}: {} designs (of {} feasible sampled), wrote {} and {}.",
                     axes[0].key(),
                     axes[1].key(),
                     front.points.len(),
                     front.sampled,
-                    path.display()
+                    path.display(),
+                    chart.display()
                 );
             }
             Err(ParetoError::Input(e)) => return Err(e.into()),
@@ -146,6 +181,82 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
         }
     }
     Ok(Outcome::Success)
+}
+
+/// The front as a chart: the non-dominated designs joined in order, each marked.
+fn pareto_figure(front: &holodesign::optimize::ParetoFront) -> holodesign::plot::Figure {
+    use holodesign::plot::{Curve, Figure, Lines, Marker, Panel};
+    let [a, b] = front.axes;
+    let axis = |o: Objective| {
+        let sense = goal(o).split(' ').next().unwrap_or("").to_string();
+        match o.unit() {
+            "" => format!("{} ({sense})", o.key()),
+            unit => format!("{} ({sense}, {unit})", o.key()),
+        }
+    };
+    // Label each design when there are few enough to read.
+    let markers = if front.points.len() <= 12 {
+        front
+            .points
+            .iter()
+            .map(|p| {
+                let c = &p.candidate;
+                let mut label = c.slm_name.clone().unwrap_or_default();
+                if let Some(f) = c.report.focal_length_mm {
+                    label = format!("{label} d_F {f:.0} mm").trim().to_string();
+                }
+                label = format!(
+                    "{label}, {}x{} hogels",
+                    c.report.hogels_x, c.report.hogels_y
+                );
+                Marker {
+                    label,
+                    x: p.values[0],
+                    y: p.values[1],
+                }
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let positive = |i: usize| front.points.iter().all(|p| p.values[i] > 0.0);
+    let spread = |i: usize| {
+        let (lo, hi) = front
+            .points
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(lo, hi), p| {
+                (lo.min(p.values[i]), hi.max(p.values[i]))
+            });
+        positive(i) && hi / lo > 100.0
+    };
+    Figure {
+        title: String::new(),
+        panels: vec![Panel::Lines(Lines {
+            title: format!(
+                "Pareto front: {} against {} ({} designs)",
+                a.key(),
+                b.key(),
+                front.points.len()
+            ),
+            x_label: axis(a),
+            y_label: axis(b),
+            log_x: spread(0),
+            log_y: spread(1),
+            curves: vec![Curve {
+                label: "non-dominated designs".into(),
+                points: front
+                    .points
+                    .iter()
+                    .map(|p| (p.values[0], p.values[1]))
+                    .collect(),
+                dashed: false,
+            }],
+            vlines: Vec::new(),
+            markers,
+        })],
+        panel_width: 800,
+        height: 600,
+    }
 }
 
 fn goal(objective: Objective) -> String {
@@ -287,26 +398,4 @@ fn summary(s: &Solution) -> String {
         );
     }
     out
-}
-
-/// Write a file so that a reader never sees it half-written: a temporary file beside it, then
-/// a rename.
-fn write_atomically(path: &Path, contents: &str) -> anyhow::Result<()> {
-    let name = path
-        .file_name()
-        .ok_or_else(|| anyhow!("{}: not a file name", path.display()))?;
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let tmp = dir.join(format!(
-        ".{}.tmp-{}",
-        name.to_string_lossy(),
-        std::process::id()
-    ));
-    std::fs::write(&tmp, contents).with_context(|| format!("writing {}", tmp.display()))?;
-    std::fs::rename(&tmp, path).map_err(|e| {
-        let _ = std::fs::remove_file(&tmp);
-        anyhow!(e).context(format!("renaming {} to {}", tmp.display(), path.display()))
-    })
 }

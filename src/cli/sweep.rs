@@ -27,6 +27,7 @@ use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use rayon::prelude::*;
 
 use super::Outcome;
+use super::files::write_atomic;
 
 /// Arguments of `sweep`.
 #[derive(Debug, Args)]
@@ -107,23 +108,6 @@ fn load(path: &Path, results: &Path) -> anyhow::Result<Loaded> {
         hash,
         columns,
     })
-}
-
-/// Write `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
-fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = path.parent().unwrap_or(Path::new("."));
-    let file_name = path.file_name().context("a file name")?.to_string_lossy();
-    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
-    let result = (|| -> std::io::Result<()> {
-        let mut f = File::create(&tmp)?;
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
-    }
-    result.with_context(|| format!("writing {}", path.display()))
 }
 
 fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
