@@ -1,5 +1,6 @@
 //! Subcommands: one file each. They read files and arguments, call the library and print.
 
+mod bench;
 mod design_args;
 mod files;
 mod model;
@@ -29,6 +30,8 @@ enum Command {
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
     Merge(sweep::MergeArgs),
+    /// Measure throughput (designs and sweep rows per second, one and all threads) and print it.
+    Bench(bench::BenchArgs),
 }
 
 /// How a successful run ended.
@@ -46,5 +49,6 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Optimize(args) => optimize::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
+        Command::Bench(args) => bench::run(args),
     }
 }
