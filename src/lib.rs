@@ -8,4 +8,5 @@ pub mod catalogue;
 pub mod display;
 pub mod optimize;
 pub mod plot;
+pub mod scene;
 pub mod sweep;
