@@ -6,6 +6,7 @@
 
 pub mod catalogue;
 pub mod display;
+pub mod lightfield;
 pub mod optimize;
 pub mod plot;
 pub mod scene;

@@ -1,0 +1,454 @@
+//! The z-buffered triangle rasterizer: one view at a time, into buffers the caller owns.
+//!
+//! Conventions. A view is a camera at `camera` (world frame) looking down −z, with an off-axis
+//! projection `projection` (eq. 14, OpenGL clip space: a point is inside when
+//! −w ≤ x, y, z ≤ w). Pixel (i, j) of a W×H image has its centre at NDC
+//! x = (2i + 1)/W − 1, y = 1 − (2j + 1)/H: row 0 is the top (+y), as in an image.
+//!
+//! Triangles are clipped in homogeneous coordinates against the near and far planes
+//! (Sutherland–Hodgman), so geometry behind the camera or outside the depth range is cut, not
+//! wrapped. Coverage uses edge functions with the top-left fill rule: a pixel centre exactly on
+//! an edge belongs to the triangle only if that edge is a top or a left edge, so two triangles
+//! sharing an edge cover each pixel once. Attributes (world position, colour) are interpolated
+//! perspective-correctly (linearly in screen space divided by w, then divided by the
+//! interpolated 1/w). The depth test keeps the smallest NDC z. Both faces of a triangle render.
+
+use nalgebra::{Matrix4, Point3, Vector3, Vector4};
+
+use crate::scene::{Rgb, Triangle};
+
+/// One view to render.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct View {
+    /// Camera position, world frame.
+    pub camera: Point3<f64>,
+    /// Camera space (world translated to the camera) → clip space.
+    pub projection: Matrix4<f64>,
+    /// Image width, pixels.
+    pub width: u32,
+    /// Image height, pixels.
+    pub height: u32,
+}
+
+/// One view's output buffers, `width × height` each, row-major from the top row.
+pub struct Target<'a> {
+    /// NDC depth of the nearest surface; `f64::INFINITY` where nothing was drawn.
+    pub depth: &'a mut [f64],
+    /// Its colour.
+    pub colour: &'a mut [Rgb],
+    /// Its world position, metres.
+    pub position: &'a mut [Point3<f64>],
+}
+
+/// A clip-space vertex with the attributes carried through clipping.
+#[derive(Debug, Clone, Copy)]
+struct ClipVertex {
+    clip: Vector4<f64>,
+    world: Vector3<f64>,
+    colour: Vector3<f64>,
+}
+
+impl ClipVertex {
+    fn lerp(&self, other: &ClipVertex, t: f64) -> ClipVertex {
+        ClipVertex {
+            clip: self.clip + (other.clip - self.clip) * t,
+            world: self.world + (other.world - self.world) * t,
+            colour: self.colour + (other.colour - self.colour) * t,
+        }
+    }
+}
+
+/// Clip a polygon against one plane `d(v) ≥ 0` (Sutherland–Hodgman).
+fn clip_plane(poly: &[ClipVertex], d: impl Fn(&Vector4<f64>) -> f64) -> Vec<ClipVertex> {
+    let mut out = Vec::with_capacity(poly.len() + 2);
+    for k in 0..poly.len() {
+        let (a, b) = (&poly[k], &poly[(k + 1) % poly.len()]);
+        let (da, db) = (d(&a.clip), d(&b.clip));
+        if da >= 0.0 {
+            out.push(*a);
+        }
+        if (da >= 0.0) != (db >= 0.0) {
+            out.push(a.lerp(b, da / (da - db)));
+        }
+    }
+    out
+}
+
+/// A screen-space vertex: pixel coordinates, NDC depth, and attributes divided by w.
+#[derive(Debug, Clone, Copy)]
+struct ScreenVertex {
+    x: f64,
+    y: f64,
+    z: f64,
+    inv_w: f64,
+    world_w: Vector3<f64>,
+    colour_w: Vector3<f64>,
+}
+
+/// Whether the edge a → b is a top or a left edge of a triangle whose vertices run clockwise
+/// on screen (y down), so that its interior has positive edge functions.
+fn is_top_left(a: &ScreenVertex, b: &ScreenVertex) -> bool {
+    let (dx, dy) = (b.x - a.x, b.y - a.y);
+    (dy == 0.0 && dx > 0.0) || dy < 0.0
+}
+
+fn edge(a: &ScreenVertex, b: &ScreenVertex, px: f64, py: f64) -> f64 {
+    (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x)
+}
+
+fn draw_screen_triangle(v: [ScreenVertex; 3], view: &View, target: &mut Target) {
+    let area = edge(&v[0], &v[1], v[2].x, v[2].y);
+    if area == 0.0 || !area.is_finite() {
+        return; // degenerate on screen: covers no pixel centre
+    }
+    // Orient so that the interior has positive edge functions (clockwise on a y-down screen).
+    let v = if area > 0.0 { v } else { [v[0], v[2], v[1]] };
+    let area = area.abs();
+    let (w, h) = (view.width as f64, view.height as f64);
+    let min_x = v
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0);
+    let max_x = v
+        .iter()
+        .map(|p| p.x)
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil()
+        .min(w);
+    let min_y = v
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::INFINITY, f64::min)
+        .floor()
+        .max(0.0);
+    let max_y = v
+        .iter()
+        .map(|p| p.y)
+        .fold(f64::NEG_INFINITY, f64::max)
+        .ceil()
+        .min(h);
+    if min_x >= max_x || min_y >= max_y {
+        return;
+    }
+    let edges = [(1, 2), (2, 0), (0, 1)]; // edge k is opposite vertex k
+    let top_left = edges.map(|(a, b)| is_top_left(&v[a], &v[b]));
+    for j in min_y as u32..max_y as u32 {
+        let py = j as f64 + 0.5;
+        for i in min_x as u32..max_x as u32 {
+            let px = i as f64 + 0.5;
+            let mut bary = [0.0; 3];
+            let mut inside = true;
+            for (k, &(a, b)) in edges.iter().enumerate() {
+                let e = edge(&v[a], &v[b], px, py);
+                if e < 0.0 || (e == 0.0 && !top_left[k]) {
+                    inside = false;
+                    break;
+                }
+                bary[k] = e / area;
+            }
+            if !inside {
+                continue;
+            }
+            let z = bary[0] * v[0].z + bary[1] * v[1].z + bary[2] * v[2].z;
+            let index = (j * view.width + i) as usize;
+            if z >= target.depth[index] {
+                continue;
+            }
+            let inv_w = bary[0] * v[0].inv_w + bary[1] * v[1].inv_w + bary[2] * v[2].inv_w;
+            let world =
+                (v[0].world_w * bary[0] + v[1].world_w * bary[1] + v[2].world_w * bary[2]) / inv_w;
+            let colour =
+                (v[0].colour_w * bary[0] + v[1].colour_w * bary[1] + v[2].colour_w * bary[2])
+                    / inv_w;
+            target.depth[index] = z;
+            target.position[index] = Point3::from(world);
+            target.colour[index] = [colour.x as f32, colour.y as f32, colour.z as f32];
+        }
+    }
+}
+
+/// Draw one triangle into one view.
+pub fn draw_triangle(triangle: &Triangle, view: &View, target: &mut Target) {
+    let mut poly: Vec<ClipVertex> = (0..3)
+        .map(|k| {
+            let p = triangle.positions[k];
+            let c = triangle.colours[k];
+            let rel = p - view.camera;
+            ClipVertex {
+                clip: view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0),
+                world: p.coords,
+                colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
+            }
+        })
+        .collect();
+    // Near (z ≥ −w) and far (z ≤ w) planes; x and y are bounded by the pixel loop.
+    poly = clip_plane(&poly, |c| c.z + c.w);
+    if poly.len() < 3 {
+        return;
+    }
+    poly = clip_plane(&poly, |c| c.w - c.z);
+    if poly.len() < 3 {
+        return;
+    }
+    let (w, h) = (view.width as f64, view.height as f64);
+    let screen: Vec<ScreenVertex> = poly
+        .iter()
+        .map(|v| {
+            let inv_w = 1.0 / v.clip.w;
+            ScreenVertex {
+                x: (v.clip.x * inv_w + 1.0) * 0.5 * w,
+                y: (1.0 - v.clip.y * inv_w) * 0.5 * h,
+                z: v.clip.z * inv_w,
+                inv_w,
+                world_w: v.world * inv_w,
+                colour_w: v.colour * inv_w,
+            }
+        })
+        .collect();
+    // The clipped polygon is convex: fan it out from its first vertex.
+    for k in 1..screen.len() - 1 {
+        draw_screen_triangle([screen[0], screen[k], screen[k + 1]], view, target);
+    }
+}
+
+/// Draw every triangle into one view whose buffers start cleared.
+pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
+    for t in triangles {
+        draw_triangle(t, view, target);
+    }
+}
+
+/// Clear a view's buffers.
+pub fn clear(target: &mut Target) {
+    target.depth.fill(f64::INFINITY);
+    target.colour.fill([0.0; 3]);
+    target.position.fill(Point3::origin());
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::display::layout::projection;
+    use nalgebra::Vector2;
+
+    /// A camera at the origin looking down −z through a 2×2 window at distance 1 (a 90° square
+    /// frustum), near 1, far 10.
+    fn view(n: u32) -> View {
+        View {
+            camera: Point3::origin(),
+            projection: projection(Vector2::new(2.0, 2.0), 1.0, Vector2::zeros(), 1.0, 10.0),
+            width: n,
+            height: n,
+        }
+    }
+
+    struct Buffers {
+        depth: Vec<f64>,
+        colour: Vec<Rgb>,
+        position: Vec<Point3<f64>>,
+    }
+
+    impl Buffers {
+        fn new(n: usize) -> Self {
+            Buffers {
+                depth: vec![f64::INFINITY; n],
+                colour: vec![[0.0; 3]; n],
+                position: vec![Point3::origin(); n],
+            }
+        }
+        fn target(&mut self) -> Target<'_> {
+            Target {
+                depth: &mut self.depth,
+                colour: &mut self.colour,
+                position: &mut self.position,
+            }
+        }
+        fn covered(&self) -> usize {
+            self.depth.iter().filter(|d| d.is_finite()).count()
+        }
+    }
+
+    fn tri(a: [f64; 3], b: [f64; 3], c: [f64; 3], colour: Rgb) -> Triangle {
+        Triangle {
+            positions: [Point3::from(a), Point3::from(b), Point3::from(c)],
+            colours: [colour; 3],
+            id: (0, 0),
+        }
+    }
+
+    /// Two triangles sharing a diagonal of a square cover each pixel inside it exactly once,
+    /// with no crack: the coverage count equals the square's pixel area.
+    #[test]
+    fn shared_edges_have_no_cracks_and_no_double_hits() {
+        let n = 64;
+        let v = view(n);
+        // A square at z = −2 from x, y = −1 to 1 spans NDC −0.5..0.5: 32×32 pixels.
+        let (a, b, c, d) = (
+            [-1.0, -1.0, -2.0],
+            [1.0, -1.0, -2.0],
+            [1.0, 1.0, -2.0],
+            [-1.0, 1.0, -2.0],
+        );
+        let mut hits = vec![0u32; (n * n) as usize];
+        for t in [tri(a, b, c, [1.0; 3]), tri(a, c, d, [1.0; 3])] {
+            let mut buf = Buffers::new((n * n) as usize);
+            draw_triangle(&t, &v, &mut buf.target());
+            for (h, d) in hits.iter_mut().zip(&buf.depth) {
+                *h += d.is_finite() as u32;
+            }
+        }
+        assert_eq!(hits.iter().filter(|&&h| h == 1).count(), 32 * 32);
+        assert!(hits.iter().all(|&h| h <= 1), "a pixel was hit twice");
+    }
+
+    /// The nearer of two overlapping triangles wins, whatever the drawing order.
+    #[test]
+    fn the_nearer_surface_wins() {
+        let near = tri(
+            [-1.0, -1.0, -2.0],
+            [1.0, -1.0, -2.0],
+            [0.0, 1.0, -2.0],
+            [1.0, 0.0, 0.0],
+        );
+        let far = tri(
+            [-3.0, -3.0, -5.0],
+            [3.0, -3.0, -5.0],
+            [0.0, 3.0, -5.0],
+            [0.0, 0.0, 1.0],
+        );
+        for order in [[near, far], [far, near]] {
+            let mut buf = Buffers::new(32 * 32);
+            draw(&order, &view(32), &mut buf.target());
+            let centre = 16 * 32 + 16;
+            assert_eq!(buf.colour[centre], [1.0, 0.0, 0.0]);
+            assert!((buf.position[centre].z + 2.0).abs() < 1e-12);
+        }
+    }
+
+    /// Perspective-correct interpolation: on a plane tilted in depth, the stored position of
+    /// each pixel lies on the camera ray through the pixel centre and on the plane.
+    #[test]
+    fn positions_are_perspective_correct() {
+        let n = 40;
+        let t = tri(
+            [-4.0, -4.0, -2.0],
+            [4.0, -4.0, -8.0],
+            [0.0, 6.0, -5.0],
+            [0.5; 3],
+        );
+        let mut buf = Buffers::new((n * n) as usize);
+        draw_triangle(&t, &view(n), &mut buf.target());
+        let normal = (t.positions[1] - t.positions[0]).cross(&(t.positions[2] - t.positions[0]));
+        let mut checked = 0;
+        for j in 0..n {
+            for i in 0..n {
+                let k = (j * n + i) as usize;
+                if !buf.depth[k].is_finite() {
+                    continue;
+                }
+                let p = buf.position[k];
+                // On the plane.
+                assert!((p - t.positions[0]).dot(&normal).abs() < 1e-9 * normal.norm());
+                // On the ray through the pixel centre: x/−z and y/−z are the NDC coordinates.
+                let ndc_x = (2.0 * i as f64 + 1.0) / n as f64 - 1.0;
+                let ndc_y = 1.0 - (2.0 * j as f64 + 1.0) / n as f64;
+                assert!((p.x / -p.z - ndc_x).abs() < 1e-9 && (p.y / -p.z - ndc_y).abs() < 1e-9);
+                checked += 1;
+            }
+        }
+        assert!(checked > 100);
+    }
+
+    /// A triangle partly behind the camera is clipped at the near plane, not wrapped around;
+    /// one wholly behind draws nothing; degenerate and inverted ones are handled.
+    #[test]
+    fn behind_degenerate_and_inverted_triangles() {
+        let n = 32;
+        let mut buf = Buffers::new((n * n) as usize);
+        draw_triangle(
+            &tri([0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0], [1.0; 3]),
+            &view(n),
+            &mut buf.target(),
+        );
+        assert_eq!(buf.covered(), 0, "wholly behind the camera");
+        draw_triangle(
+            &tri(
+                [0.0, 0.0, -2.0],
+                [1.0, 0.0, -2.0],
+                [2.0, 0.0, -2.0],
+                [1.0; 3],
+            ),
+            &view(n),
+            &mut buf.target(),
+        );
+        assert_eq!(buf.covered(), 0, "collinear");
+        draw_triangle(
+            &tri(
+                [1.0, 1.0, -2.0],
+                [1.0, 1.0, -2.0],
+                [1.0, 1.0, -2.0],
+                [1.0; 3],
+            ),
+            &view(n),
+            &mut buf.target(),
+        );
+        assert_eq!(buf.covered(), 0, "a point");
+        // Crossing the camera plane: only the part beyond the near plane (z ≤ −1) is drawn,
+        // and every stored position respects it.
+        draw_triangle(
+            &tri(
+                [-0.5, -0.5, 2.0],
+                [0.5, -0.5, 2.0],
+                [0.0, 0.5, -6.0],
+                [1.0; 3],
+            ),
+            &view(n),
+            &mut buf.target(),
+        );
+        let covered = buf.covered();
+        assert!(covered > 0);
+        assert!(
+            buf.position
+                .iter()
+                .zip(&buf.depth)
+                .filter(|(_, d)| d.is_finite())
+                .all(|(p, _)| p.z <= -1.0 + 1e-9)
+        );
+        // The same triangle wound the other way covers the same pixels.
+        let mut other = Buffers::new((n * n) as usize);
+        draw_triangle(
+            &tri(
+                [0.5, -0.5, 2.0],
+                [-0.5, -0.5, 2.0],
+                [0.0, 0.5, -6.0],
+                [1.0; 3],
+            ),
+            &view(n),
+            &mut other.target(),
+        );
+        for (a, b) in other.depth.iter().zip(&buf.depth) {
+            assert_eq!(a.is_finite(), b.is_finite());
+            assert!(!a.is_finite() || (a - b).abs() < 1e-12);
+        }
+    }
+
+    /// Geometry beyond the far plane is cut.
+    #[test]
+    fn the_far_plane_clips() {
+        let n = 16;
+        let mut buf = Buffers::new((n * n) as usize);
+        draw_triangle(
+            &tri(
+                [-50.0, -50.0, -20.0],
+                [50.0, -50.0, -20.0],
+                [0.0, 50.0, -20.0],
+                [1.0; 3],
+            ),
+            &view(n),
+            &mut buf.target(),
+        );
+        assert_eq!(buf.covered(), 0);
+    }
+}
