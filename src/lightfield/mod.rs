@@ -16,6 +16,7 @@
 //! A light field can cover a rectangle of hogels ([`HogelRect`]) rather than the whole SLM, so
 //! that a candidate is validated on a tile. Frames as in [`crate::display::layout`].
 
+pub mod mosaic;
 pub mod raster;
 
 use nalgebra::{Point3, Vector2};
@@ -121,8 +122,8 @@ pub enum RenderError {
     },
 }
 
-/// Bytes per light-field pixel: depth, colour, position.
-const BYTES_PER_PX: u64 = 8 + 12 + 24;
+/// Bytes per light-field pixel: depth, colour, position, triangle.
+const BYTES_PER_PX: u64 = 8 + 12 + 24 + 4;
 
 /// The most light-field memory one render may take.
 pub const MAX_BYTES: u64 = 8 << 30;
@@ -242,6 +243,9 @@ pub struct LightField {
     pub colour: Vec<Rgb>,
     /// World position of the visible surface per pixel, metres (origin where empty).
     pub position: Vec<Point3<f64>>,
+    /// The scene triangle (index in [`Scene::triangles`]) seen per pixel; `u32::MAX` where
+    /// empty. A surface point is identified by it and its position, whichever view saw it.
+    pub triangle: Vec<u32>,
 }
 
 impl LightField {
@@ -279,16 +283,19 @@ pub fn render_triangles(triangles: &[Triangle], views: Views) -> LightField {
     let mut depth = vec![f64::INFINITY; n];
     let mut colour = vec![[0.0f32; 3]; n];
     let mut position = vec![Point3::origin(); n];
+    let mut triangle = vec![u32::MAX; n];
     depth
         .par_chunks_mut(per)
         .zip(colour.par_chunks_mut(per))
         .zip(position.par_chunks_mut(per))
+        .zip(triangle.par_chunks_mut(per))
         .zip(views.views.par_iter())
-        .for_each(|(((depth, colour), position), view)| {
+        .for_each(|((((depth, colour), position), triangle), view)| {
             let mut target = raster::Target {
                 depth,
                 colour,
                 position,
+                triangle,
             };
             raster::draw(triangles, view, &mut target);
         });
@@ -297,5 +304,6 @@ pub fn render_triangles(triangles: &[Triangle], views: Views) -> LightField {
         depth,
         colour,
         position,
+        triangle,
     }
 }

@@ -38,6 +38,8 @@ pub struct Target<'a> {
     pub colour: &'a mut [Rgb],
     /// Its world position, metres.
     pub position: &'a mut [Point3<f64>],
+    /// Which triangle it lies on (its index in the list drawn); `u32::MAX` where empty.
+    pub triangle: &'a mut [u32],
 }
 
 /// A clip-space vertex with the attributes carried through clipping.
@@ -96,7 +98,7 @@ fn edge(a: &ScreenVertex, b: &ScreenVertex, px: f64, py: f64) -> f64 {
     (b.x - a.x) * (py - a.y) - (b.y - a.y) * (px - a.x)
 }
 
-fn draw_screen_triangle(v: [ScreenVertex; 3], view: &View, target: &mut Target) {
+fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut Target) {
     let area = edge(&v[0], &v[1], v[2].x, v[2].y);
     if area == 0.0 || !area.is_finite() {
         return; // degenerate on screen: covers no pixel centre
@@ -165,12 +167,13 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], view: &View, target: &mut Target) 
             target.depth[index] = z;
             target.position[index] = Point3::from(world);
             target.colour[index] = [colour.x as f32, colour.y as f32, colour.z as f32];
+            target.triangle[index] = id;
         }
     }
 }
 
-/// Draw one triangle into one view.
-pub fn draw_triangle(triangle: &Triangle, view: &View, target: &mut Target) {
+/// Draw one triangle, index `id` in the list drawn, into one view.
+pub fn draw_triangle(triangle: &Triangle, id: u32, view: &View, target: &mut Target) {
     let mut poly: Vec<ClipVertex> = (0..3)
         .map(|k| {
             let p = triangle.positions[k];
@@ -209,14 +212,14 @@ pub fn draw_triangle(triangle: &Triangle, view: &View, target: &mut Target) {
         .collect();
     // The clipped polygon is convex: fan it out from its first vertex.
     for k in 1..screen.len() - 1 {
-        draw_screen_triangle([screen[0], screen[k], screen[k + 1]], view, target);
+        draw_screen_triangle([screen[0], screen[k], screen[k + 1]], id, view, target);
     }
 }
 
 /// Draw every triangle into one view whose buffers start cleared.
 pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
-    for t in triangles {
-        draw_triangle(t, view, target);
+    for (id, t) in triangles.iter().enumerate() {
+        draw_triangle(t, id as u32, view, target);
     }
 }
 
@@ -225,6 +228,7 @@ pub fn clear(target: &mut Target) {
     target.depth.fill(f64::INFINITY);
     target.colour.fill([0.0; 3]);
     target.position.fill(Point3::origin());
+    target.triangle.fill(u32::MAX);
 }
 
 #[cfg(test)]
@@ -248,6 +252,7 @@ mod tests {
         depth: Vec<f64>,
         colour: Vec<Rgb>,
         position: Vec<Point3<f64>>,
+        triangle: Vec<u32>,
     }
 
     impl Buffers {
@@ -256,6 +261,7 @@ mod tests {
                 depth: vec![f64::INFINITY; n],
                 colour: vec![[0.0; 3]; n],
                 position: vec![Point3::origin(); n],
+                triangle: vec![u32::MAX; n],
             }
         }
         fn target(&mut self) -> Target<'_> {
@@ -263,6 +269,7 @@ mod tests {
                 depth: &mut self.depth,
                 colour: &mut self.colour,
                 position: &mut self.position,
+                triangle: &mut self.triangle,
             }
         }
         fn covered(&self) -> usize {
@@ -294,7 +301,7 @@ mod tests {
         let mut hits = vec![0u32; (n * n) as usize];
         for t in [tri(a, b, c, [1.0; 3]), tri(a, c, d, [1.0; 3])] {
             let mut buf = Buffers::new((n * n) as usize);
-            draw_triangle(&t, &v, &mut buf.target());
+            draw_triangle(&t, 0, &v, &mut buf.target());
             for (h, d) in hits.iter_mut().zip(&buf.depth) {
                 *h += d.is_finite() as u32;
             }
@@ -339,7 +346,7 @@ mod tests {
             [0.5; 3],
         );
         let mut buf = Buffers::new((n * n) as usize);
-        draw_triangle(&t, &view(n), &mut buf.target());
+        draw_triangle(&t, 0, &view(n), &mut buf.target());
         let normal = (t.positions[1] - t.positions[0]).cross(&(t.positions[2] - t.positions[0]));
         let mut checked = 0;
         for j in 0..n {
@@ -369,6 +376,7 @@ mod tests {
         let mut buf = Buffers::new((n * n) as usize);
         draw_triangle(
             &tri([0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0], [1.0; 3]),
+            0,
             &view(n),
             &mut buf.target(),
         );
@@ -380,6 +388,7 @@ mod tests {
                 [2.0, 0.0, -2.0],
                 [1.0; 3],
             ),
+            0,
             &view(n),
             &mut buf.target(),
         );
@@ -391,6 +400,7 @@ mod tests {
                 [1.0, 1.0, -2.0],
                 [1.0; 3],
             ),
+            0,
             &view(n),
             &mut buf.target(),
         );
@@ -404,6 +414,7 @@ mod tests {
                 [0.0, 0.5, -6.0],
                 [1.0; 3],
             ),
+            0,
             &view(n),
             &mut buf.target(),
         );
@@ -425,6 +436,7 @@ mod tests {
                 [0.0, 0.5, -6.0],
                 [1.0; 3],
             ),
+            0,
             &view(n),
             &mut other.target(),
         );
@@ -446,6 +458,7 @@ mod tests {
                 [0.0, 50.0, -20.0],
                 [1.0; 3],
             ),
+            0,
             &view(n),
             &mut buf.target(),
         );

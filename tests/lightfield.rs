@@ -1,0 +1,211 @@
+//! The light field renderer against the hogel layout of the display model: a tiny quad at a
+//! known position appears in each elemental image at the pixel its hogel's eq. 14 matrix
+//! projects it to, with its 3D position stored; only the hogels whose frustum holds it see it;
+//! an empty scene renders empty. Designs are cropped SLMs (a quarter of a 1080p panel) with the
+//! paper's 120-pixel hogels, so each hogel keeps the paper's geometry.
+
+use holodesign::display::metrics::layout_wavelength;
+use holodesign::display::{Design, DesignSpec, hogel_layout};
+use holodesign::lightfield::{self, CameraLayout, HogelRect};
+use holodesign::scene::{Colours, Mesh, Scene};
+use nalgebra::{Matrix4, Point3, Vector4};
+
+fn design(spherical: bool) -> Design {
+    Design::from_spec(&DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some("480x360".into()),
+        wavelength_nm: Some(vec![532.0]),
+        illumination: Some(if spherical { "spherical" } else { "plane" }.into()),
+        hogels: Some("4x3".into()),
+        depth_range_mm: Some(vec![10.0, 200.0]),
+        ..DesignSpec::default()
+    })
+    .unwrap()
+}
+
+/// A square of side `size` facing the eye, centred at (x, y, −depth).
+fn quad(x: f64, y: f64, depth: f64, size: f64) -> Mesh {
+    let h = size / 2.0;
+    Mesh {
+        name: "quad".into(),
+        vertices: vec![
+            Point3::new(x - h, y - h, -depth),
+            Point3::new(x + h, y - h, -depth),
+            Point3::new(x + h, y + h, -depth),
+            Point3::new(x - h, y + h, -depth),
+        ],
+        triangles: vec![[0, 1, 2], [0, 2, 3]],
+        colours: Colours::Uniform([1.0, 0.5, 0.25]),
+        transform: Matrix4::identity(),
+    }
+}
+
+fn check_point_projection(spherical: bool) {
+    let d = design(spherical);
+    let layout = hogel_layout(&d, layout_wavelength(&d));
+    let (x, y, depth) = (0.3e-3, -0.2e-3, 25e-3);
+    let views = lightfield::views(&d, CameraLayout::Offset, None).unwrap();
+    // The quad covers a few pixels: its side is three pixel footprints at that depth.
+    let footprint = layout.hogel_size_m.x * (depth + layout.camera_distance_m)
+        / layout.camera_distance_m
+        / layout.elemental_px.x as f64;
+    let size = 3.0 * footprint;
+    let scene = Scene {
+        name: "point".into(),
+        meshes: vec![quad(x, y, depth, size)],
+    };
+    let lf = lightfield::render(&scene, views);
+    let (w, h) = (lf.views.elemental_px.x, lf.views.elemental_px.y);
+    let mut seen = 0;
+    for (v, hogel) in layout.hogels().enumerate() {
+        let rel = Point3::new(x, y, -depth) - hogel.camera;
+        let clip = hogel.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0);
+        let (nx, ny) = (clip.x / clip.w, clip.y / clip.w);
+        let hits: Vec<usize> = (0..(w * h) as usize).filter(|&k| lf.hit(v, k)).collect();
+        if nx.abs() > 1.05 || ny.abs() > 1.05 {
+            assert!(
+                hits.is_empty(),
+                "hogel {:?} cannot see the point but drew {} px",
+                hogel.index,
+                hits.len()
+            );
+            continue;
+        }
+        if nx.abs() > 0.95 || ny.abs() > 0.95 {
+            continue; // at the frustum's edge the quad may be cut
+        }
+        let i = ((nx + 1.0) / 2.0 * w as f64).floor() as usize;
+        let j = ((1.0 - ny) / 2.0 * h as f64).floor() as usize;
+        let k = j * w as usize + i;
+        assert!(
+            lf.hit(v, k),
+            "hogel {:?}: pixel ({i}, {j}) predicted by eq. 14 is empty",
+            hogel.index
+        );
+        let p = lf.position[v * (w * h) as usize + k];
+        // The stored position is on the quad, within its half-diagonal of the centre.
+        assert!((p.z + depth).abs() < 1e-12, "depth {}", -p.z);
+        assert!(
+            (p.x - x).hypot(p.y - y) <= size / std::f64::consts::SQRT_2,
+            "{p:?}"
+        );
+        assert_eq!(lf.colour[v * (w * h) as usize + k], [1.0, 0.5, 0.25]);
+        // And the quad covers about 3×3 pixels, no more than 4×4.
+        assert!(
+            (4..=16).contains(&hits.len()),
+            "hogel {:?}: {} px",
+            hogel.index,
+            hits.len()
+        );
+        seen += 1;
+    }
+    assert!(seen >= 4, "the point was checked in only {seen} hogels");
+}
+
+#[test]
+fn a_point_appears_where_each_hogels_projection_puts_it_plane_wave() {
+    check_point_projection(false);
+}
+
+#[test]
+fn a_point_appears_where_each_hogels_projection_puts_it_spherical_wave() {
+    check_point_projection(true);
+}
+
+#[test]
+fn an_empty_scene_renders_empty_images() {
+    let d = design(true);
+    for layout in [
+        CameraLayout::Offset,
+        CameraLayout::CenterCamera,
+        CameraLayout::SingleHogel,
+    ] {
+        let lf = lightfield::render(
+            &Scene::default(),
+            lightfield::views(&d, layout, None).unwrap(),
+        );
+        assert!(!lf.is_empty());
+        assert!(lf.depth.iter().all(|z| z.is_infinite()));
+        assert!(lf.triangle.iter().all(|&t| t == u32::MAX));
+    }
+}
+
+/// A tile of hogels renders exactly the same elemental images as the same hogels of the whole.
+#[test]
+fn a_tile_matches_the_same_hogels_of_the_whole() {
+    let d = design(false);
+    let scene = Scene {
+        name: "q".into(),
+        meshes: vec![
+            quad(0.5e-3, 0.1e-3, 20e-3, 2e-3),
+            quad(-1e-3, 0.0, 60e-3, 3e-3),
+        ],
+    };
+    let whole = lightfield::render(
+        &scene,
+        lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
+    );
+    let rect = HogelRect {
+        x0: 1,
+        y0: 1,
+        width: 2,
+        height: 2,
+    };
+    let tile = lightfield::render(
+        &scene,
+        lightfield::views(&d, CameraLayout::Offset, Some(rect)).unwrap(),
+    );
+    let per = whole.view_px();
+    for (t, &(i, j)) in tile.views.hogels.iter().enumerate() {
+        let w = (j * 4 + i) as usize;
+        assert_eq!(
+            &tile.depth[t * per..(t + 1) * per],
+            &whole.depth[w * per..(w + 1) * per]
+        );
+        assert_eq!(
+            &tile.position[t * per..(t + 1) * per],
+            &whole.position[w * per..(w + 1) * per]
+        );
+    }
+    assert!(
+        lightfield::views(
+            &d,
+            CameraLayout::Offset,
+            Some(HogelRect {
+                x0: 3,
+                y0: 0,
+                width: 2,
+                height: 1
+            })
+        )
+        .is_err()
+    );
+}
+
+/// The comparison layouts have the geometry the paper gives them.
+#[test]
+fn comparison_layouts() {
+    let d = design(false);
+    let centre = lightfield::views(&d, CameraLayout::CenterCamera, None).unwrap();
+    assert_eq!(centre.camera_distance_m, 0.0);
+    assert!(centre.views.iter().all(|v| v.camera.z == 0.0));
+    let single = lightfield::views(&d, CameraLayout::SingleHogel, None).unwrap();
+    assert_eq!(single.views.len(), 1);
+    // Eq. 10 with the whole SLM as the hogel, on its narrower side (2.88 mm tall), so that
+    // the frustum holds every pixel's cone on both axes: d_cz = h_s / (2·tan(asin(λ/2Δp))).
+    let t = (0.532f64 / 16.0).asin().tan();
+    assert!((single.camera_distance_m - 2.88e-3 / (2.0 * t)).abs() < 1e-12);
+    let pixels = lightfield::views(
+        &d,
+        CameraLayout::PixelHogels,
+        Some(HogelRect {
+            x0: 0,
+            y0: 0,
+            width: 8,
+            height: 4,
+        }),
+    )
+    .unwrap();
+    assert_eq!((pixels.grid.x, pixels.grid.y), (480, 360));
+    assert!((pixels.camera_distance_m - 8e-6 / (2.0 * t)).abs() < 1e-15);
+}
