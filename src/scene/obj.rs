@@ -63,14 +63,18 @@ pub fn parse_obj(text: &str, file: &str) -> Result<Mesh, SceneError> {
         vertices.extend(
             m.positions
                 .chunks_exact(3)
-                .map(|p| Point3::new(p[0] as f64, p[1] as f64, p[2] as f64)),
+                .map(|p| Point3::new(p[0], p[1], p[2])),
         );
         triangles.extend(
             m.indices
                 .chunks_exact(3)
                 .map(|t| [base + t[0], base + t[1], base + t[2]]),
         );
-        colours.extend(m.vertex_color.chunks_exact(3).map(|c| [c[0], c[1], c[2]]));
+        colours.extend(
+            m.vertex_color
+                .chunks_exact(3)
+                .map(|c| [c[0] as f32, c[1] as f32, c[2] as f32]),
+        );
     }
     if triangles.is_empty() {
         return Err(SceneError::Empty {
