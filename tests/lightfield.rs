@@ -209,3 +209,122 @@ fn comparison_layouts() {
     assert_eq!((pixels.grid.x, pixels.grid.y), (480, 360));
     assert!((pixels.camera_distance_m - 8e-6 / (2.0 * t)).abs() < 1e-15);
 }
+
+fn cropped_plane_design() -> Design {
+    Design::from_spec(&DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some("480x360".into()),
+        wavelength_nm: Some(vec![532.0]),
+        hogels: Some("4x3".into()),
+        depth_range_mm: Some(vec![5.0, 60.0]),
+        ..DesignSpec::default()
+    })
+    .unwrap()
+}
+
+/// The spring of Fig. 11, 0.9·d_min to 2.1·d_min from the SLM: the fraction of its surface
+/// that the layout's elemental images capture, nearer and farther than d_min. The surface is
+/// sampled (a barycentric grid on every triangle, weighted by area); a sample is captured by a
+/// view when it projects inside that view's frustum onto a pixel that holds the spring. The
+/// tube's own near side may be what that pixel holds: self-occlusion is the same for every
+/// layout and is not what eq. 10 is about; clipping is, and a clipped sample projects outside
+/// every frustum or onto an empty pixel.
+fn spring_coverage(layout: CameraLayout) -> (f64, f64) {
+    let d = cropped_plane_design();
+    let params = holodesign::scene::SceneParams::for_design(&d);
+    let scene = holodesign::scene::builtin("spring", &params).unwrap();
+    let triangles = scene.triangles();
+    let lf = lightfield::render_triangles(&triangles, lightfield::views(&d, layout, None).unwrap());
+    let (w, h) = (
+        lf.views.elemental_px.x as usize,
+        lf.views.elemental_px.y as usize,
+    );
+    let d_min = params.d_min_m;
+    let (mut near, mut near_seen, mut far, mut far_seen) = (0.0, 0.0, 0.0, 0.0);
+    const N: usize = 6;
+    for t in &triangles {
+        let [a, b, c] = t.positions;
+        let weight = (b - a).cross(&(c - a)).norm() / 2.0;
+        for u in 0..N {
+            for v in 0..N - u {
+                let (fu, fv) = (
+                    (u as f64 + 1.0 / 3.0) / N as f64,
+                    (v as f64 + 1.0 / 3.0) / N as f64,
+                );
+                let p = a + (b - a) * fu + (c - a) * fv;
+                let seen = lf.views.views.iter().enumerate().any(|(k, view)| {
+                    let rel = p - view.camera;
+                    let clip = view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0);
+                    let ndc = clip.xyz() / clip.w;
+                    if clip.w <= 0.0
+                        || ndc.x.abs() >= 1.0
+                        || ndc.y.abs() >= 1.0
+                        || ndc.z.abs() > 1.0
+                    {
+                        return false;
+                    }
+                    let i = ((ndc.x + 1.0) / 2.0 * w as f64) as usize;
+                    let j = ((1.0 - ndc.y) / 2.0 * h as f64) as usize;
+                    let px = k * w * h + j * w + i;
+                    lf.depth[px].is_finite()
+                });
+                let (total, hit) = if -p.z < d_min {
+                    (&mut near, &mut near_seen)
+                } else {
+                    (&mut far, &mut far_seen)
+                };
+                *total += weight;
+                if seen {
+                    *hit += weight;
+                }
+            }
+        }
+    }
+    (near_seen / near, far_seen / far)
+}
+
+/// Fig. 11 and eq. 10: cameras on the SLM (Zhang et al. 2015) leave gaps between their frusta
+/// nearer than d_min (at 0.9·d_min a tenth of each hogel's width), so they lose part of the
+/// spring's nearest turn, while the offset cameras capture all of it; beyond d_min both
+/// capture the whole spring.
+#[test]
+fn centre_cameras_clip_the_spring_nearer_than_d_min_and_offset_cameras_do_not() {
+    let (offset_near, offset_far) = spring_coverage(CameraLayout::Offset);
+    let (centre_near, centre_far) = spring_coverage(CameraLayout::CenterCamera);
+    eprintln!(
+        "surface seen nearer than d_min: offset {offset_near:.4}, centre {centre_near:.4}; \
+         farther: offset {offset_far:.4}, centre {centre_far:.4}"
+    );
+    // Samples at the tube's silhouette can fall between pixel centres: 1 % is that margin.
+    assert!(
+        offset_near > 0.99,
+        "offset cameras must capture the near turn ({offset_near})"
+    );
+    assert!(
+        offset_far > 0.99 && centre_far > 0.99,
+        "beyond d_min both capture everything"
+    );
+    assert!(
+        centre_near < offset_near - 0.05,
+        "centre cameras must lose geometry nearer than d_min"
+    );
+}
+
+/// Eq. 10 directly: a small quad halfway between two hogel centres at half of d_min lies in
+/// the gap between the centre cameras' frusta, so no centre camera sees it; offset cameras do.
+#[test]
+fn a_quad_in_the_gap_between_centre_camera_frusta_is_lost() {
+    let d = cropped_plane_design();
+    let d_min = hogel_layout(&d, layout_wavelength(&d)).camera_distance_m;
+    // Hogel columns are 0.96 mm wide; the boundary between columns 1 and 2 is at x = 0.
+    let scene = Scene {
+        name: "gap".into(),
+        meshes: vec![quad(0.0, 0.0, 0.5 * d_min, 20e-6)],
+    };
+    let seen = |layout| {
+        let lf = lightfield::render(&scene, lightfield::views(&d, layout, None).unwrap());
+        lf.depth.iter().filter(|z| z.is_finite()).count()
+    };
+    assert_eq!(seen(CameraLayout::CenterCamera), 0);
+    assert!(seen(CameraLayout::Offset) > 0);
+}

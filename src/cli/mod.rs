@@ -5,6 +5,7 @@ mod design_args;
 mod files;
 mod model;
 mod optimize;
+mod render;
 mod sweep;
 
 use clap::{Parser, Subcommand};
@@ -26,6 +27,9 @@ enum Command {
     /// Search designs with argmin: maximize or minimize an objective under constraints.
     #[command(allow_negative_numbers = true)]
     Optimize(optimize::OptimizeArgs),
+    /// Render a scene's holographic light field and write its colour and depth mosaics (PNG).
+    #[command(allow_negative_numbers = true)]
+    Render(render::RenderArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -47,6 +51,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
         Command::Model(args) => model::run(args),
         Command::Optimize(args) => optimize::run(args),
+        Command::Render(args) => render::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),
