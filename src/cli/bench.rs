@@ -18,12 +18,124 @@ use super::Outcome;
 /// Arguments of `bench`.
 #[derive(Debug, Args)]
 pub struct BenchArgs {
+    /// What to measure: `model` (designs and sweep rows per second), `render` (light-field
+    /// pixels per second for the paper's case and for one-pixel hogels), or `all`.
+    #[arg(default_value = "all", value_name = "WHAT")]
+    what: String,
     /// Repetitions per figure (the median is reported).
     #[arg(long, default_value_t = 5)]
     repeats: usize,
     /// Print one JSON object.
     #[arg(long)]
     json: bool,
+}
+
+#[derive(Debug, Serialize)]
+struct RenderFigure {
+    case: String,
+    threads: usize,
+    views: usize,
+    elemental_px: [u32; 2],
+    triangles: usize,
+    light_field_px: usize,
+    /// Median render time.
+    seconds: f64,
+    light_field_px_per_s: f64,
+    /// The fraction of light-field pixels that see a surface.
+    covered: f64,
+}
+
+/// The paper's case (Fig. 9, sec. 6.1): a 1920×1080, 8 um SLM under a converging wave
+/// (10 mm eye box at 532 nm), 16×9 hogels with 160×160 elemental images, the bunny fitted to
+/// the viewing volume; and one-pixel hogels (the reference kernel's views) on a 24×24-pixel
+/// tile at the centre of the same SLM, with the same scene. Also the same renders of an empty
+/// scene, which time the buffers alone (allocation and clearing), to say where the time goes.
+fn render_cases(repeats: usize) -> anyhow::Result<Vec<RenderFigure>> {
+    use holodesign::display::DesignSpec;
+    use holodesign::lightfield::{self, CameraLayout};
+    use holodesign::scene::{self, SceneParams};
+    let base = DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some("1920x1080".into()),
+        wavelength_nm: Some(vec![532.0]),
+        illumination: Some("spherical".into()),
+        hogels: Some("16x9".into()),
+        depth_range_mm: Some(vec![50.0, 1000.0]),
+        ..DesignSpec::default()
+    };
+    // The sampling that makes eq. 30 give 160 px for this hogel cone (eq. 29).
+    let cone_deg = evaluate(&Design::from_spec(&base)?).hogel_cone_deg;
+    let paper = DesignSpec {
+        angular_sampling_ppd: Some(160.0 / cone_deg * (1.0 - 1e-9)),
+        ..base.clone()
+    };
+    let tile = lightfield::HogelRect {
+        x0: 948,
+        y0: 528,
+        width: 24,
+        height: 24,
+    };
+    let mut out = Vec::new();
+    let cases = [
+        (
+            "paper: 16x9 hogels, 160x160 elemental images, spherical",
+            &paper,
+            CameraLayout::Offset,
+            None,
+            false,
+        ),
+        (
+            "  the same, empty scene (buffers only)",
+            &paper,
+            CameraLayout::Offset,
+            None,
+            true,
+        ),
+        (
+            "one-pixel hogels, 24x24 tile at the centre, spherical",
+            &base,
+            CameraLayout::PixelHogels,
+            Some(tile),
+            false,
+        ),
+        (
+            "  the same, empty scene (buffers only)",
+            &base,
+            CameraLayout::PixelHogels,
+            Some(tile),
+            true,
+        ),
+    ];
+    for (case, spec, layout, rect, empty) in cases {
+        let design = Design::from_spec(spec)?;
+        let params = SceneParams::for_design(&design);
+        let triangles = if empty {
+            Vec::new()
+        } else {
+            scene::fit(&scene::builtin("bunny", &params)?, &params).triangles()
+        };
+        let views = lightfield::views(&design, layout, rect)?;
+        let (n, px) = (views.views.len(), views.elemental_px);
+        let mut covered = 0.0;
+        let mut len = 0;
+        let seconds = median_seconds(repeats, || {
+            let lf = lightfield::render_triangles(&triangles, views.clone());
+            len = lf.len();
+            covered = lf.depth.iter().filter(|d| d.is_finite()).count() as f64 / len as f64;
+        });
+        out.push(RenderFigure {
+            case: case.into(),
+            threads: rayon::current_num_threads(),
+            views: n,
+            elemental_px: [px.x, px.y],
+            triangles: triangles.len(),
+            light_field_px: len,
+            seconds,
+            light_field_px_per_s: len as f64 / seconds,
+            covered,
+        });
+    }
+    Ok(out)
 }
 
 #[derive(Debug, Serialize)]
@@ -48,6 +160,53 @@ fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
+    let (model, render) = match args.what.as_str() {
+        "all" => (true, true),
+        "model" => (true, false),
+        "render" => (false, true),
+        other => anyhow::bail!("bench: '{other}' is not one of model, render, all"),
+    };
+    let figures = if model {
+        model_figures(args.repeats)?
+    } else {
+        Vec::new()
+    };
+    let renders = if render {
+        render_cases(args.repeats)?
+    } else {
+        Vec::new()
+    };
+    if args.json {
+        let value = match (model, render) {
+            (true, false) => serde_json::to_value(&figures)?,
+            (false, true) => serde_json::to_value(&renders)?,
+            _ => serde_json::json!({ "model": figures, "render": renders }),
+        };
+        println!("{}", serde_json::to_string_pretty(&value)?);
+        return Ok(Outcome::Success);
+    }
+    println!("holodesign bench (median of {} runs)", args.repeats.max(1));
+    if model {
+        print_model(&figures);
+    }
+    for r in &renders {
+        println!(
+            "  render: {:<56} {:>2} threads  {} views of {}x{} px, {} triangles: {:.4} s, {:.3e} light-field px/s ({:.1} % covered)",
+            r.case,
+            r.threads,
+            r.views,
+            r.elemental_px[0],
+            r.elemental_px[1],
+            r.triangles,
+            r.seconds,
+            r.light_field_px_per_s,
+            100.0 * r.covered
+        );
+    }
+    Ok(Outcome::Success)
+}
+
+fn model_figures(repeats: usize) -> anyhow::Result<Vec<Figure>> {
     let spec: SweepSpec = toml::from_str(include_str!("../../sweeps/pitch_vs_width.toml"))?;
     let plan = Plan::new(spec, catalogue::builtin())?;
     let designs: Vec<Design> = (0..plan.len())
@@ -61,7 +220,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         .context("a one-thread pool")?;
     let mut figures = Vec::new();
     let mut measure = |what: &str, threads: usize, items: usize, f: &mut dyn FnMut()| {
-        let median_s = median_seconds(args.repeats, f);
+        let median_s = median_seconds(repeats, f);
         figures.push(Figure {
             what: what.into(),
             threads,
@@ -94,11 +253,13 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
     measure("sweep: pitch_vs_width rows", all, plan.len(), &mut || {
         rows();
     });
-    if args.json {
-        println!("{}", serde_json::to_string_pretty(&figures)?);
-    } else {
-        println!("holodesign bench (median of {} runs)", args.repeats.max(1));
-        for f in &figures {
+    Ok(figures)
+}
+
+fn print_model(figures: &[Figure]) {
+    let all = rayon::current_num_threads();
+    {
+        for f in figures {
             println!(
                 "  {:<28} {:>2} thread{}  {:>7} items  {:>9.4} s  {:>12.0} /s",
                 f.what,
@@ -125,5 +286,4 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
             println!("  speed-up on {all} threads: model x{a:.2}, sweep rows x{b:.2}");
         }
     }
-    Ok(Outcome::Success)
 }
