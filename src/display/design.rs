@@ -602,7 +602,8 @@ fn total_pixels(panel: Grid, tiles: Grid) -> Result<Grid, InputError> {
     })
 }
 
-fn gcd(a: u32, b: u32) -> u32 {
+/// Greatest common divisor.
+pub fn gcd(a: u32, b: u32) -> u32 {
     if b == 0 { a } else { gcd(b, a % b) }
 }
 

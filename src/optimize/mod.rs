@@ -70,7 +70,7 @@ mod constraints;
 mod pareto;
 mod search;
 
-use crate::display::design::{Grid, parse_grid};
+use crate::display::design::{Grid, divisors, parse_grid};
 use crate::display::{Design, DesignSpec, Illumination, InputError, Report};
 
 pub use catalogue::{SlmSpec, parse_catalogue};
@@ -684,36 +684,9 @@ impl Problem {
     }
 }
 
-/// The divisors of n, ascending.
-fn divisors(n: u32) -> Vec<u32> {
-    let mut small = Vec::new();
-    let mut large = Vec::new();
-    let mut d = 1u32;
-    while (d as u64) * (d as u64) <= n as u64 {
-        if n.is_multiple_of(d) {
-            small.push(d);
-            if d != n / d {
-                large.push(n / d);
-            }
-        }
-        d += 1;
-    }
-    small.extend(large.into_iter().rev());
-    small
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn divisors_are_complete_and_sorted() {
-        assert_eq!(divisors(1), vec![1]);
-        assert_eq!(divisors(12), vec![1, 2, 3, 4, 6, 12]);
-        assert_eq!(divisors(16), vec![1, 2, 4, 8, 16]);
-        assert_eq!(divisors(1920).len(), 32);
-        assert_eq!(divisors(4094), vec![1, 2, 23, 46, 89, 178, 2047, 4094]);
-    }
 
     #[test]
     fn objectives_parse_by_name_and_key() {

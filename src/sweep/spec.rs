@@ -8,7 +8,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::catalogue::{self, Slm};
 use crate::display::DesignSpec;
-use crate::display::design::{divisors, parse_grid};
+use crate::display::design::{divisors, gcd, parse_grid};
 
 /// A sweep spec as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -493,9 +493,6 @@ fn numbers(list: &[toml::Value]) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-fn gcd(a: u32, b: u32) -> u32 {
-    if b == 0 { a } else { gcd(b, a % b) }
-}
 
 fn apply(
     spec: &mut DesignSpec,
