@@ -282,3 +282,47 @@ fn prototype_virtual_slm_matches_eyepiece_ray_trace() {
     assert_close(blue[0].actual.unwrap(), 8.87, 0.005, "442 nm eye box");
     assert_eq!(r.binding.eye_box_nm, Some(442.0));
 }
+
+/// Appendix C, eq. 40: under a converging wave, a point seen z̄ behind the SLM is the virtual
+/// image of a plane-wave point at z0 = z̄·d_F/(d_F + z̄); inside the plane-wave DoF it resolves
+/// to Δp there, so from the focus (d_F + z̄ from the image) it subtends Δp/d_F whatever its
+/// depth: the maximum angular resolution. An 8 um 1080p SLM focused at 150 mm has
+/// z_min = 231 mm > d_F, so every depth qualifies (unlimited DoF, eq. 27).
+#[test]
+fn appendix_c_angular_resolution_is_the_same_at_every_depth() {
+    let r = report(DesignSpec {
+        illumination: Some("spherical".into()),
+        focal_length_mm: Some(150.0),
+        ..spec(8.0, "1920x1080")
+    });
+    assert!(r.dof_unlimited, "z_min 231 mm exceeds d_F 150 mm");
+    let expected_arcmin = (8e-3f64 / 150.0).to_degrees() * 60.0;
+    assert_close(
+        r.angular_resolution_arcmin.unwrap(),
+        expected_arcmin,
+        1e-12,
+        "Δp/d_F",
+    );
+    for depth_mm in [10.0, 100.0, 1000.0, 10000.0] {
+        let p = report(DesignSpec {
+            illumination: Some("spherical".into()),
+            focal_length_mm: Some(150.0),
+            point_depth_mm: Some(depth_mm),
+            ..spec(8.0, "1920x1080")
+        });
+        let z0 = depth_mm * 150.0 / (150.0 + depth_mm);
+        assert_close(p.point_plane_equivalent_depth_mm.unwrap(), z0, 1e-9, "z0");
+        assert_eq!(
+            p.point_resolution_case,
+            Some(ResolutionCase::FrequencyLimited)
+        );
+        let subtended_arcmin =
+            (p.point_resolution_um.unwrap() * 1e-3 / (150.0 + depth_mm)).to_degrees() * 60.0;
+        assert_close(
+            subtended_arcmin,
+            expected_arcmin,
+            1e-9,
+            "angle from the focus",
+        );
+    }
+}

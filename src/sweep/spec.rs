@@ -493,7 +493,6 @@ fn numbers(list: &[toml::Value]) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-
 fn apply(
     spec: &mut DesignSpec,
     field: &str,
