@@ -5,6 +5,7 @@
 //! binary and calls it.
 
 pub mod catalogue;
+pub mod cgh;
 pub mod display;
 pub mod lightfield;
 pub mod optimize;

@@ -51,6 +51,7 @@ fn check_point_projection(spherical: bool) {
         / layout.elemental_px.x as f64;
     let size = 3.0 * footprint;
     let scene = Scene {
+        points: Vec::new(),
         name: "point".into(),
         meshes: vec![quad(x, y, depth, size)],
     };
@@ -135,6 +136,7 @@ fn an_empty_scene_renders_empty_images() {
 fn a_tile_matches_the_same_hogels_of_the_whole() {
     let d = design(false);
     let scene = Scene {
+        points: Vec::new(),
         name: "q".into(),
         meshes: vec![
             quad(0.5e-3, 0.1e-3, 20e-3, 2e-3),
@@ -318,6 +320,7 @@ fn a_quad_in_the_gap_between_centre_camera_frusta_is_lost() {
     let d_min = hogel_layout(&d, layout_wavelength(&d)).camera_distance_m;
     // Hogel columns are 0.96 mm wide; the boundary between columns 1 and 2 is at x = 0.
     let scene = Scene {
+        points: Vec::new(),
         name: "gap".into(),
         meshes: vec![quad(0.0, 0.0, 0.5 * d_min, 20e-6)],
     };

@@ -53,6 +53,7 @@ pub fn load_scene(name: &str, fit: bool, design: &Design) -> anyhow::Result<Scen
         }
         let mesh = scene::load_obj(path)?;
         Scene {
+            points: Vec::new(),
             name: path
                 .file_stem()
                 .map_or("obj".into(), |s| s.to_string_lossy().into_owned()),

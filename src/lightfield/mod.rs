@@ -26,7 +26,7 @@ use crate::display::design::Grid;
 use crate::display::layout::{HogelLayout, projection};
 use crate::display::metrics::{layout_inputs, layout_wavelength};
 use crate::display::{Design, optics};
-use crate::scene::{Rgb, Scene, Triangle};
+use crate::scene::{PointSource, Rgb, Scene, Triangle};
 pub use raster::View;
 
 /// How the cameras are laid out.
@@ -273,11 +273,21 @@ impl LightField {
 /// Render `scene` from every view, in parallel, into buffers allocated once.
 pub fn render(scene: &Scene, views: Views) -> LightField {
     let triangles: Vec<Triangle> = scene.triangles();
-    render_triangles(&triangles, views)
+    render_primitives(&triangles, &scene.points, views)
 }
 
 /// Render world-frame triangles from every view.
 pub fn render_triangles(triangles: &[Triangle], views: Views) -> LightField {
+    render_primitives(triangles, &[], views)
+}
+
+/// Render world-frame triangles and point sources from every view. A pixel's `triangle` is
+/// the triangle's index, or `triangles.len()` + the point's index for a point source.
+pub fn render_primitives(
+    triangles: &[Triangle],
+    points: &[PointSource],
+    views: Views,
+) -> LightField {
     let per = (views.elemental_px.x * views.elemental_px.y) as usize;
     let n = per * views.views.len();
     let mut depth = vec![f64::INFINITY; n];
@@ -298,6 +308,9 @@ pub fn render_triangles(triangles: &[Triangle], views: Views) -> LightField {
                 triangle,
             };
             raster::draw(triangles, view, &mut target);
+            for (k, p) in points.iter().enumerate() {
+                raster::draw_point(p, (triangles.len() + k) as u32, view, &mut target);
+            }
         });
     LightField {
         views,

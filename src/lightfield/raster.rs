@@ -15,7 +15,7 @@
 
 use nalgebra::{Matrix4, Point3, Vector3, Vector4};
 
-use crate::scene::{Rgb, Triangle};
+use crate::scene::{PointSource, Rgb, Triangle};
 
 /// One view to render.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -213,6 +213,29 @@ pub fn draw_triangle(triangle: &Triangle, id: u32, view: &View, target: &mut Tar
     // The clipped polygon is convex: fan it out from its first vertex.
     for k in 1..screen.len() - 1 {
         draw_screen_triangle([screen[0], screen[k], screen[k + 1]], id, view, target);
+    }
+}
+
+/// Draw a point source, id `id`, into the one pixel whose area holds its projection, at its
+/// exact position (not the pixel centre's): point-based scenes keep their exact geometry.
+pub fn draw_point(point: &PointSource, id: u32, view: &View, target: &mut Target) {
+    let rel = point.position - view.camera;
+    let clip = view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0);
+    if clip.w <= 0.0 {
+        return;
+    }
+    let ndc = clip.xyz() / clip.w;
+    if !(ndc.x.abs() < 1.0 && ndc.y.abs() < 1.0 && ndc.z.abs() <= 1.0) {
+        return;
+    }
+    let i = (((ndc.x + 1.0) * 0.5 * view.width as f64) as u32).min(view.width - 1);
+    let j = (((1.0 - ndc.y) * 0.5 * view.height as f64) as u32).min(view.height - 1);
+    let index = (j * view.width + i) as usize;
+    if ndc.z < target.depth[index] {
+        target.depth[index] = ndc.z;
+        target.position[index] = point.position;
+        target.colour[index] = point.colour;
+        target.triangle[index] = id;
     }
 }
 

@@ -92,6 +92,7 @@ pub fn points_at<P: Copy + Into<PointQuad>>(points: &[P]) -> Scene {
         })
         .collect();
     Scene {
+        points: Vec::new(),
         name: "points".into(),
         meshes,
     }
@@ -426,6 +427,7 @@ pub fn occluders(params: &SceneParams) -> Scene {
     };
     let offset = far_side / 4.0;
     Scene {
+        points: Vec::new(),
         name: "occluders".into(),
         meshes: vec![
             square(

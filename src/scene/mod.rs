@@ -71,13 +71,25 @@ pub struct Triangle {
     pub id: (u32, u32),
 }
 
-/// A scene: meshes in the world frame.
+/// A point source: a scene point rendered into exactly one pixel of each view that sees it,
+/// at its exact position (the point-based CGH of eq. 1; a one-point scene for kernel tests).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct PointSource {
+    /// Position, world frame, metres.
+    pub position: Point3<f64>,
+    /// Amplitude per channel.
+    pub colour: Rgb,
+}
+
+/// A scene: meshes and point sources in the world frame.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scene {
     /// Name, for files and tables.
     pub name: String,
     /// The meshes.
     pub meshes: Vec<Mesh>,
+    /// Point sources.
+    pub points: Vec<PointSource>,
 }
 
 /// An axis-aligned box in the world frame.
@@ -170,6 +182,7 @@ impl Scene {
     /// A scene of one mesh.
     pub fn single(name: impl Into<String>, mesh: Mesh) -> Scene {
         Scene {
+            points: Vec::new(),
             name: name.into(),
             meshes: vec![mesh],
         }

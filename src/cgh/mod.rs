@@ -1,0 +1,277 @@
+//! Hologram computation (sec. 5.3, eqs. 1, 17–19, Algorithm 1): the slow, obviously-right f64
+//! kernels that the fast ones will be measured against.
+//!
+//! Conventions. The hologram is the complex field on the effective SLM's pixel grid, row-major
+//! from the top row; pixel (i, j) of a W×H SLM has its centre at
+//! x = (i + ½ − W/2)·Δp, y = (H/2 − j − ½)·Δp, z = 0 (the frame of `crate::display::layout`).
+//! A scene point q with amplitude A and initial phase φ contributes eq. 1's
+//! A/r·exp(i(2πr/λ + φ)) with r = |q − p| (eq. 17 is this distance written in the hogel
+//! camera's frame). Under a converging wave the sum is multiplied by eq. 19's conjugate
+//! reference (A_F/r_F)·exp(i·2π·r_F/λ), r_F the distance to the focus F = (0, 0, d_F), with
+//! A_F = d_F so that it has unit amplitude on the axis. The cone test keeps a point when the
+//! angle between q − p and the cone's central ray is at most asin(λ/2Δp): the central ray is
+//! −z under a plane wave and the direction from F through p under a converging one.
+//! (Which sign focuses where is pinned by the reconstruction tests of the propagation work.)
+
+use nalgebra::{Point3, Vector3};
+use num_complex::Complex64;
+
+use crate::display::design::Grid;
+use crate::display::{Design, optics};
+use crate::lightfield::{HogelRect, LightField};
+use crate::scene::channel_for;
+
+/// The effective SLM's pixel grid and illumination, as the kernels need them.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SlmGrid {
+    /// Pixel pitch, metres.
+    pub pitch_m: f64,
+    /// Resolution.
+    pub pixels: Grid,
+    /// d_F of the converging wave, or `None` for a plane wave.
+    pub focal_length_m: Option<f64>,
+}
+
+impl SlmGrid {
+    /// The grid of a design's effective SLM.
+    pub fn of(design: &Design) -> SlmGrid {
+        let eff = design
+            .effective()
+            .expect("a validated design has an effective SLM");
+        SlmGrid {
+            pitch_m: eff.pitch_m,
+            pixels: eff.pixels,
+            focal_length_m: eff.focal_length_m,
+        }
+    }
+
+    /// Centre of pixel (i, j), world frame.
+    pub fn pixel_center(&self, i: u32, j: u32) -> Point3<f64> {
+        let p = self.pitch_m;
+        Point3::new(
+            (i as f64 + 0.5 - self.pixels.x as f64 / 2.0) * p,
+            (self.pixels.y as f64 / 2.0 - j as f64 - 0.5) * p,
+            0.0,
+        )
+    }
+
+    /// The central ray of pixel `p`'s diffraction cone, back-traced into the scene (unit).
+    pub fn central_ray(&self, p: &Point3<f64>) -> Vector3<f64> {
+        match self.focal_length_m {
+            None => -Vector3::z(),
+            Some(f) => (p - Point3::new(0.0, 0.0, f)).normalize(),
+        }
+    }
+
+    /// Eq. 19's conjugate reference wave at `p` (1 under a plane wave).
+    pub fn conjugate_reference(&self, p: &Point3<f64>, wavelength_m: f64) -> Complex64 {
+        match self.focal_length_m {
+            None => Complex64::new(1.0, 0.0),
+            Some(f) => {
+                let r = (Point3::new(0.0, 0.0, f) - p).norm();
+                Complex64::from_polar(f / r, std::f64::consts::TAU * r / wavelength_m)
+            }
+        }
+    }
+}
+
+/// A complex hologram over a rectangle of SLM pixels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Hologram {
+    /// First column of the rectangle on the SLM.
+    pub x0: u32,
+    /// First row.
+    pub y0: u32,
+    /// Columns.
+    pub width: u32,
+    /// Rows.
+    pub height: u32,
+    /// Wavelength, metres.
+    pub wavelength_m: f64,
+    /// The field, row-major from the rectangle's top row.
+    pub field: Vec<Complex64>,
+}
+
+/// How scene points get their initial phase φ.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PhaseModel {
+    /// All zero.
+    Zero,
+    /// Uniform in [0, 2π) from a hash of the seed, the primitive and the surface point's
+    /// position on a 1 um grid: the same surface point gets the same phase whichever view saw
+    /// it (up to the grid), and runs repeat exactly.
+    Random {
+        /// Seed.
+        seed: u64,
+    },
+}
+
+impl PhaseModel {
+    /// The phase of a point of primitive `id` at `q`.
+    pub fn phase(&self, id: u32, q: &Point3<f64>) -> f64 {
+        match *self {
+            PhaseModel::Zero => 0.0,
+            PhaseModel::Random { seed } => {
+                let cell = |v: f64| (v * 1e6).round() as i64 as u64;
+                let mut h = seed ^ 0x9e37_79b9_7f4a_7c15;
+                for v in [id as u64, cell(q.x), cell(q.y), cell(q.z)] {
+                    h = splitmix(h ^ v);
+                }
+                (h >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU
+            }
+        }
+    }
+}
+
+fn splitmix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A scene point for the direct sum.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Emitter {
+    /// Position, world frame, metres.
+    pub position: Point3<f64>,
+    /// Amplitude A.
+    pub amplitude: f64,
+    /// Initial phase φ, radians.
+    pub phase: f64,
+}
+
+/// Options of the light-field kernel.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct KernelOptions {
+    /// Sum only each pixel's sliding window (eqs. 11, 15; Algorithm 1 line 4); off: the whole
+    /// elemental image.
+    pub window: bool,
+    /// Apply the diffraction-angle test (Algorithm 1 line 10).
+    pub angle_test: bool,
+}
+
+/// cos of the maximum deflection half-angle.
+fn cos_max(wavelength_m: f64, pitch_m: f64) -> f64 {
+    optics::max_deflection_half_angle(wavelength_m, pitch_m).cos()
+}
+
+/// Eq. 1's term of one point at pixel `p`, if it passes the cone test.
+#[inline]
+fn term(
+    p: &Point3<f64>,
+    q: &Point3<f64>,
+    amplitude: f64,
+    phase: f64,
+    k: f64,
+    cone: Option<(Vector3<f64>, f64)>,
+) -> Complex64 {
+    let d = q - p;
+    let r = d.norm();
+    if let Some((axis, cos_max)) = cone
+        && d.dot(&axis) < cos_max * r
+    {
+        return Complex64::new(0.0, 0.0);
+    }
+    Complex64::from_polar(amplitude / r, k * r + phase)
+}
+
+/// The naive twin: eq. 19 summed directly over every emitter for every pixel of `rect` (in SLM
+/// pixels), optionally with the cone test.
+pub fn direct(
+    emitters: &[Emitter],
+    grid: &SlmGrid,
+    rect: HogelRect,
+    wavelength_m: f64,
+    angle_test: bool,
+) -> Hologram {
+    let k = std::f64::consts::TAU / wavelength_m;
+    let c = cos_max(wavelength_m, grid.pitch_m);
+    let mut field = Vec::with_capacity((rect.width * rect.height) as usize);
+    for j in rect.y0..rect.y0 + rect.height {
+        for i in rect.x0..rect.x0 + rect.width {
+            let p = grid.pixel_center(i, j);
+            let cone = angle_test.then(|| (grid.central_ray(&p), c));
+            let sum: Complex64 = emitters
+                .iter()
+                .map(|e| term(&p, &e.position, e.amplitude, e.phase, k, cone))
+                .sum();
+            field.push(sum * grid.conjugate_reference(&p, wavelength_m));
+        }
+    }
+    Hologram {
+        x0: rect.x0,
+        y0: rect.y0,
+        width: rect.width,
+        height: rect.height,
+        wavelength_m,
+        field,
+    }
+}
+
+/// The light-field kernel (Algorithm 1), scalar f64: each SLM pixel of each rendered hogel sums
+/// the points of its hogel's elemental image inside its sliding window, with the cone test,
+/// amplitude A/r from the colour channel of `wavelength_m`, and the phase model's φ. Works on
+/// any camera layout: with one-pixel hogels and no window it is the reference kernel.
+pub fn light_field(
+    lf: &LightField,
+    grid: &SlmGrid,
+    wavelength_m: f64,
+    phases: PhaseModel,
+    options: KernelOptions,
+) -> Hologram {
+    let v = &lf.views;
+    let k = std::f64::consts::TAU / wavelength_m;
+    let c = cos_max(wavelength_m, grid.pitch_m);
+    let channel = channel_for(wavelength_m);
+    let (hw, hh) = (v.hogel_px.x, v.hogel_px.y);
+    let (ew, eh) = (v.elemental_px.x, v.elemental_px.y);
+    let (ww, wh) = if options.window {
+        (v.window_px.x.min(ew), v.window_px.y.min(eh))
+    } else {
+        (ew, eh)
+    };
+    let rect = HogelRect {
+        x0: v.rect.x0 * hw,
+        y0: v.rect.y0 * hh,
+        width: v.rect.width * hw,
+        height: v.rect.height * hh,
+    };
+    let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
+    let per = lf.view_px();
+    for (n, &(hi, hj)) in v.hogels.iter().enumerate() {
+        for lj in 0..hh {
+            for li in 0..hw {
+                let (i, j) = (hi * hw + li, hj * hh + lj);
+                let p = grid.pixel_center(i, j);
+                let cone = options.angle_test.then(|| (grid.central_ray(&p), c));
+                // Algorithm 1, line 4: the window slides across the elemental image as the
+                // pixel moves across its hogel.
+                let sx = (li as u64 * (ew - ww) as u64 / hw as u64) as u32;
+                let sy = (lj as u64 * (eh - wh) as u64 / hh as u64) as u32;
+                let mut sum = Complex64::new(0.0, 0.0);
+                for y in sy..sy + wh {
+                    for x in sx..sx + ww {
+                        let s = n * per + (y * ew + x) as usize;
+                        if !lf.depth[s].is_finite() {
+                            continue;
+                        }
+                        let q = &lf.position[s];
+                        let amplitude = lf.colour[s][channel] as f64;
+                        sum += term(&p, q, amplitude, phases.phase(lf.triangle[s], q), k, cone);
+                    }
+                }
+                let out = ((j - rect.y0) * rect.width + (i - rect.x0)) as usize;
+                field[out] = sum * grid.conjugate_reference(&p, wavelength_m);
+            }
+        }
+    }
+    Hologram {
+        x0: rect.x0,
+        y0: rect.y0,
+        width: rect.width,
+        height: rect.height,
+        wavelength_m,
+        field,
+    }
+}

@@ -1,0 +1,205 @@
+//! The slow f64 kernels against each other and against eq. 19 evaluated directly: with a
+//! one-point scene and no window limit, the light-field kernel (offset cameras), the reference
+//! kernel (one camera per SLM pixel) and the direct sum agree to 1e-9; the cone test keeps
+//! exactly the points inside the diffraction cone. Designs are small crops (64×48 pixels of
+//! 8 um) with a coarse elemental sampling, so that the one-pixel-hogel light field stays small;
+//! the geometry per pixel is the paper's.
+
+use holodesign::cgh::{self, Emitter, KernelOptions, PhaseModel, SlmGrid};
+use holodesign::display::{Design, DesignSpec};
+use holodesign::lightfield::{self, CameraLayout, HogelRect};
+use holodesign::scene::{PointSource, Scene};
+use nalgebra::Point3;
+
+fn design(spherical: bool) -> Design {
+    Design::from_spec(&DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some("64x48".into()),
+        wavelength_nm: Some(vec![532.0]),
+        illumination: Some(if spherical { "spherical" } else { "plane" }.into()),
+        focal_length_mm: spherical.then_some(100.0),
+        hogels: Some("4x3".into()),
+        depth_range_mm: Some(vec![5.0, 100.0]),
+        angular_sampling_ppd: Some(6.0),
+        ..DesignSpec::default()
+    })
+    .unwrap()
+}
+
+fn max_relative_difference(a: &cgh::Hologram, b: &cgh::Hologram) -> f64 {
+    assert_eq!(
+        (a.x0, a.y0, a.width, a.height),
+        (b.x0, b.y0, b.width, b.height)
+    );
+    let scale = b.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
+    a.field
+        .iter()
+        .zip(&b.field)
+        .map(|(x, y)| (x - y).norm() / scale)
+        .fold(0.0, f64::max)
+}
+
+fn one_point(spherical: bool) {
+    let d = design(spherical);
+    let grid = SlmGrid::of(&d);
+    let q = Point3::new(30e-6, -20e-6, -20e-3);
+    let scene = Scene {
+        name: "one point".into(),
+        meshes: Vec::new(),
+        points: vec![PointSource {
+            position: q,
+            colour: [0.7; 3],
+        }],
+    };
+    let phases = PhaseModel::Random { seed: 7 };
+    let all = KernelOptions {
+        window: false,
+        angle_test: false,
+    };
+    let offset = lightfield::render(
+        &scene,
+        lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
+    );
+    let pixels = lightfield::render(
+        &scene,
+        lightfield::views(&d, CameraLayout::PixelHogels, None).unwrap(),
+    );
+    let l = 532e-9;
+    let lf = cgh::light_field(&offset, &grid, l, phases, all);
+    let reference = cgh::light_field(&pixels, &grid, l, phases, all);
+    // The point source's id in the light field is the number of triangles (none) + 0.
+    let emitter = Emitter {
+        position: q,
+        amplitude: 0.7f32 as f64,
+        phase: phases.phase(0, &q),
+    };
+    let rect = HogelRect {
+        x0: 0,
+        y0: 0,
+        width: 64,
+        height: 48,
+    };
+    let direct = cgh::direct(&[emitter], &grid, rect, l, false);
+    // Every pixel's view saw the point exactly once.
+    assert_eq!(
+        pixels.depth.iter().filter(|z| z.is_finite()).count(),
+        64 * 48
+    );
+    assert!(max_relative_difference(&lf, &direct) < 1e-9);
+    assert!(max_relative_difference(&reference, &direct) < 1e-9);
+}
+
+#[test]
+fn one_point_light_field_reference_and_direct_agree_plane_wave() {
+    one_point(false);
+}
+
+#[test]
+fn one_point_light_field_reference_and_direct_agree_spherical_wave() {
+    one_point(true);
+}
+
+/// The cone test keeps a point 0.1 % inside the maximum deflection angle and drops one 0.1 %
+/// outside, for a pixel on the axis (central ray −z) and, under a converging wave, for an
+/// off-axis pixel whose central ray points away from the focus.
+#[test]
+fn the_angle_test_keeps_exactly_the_points_inside_the_cone() {
+    for spherical in [false, true] {
+        let grid = SlmGrid::of(&design(spherical));
+        let l = 532e-9;
+        let theta = (l / (2.0 * grid.pitch_m)).asin();
+        for (i, j) in [(32, 24), (3, 40)] {
+            let p = grid.pixel_center(i, j);
+            let axis = grid.central_ray(&p);
+            // A direction at angle `a` from the axis, in the plane of the axis and x.
+            let side = axis.cross(&nalgebra::Vector3::y()).normalize();
+            let at = |a: f64| Emitter {
+                position: p + (axis * a.cos() + side * a.sin()) * 20e-3,
+                amplitude: 1.0,
+                phase: 0.0,
+            };
+            let rect = HogelRect {
+                x0: i,
+                y0: j,
+                width: 1,
+                height: 1,
+            };
+            let inside = cgh::direct(&[at(theta * 0.999)], &grid, rect, l, true);
+            let outside = cgh::direct(&[at(theta * 1.001)], &grid, rect, l, true);
+            assert!(
+                inside.field[0].norm() > 0.0,
+                "pixel ({i}, {j}) dropped a point inside its cone"
+            );
+            assert_eq!(
+                outside.field[0].norm(),
+                0.0,
+                "pixel ({i}, {j}) kept a point outside its cone"
+            );
+        }
+    }
+}
+
+/// With the cone test and the sliding window on, a tile of hogels gives exactly (bit for bit)
+/// the same field as the same pixels of the whole SLM.
+#[test]
+fn a_tile_equals_the_same_region_of_the_whole() {
+    let d = design(true);
+    let grid = SlmGrid::of(&d);
+    let points = (0..40)
+        .map(|k| {
+            let t = k as f64 / 40.0;
+            PointSource {
+                position: Point3::new((t - 0.5) * 0.4e-3, (0.5 - t) * 0.3e-3, -(10e-3 + 60e-3 * t)),
+                colour: [1.0; 3],
+            }
+        })
+        .collect();
+    let scene = Scene {
+        name: "cloud".into(),
+        meshes: Vec::new(),
+        points,
+    };
+    let options = KernelOptions {
+        window: true,
+        angle_test: true,
+    };
+    let phases = PhaseModel::Random { seed: 3 };
+    let whole = cgh::light_field(
+        &lightfield::render(
+            &scene,
+            lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
+        ),
+        &grid,
+        532e-9,
+        phases,
+        options,
+    );
+    let rect = HogelRect {
+        x0: 1,
+        y0: 1,
+        width: 2,
+        height: 1,
+    };
+    let tile = cgh::light_field(
+        &lightfield::render(
+            &scene,
+            lightfield::views(&d, CameraLayout::Offset, Some(rect)).unwrap(),
+        ),
+        &grid,
+        532e-9,
+        phases,
+        options,
+    );
+    assert_eq!(
+        (tile.x0, tile.y0, tile.width, tile.height),
+        (16, 16, 32, 16)
+    );
+    for j in 0..tile.height {
+        for i in 0..tile.width {
+            let a = tile.field[(j * tile.width + i) as usize];
+            let b = whole.field[((j + tile.y0) * whole.width + i + tile.x0) as usize];
+            assert_eq!(a, b, "pixel ({}, {})", i + tile.x0, j + tile.y0);
+        }
+    }
+    assert!(whole.field.iter().any(|z| z.norm() > 0.0));
+}
