@@ -203,3 +203,132 @@ fn a_tile_equals_the_same_region_of_the_whole() {
     }
     assert!(whole.field.iter().any(|z| z.norm() > 0.0));
 }
+
+/// A cloud of points filling the diffraction cone of a 16×16 tile at one depth, as the NumPy
+/// peer builds it (`shared/peers/numpy_pointsum.py`): depth `z`, seeded amplitudes and phases.
+fn cone_cloud(grid: &SlmGrid, z: f64, n: usize) -> Vec<Emitter> {
+    let t = (532e-9 / (2.0 * grid.pitch_m)).asin().tan();
+    let mut state = 12345u64;
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    (0..n * n)
+        .map(|k| {
+            let (u, v) = (
+                ((k % n) as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+                ((k / n) as f64 + 0.5) / n as f64 * 2.0 - 1.0,
+            );
+            Emitter {
+                position: Point3::new(u * t * z * 0.7, v * t * z * 0.7, -z),
+                amplitude: 0.2 + 0.8 * uniform(),
+                phase: std::f64::consts::TAU * uniform(),
+            }
+        })
+        .collect()
+}
+
+/// NOTES.md, "f32 phase": the f32 kernel, which takes each point's distance to the tile centre
+/// in f64 turns and adds the small per-pixel difference in f32, stays within 5e-6 (relative to
+/// the field's peak; about 1e-6 measured) of f64 at 10 mm and at 500 mm; the naive f32 phase
+/// 2π·r/λ loses the field at 500 mm (an error of order one; 5e-3 already at 10 mm).
+#[test]
+fn f32_with_reduced_phase_holds_and_naive_f32_fails() {
+    let grid = SlmGrid::of(&design(false));
+    let rect = HogelRect {
+        x0: 24,
+        y0: 16,
+        width: 16,
+        height: 16,
+    };
+    for (z, naive_fails) in [(10e-3, false), (500e-3, true)] {
+        let cloud = cone_cloud(&grid, z, 12);
+        let exact = cgh::direct_with(
+            &cloud,
+            &grid,
+            rect,
+            532e-9,
+            cgh::Distance::Exact,
+            cgh::Precision::F64,
+        );
+        let f32 = cgh::direct_with(
+            &cloud,
+            &grid,
+            rect,
+            532e-9,
+            cgh::Distance::Exact,
+            cgh::Precision::F32,
+        );
+        let naive = cgh::direct_with(
+            &cloud,
+            &grid,
+            rect,
+            532e-9,
+            cgh::Distance::Exact,
+            cgh::Precision::F32Naive,
+        );
+        let (good, bad) = (
+            max_relative_difference(&f32, &exact),
+            max_relative_difference(&naive, &exact),
+        );
+        eprintln!("z = {} mm: f32 {good:.2e}, naive f32 {bad:.2e}", z * 1e3);
+        assert!(good < 5e-6, "reduced-phase f32 at {z} m: {good}");
+        if naive_fails {
+            assert!(bad > 0.1, "naive f32 should lose the field at {z} m: {bad}");
+        }
+    }
+}
+
+/// The Fresnel (paraxial) distance agrees with the exact one near the axis and fails off axis:
+/// its phase error ρ⁴/(8z³)·2π/λ grows as the fourth power of the lateral distance ρ.
+#[test]
+fn the_fresnel_distance_fails_off_axis() {
+    let grid = SlmGrid::of(&design(false));
+    let rect = HogelRect {
+        x0: 32,
+        y0: 24,
+        width: 1,
+        height: 1,
+    };
+    let p = grid.pixel_center(32, 24);
+    let z: f64 = 20e-3;
+    let error = |rho: f64| {
+        let e = [Emitter {
+            position: Point3::new(p.x + rho, p.y, -z),
+            amplitude: 1.0,
+            phase: 0.0,
+        }];
+        let exact = cgh::direct_with(
+            &e,
+            &grid,
+            rect,
+            532e-9,
+            cgh::Distance::Exact,
+            cgh::Precision::F64,
+        );
+        let fresnel = cgh::direct_with(
+            &e,
+            &grid,
+            rect,
+            532e-9,
+            cgh::Distance::Fresnel,
+            cgh::Precision::F64,
+        );
+        (fresnel.field[0] / exact.field[0]).arg().abs()
+    };
+    for rho in [0.1e-3f64, 0.5e-3, 2e-3] {
+        let predicted = rho.powi(4) / (8.0 * z.powi(3)) * std::f64::consts::TAU / 532e-9;
+        assert!(
+            (error(rho) - predicted).abs() < 0.05 * predicted + 1e-9,
+            "rho {rho}: {} vs {predicted}",
+            error(rho)
+        );
+    }
+    assert!(
+        error(0.1e-3) < 0.01,
+        "paraxial: well inside a hundredth of a radian"
+    );
+    assert!(error(2e-3) > 1.0, "off axis: more than a radian");
+}

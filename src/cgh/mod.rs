@@ -275,3 +275,159 @@ pub fn light_field(
         field,
     }
 }
+
+/// How the distance r in eq. 1 is evaluated, and in what precision.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Precision {
+    /// f64 throughout, exact r (the default).
+    F64,
+    /// f32 arithmetic with the phase kept from losing precision: the distance r_c from the
+    /// point to a reference pixel (the centre of the tile being computed) is taken once per
+    /// point in f64 and reduced to turns in [0, 1); each pixel then adds, in f32, the small
+    /// difference r − r_c = (ρ² − ρ_c²)/(r + r_c), whose factors are differences of nearby
+    /// coordinates, so f32 keeps its relative precision on a quantity of a few turns.
+    F32,
+    /// f32 computed the naive way, 2π·r/λ in f32: at r = 100 mm and λ = 0.5 um the phase is
+    /// about 1.3·10⁶ rad, where one f32 ulp is 0.125 rad, so the image is lost (NOTES.md).
+    /// Kept to show that failure.
+    F32Naive,
+}
+
+/// Eq. 1's distance: exact, or the Fresnel (paraxial) approximation
+/// r ≈ |Δz| + ρ²/(2|Δz|), which drops the square root and fails off axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Distance {
+    /// The exact Euclidean distance.
+    Exact,
+    /// The paraxial expansion.
+    Fresnel,
+}
+
+/// One point's contribution at one pixel with a chosen distance and precision, no cone test.
+/// The slow model of every variant: the fast kernels are checked against it.
+pub fn term_with(
+    p: &Point3<f64>,
+    q: &Point3<f64>,
+    amplitude: f64,
+    phase: f64,
+    wavelength_m: f64,
+    distance: Distance,
+    precision: Precision,
+) -> Complex64 {
+    let tau = std::f64::consts::TAU;
+    let dz = (q.z - p.z).abs();
+    match precision {
+        Precision::F64 => {
+            let rho2 = (q.x - p.x).powi(2) + (q.y - p.y).powi(2);
+            let r = match distance {
+                Distance::Exact => (rho2 + dz * dz).sqrt(),
+                Distance::Fresnel => dz + rho2 / (2.0 * dz),
+            };
+            Complex64::from_polar(amplitude / r, tau * r / wavelength_m + phase)
+        }
+        Precision::F32 => term_f32(p, p, q, amplitude, phase, wavelength_m, distance),
+        Precision::F32Naive => {
+            let (dx, dy, dzf) = ((q.x - p.x) as f32, (q.y - p.y) as f32, dz as f32);
+            let rho2 = dx * dx + dy * dy;
+            let r = match distance {
+                Distance::Exact => (rho2 + dzf * dzf).sqrt(),
+                Distance::Fresnel => dzf + rho2 / (2.0 * dzf),
+            };
+            let angle = std::f32::consts::TAU * r / wavelength_m as f32 + phase as f32;
+            let a = amplitude as f32 / r;
+            Complex64::new((a * angle.cos()) as f64, (a * angle.sin()) as f64)
+        }
+    }
+}
+
+/// The f32 term of [`Precision::F32`], with `reference` the pixel whose distance to `q` is
+/// taken in f64.
+pub fn term_f32(
+    p: &Point3<f64>,
+    reference: &Point3<f64>,
+    q: &Point3<f64>,
+    amplitude: f64,
+    phase: f64,
+    wavelength_m: f64,
+    distance: Distance,
+) -> Complex64 {
+    // Once per point and reference, in f64: the reference distance in turns, reduced.
+    let (cx, cy, dz) = (
+        q.x - reference.x,
+        q.y - reference.y,
+        (q.z - reference.z).abs(),
+    );
+    let rho2_c = cx * cx + cy * cy;
+    let r_c = match distance {
+        Distance::Exact => (rho2_c + dz * dz).sqrt(),
+        Distance::Fresnel => dz + rho2_c / (2.0 * dz),
+    };
+    let turns_c = (r_c / wavelength_m).fract() as f32;
+    // Per pixel, in f32: small differences only.
+    let (sx, sy) = ((reference.x - p.x) as f32, (reference.y - p.y) as f32); // p − reference, negated
+    let (cxf, cyf, dzf, r_cf) = (cx as f32, cy as f32, dz as f32, r_c as f32);
+    // ρ² − ρ_c² with dx = cx + sx: (2·cx + sx)·sx + (2·cy + sy)·sy.
+    let d_rho2 = (2.0 * cxf + sx) * sx + (2.0 * cyf + sy) * sy;
+    let (dr, r) = match distance {
+        Distance::Exact => {
+            let r = ((cxf + sx) * (cxf + sx) + (cyf + sy) * (cyf + sy) + dzf * dzf).sqrt();
+            (d_rho2 / (r + r_cf), r)
+        }
+        Distance::Fresnel => (d_rho2 / (2.0 * dzf), r_cf + d_rho2 / (2.0 * dzf)),
+    };
+    let turns = turns_c + dr / wavelength_m as f32;
+    let angle = (turns - turns.floor()) * std::f32::consts::TAU + phase as f32;
+    let a = amplitude as f32 / r;
+    Complex64::new((a * angle.cos()) as f64, (a * angle.sin()) as f64)
+}
+
+/// Eq. 19 summed directly with a chosen distance and precision (no cone test), over `rect`;
+/// in f32 the reference pixel is the rectangle's centre.
+pub fn direct_with(
+    emitters: &[Emitter],
+    grid: &SlmGrid,
+    rect: HogelRect,
+    wavelength_m: f64,
+    distance: Distance,
+    precision: Precision,
+) -> Hologram {
+    let mut field = Vec::with_capacity((rect.width * rect.height) as usize);
+    let centre = grid.pixel_center(rect.x0 + rect.width / 2, rect.y0 + rect.height / 2);
+    for j in rect.y0..rect.y0 + rect.height {
+        for i in rect.x0..rect.x0 + rect.width {
+            let p = grid.pixel_center(i, j);
+            let sum: Complex64 = emitters
+                .iter()
+                .map(|e| match precision {
+                    Precision::F32 => term_f32(
+                        &p,
+                        &centre,
+                        &e.position,
+                        e.amplitude,
+                        e.phase,
+                        wavelength_m,
+                        distance,
+                    ),
+                    _ => term_with(
+                        &p,
+                        &e.position,
+                        e.amplitude,
+                        e.phase,
+                        wavelength_m,
+                        distance,
+                        precision,
+                    ),
+                })
+                .sum();
+            field.push(sum * grid.conjugate_reference(&p, wavelength_m));
+        }
+    }
+    Hologram {
+        x0: rect.x0,
+        y0: rect.y0,
+        width: rect.width,
+        height: rect.height,
+        wavelength_m,
+        field,
+    }
+}
