@@ -13,6 +13,8 @@
 //! −z under a plane wave and the direction from F through p under a converging one.
 //! (Which sign focuses where is pinned by the reconstruction tests of the propagation work.)
 
+pub mod encode;
+
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
 
