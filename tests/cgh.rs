@@ -55,6 +55,7 @@ fn one_point(spherical: bool) {
     let all = KernelOptions {
         window: false,
         angle_test: false,
+        ..KernelOptions::default()
     };
     let offset = lightfield::render(
         &scene,
@@ -159,10 +160,7 @@ fn a_tile_equals_the_same_region_of_the_whole() {
         meshes: Vec::new(),
         points,
     };
-    let options = KernelOptions {
-        window: true,
-        angle_test: true,
-    };
+    let options = KernelOptions::default();
     let phases = PhaseModel::Random { seed: 3 };
     let whole = cgh::light_field(
         &lightfield::render(
@@ -331,4 +329,50 @@ fn the_fresnel_distance_fails_off_axis() {
         "paraxial: well inside a hundredth of a radian"
     );
     assert!(error(2e-3) > 1.0, "off axis: more than a radian");
+}
+
+/// The light-field kernel in f32 (phase from the difference to each hogel's centre pixel)
+/// against itself in f64, on a point cloud through windows and the cone test: within 5e-6 of
+/// the field's peak, as the direct sum above.
+#[test]
+fn the_light_field_kernel_in_f32_matches_f64() {
+    let d = design(true);
+    let grid = SlmGrid::of(&d);
+    let points = (0..60)
+        .map(|k| {
+            let t = k as f64 / 60.0;
+            PointSource {
+                position: Point3::new(
+                    (t - 0.5) * 0.5e-3,
+                    (t * 7.0).sin() * 0.2e-3,
+                    -(8e-3 + 80e-3 * t),
+                ),
+                colour: [0.9; 3],
+            }
+        })
+        .collect();
+    let scene = Scene {
+        name: "cloud".into(),
+        meshes: Vec::new(),
+        points,
+    };
+    let lf = lightfield::render(
+        &scene,
+        lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
+    );
+    let phases = PhaseModel::Random { seed: 11 };
+    let f64 = cgh::light_field(&lf, &grid, 532e-9, phases, KernelOptions::default());
+    let f32 = cgh::light_field(
+        &lf,
+        &grid,
+        532e-9,
+        phases,
+        KernelOptions {
+            precision: cgh::Precision::F32,
+            ..KernelOptions::default()
+        },
+    );
+    let error = max_relative_difference(&f32, &f64);
+    assert!(error < 5e-6, "{error}");
+    assert!(f64.field.iter().any(|z| z.norm() > 0.0));
 }

@@ -151,6 +151,22 @@ pub struct KernelOptions {
     pub window: bool,
     /// Apply the diffraction-angle test (Algorithm 1 line 10).
     pub angle_test: bool,
+    /// Exact or Fresnel distance.
+    pub distance: Distance,
+    /// f64, f32 (phase from a small difference to the hogel's centre pixel) or naive f32.
+    pub precision: Precision,
+}
+
+impl Default for KernelOptions {
+    /// The paper's kernel: sliding window, angle test, exact distance, f64.
+    fn default() -> Self {
+        KernelOptions {
+            window: true,
+            angle_test: true,
+            distance: Distance::Exact,
+            precision: Precision::F64,
+        }
+    }
 }
 
 /// cos of the maximum deflection half-angle.
@@ -242,6 +258,7 @@ pub fn light_field(
     let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
     let per = lf.view_px();
     for (n, &(hi, hj)) in v.hogels.iter().enumerate() {
+        let centre = grid.pixel_center(hi * hw + hw / 2, hj * hh + hh / 2);
         for lj in 0..hh {
             for li in 0..hw {
                 let (i, j) = (hi * hw + li, hj * hh + lj);
@@ -260,7 +277,39 @@ pub fn light_field(
                         }
                         let q = &lf.position[s];
                         let amplitude = lf.colour[s][channel] as f64;
-                        sum += term(&p, q, amplitude, phases.phase(lf.triangle[s], q), k, cone);
+                        let phase = phases.phase(lf.triangle[s], q);
+                        sum += match (options.distance, options.precision) {
+                            (Distance::Exact, Precision::F64) => {
+                                term(&p, q, amplitude, phase, k, cone)
+                            }
+                            (distance, precision) => {
+                                if let Some((axis, c)) = cone
+                                    && (q - p).dot(&axis) < c * (q - p).norm()
+                                {
+                                    continue;
+                                }
+                                match precision {
+                                    Precision::F32 => term_f32(
+                                        &p,
+                                        &centre,
+                                        q,
+                                        amplitude,
+                                        phase,
+                                        wavelength_m,
+                                        distance,
+                                    ),
+                                    _ => term_with(
+                                        &p,
+                                        q,
+                                        amplitude,
+                                        phase,
+                                        wavelength_m,
+                                        distance,
+                                        precision,
+                                    ),
+                                }
+                            }
+                        };
                     }
                 }
                 let out = ((j - rect.y0) * rect.width + (i - rect.x0)) as usize;
