@@ -109,3 +109,72 @@ fn bench_render_reports_seconds_and_pixels_per_second() {
         assert!(c["light_field_px_per_s"].as_f64().unwrap() > 0.0);
     }
 }
+
+/// `hologram` writes, per wavelength, the complex field as .npy (read back here with the
+/// project's reader; the format is NumPy's 1.0) with amplitude and phase PNGs; a tile gives
+/// the same values as the same pixels of the whole; bad options exit 2 naming the option.
+#[test]
+fn hologram_writes_npy_and_pngs_and_a_tile_matches_the_whole() {
+    let dir = tempfile::tempdir().unwrap();
+    let tiny: &[&str] = &[
+        "--pitch-um",
+        "8",
+        "--resolution",
+        "64x48",
+        "--hogels",
+        "4x3",
+        "--wavelength-nm",
+        "642,532",
+        "--angular-sampling-ppd",
+        "6",
+    ];
+    let run = |out: &str, extra: &[&str]| {
+        holodesign()
+            .args(["hologram", "--scene", "occluders", "-o"])
+            .arg(dir.path().join(out))
+            .args(tiny)
+            .args(extra)
+            .assert()
+            .success();
+    };
+    run("whole", &[]);
+    run("tile", &["--tile", "1,1,2,1"]);
+    for nm in [642, 532] {
+        let bytes = std::fs::read(dir.path().join(format!("whole/hologram_{nm}nm.npy"))).unwrap();
+        let (whole, rows, columns) = holodesign::cgh::npy::read(&bytes).unwrap();
+        assert_eq!((rows, columns), (48, 64));
+        assert!(whole.iter().any(|z| z.norm() > 0.0));
+        let (tile, trows, tcols) = holodesign::cgh::npy::read(
+            &std::fs::read(dir.path().join(format!("tile/hologram_{nm}nm.npy"))).unwrap(),
+        )
+        .unwrap();
+        assert_eq!((trows, tcols), (16, 32));
+        for j in 0..16 {
+            for i in 0..32 {
+                assert_eq!(tile[j * 32 + i], whole[(j + 16) * 64 + i + 16]);
+            }
+        }
+        for kind in ["amplitude", "phase"] {
+            let png = image::open(dir.path().join(format!("whole/{kind}_{nm}nm.png"))).unwrap();
+            assert_eq!((png.width(), png.height()), (64, 48));
+        }
+    }
+    for (flag, value) in [
+        ("--kernel", "magic"),
+        ("--precision", "f16"),
+        ("--encoding", "quantized:9"),
+        ("--phases", "pink"),
+    ] {
+        let out = holodesign()
+            .args(["hologram", flag, value, "-o"])
+            .arg(dir.path())
+            .args(tiny)
+            .assert()
+            .code(2);
+        let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
+        assert!(
+            stderr.contains(flag.trim_start_matches("--")),
+            "{flag}: {stderr}"
+        );
+    }
+}

@@ -14,9 +14,11 @@
 //! (Which sign focuses where is pinned by the reconstruction tests of the propagation work.)
 
 pub mod encode;
+pub mod npy;
 
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
+use rayon::prelude::*;
 
 use crate::display::design::Grid;
 use crate::display::{Design, optics};
@@ -255,66 +257,80 @@ pub fn light_field(
         width: v.rect.width * hw,
         height: v.rect.height * hh,
     };
-    let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
     let per = lf.view_px();
-    for (n, &(hi, hj)) in v.hogels.iter().enumerate() {
-        let centre = grid.pixel_center(hi * hw + hw / 2, hj * hh + hh / 2);
-        for lj in 0..hh {
-            for li in 0..hw {
-                let (i, j) = (hi * hw + li, hj * hh + lj);
-                let p = grid.pixel_center(i, j);
-                let cone = options.angle_test.then(|| (grid.central_ray(&p), c));
-                // Algorithm 1, line 4: the window slides across the elemental image as the
-                // pixel moves across its hogel.
-                let sx = (li as u64 * (ew - ww) as u64 / hw as u64) as u32;
-                let sy = (lj as u64 * (eh - wh) as u64 / hh as u64) as u32;
-                let mut sum = Complex64::new(0.0, 0.0);
-                for y in sy..sy + wh {
-                    for x in sx..sx + ww {
-                        let s = n * per + (y * ew + x) as usize;
-                        if !lf.depth[s].is_finite() {
-                            continue;
+    // Hogels in parallel, each into its own block of the hologram.
+    let blocks: Vec<Vec<Complex64>> = v
+        .hogels
+        .par_iter()
+        .enumerate()
+        .map(|(n, &(hi, hj))| {
+            let mut block = Vec::with_capacity((hw * hh) as usize);
+            let centre = grid.pixel_center(hi * hw + hw / 2, hj * hh + hh / 2);
+            for lj in 0..hh {
+                for li in 0..hw {
+                    let (i, j) = (hi * hw + li, hj * hh + lj);
+                    let p = grid.pixel_center(i, j);
+                    let cone = options.angle_test.then(|| (grid.central_ray(&p), c));
+                    // Algorithm 1, line 4: the window slides across the elemental image as the
+                    // pixel moves across its hogel.
+                    let sx = (li as u64 * (ew - ww) as u64 / hw as u64) as u32;
+                    let sy = (lj as u64 * (eh - wh) as u64 / hh as u64) as u32;
+                    let mut sum = Complex64::new(0.0, 0.0);
+                    for y in sy..sy + wh {
+                        for x in sx..sx + ww {
+                            let s = n * per + (y * ew + x) as usize;
+                            if !lf.depth[s].is_finite() {
+                                continue;
+                            }
+                            let q = &lf.position[s];
+                            let amplitude = lf.colour[s][channel] as f64;
+                            let phase = phases.phase(lf.triangle[s], q);
+                            sum += match (options.distance, options.precision) {
+                                (Distance::Exact, Precision::F64) => {
+                                    term(&p, q, amplitude, phase, k, cone)
+                                }
+                                (distance, precision) => {
+                                    if let Some((axis, c)) = cone
+                                        && (q - p).dot(&axis) < c * (q - p).norm()
+                                    {
+                                        continue;
+                                    }
+                                    match precision {
+                                        Precision::F32 => term_f32(
+                                            &p,
+                                            &centre,
+                                            q,
+                                            amplitude,
+                                            phase,
+                                            wavelength_m,
+                                            distance,
+                                        ),
+                                        _ => term_with(
+                                            &p,
+                                            q,
+                                            amplitude,
+                                            phase,
+                                            wavelength_m,
+                                            distance,
+                                            precision,
+                                        ),
+                                    }
+                                }
+                            };
                         }
-                        let q = &lf.position[s];
-                        let amplitude = lf.colour[s][channel] as f64;
-                        let phase = phases.phase(lf.triangle[s], q);
-                        sum += match (options.distance, options.precision) {
-                            (Distance::Exact, Precision::F64) => {
-                                term(&p, q, amplitude, phase, k, cone)
-                            }
-                            (distance, precision) => {
-                                if let Some((axis, c)) = cone
-                                    && (q - p).dot(&axis) < c * (q - p).norm()
-                                {
-                                    continue;
-                                }
-                                match precision {
-                                    Precision::F32 => term_f32(
-                                        &p,
-                                        &centre,
-                                        q,
-                                        amplitude,
-                                        phase,
-                                        wavelength_m,
-                                        distance,
-                                    ),
-                                    _ => term_with(
-                                        &p,
-                                        q,
-                                        amplitude,
-                                        phase,
-                                        wavelength_m,
-                                        distance,
-                                        precision,
-                                    ),
-                                }
-                            }
-                        };
                     }
+                    block.push(sum * grid.conjugate_reference(&p, wavelength_m));
                 }
-                let out = ((j - rect.y0) * rect.width + (i - rect.x0)) as usize;
-                field[out] = sum * grid.conjugate_reference(&p, wavelength_m);
             }
+            block
+        })
+        .collect();
+    let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
+    for (block, &(hi, hj)) in blocks.iter().zip(&v.hogels) {
+        for lj in 0..hh {
+            let row = (hj * hh + lj - rect.y0) * rect.width + hi * hw - rect.x0;
+            field[row as usize..(row + hw) as usize]
+                .copy_from_slice(&block[(lj * hw) as usize..((lj + 1) * hw) as usize]);
         }
     }
     Hologram {

@@ -3,6 +3,7 @@
 mod bench;
 mod design_args;
 mod files;
+mod hologram;
 mod model;
 mod optimize;
 mod render;
@@ -30,6 +31,9 @@ enum Command {
     /// Render a scene's holographic light field and write its colour and depth mosaics (PNG).
     #[command(allow_negative_numbers = true)]
     Render(render::RenderArgs),
+    /// Compute a hologram (per wavelength) from a scene with a kernel; write .npy and PNGs.
+    #[command(allow_negative_numbers = true)]
+    Hologram(hologram::HologramArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -52,6 +56,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Model(args) => model::run(args),
         Command::Optimize(args) => optimize::run(args),
         Command::Render(args) => render::run(args),
+        Command::Hologram(args) => hologram::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),

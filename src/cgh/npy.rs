@@ -1,0 +1,155 @@
+//! NumPy `.npy` files (format version 1.0) for complex holograms, so that users can load them
+//! with `numpy.load`: a little-endian complex128 (`<c16`) or complex64 (`<c8`) array of shape
+//! (rows, columns), C order. Bytes in, bytes out.
+
+use num_complex::Complex64;
+
+/// The element type written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum NpyType {
+    /// Two f64 per value.
+    Complex128,
+    /// Two f32 per value.
+    Complex64,
+}
+
+impl NpyType {
+    fn descr(self) -> &'static str {
+        match self {
+            NpyType::Complex128 => "<c16",
+            NpyType::Complex64 => "<c8",
+        }
+    }
+}
+
+/// The `.npy` bytes of a rows × columns complex array given row by row.
+pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -> Vec<u8> {
+    assert_eq!(values.len(), rows * columns, "shape and data agree");
+    let mut header = format!(
+        "{{'descr': '{}', 'fortran_order': False, 'shape': ({rows}, {columns}), }}",
+        kind.descr()
+    );
+    // Magic (6) + version (2) + length (2) + header, padded with spaces and a newline to a
+    // multiple of 64 bytes.
+    while (10 + header.len() + 1) % 64 != 0 {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut out = Vec::with_capacity(10 + header.len() + values.len() * 16);
+    out.extend_from_slice(b"\x93NUMPY\x01\x00");
+    out.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    out.extend_from_slice(header.as_bytes());
+    for z in values {
+        match kind {
+            NpyType::Complex128 => {
+                out.extend_from_slice(&z.re.to_le_bytes());
+                out.extend_from_slice(&z.im.to_le_bytes());
+            }
+            NpyType::Complex64 => {
+                out.extend_from_slice(&(z.re as f32).to_le_bytes());
+                out.extend_from_slice(&(z.im as f32).to_le_bytes());
+            }
+        }
+    }
+    out
+}
+
+/// A `.npy` file that cannot be read as a complex matrix.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("not a complex .npy matrix: {0}")]
+pub struct NpyError(pub String);
+
+/// Read a C-order complex128 or complex64 matrix: (values, rows, columns).
+pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
+    let bad = |m: &str| NpyError(m.to_string());
+    if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
+        return Err(bad("no NUMPY magic"));
+    }
+    let (major, len_bytes) = (bytes[6], if bytes[6] == 1 { 2 } else { 4 });
+    if !(1..=3).contains(&major) {
+        return Err(bad("unknown format version"));
+    }
+    let header_len = if len_bytes == 2 {
+        u16::from_le_bytes([bytes[8], bytes[9]]) as usize
+    } else {
+        u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize
+    };
+    let start = 8 + len_bytes;
+    let header = std::str::from_utf8(
+        bytes
+            .get(start..start + header_len)
+            .ok_or_else(|| bad("short header"))?,
+    )
+    .map_err(|_| bad("header is not text"))?;
+    let kind = if header.contains("'<c16'") {
+        NpyType::Complex128
+    } else if header.contains("'<c8'") {
+        NpyType::Complex64
+    } else {
+        return Err(bad("dtype is not complex64 or complex128"));
+    };
+    if header.contains("'fortran_order': True") {
+        return Err(bad("Fortran order"));
+    }
+    let shape = header
+        .split("'shape':")
+        .nth(1)
+        .and_then(|s| s.split(')').next())
+        .map(|s| {
+            s.trim()
+                .trim_start_matches('(')
+                .split(',')
+                .filter_map(|d| d.trim().parse::<usize>().ok())
+                .collect::<Vec<_>>()
+        })
+        .ok_or_else(|| bad("no shape"))?;
+    let [rows, columns] = shape[..] else {
+        return Err(bad("not two-dimensional"));
+    };
+    let data = &bytes[start + header_len..];
+    let size = if kind == NpyType::Complex128 { 16 } else { 8 };
+    if data.len() != rows * columns * size {
+        return Err(bad("data length does not match the shape"));
+    }
+    let values = data
+        .chunks_exact(size)
+        .map(|c| match kind {
+            NpyType::Complex128 => Complex64::new(
+                f64::from_le_bytes(c[..8].try_into().expect("8 bytes")),
+                f64::from_le_bytes(c[8..].try_into().expect("8 bytes")),
+            ),
+            NpyType::Complex64 => Complex64::new(
+                f32::from_le_bytes(c[..4].try_into().expect("4 bytes")) as f64,
+                f32::from_le_bytes(c[4..].try_into().expect("4 bytes")) as f64,
+            ),
+        })
+        .collect();
+    Ok((values, rows, columns))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn npy_round_trips_and_has_the_documented_layout() {
+        let values: Vec<Complex64> = (0..12)
+            .map(|k| Complex64::new(k as f64 * 0.5, -(k as f64)))
+            .collect();
+        for kind in [NpyType::Complex128, NpyType::Complex64] {
+            let bytes = write(&values, 3, 4, kind);
+            assert_eq!(&bytes[..8], b"\x93NUMPY\x01\x00");
+            let header_len = u16::from_le_bytes([bytes[8], bytes[9]]) as usize;
+            assert_eq!(
+                (10 + header_len) % 64,
+                0,
+                "data starts on a 64-byte boundary"
+            );
+            assert_eq!(bytes[10 + header_len - 1], b'\n');
+            let (back, rows, columns) = read(&bytes).unwrap();
+            assert_eq!((rows, columns), (3, 4));
+            assert_eq!(back, values, "values this simple are exact in both types");
+        }
+        assert!(read(b"not numpy").is_err());
+    }
+}
