@@ -376,3 +376,99 @@ fn the_light_field_kernel_in_f32_matches_f64() {
     assert!(error < 5e-6, "{error}");
     assert!(f64.field.iter().any(|z| z.norm() > 0.0));
 }
+
+/// The shared checker: the fast kernel (f32, SoA, the CPU's widest SIMD, and every narrower
+/// one) against the slow scalar kernel in f64, on seeded random point clouds, plane and
+/// spherical, with the window and the cone test on and off. The stated error is 2e-5 of the
+/// field's peak: f32's reduced phase (about 1e-6) plus the polynomial sin/cos (3e-7 per term,
+/// summed over up to a few thousand terms with random phases). With the cone test on, a point
+/// within f32's rounding of a pixel's cone boundary (an angle within about 3e-6 rad of it) can
+/// be kept by one kernel and dropped by the other; such a pixel differs by one term. So with
+/// the test on, at most 1 % of pixels may exceed 2e-5, each by no more than two terms.
+#[test]
+fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
+    use holodesign::cgh::fast::{self, Simd};
+    let simds: Vec<Simd> = [Simd::Baseline, Simd::Avx2, Simd::Avx512]
+        .into_iter()
+        .filter(|&s| {
+            s == Simd::Baseline
+                || s == fast::simd()
+                || (s == Simd::Avx2 && fast::simd() == Simd::Avx512)
+        })
+        .collect();
+    for (seed, spherical) in [(1u64, false), (2, true), (3, true)] {
+        let d = design(spherical);
+        let grid = SlmGrid::of(&d);
+        let mut state = seed;
+        let mut uniform = || {
+            state = state
+                .wrapping_mul(6364136223846793005)
+                .wrapping_add(1442695040888963407);
+            (state >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let points = (0..300)
+            .map(|_| PointSource {
+                position: Point3::new(
+                    (uniform() - 0.5) * 1.5e-3,
+                    (uniform() - 0.5) * 1.2e-3,
+                    -(6e-3 + 90e-3 * uniform()),
+                ),
+                colour: [uniform() as f32; 3],
+            })
+            .collect();
+        let scene = Scene {
+            name: "cloud".into(),
+            meshes: Vec::new(),
+            points,
+        };
+        let lf = lightfield::render(
+            &scene,
+            lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
+        );
+        let phases = PhaseModel::Random { seed };
+        for (window, angle_test) in [(false, false), (true, false), (true, true)] {
+            let options = KernelOptions {
+                window,
+                angle_test,
+                ..KernelOptions::default()
+            };
+            let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options);
+            let peak = slow.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
+            // The largest single term: amplitude ≤ 1 over the nearest depth, 6 mm.
+            let one_term = 1.0 / 6e-3;
+            for &simd in &simds {
+                let fast = fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd);
+                let differences: Vec<f64> = fast
+                    .field
+                    .iter()
+                    .zip(&slow.field)
+                    .map(|(a, b)| (a - b).norm())
+                    .collect();
+                let over: Vec<f64> = differences
+                    .iter()
+                    .copied()
+                    .filter(|&e| e > 2e-5 * peak)
+                    .collect();
+                let what =
+                    format!("seed {seed}, {simd:?}, window {window}, angle test {angle_test}");
+                if angle_test {
+                    assert!(
+                        over.len() * 100 <= differences.len(),
+                        "{what}: {} pixels over",
+                        over.len()
+                    );
+                    assert!(
+                        over.iter().all(|&e| e <= 2.0 * one_term),
+                        "{what}: more than a boundary flip"
+                    );
+                } else {
+                    assert!(
+                        over.is_empty(),
+                        "{what}: {:e}",
+                        differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
+                    );
+                }
+            }
+        }
+    }
+}

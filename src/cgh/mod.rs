@@ -14,6 +14,7 @@
 //! (Which sign focuses where is pinned by the reconstruction tests of the propagation work.)
 
 pub mod encode;
+pub mod fast;
 pub mod npy;
 
 use nalgebra::{Point3, Vector3};

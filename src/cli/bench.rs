@@ -19,7 +19,8 @@ use super::Outcome;
 #[derive(Debug, Args)]
 pub struct BenchArgs {
     /// What to measure: `model` (designs and sweep rows per second), `render` (light-field
-    /// pixels per second for the paper's case and for one-pixel hogels), or `all`.
+    /// pixels per second for the paper's case and for one-pixel hogels), `kernel` (hologram
+    /// point-pixel pairs per second, beside the NumPy peer), or `all` (model and render).
     #[arg(default_value = "all", value_name = "WHAT")]
     what: String,
     /// Repetitions per figure (the median is reported).
@@ -160,11 +161,14 @@ fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
+    if args.what == "kernel" {
+        return kernel(args.repeats, args.json);
+    }
     let (model, render) = match args.what.as_str() {
         "all" => (true, true),
         "model" => (true, false),
         "render" => (false, true),
-        other => anyhow::bail!("bench: '{other}' is not one of model, render, all"),
+        other => anyhow::bail!("bench: '{other}' is not one of model, render, kernel, all"),
     };
     let figures = if model {
         model_figures(args.repeats)?
@@ -286,4 +290,200 @@ fn print_model(figures: &[Figure]) {
             println!("  speed-up on {all} threads: model x{a:.2}, sweep rows x{b:.2}");
         }
     }
+}
+
+#[derive(Debug, Serialize)]
+struct KernelFigure {
+    kernel: String,
+    threads: usize,
+    pairs: u64,
+    seconds: f64,
+    pairs_per_s: f64,
+    ns_per_pair: f64,
+}
+
+/// The peer's workload (`shared/peers/numpy_pointsum.py`): 16×16-pixel tiles at 8.5 um and
+/// 515 nm, each pixel summing a 160×160 window of points that fill its diffraction cone, depths
+/// uniform in 5–25 mm, with the angle test; pairs counted whether the test keeps them or not.
+fn peer_light_field(
+    seed: u64,
+) -> anyhow::Result<(holodesign::lightfield::LightField, holodesign::cgh::SlmGrid)> {
+    use holodesign::display::DesignSpec;
+    use holodesign::lightfield::{self, CameraLayout};
+    let spec = DesignSpec {
+        pitch_um: Some(8.5),
+        resolution: Some("16x16".into()),
+        wavelength_nm: Some(vec![515.0]),
+        hogels: Some("1x1".into()),
+        depth_range_mm: Some(vec![5.0, 25.0]),
+        ..DesignSpec::default()
+    };
+    let cone = evaluate(&Design::from_spec(&spec)?).hogel_cone_deg;
+    let design = Design::from_spec(&DesignSpec {
+        angular_sampling_ppd: Some(160.0 / cone * (1.0 - 1e-9)),
+        ..spec
+    })?;
+    let views = lightfield::views(&design, CameraLayout::Offset, None)?;
+    anyhow::ensure!(
+        views.elemental_px.x == 160,
+        "the peer workload needs 160x160 windows"
+    );
+    let mut lf = lightfield::render_triangles(&[], views);
+    let s: f64 = 515e-9 / (2.0 * 8.5e-6);
+    let tan_t = s / (1.0 - s * s).sqrt();
+    let mut state = seed.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    let mut uniform = || {
+        state = state
+            .wrapping_mul(6364136223846793005)
+            .wrapping_add(1442695040888963407);
+        (state >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for k in 0..160 * 160 {
+        let (u, v) = (
+            (2.0 * ((k % 160) as f64 + 0.5) / 160.0 - 1.0) * tan_t,
+            (1.0 - 2.0 * ((k / 160) as f64 + 0.5) / 160.0) * tan_t,
+        );
+        let z = 5e-3 + 20e-3 * uniform();
+        lf.depth[k] = 0.0;
+        lf.position[k] = nalgebra::Point3::new(u * z, v * z, -z);
+        lf.colour[k] = [(0.2 + 0.8 * uniform()) as f32; 3];
+        lf.triangle[k] = k as u32;
+    }
+    Ok((lf, holodesign::cgh::SlmGrid::of(&design)))
+}
+
+fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
+    use holodesign::cgh::{self, KernelOptions, PhaseModel, fast};
+    let tiles: u64 = 4;
+    let cases: Vec<_> = (0..tiles)
+        .map(peer_light_field)
+        .collect::<anyhow::Result<_>>()?;
+    let pairs: u64 = tiles * 16 * 16 * 160 * 160;
+    let options = KernelOptions {
+        window: false,
+        ..KernelOptions::default()
+    };
+    let phases = PhaseModel::Random { seed: 1 };
+    let simd = fast::simd();
+    let all = rayon::current_num_threads();
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .context("a one-thread pool")?;
+    let mut figures = Vec::new();
+    let mut push = |kernel: String, threads: usize, seconds: f64| {
+        figures.push(KernelFigure {
+            kernel,
+            threads,
+            pairs,
+            seconds,
+            pairs_per_s: pairs as f64 / seconds,
+            ns_per_pair: seconds * 1e9 / pairs as f64,
+        });
+    };
+    let run_fast = || {
+        for (lf, grid) in &cases {
+            std::hint::black_box(fast::light_field_fast(
+                lf, grid, 515e-9, phases, options, simd,
+            ));
+        }
+    };
+    push(
+        format!("fast f32 ({simd:?})"),
+        all,
+        median_seconds(repeats, run_fast),
+    );
+    push(
+        format!("fast f32 ({simd:?})"),
+        1,
+        median_seconds(repeats, || one.install(run_fast)),
+    );
+    push(
+        "fast f32 (Baseline)".to_string(),
+        all,
+        median_seconds(repeats, || {
+            for (lf, grid) in &cases {
+                std::hint::black_box(fast::light_field_fast(
+                    lf,
+                    grid,
+                    515e-9,
+                    phases,
+                    options,
+                    fast::Simd::Baseline,
+                ));
+            }
+        }),
+    );
+    push(
+        "slow f64 (scalar twin)".into(),
+        all,
+        median_seconds(1, || {
+            for (lf, grid) in &cases {
+                std::hint::black_box(cgh::light_field(lf, grid, 515e-9, phases, options));
+            }
+        }),
+    );
+    // The NumPy peer, on this machine in this run, when Python and NumPy are there.
+    let peer =
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/numpy_pointsum.py");
+    let peer_line = std::process::Command::new("python3")
+        .arg(&peer)
+        .args([
+            "--side",
+            "160",
+            "--tiles",
+            &tiles.to_string(),
+            "--dtype",
+            "float32",
+        ])
+        .output()
+        .ok()
+        .filter(|o| o.status.success())
+        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
+    let peer_rate = peer_line.as_deref().and_then(|l| {
+        l.split_whitespace()
+            .find_map(|w| w.strip_prefix("pairs_per_s="))
+            .and_then(|v| v.parse::<f64>().ok())
+    });
+    // The paper's full case: 1920×1080, RGB, 16×9 hogels with 160×160 elemental images.
+    let paper_pairs = 1920.0 * 1080.0 * 3.0 * 160.0 * 160.0;
+    let best = figures[0].pairs_per_s;
+    if json {
+        println!(
+            "{}",
+            serde_json::to_string_pretty(&serde_json::json!({
+                "kernels": figures,
+                "numpy_peer_pairs_per_s": peer_rate,
+                "paper_case_pairs": paper_pairs,
+                "paper_case_seconds_extrapolated": paper_pairs / best,
+            }))?
+        );
+        return Ok(Outcome::Success);
+    }
+    println!(
+        "holodesign bench kernel: the NumPy peer's workload, {tiles} tiles of 16x16 px x 160x160 points ({pairs} pairs)"
+    );
+    for f in &figures {
+        println!(
+            "  {:<26} {} thread{}  {:>8.4} s  {:.3e} pairs/s  {:.2} ns/pair",
+            f.kernel,
+            f.threads,
+            if f.threads == 1 { " " } else { "s" },
+            f.seconds,
+            f.pairs_per_s,
+            f.ns_per_pair
+        );
+    }
+    match (peer_rate, peer_line) {
+        (Some(rate), Some(line)) => println!(
+            "  NumPy peer (float32, same run): {line}; fast kernel / peer = x{:.1}",
+            best / rate
+        ),
+        _ => println!("  NumPy peer: not run (python3 with numpy not found; `pip install numpy`)"),
+    }
+    println!(
+        "  the paper's case (1920x1080, RGB, 160x160 windows, {paper_pairs:.3e} pairs) extrapolated: {:.1} s per frame here; the paper: 0.25 s on a Titan X, about an hour for the CPU baseline of Zhang et al.",
+        paper_pairs / best
+    );
+    Ok(Outcome::Success)
 }
