@@ -309,14 +309,7 @@ pub fn light_field_fast(
         let row = (hj * hh + lj - rect.y0) * rect.width + hi * hw - rect.x0;
         field[row as usize..(row + hw) as usize].copy_from_slice(block);
     }
-    Hologram {
-        x0: rect.x0,
-        y0: rect.y0,
-        width: rect.width,
-        height: rect.height,
-        wavelength_m,
-        field,
-    }
+    Hologram::over(rect, wavelength_m, field)
 }
 
 #[cfg(test)]

@@ -97,6 +97,20 @@ pub struct Hologram {
     pub field: Vec<Complex64>,
 }
 
+impl Hologram {
+    /// A hologram over the pixel rectangle `rect`.
+    pub fn over(rect: HogelRect, wavelength_m: f64, field: Vec<Complex64>) -> Hologram {
+        Hologram {
+            x0: rect.x0,
+            y0: rect.y0,
+            width: rect.width,
+            height: rect.height,
+            wavelength_m,
+            field,
+        }
+    }
+}
+
 /// How scene points get their initial phase φ.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum PhaseModel {
@@ -220,14 +234,7 @@ pub fn direct(
             field.push(sum * grid.conjugate_reference(&p, wavelength_m));
         }
     }
-    Hologram {
-        x0: rect.x0,
-        y0: rect.y0,
-        width: rect.width,
-        height: rect.height,
-        wavelength_m,
-        field,
-    }
+    Hologram::over(rect, wavelength_m, field)
 }
 
 /// The light-field kernel (Algorithm 1), scalar f64: each SLM pixel of each rendered hogel sums
@@ -334,14 +341,7 @@ pub fn light_field(
                 .copy_from_slice(&block[(lj * hw) as usize..((lj + 1) * hw) as usize]);
         }
     }
-    Hologram {
-        x0: rect.x0,
-        y0: rect.y0,
-        width: rect.width,
-        height: rect.height,
-        wavelength_m,
-        field,
-    }
+    Hologram::over(rect, wavelength_m, field)
 }
 
 /// How the distance r in eq. 1 is evaluated, and in what precision.
@@ -490,12 +490,5 @@ pub fn direct_with(
             field.push(sum * grid.conjugate_reference(&p, wavelength_m));
         }
     }
-    Hologram {
-        x0: rect.x0,
-        y0: rect.y0,
-        width: rect.width,
-        height: rect.height,
-        wavelength_m,
-        field,
-    }
+    Hologram::over(rect, wavelength_m, field)
 }
