@@ -53,6 +53,9 @@ struct HogelPoints {
     /// r_c/λ + φ/2π, reduced to [0, 1).
     turns: Vec<f32>,
     amp: Vec<f32>,
+    /// Per elemental row, the columns [first, last + 1) that hold a point (empty: (0, 0)):
+    /// the loop skips the empty ends of a row, which add nothing.
+    rows: Vec<(u32, u32)>,
 }
 
 fn hogel_points(
@@ -71,6 +74,7 @@ fn hogel_points(
         rc: Vec::with_capacity(per),
         turns: Vec::with_capacity(per),
         amp: Vec::with_capacity(per),
+        rows: Vec::with_capacity(lf.views.elemental_px.y as usize),
     };
     for s in n * per..(n + 1) * per {
         let hit = lf.depth[s].is_finite();
@@ -93,6 +97,15 @@ fn hogel_points(
         h.turns
             .push((rc / wavelength_m + phase / std::f64::consts::TAU).rem_euclid(1.0) as f32);
         h.amp.push(if hit { lf.colour[s][channel] } else { 0.0 });
+    }
+    let ew = lf.views.elemental_px.x as usize;
+    for row in lf.depth[n * per..(n + 1) * per].chunks(ew) {
+        let first = row.iter().position(|d| d.is_finite());
+        let last = row.iter().rposition(|d| d.is_finite());
+        h.rows.push(match (first, last) {
+            (Some(a), Some(b)) => (a as u32, b as u32 + 1),
+            _ => (0, 0),
+        });
     }
     h
 }

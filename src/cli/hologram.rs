@@ -32,7 +32,8 @@ pub struct HologramArgs {
     /// exact), center-camera (Zhang et al. 2015), single-hogel (Maimone et al. 2017).
     #[arg(long, default_value = "light-field", value_name = "KERNEL")]
     kernel: String,
-    /// f64, f32 (phase from a small difference) or f32-naive (shows the failure).
+    /// f64 (the slow exact kernel), f32 (the fast vectorised kernel; phase from a small
+    /// difference) or f32-naive (shows the failure).
     #[arg(long, default_value = "f64", value_name = "PRECISION")]
     precision: String,
     /// Use the Fresnel (paraxial) distance instead of the exact one.
@@ -142,7 +143,14 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     );
     for &l in &design.wavelengths_m {
         let start = Instant::now();
-        let h = encode(&cgh::light_field(&lf, &grid, l, phases, options), encoding);
+        // f32 with the exact distance runs the fast kernel (checked against the slow one in
+        // tests/cgh.rs); every other choice runs the slow, obviously-right one.
+        let field = if precision == Precision::F32 && options.distance == Distance::Exact {
+            cgh::fast::light_field_fast(&lf, &grid, l, phases, options, cgh::fast::simd())
+        } else {
+            cgh::light_field(&lf, &grid, l, phases, options)
+        };
+        let h = encode(&field, encoding);
         let seconds = start.elapsed().as_secs_f64();
         let nm = (l * 1e9).round() as u32;
         let (w, ht) = (h.width as usize, h.height as usize);
