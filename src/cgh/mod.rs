@@ -16,6 +16,7 @@
 pub mod encode;
 pub mod fast;
 pub mod npy;
+pub mod workload;
 
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
