@@ -10,12 +10,12 @@ use clap::Args;
 use holodesign::cgh::encode::{Encoding, encode};
 use holodesign::cgh::npy::{self, NpyType};
 use holodesign::cgh::{self, Distance, KernelOptions, PhaseModel, Precision, SlmGrid};
-use holodesign::lightfield::{self, CameraLayout, HogelRect};
+use holodesign::lightfield::{self, CameraLayout};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::files::write_atomic;
-use super::render::load_scene;
+use super::render::{load_scene, parse_tile};
 
 /// Arguments of `hologram`.
 #[derive(Debug, Args)]
@@ -102,16 +102,7 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
         other => bail!("phases: '{other}' is not random or zero"),
     };
     let encoding = parse_encoding(&args.encoding)?;
-    let rect = match args.tile.as_deref() {
-        None => None,
-        Some(&[x0, y0, width, height]) => Some(HogelRect {
-            x0,
-            y0,
-            width,
-            height,
-        }),
-        Some(v) => bail!("tile: needs four values X0,Y0,W,H, got {}", v.len()),
-    };
+    let rect = parse_tile(args.tile.as_deref())?;
     // The reference kernel has one view per pixel: tiles are in pixels there.
     let options = KernelOptions {
         // The reference and centre-camera kernels use each view whole.

@@ -67,6 +67,20 @@ pub fn load_scene(name: &str, fit: bool, design: &Design) -> anyhow::Result<Scen
     })
 }
 
+/// The `--tile X0,Y0,W,H` rectangle of hogels.
+pub fn parse_tile(values: Option<&[u32]>) -> anyhow::Result<Option<HogelRect>> {
+    match values {
+        None => Ok(None),
+        Some(&[x0, y0, width, height]) => Ok(Some(HogelRect {
+            x0,
+            y0,
+            width,
+            height,
+        })),
+        Some(v) => bail!("tile: needs four values X0,Y0,W,H, got {}", v.len()),
+    }
+}
+
 fn png(image: impl Into<image::DynamicImage>) -> anyhow::Result<Vec<u8>> {
     let mut bytes = Vec::new();
     image
@@ -85,16 +99,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
             CameraLayout::NAMES.join(", ")
         )
     })?;
-    let rect = match args.tile.as_deref() {
-        None => None,
-        Some(&[x0, y0, width, height]) => Some(HogelRect {
-            x0,
-            y0,
-            width,
-            height,
-        }),
-        Some(v) => bail!("tile: needs four values X0,Y0,W,H, got {}", v.len()),
-    };
+    let rect = parse_tile(args.tile.as_deref())?;
     let scene = load_scene(&args.scene, args.fit, &design)?;
     let triangles = scene.triangles();
     // Say so when the depth range cuts the scene: the near and far planes clip it.
