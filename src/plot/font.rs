@@ -397,7 +397,7 @@ mod look {
         }
         image::RgbImage::from_raw(w, h, buf)
             .unwrap()
-            .save("/tmp/holodesign_text.png")
+            .save(std::env::temp_dir().join("holodesign_text.png"))
             .unwrap();
     }
 }

@@ -628,7 +628,11 @@ mod tests {
             let start = std::time::Instant::now();
             let png = render_png(&fig).unwrap();
             println!("{name}: {:?}", start.elapsed());
-            std::fs::write(format!("/tmp/holodesign_{name}.png"), &png).unwrap();
+            std::fs::write(
+                std::env::temp_dir().join(format!("holodesign_{name}.png")),
+                &png,
+            )
+            .unwrap();
             if name == "fig16" {
                 // Text rendering up close: marker labels, ticks.
                 let img = image::load_from_memory(&png).unwrap().to_rgb8();
@@ -643,7 +647,7 @@ mod tests {
                         480,
                         image::imageops::FilterType::Nearest,
                     );
-                    zoom.save(format!("/tmp/holodesign_fig16_zoom{k}.png"))
+                    zoom.save(std::env::temp_dir().join(format!("holodesign_fig16_zoom{k}.png")))
                         .unwrap();
                 }
             }
