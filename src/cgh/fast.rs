@@ -17,8 +17,8 @@ use nalgebra::Point3;
 use num_complex::Complex64;
 use rayon::prelude::*;
 
-use super::{Hologram, KernelOptions, PhaseModel, SlmGrid, cos_max};
-use crate::lightfield::{HogelRect, LightField};
+use super::{Hologram, KernelOptions, PhaseModel, SlmGrid, Walk, cos_max};
+use crate::lightfield::LightField;
 use crate::scene::channel_for;
 
 /// sin and cos of 2π·t for any finite `t` (in turns), by a polynomial.
@@ -251,23 +251,14 @@ pub fn light_field_fast(
     simd: Simd,
 ) -> Hologram {
     let v = &lf.views;
-    let (hw, hh) = (v.hogel_px.x, v.hogel_px.y);
-    let (ew, eh) = (v.elemental_px.x, v.elemental_px.y);
-    let (ww, wh) = if options.window {
-        (v.window_px.x.min(ew), v.window_px.y.min(eh))
-    } else {
-        (ew, eh)
-    };
+    let walk = Walk::new(lf, options);
+    let Walk {
+        hw, hh, ew, ww, wh, ..
+    } = walk;
     let c = if options.angle_test {
         cos_max(wavelength_m, grid.pitch_m) as f32
     } else {
         -2.0
-    };
-    let rect = HogelRect {
-        x0: v.rect.x0 * hw,
-        y0: v.rect.y0 * hh,
-        width: v.rect.width * hw,
-        height: v.rect.height * hh,
     };
     // Reduce each hogel's points once, in parallel; then compute rows of pixels in parallel.
     let reduced: Vec<(Point3<f64>, HogelPoints)> = v
@@ -300,12 +291,21 @@ pub fn light_field_fast(
                         cos_max: c,
                         inv_lambda: (1.0 / wavelength_m) as f32,
                     };
-                    let sx = (li as u64 * (ew - ww) as u64 / hw as u64) as usize;
-                    let sy = (lj as u64 * (eh - wh) as u64 / hh as u64) as u32;
+                    let (sx, sy) = walk.window_start(li, lj);
                     let (mut re, mut im) = (0.0f64, 0.0f64);
                     for y in sy..sy + wh {
-                        let (r, i) =
-                            dispatch(simd, points, (y * ew) as usize + sx, ww as usize, frame);
+                        let (first, end) = points.rows[y as usize];
+                        let (lo, hi) = (sx.max(first), (sx + ww).min(end));
+                        if lo >= hi {
+                            continue;
+                        }
+                        let (r, i) = dispatch(
+                            simd,
+                            points,
+                            (y * ew + lo) as usize,
+                            (hi - lo) as usize,
+                            frame,
+                        );
                         re += r as f64;
                         im += i as f64;
                     }
@@ -315,14 +315,14 @@ pub fn light_field_fast(
             block
         })
         .collect();
-    let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
-    for (nr, block) in rows.iter().enumerate() {
-        let (n, lj) = (nr / hh as usize, (nr % hh as usize) as u32);
-        let (hi, hj) = v.hogels[n];
-        let row = (hj * hh + lj - rect.y0) * rect.width + hi * hw - rect.x0;
-        field[row as usize..(row + hw) as usize].copy_from_slice(block);
-    }
-    Hologram::over(rect, wavelength_m, field)
+    let rows = rows.iter().enumerate().map(|(nr, block)| {
+        (
+            v.hogels[nr / hh as usize],
+            (nr % hh as usize) as u32,
+            block.as_slice(),
+        )
+    });
+    walk.assemble(rows, wavelength_m)
 }
 
 #[cfg(test)]

@@ -238,6 +238,74 @@ pub fn direct(
     Hologram::over(rect, wavelength_m, field)
 }
 
+/// The geometry Algorithm 1 walks, shared by the slow and the fast kernel so that both slide
+/// the same windows over the same pixels.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Walk {
+    /// Pixels per hogel.
+    pub hw: u32,
+    pub hh: u32,
+    /// Elemental image size.
+    pub ew: u32,
+    pub eh: u32,
+    /// Window size (the whole image without the window).
+    pub ww: u32,
+    pub wh: u32,
+    /// The SLM pixels the light field's hogels cover.
+    pub rect: HogelRect,
+}
+
+impl Walk {
+    pub(crate) fn new(lf: &LightField, options: KernelOptions) -> Walk {
+        let v = &lf.views;
+        let (hw, hh) = (v.hogel_px.x, v.hogel_px.y);
+        let (ew, eh) = (v.elemental_px.x, v.elemental_px.y);
+        let (ww, wh) = if options.window {
+            (v.window_px.x.min(ew), v.window_px.y.min(eh))
+        } else {
+            (ew, eh)
+        };
+        let rect = HogelRect {
+            x0: v.rect.x0 * hw,
+            y0: v.rect.y0 * hh,
+            width: v.rect.width * hw,
+            height: v.rect.height * hh,
+        };
+        Walk {
+            hw,
+            hh,
+            ew,
+            eh,
+            ww,
+            wh,
+            rect,
+        }
+    }
+
+    /// Algorithm 1, line 4: the window's first column and row for the pixel at (li, lj) in its
+    /// hogel; the window slides across the elemental image as the pixel crosses the hogel.
+    pub(crate) fn window_start(&self, li: u32, lj: u32) -> (u32, u32) {
+        let sx = (li as u64 * (self.ew - self.ww) as u64 / self.hw as u64) as u32;
+        let sy = (lj as u64 * (self.eh - self.wh) as u64 / self.hh as u64) as u32;
+        (sx, sy)
+    }
+
+    /// The hologram from rows of pixels: (hogel column, hogel row, row in the hogel, values).
+    pub(crate) fn assemble<'a>(
+        &self,
+        rows: impl Iterator<Item = ((u32, u32), u32, &'a [Complex64])>,
+        wavelength_m: f64,
+    ) -> Hologram {
+        let (rect, hw, hh) = (self.rect, self.hw, self.hh);
+        let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
+        for ((hi, hj), lj, values) in rows {
+            let row = (hj * hh + lj - rect.y0) * rect.width + hi * hw - rect.x0;
+            field[row as usize..(row + hw) as usize].copy_from_slice(values);
+        }
+        Hologram::over(rect, wavelength_m, field)
+    }
+}
+
 /// The light-field kernel (Algorithm 1), scalar f64: each SLM pixel of each rendered hogel sums
 /// the points of its hogel's elemental image inside its sliding window, with the cone test,
 /// amplitude A/r from the colour channel of `wavelength_m`, and the phase model's φ. Works on
@@ -253,19 +321,10 @@ pub fn light_field(
     let k = std::f64::consts::TAU / wavelength_m;
     let c = cos_max(wavelength_m, grid.pitch_m);
     let channel = channel_for(wavelength_m);
-    let (hw, hh) = (v.hogel_px.x, v.hogel_px.y);
-    let (ew, eh) = (v.elemental_px.x, v.elemental_px.y);
-    let (ww, wh) = if options.window {
-        (v.window_px.x.min(ew), v.window_px.y.min(eh))
-    } else {
-        (ew, eh)
-    };
-    let rect = HogelRect {
-        x0: v.rect.x0 * hw,
-        y0: v.rect.y0 * hh,
-        width: v.rect.width * hw,
-        height: v.rect.height * hh,
-    };
+    let walk = Walk::new(lf, options);
+    let Walk {
+        hw, hh, ew, ww, wh, ..
+    } = walk;
     let per = lf.view_px();
     // Hogels in parallel, each into its own block of the hologram.
     let blocks: Vec<Vec<Complex64>> = v
@@ -282,8 +341,7 @@ pub fn light_field(
                     let cone = options.angle_test.then(|| (grid.central_ray(&p), c));
                     // Algorithm 1, line 4: the window slides across the elemental image as the
                     // pixel moves across its hogel.
-                    let sx = (li as u64 * (ew - ww) as u64 / hw as u64) as u32;
-                    let sy = (lj as u64 * (eh - wh) as u64 / hh as u64) as u32;
+                    let (sx, sy) = walk.window_start(li, lj);
                     let mut sum = Complex64::new(0.0, 0.0);
                     for y in sy..sy + wh {
                         for x in sx..sx + ww {
@@ -334,15 +392,13 @@ pub fn light_field(
             block
         })
         .collect();
-    let mut field = vec![Complex64::new(0.0, 0.0); (rect.width * rect.height) as usize];
-    for (block, &(hi, hj)) in blocks.iter().zip(&v.hogels) {
-        for lj in 0..hh {
-            let row = (hj * hh + lj - rect.y0) * rect.width + hi * hw - rect.x0;
-            field[row as usize..(row + hw) as usize]
-                .copy_from_slice(&block[(lj * hw) as usize..((lj + 1) * hw) as usize]);
-        }
-    }
-    Hologram::over(rect, wavelength_m, field)
+    let rows = blocks.iter().zip(&v.hogels).flat_map(|(block, &h)| {
+        block
+            .chunks(hw as usize)
+            .enumerate()
+            .map(move |(lj, r)| (h, lj as u32, r))
+    });
+    walk.assemble(rows, wavelength_m)
 }
 
 /// How the distance r in eq. 1 is evaluated, and in what precision.
