@@ -8,6 +8,7 @@ pub mod catalogue;
 pub mod cgh;
 pub mod display;
 pub mod lightfield;
+pub mod metrics;
 pub mod optimize;
 pub mod plot;
 pub mod scene;
