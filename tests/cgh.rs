@@ -380,11 +380,11 @@ fn the_light_field_kernel_in_f32_matches_f64() {
 /// The shared checker: the fast kernel (f32, SoA, the CPU's widest SIMD, and every narrower
 /// one) against the slow scalar kernel in f64, on seeded random point clouds, plane and
 /// spherical, with the window and the cone test on and off. The stated error is 2e-5 of the
-/// field's peak: f32's reduced phase (about 1e-6) plus the polynomial sin/cos (3e-7 per term,
-/// summed over up to a few thousand terms with random phases). With the cone test on, a point
-/// within f32's rounding of a pixel's cone boundary (an angle within about 3e-6 rad of it) can
-/// be kept by one kernel and dropped by the other; such a pixel differs by one term. So with
-/// the test on, at most 1 % of pixels may exceed 2e-5, each by no more than two terms.
+/// field's peak at every pixel: f32's reduced phase and the series (the kernel's budget is
+/// 3e-6 turns, about 2e-5 rad, at the worst pair), the polynomial sin/cos (7e-7 per term),
+/// summed over up to a few thousand terms with random phases. The cone test must decide as
+/// f64 does: the fast kernel settles pairs within f32's rounding of a cone boundary in f64, so
+/// no pixel may differ by a whole term.
 #[test]
 fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
     use holodesign::cgh::fast::{self, Simd};
@@ -434,8 +434,6 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
             };
             let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options);
             let peak = slow.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-            // The largest single term: amplitude ≤ 1 over the nearest depth, 6 mm.
-            let one_term = 1.0 / 6e-3;
             for &simd in &simds {
                 let fast = fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd);
                 let differences: Vec<f64> = fast
@@ -451,23 +449,12 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
                     .collect();
                 let what =
                     format!("seed {seed}, {simd:?}, window {window}, angle test {angle_test}");
-                if angle_test {
-                    assert!(
-                        over.len() * 100 <= differences.len(),
-                        "{what}: {} pixels over",
-                        over.len()
-                    );
-                    assert!(
-                        over.iter().all(|&e| e <= 2.0 * one_term),
-                        "{what}: more than a boundary flip"
-                    );
-                } else {
-                    assert!(
-                        over.is_empty(),
-                        "{what}: {:e}",
-                        differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
-                    );
-                }
+                assert!(
+                    over.is_empty(),
+                    "{what}: {} pixels over, worst {:e} of the peak",
+                    over.len(),
+                    differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
+                );
             }
         }
     }

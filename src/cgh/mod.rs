@@ -16,6 +16,7 @@
 pub mod encode;
 pub mod fast;
 pub mod npy;
+mod simd;
 pub mod workload;
 
 use nalgebra::{Point3, Vector3};

@@ -374,6 +374,25 @@ fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
             }
         }),
     );
+    // The fast kernel's field error against the f64 twin on the same job: the largest
+    // |E − E_f64| over the pixels of a tile over that tile's rms |E_f64|, worst tile.
+    let rel_error_vs_f64 = cases
+        .iter()
+        .map(|(lf, grid)| {
+            let exact = cgh::light_field(lf, grid, 515e-9, phases, options);
+            let fast = fast::light_field_fast(lf, grid, 515e-9, phases, options, simd);
+            let rms = (exact.field.iter().map(|z| z.norm_sqr()).sum::<f64>()
+                / exact.field.len() as f64)
+                .sqrt();
+            let worst = fast
+                .field
+                .iter()
+                .zip(&exact.field)
+                .map(|(a, b)| (a - b).norm())
+                .fold(0.0, f64::max);
+            worst / rms
+        })
+        .fold(0.0, f64::max);
     // The NumPy peer, on this machine in this run, when Python and NumPy are there.
     let peer =
         std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/numpy_pointsum.py");
@@ -403,6 +422,13 @@ fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
         println!(
             "{}",
             serde_json::to_string_pretty(&serde_json::json!({
+                "kernel": figures[0].kernel,
+                "pairs": pairs,
+                "pairs_per_s": best,
+                "ns_per_pair": figures[0].ns_per_pair,
+                "threads": all,
+                "rel_error_vs_f64": rel_error_vs_f64,
+                "speedup_vs_numpy_peer": peer_rate.map(|r| best / r),
                 "kernels": figures,
                 "numpy_peer_pairs_per_s": peer_rate,
                 "paper_case_pairs": paper_pairs,
@@ -425,6 +451,9 @@ fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
             f.ns_per_pair
         );
     }
+    println!(
+        "  field error of the fast kernel against f64: {rel_error_vs_f64:.2e} (max |E - E_f64| / rms |E_f64|)"
+    );
     match (peer_rate, peer_line) {
         (Some(rate), Some(line)) => println!(
             "  NumPy peer (float32, same run): {line}; fast kernel / peer = x{:.1}",
