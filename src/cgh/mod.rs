@@ -125,6 +125,14 @@ pub enum PhaseModel {
         /// Seed.
         seed: u64,
     },
+    /// A smooth random phase: a sum of four plane waves over the surface position, with
+    /// seeded directions and offsets and periods of 2 to 4 mm, so that neighbouring surface
+    /// points have nearly the same phase (little speckle, energy kept near the geometric
+    /// image). Like `Random`, it depends on the surface point only.
+    Smooth {
+        /// Seed.
+        seed: u64,
+    },
 }
 
 impl PhaseModel {
@@ -139,6 +147,26 @@ impl PhaseModel {
                     h = splitmix(h ^ v);
                 }
                 (h >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU
+            }
+            PhaseModel::Smooth { seed } => {
+                let tau = std::f64::consts::TAU;
+                let mut h = seed ^ 0x51_7cc1_b727_220a;
+                let mut uniform = || {
+                    h = splitmix(h);
+                    (h >> 11) as f64 / (1u64 << 53) as f64
+                };
+                (0..4)
+                    .map(|_| {
+                        // A direction on the sphere, a period of 2–4 mm and an offset.
+                        let (cz, az) = (2.0 * uniform() - 1.0, tau * uniform());
+                        let sz = (1.0 - cz * cz).sqrt();
+                        let k = tau / (2e-3 + 2e-3 * uniform());
+                        let phase = tau * uniform();
+                        let along = sz * az.cos() * q.x + sz * az.sin() * q.y + cz * q.z;
+                        std::f64::consts::FRAC_PI_2 * (k * along + phase).sin()
+                    })
+                    .sum::<f64>()
+                    .rem_euclid(tau)
             }
         }
     }
@@ -549,4 +577,36 @@ pub fn direct_with(
         }
     }
     Hologram::over(rect, wavelength_m, field)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smooth phase is smooth (its gradient is bounded by four waves of amplitude π/2 and
+    /// period ≥ 2 mm: |∇φ| ≤ 4·(π/2)·2π/2 mm ≈ 2·10⁴ rad/m, so 1 um moves it by at most
+    /// 0.02 rad, mod 2π), varies over millimetres, and depends on the point and seed only.
+    #[test]
+    fn the_smooth_phase_is_smooth_and_anchored_to_the_surface() {
+        let model = PhaseModel::Smooth { seed: 3 };
+        let tau = std::f64::consts::TAU;
+        let wrap = |d: f64| (d + tau / 2.0).rem_euclid(tau) - tau / 2.0;
+        let (mut spread_min, mut spread_max) = (f64::MAX, f64::MIN);
+        for k in 0..200 {
+            let q = Point3::new(k as f64 * 0.1e-3, 0.3e-3 * k as f64 % 1e-3, -0.05);
+            let a = model.phase(k, &q);
+            assert!((0.0..tau).contains(&a));
+            let b = model.phase(k + 7, &(q + Vector3::new(1e-6, 0.0, 0.0)));
+            assert!(wrap(a - b).abs() < 0.02, "{a} {b}");
+            assert_eq!(a, PhaseModel::Smooth { seed: 3 }.phase(0, &q));
+            spread_min = spread_min.min(a);
+            spread_max = spread_max.max(a);
+        }
+        assert!(spread_max - spread_min > 1.0, "varies over 20 mm");
+        let q = Point3::new(1e-3, 2e-3, -0.1);
+        assert_ne!(
+            model.phase(0, &q),
+            PhaseModel::Smooth { seed: 4 }.phase(0, &q)
+        );
+    }
 }

@@ -45,8 +45,9 @@ pub struct HologramArgs {
     /// Skip the diffraction-angle test.
     #[arg(long)]
     no_angle_test: bool,
-    /// Initial phases: random (seeded by --seed) or zero.
-    #[arg(long, default_value = "random", value_name = "random|zero")]
+    /// Initial phases: random (seeded by --seed), smooth (a seeded slowly varying phase over
+    /// the surface) or zero.
+    #[arg(long, default_value = "random", value_name = "random|smooth|zero")]
     phases: String,
     /// Seed of the random initial phases.
     #[arg(long, default_value_t = 1)]
@@ -99,7 +100,8 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     let phases = match args.phases.as_str() {
         "random" => PhaseModel::Random { seed: args.seed },
         "zero" => PhaseModel::Zero,
-        other => bail!("phases: '{other}' is not random or zero"),
+        "smooth" => PhaseModel::Smooth { seed: args.seed },
+        other => bail!("phases: '{other}' is not random, smooth or zero"),
     };
     let encoding = parse_encoding(&args.encoding)?;
     let rect = parse_tile(args.tile.as_deref())?;
