@@ -3,27 +3,29 @@
 //! chosen at run time, and parallel over rows of pixels. Checked against the slow kernel in
 //! `super::light_field` by the shared checker in `tests/cgh.rs`.
 //!
-//! **Precision.** Each hogel's points are reduced once in f64 against the hogel's centre pixel
-//! C: the offset c = q − C, its length r_c, r_c/λ, and r_c/λ + φ/2π reduced to turns in
-//! [0, 1). A pixel at p = C + e then needs only the small relative change of the squared
-//! distance, v = (r² − r_c²)/r_c² = (|e|² − 2c·e)/r_c², three f32 operations on precomputed
-//! factors. The phase adds (r − r_c)/λ = (r_c/λ)·(√(1+v) − 1) to the reduced turns, and the
-//! amplitude is (A/r_c)/√(1+v). Where the hogel is small against the scene's distance (|v| ≤
-//! 0.01 and the truncation below 2·10⁻⁷ turns, checked per hogel in f64), both come from
-//! series in v: √(1+v) − 1 to v⁴ and (1+v)^−½ to v², with no square root and no division.
-//! Otherwise the exact forms run, one square root and two divisions per pair. Either way the
-//! f32 phase carries a few hundred turns at most, not r/λ ~ 10⁵ (NOTES.md, "f32 phase").
-//! sin and cos of 2π·t come from near-minimax polynomials of degree 11 and 12 on t ∈ [−½, ½]
-//! ([`sin_cos_turns`]: 1·10⁻⁷ truncation, about 5·10⁻⁷ with f32 rounding).
+//! **Precision.** Each hogel's points are reduced once in f64: a point at depth Δz behind the
+//! SLM, at (X, Y) from the hogel's centre pixel, keeps Δz/λ + φ/2π reduced to [0, 1) (in half
+//! turns, for the sine's range reduction), and the coefficients of its distance's expansion.
+//! A pixel at (e_x, e_y) from the centre needs only the lateral distance ρ² = (X − e_x)² +
+//! (Y − e_y)², small differences, and u = ρ²/Δz². Then r − Δz = Δz·(√(1+u) − 1) and A/r =
+//! (A/Δz)(1+u)^−½: inside a narrow cone (u ≤ tan²θ ≈ 10⁻³ under a plane wave) the series
+//! ρ²/(2Δz) − ρ⁴/(8Δz³) and (A/Δz)(1 − ρ²/(2Δz²)) hold them to 3·10⁻⁶ turns and 10⁻⁵, two
+//! and one fused multiply-adds with no square root or division; a longer series covers wider
+//! cones; otherwise (tilted cones under a converging wave near the SLM's edge) the exact forms
+//! run, r − Δz = ρ²/(r + Δz) with one square root and two divisions. The choice is made per
+//! hogel in f64 from the largest u its pairs inside the cone can have. Either way the f32
+//! phase carries tens of turns, not r/λ ~ 10⁵ (NOTES.md, "f32 phase"). sin and cos of 2π·t
+//! come from near-minimax polynomials on a quarter turn either side of the nearest half turn
+//! ([`sin_cos_turns`]: 7·10⁻⁷).
 //!
 //! **The cone test, decided as f64 decides it.** A point within f32's rounding of a pixel's
 //! cone boundary would be kept by one precision and dropped by the other, and one term is
-//! about 1/√N of the field. So the test is written in well-conditioned small quantities (under
-//! a plane wave, v + (ρ_c² − tan²θ·Δz²)/r_c² ≤ 0; under a converging wave, a form in
-//! k = 1 − cos∠(d, axis), below), each hogel carries a bound on the f32 rounding of that
-//! quantity, and the rare pair whose margin is inside the bound is decided again in f64 off the
-//! vector path (a branch taken about once per few hundred pixels). The fast kernel's decisions
-//! therefore equal the slow kernel's.
+//! about 1/√N of the field. So the test is written in well-conditioned quantities (under a
+//! plane wave, ρ² − tan²θ·Δz²; under a converging wave, the squared distance from the pixel's
+//! tilted axis against tan²θ times the squared distance along it, in the axis's own frame), each
+//! point carries a bound on the f32 rounding of that margin, and the rare vector with a margin
+//! inside its bound is noted and decided again in f64 after the loop (about one pair in 10⁵).
+//! The fast kernel's decisions therefore equal the slow kernel's.
 
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
@@ -79,29 +81,32 @@ pub fn sin_cos_turns(t: f32) -> (f32, f32) {
 /// Points per block of the loop's data: each block holds every field of 16 points, field by
 /// field, so one pointer reaches all of a vector's inputs (16 = the widest vector in use).
 const BLOCK: usize = 16;
-/// The fields of a block, in order.
-const A2X: usize = 0;
-const A2Y: usize = 1;
-const IRC2: usize = 2;
-const MN: usize = 3;
-const CHX: usize = 4;
-const CHY: usize = 5;
-const CHZ: usize = 6;
-const IRC: usize = 7;
-const RCL2: usize = 8;
-const TURNS2: usize = 9;
+/// The fields of a block, in order (see [`HogelPoints::data`]).
+const X: usize = 0;
+const Y: usize = 1;
+const DZ: usize = 2;
+const T0: usize = 3;
+const P1: usize = 4;
+const P2: usize = 5;
+const P3: usize = 6;
+const A0: usize = 7;
+const A1: usize = 8;
+const A2: usize = 9;
 const AMP: usize = 10;
-const FIELDS: usize = 11;
+const LIMIT: usize = 11;
+const TOL: usize = 12;
+const FIELDS: usize = 13;
 
 /// One hogel's points, one per elemental pixel (row-major), reduced for the f32 loop.
 struct HogelPoints {
-    /// Blocks of [`BLOCK`] points, each field a run of [`BLOCK`] f32 (the blocks' layout):
-    /// - A2X, A2Y, IRC2: −2c_x/r_c², −2c_y/r_c², 1/r_c², so v = a2x·e_x + a2y·e_y + irc2·|e|²;
-    /// - MN, under a plane wave: (ρ_c² − tan²θ·Δz²)/r_c²; the point is inside the cone when
-    ///   v + mn ≤ 0;
-    /// - CHX, CHY, CHZ, IRC, under a converging wave: ĉ = c/r_c, and 1/r_c;
-    /// - RCL2: 2r_c/λ; TURNS2: 2·(r_c/λ + φ/2π reduced to [0, 1)), both in half turns;
-    /// - AMP: A/r_c (0 for an empty elemental pixel).
+    /// Blocks of [`BLOCK`] points, each field a run of [`BLOCK`] f32:
+    /// - X, Y: the point's offset from the hogel's centre pixel; DZ: its depth Δz;
+    /// - T0: 2·(Δz/λ + φ/2π reduced to [0, 1)), half turns;
+    /// - P1, P2, P3: (r − Δz)·2/λ = P1·ρ² + P2·ρ⁴ + P3·ρ⁶ + …, i.e. 1/(λΔz), −1/(4λΔz³),
+    ///   1/(8λΔz⁵);
+    /// - A0, A1, A2: A/r = A0 + A1·ρ² + A2·ρ⁴ + …, i.e. A/Δz, −A/(2Δz³), 3A/(8Δz⁵); AMP: A;
+    /// - LIMIT: tan²θ·Δz², the plane wave's cone (inside when ρ² ≤ LIMIT);
+    /// - TOL: the bound on the f32 rounding of the cone margin for this point.
     ///
     /// One block more than the points need, zero, so that a vector at any point stays inside.
     data: Vec<f32>,
@@ -113,13 +118,11 @@ struct HogelPoints {
     rows: Vec<(u32, u32)>,
     /// [`EXACT`], [`SERIES_SHORT`] or [`SERIES_LONG`].
     series: u8,
-    /// Margins of the cone test below this are decided in f64.
-    tolerance: f32,
 }
 
-/// One point's loop fields, its exact point (position, A, φ), and its share of the hogel's
-/// bounds (|v|, the short and long series' truncation, the cone margin's magnitude).
-type Reduced = ([f32; FIELDS], (Point3<f64>, f64, f64), [f64; 4]);
+/// One point's loop fields, its exact point (position, A, φ), and its phase truncation
+/// under the short and long series at the hogel's largest u.
+type Reduced = ([f32; FIELDS], (Point3<f64>, f64, f64), [f64; 2]);
 
 /// ε of f32: half an ulp at 1.
 const EPS32: f64 = f32::EPSILON as f64 / 2.0;
@@ -129,12 +132,13 @@ struct HogelFrame {
     centre: Point3<f64>,
     /// The largest |p − C| over the hogel's pixels.
     e_max: f64,
-    /// The largest |a(p) − a(C)| of the cone axes over the hogel's pixels.
-    axis_spread: f64,
-    axis_centre: Vector3<f64>,
-    /// sin² and tan² of the cone's half-angle.
-    sin2: f64,
+    /// tan² of the cone's half-angle.
     tan2: f64,
+    /// The largest u = ρ²/Δz² of a pair this hogel sums: inside the cone, tan² of the
+    /// half-angle plus the largest tilt of its pixels' axes; without the test, `None` (taken
+    /// from the points).
+    u_max: Option<f64>,
+    /// The cone's axes are tilted (converging wave).
     tilted: bool,
 }
 
@@ -152,28 +156,34 @@ fn hogel_points(
         exact: Vec::with_capacity(per),
         rows: Vec::with_capacity(lf.views.elemental_px.y as usize),
         series: EXACT,
-        tolerance: 0.0,
     };
     let centre = frame.centre;
-    let (e_max, e2_max) = (frame.e_max, frame.e_max * frame.e_max);
-    // Per point, in parallel (a tile may hold a single large hogel): the loop's eleven f32
-    // values, the exact point, and its share of the hogel's bounds.
+    let e_max = frame.e_max;
+    let hit = |s: usize| lf.depth[s].is_finite();
+    // Without the cone test every pair counts: the largest u is the farthest point's.
+    let u_max = frame.u_max.unwrap_or_else(|| {
+        (n * per..(n + 1) * per)
+            .filter(|&s| hit(s))
+            .map(|s| {
+                let c = lf.position[s] - centre;
+                let rho = (c.x * c.x + c.y * c.y).sqrt() + e_max;
+                rho * rho / (c.z * c.z)
+            })
+            .fold(0.0, f64::max)
+    });
+    // Per point, in parallel (a tile may hold a single large hogel).
     let reduced: Vec<Reduced> = (0..per)
         .into_par_iter()
         .with_min_len(1024)
         .map(|k| {
             let s = n * per + k;
-            let hit = lf.depth[s].is_finite();
-            let q = if hit {
+            let q = if hit(s) {
                 lf.position[s]
             } else {
                 centre + Vector3::new(0.0, 0.0, -1.0)
             };
-            let c = q - centre;
-            let (rho2, dz2) = (c.x * c.x + c.y * c.y, c.z * c.z);
-            let rc2 = rho2 + dz2;
-            let rc = rc2.sqrt();
-            let (amplitude, phase) = if hit {
+            let (x, y, dz) = (q.x - centre.x, q.y - centre.y, (q.z - centre.z).abs());
+            let (amplitude, phase) = if hit(s) {
                 (
                     lf.colour[s][channel] as f64,
                     phases.phase(lf.triangle[s], &q),
@@ -181,65 +191,63 @@ fn hogel_points(
             } else {
                 (0.0, 0.0)
             };
-            let mn = (rho2 - frame.tan2 * dz2) / rc2;
-            let ch = c / rc;
-            let turns = rc / wavelength_m + phase / std::f64::consts::TAU;
-            let hot = [
-                -2.0 * c.x / rc2,
-                -2.0 * c.y / rc2,
-                1.0 / rc2,
-                mn,
-                ch.x,
-                ch.y,
-                ch.z,
-                1.0 / rc,
-                2.0 * rc / wavelength_m,
-                2.0 * (turns - turns.floor()),
-                amplitude / rc,
-            ]
-            .map(|x| x as f32);
-            // |v| ≤ (|e|² + 2ρ_c|e|)/r_c².
-            let v = (e2_max + 2.0 * rho2.sqrt() * e_max) / rc2;
-            // The first term dropped from √(1+v) − 1 is v³/16 (short) or 7v⁵/256 (long); the
-            // rest sum to less than it over (1 − v).
-            let turns_per_v = rc / wavelength_m / (1.0 - v);
-            let short = turns_per_v / 16.0 * v.powi(3);
-            let long = turns_per_v * 7.0 / 256.0 * v.powi(5);
-            let magnitude = if frame.tilted {
-                let g = (ch - frame.axis_centre).norm() + frame.axis_spread;
-                let k = g * g / 2.0 + e_max / rc;
-                2.0 * k + k * k + v + frame.sin2 * (1.0 + v) + 4.0 * g
+            let turns = dz / wavelength_m + phase / std::f64::consts::TAU;
+            let (dz2, lambda) = (dz * dz, wavelength_m);
+            let limit = frame.tan2 * dz2;
+            // The margin's rounding: ρ² carries 2|dx|·ε(|X| + |e_x| + |dx|) per axis with |dx|
+            // near √LIMIT at the boundary, and LIMIT its own ε; under a tilted axis the
+            // projections round on |d| ≈ Δz, which the cone's tan θ magnifies.
+            let root = limit.sqrt();
+            let tolerance = if frame.tilted {
+                64.0 * EPS32 * frame.tan2.sqrt() * dz2 * (1.0 + u_max)
             } else {
-                v + mn.abs()
+                8.0 * EPS32 * (limit + root * (x.abs() + y.abs() + 2.0 * e_max + 2.0 * root))
             };
-            (hot, (q, amplitude, phase), [v, short, long, magnitude])
+            let hot = [
+                x,
+                y,
+                dz,
+                2.0 * (turns - turns.floor()),
+                1.0 / (lambda * dz),
+                -1.0 / (4.0 * lambda * dz2 * dz),
+                1.0 / (8.0 * lambda * dz2 * dz2 * dz),
+                amplitude / dz,
+                -amplitude / (2.0 * dz2 * dz),
+                3.0 * amplitude / (8.0 * dz2 * dz2 * dz),
+                amplitude,
+                limit,
+                tolerance,
+            ]
+            .map(|v| v as f32);
+            // The first term each series drops, in turns: Δz/λ·u³/16 (short), 5Δz/λ·u⁴/128
+            // (long); the rest sum to less than it over (1 − u).
+            let (u, turns_per) = (u_max, dz / lambda / (1.0 - u_max).max(1e-3));
+            let truncation = [
+                turns_per * u.powi(3) / 16.0,
+                turns_per * 5.0 * u.powi(4) / 128.0,
+            ];
+            (hot, (q, amplitude, phase), truncation)
         })
         .collect();
-    // Bounds over the hogel: the series' reach, and the sum of magnitudes in the cone margin.
-    let mut bound = [0.0f64; 4];
-    for (k, (hot, exact, bounds)) in reduced.into_iter().enumerate() {
+    let mut worst = [0.0f64; 2];
+    for (k, (hot, exact, truncation)) in reduced.into_iter().enumerate() {
         let base = k / BLOCK * BLOCK * FIELDS + k % BLOCK;
-        for (field, x) in hot.into_iter().enumerate() {
-            h.data[base + field * BLOCK] = x;
+        for (field, v) in hot.into_iter().enumerate() {
+            h.data[base + field * BLOCK] = v;
         }
         h.exact.push(exact);
-        for (b, x) in bound.iter_mut().zip(bounds) {
-            *b = b.max(x);
-        }
+        worst[0] = worst[0].max(truncation[0]);
+        worst[1] = worst[1].max(truncation[1]);
     }
-    let [v_max, short, long, magnitude] = bound;
     // The truncation budget, at the worst pair of the hogel: 3e-6 turns of phase (2e-5 rad) and
-    // 1e-5 of the amplitude (3v²/8 short, 5v³/16 long), inside the stated 1e-4 field error.
-    h.series = if v_max <= 0.01 && short <= 3e-6 && 3.0 / 8.0 * v_max * v_max <= 1e-5 {
+    // 1e-5 of the amplitude (3u²/8 short, 5u³/16 long), inside the stated 1e-4 field error.
+    h.series = if u_max <= 0.01 && worst[0] <= 3e-6 && 3.0 / 8.0 * u_max * u_max <= 1e-5 {
         SERIES_SHORT
-    } else if v_max <= 0.01 && long <= 3e-6 {
+    } else if u_max <= 0.05 && worst[1] <= 3e-6 && 5.0 / 16.0 * u_max.powi(3) <= 1e-5 {
         SERIES_LONG
     } else {
         EXACT
     };
-    // Each f32 operation and input rounds by at most ε of its magnitude; the margin takes under
-    // ten of them, and a factor of 4 covers the products of rounded inputs.
-    h.tolerance = (40.0 * EPS32 * magnitude) as f32;
     let ew = lf.views.elemental_px.x as usize;
     for row in lf.depth[n * per..(n + 1) * per].chunks(ew) {
         let first = row.iter().position(|d| d.is_finite());
@@ -254,22 +262,22 @@ fn hogel_points(
 
 /// Per-pixel constants of the loop, and the pixel in f64 for the rare exact decision.
 struct Pixel {
-    /// e = p − C, |e|², the cone axis a and e·a, in f32.
+    /// The pixel's offset from the hogel's centre pixel, in f32.
     ex: f32,
     ey: f32,
-    e2: f32,
-    ax: f32,
-    ay: f32,
-    az: f32,
-    ea: f32,
+    /// The cone's axis a (into the scene) and two unit vectors across it, so that a point at d
+    /// from the pixel is inside when (d·b₁)² + (d·b₂)² ≤ tan²θ·(d·a)².
+    axis: [f32; 3],
+    across: [[f32; 3]; 2],
     p: Point3<f64>,
-    axis: Vector3<f64>,
+    axis_f64: Vector3<f64>,
 }
 
 /// Constants of one kernel run.
 #[derive(Clone, Copy)]
 struct Run {
-    sin2: f32,
+    tan2: f32,
+    two_over_lambda: f32,
     cos_max: f64,
     wavenumber: f64,
 }
@@ -279,8 +287,8 @@ const CONE_OFF: u8 = 0;
 const CONE_AXIAL: u8 = 1;
 const CONE_TILTED: u8 = 2;
 
-/// How the phase and amplitude are evaluated: the exact forms, or series (short: √(1+v) − 1
-/// to v² and (1+v)^−½ to v; long: to v⁴ and v²).
+/// How the phase and amplitude are evaluated: the exact forms, or series in ρ² (short: r − Δz
+/// to ρ⁴ and A/r to ρ²; long: to ρ⁶ and ρ⁴).
 const EXACT: u8 = 0;
 const SERIES_SHORT: u8 = 1;
 const SERIES_LONG: u8 = 2;
@@ -290,14 +298,10 @@ const SERIES_LONG: u8 = 2;
 struct Splat<V> {
     ex: V,
     ey: V,
-    e2: V,
-    ax: V,
-    ay: V,
-    az: V,
-    ea: V,
-    tolerance: V,
-    one_m_s2: V,
-    m_s2: V,
+    axis: [V; 3],
+    across: [[V; 3]; 2],
+    tan2: V,
+    two_over_lambda: V,
 }
 
 /// The data of the vector of points from `idx` (a multiple of the lane count).
@@ -316,36 +320,46 @@ macro_rules! field {
     };
 }
 
-/// v = (r² − r_c²)/r_c² of one vector of pairs.
+/// The lateral offsets (point − pixel) of one vector of pairs.
 #[inline(always)]
-unsafe fn relative_v<L: Lanes>(block: *const f32, k: &Splat<L::V>) -> L::V {
+unsafe fn offsets<L: Lanes>(block: *const f32, k: &Splat<L::V>) -> (L::V, L::V) {
     unsafe {
-        L::fma(
-            field!(block, A2X),
-            k.ex,
-            L::fma(field!(block, A2Y), k.ey, L::mul(field!(block, IRC2), k.e2)),
+        (
+            L::sub(field!(block, X), k.ex),
+            L::sub(field!(block, Y), k.ey),
         )
     }
 }
 
-/// The cone margin of one vector of pairs: inside when ≤ 0.
+/// The cone margin of one vector of pairs (inside when ≤ 0), given its offsets and ρ².
 #[inline(always)]
-unsafe fn margin<L: Lanes, const CONE: u8>(block: *const f32, v: L::V, k: &Splat<L::V>) -> L::V {
+unsafe fn margin<L: Lanes, const CONE: u8>(
+    block: *const f32,
+    (dx, dy): (L::V, L::V),
+    rho2: L::V,
+    k: &Splat<L::V>,
+) -> L::V {
     unsafe {
         if CONE == CONE_AXIAL {
-            L::add(v, field!(block, MN))
+            L::sub(rho2, field!(block, LIMIT))
         } else {
-            let gx = L::sub(field!(block, CHX), k.ax);
-            let gy = L::sub(field!(block, CHY), k.ay);
-            let gz = L::sub(field!(block, CHZ), k.az);
-            let q = L::fma(gx, gx, L::fma(gy, gy, L::mul(gz, gz)));
-            // κ = 1 − cos∠(d, a) = |ĉ − a|²/2 + (e·a)/r_c; inside when
-            // 2κ − κ² + v(1 − sin²θ) − sin²θ ≤ 0.
-            let kappa = L::fma(q, L::splat(0.5), L::mul(k.ea, field!(block, IRC)));
+            // d = (dx, dy, −Δz) in the axis's frame.
+            let mdz = L::sub(L::splat(0.0), field!(block, DZ));
+            // A macro, not a closure: closures do not inherit the caller's target features.
+            macro_rules! dot {
+                ($w:expr) => {
+                    L::fma(dx, $w[0], L::fma(dy, $w[1], L::mul(mdz, $w[2])))
+                };
+            }
+            let (along, b1, b2) = (dot!(k.axis), dot!(k.across[0]), dot!(k.across[1]));
             L::fma(
-                kappa,
-                L::sub(L::splat(2.0), kappa),
-                L::fma(v, k.one_m_s2, k.m_s2),
+                b1,
+                b1,
+                L::fma(
+                    b2,
+                    b2,
+                    L::mul(L::mul(along, along), L::sub(L::splat(0.0), k.tan2)),
+                ),
             )
         }
     }
@@ -363,34 +377,39 @@ unsafe fn step<L: Lanes, const CONE: u8, const SERIES: u8>(
 ) -> (L::V, L::V, L::V, bool) {
     unsafe {
         let block = block_of(h, idx);
-        let one = L::splat(1.0);
-        let v = relative_v::<L>(block, k);
+        let (dx, dy) = offsets::<L>(block, k);
+        let rho2 = L::fma(dx, dx, L::mul(dy, dy));
         let (t2, amp) = if SERIES == SERIES_SHORT {
-            // √(1+v) − 1 to v² and (1+v)^−½ to v.
-            let g = L::fma(L::splat(-1.0 / 8.0), v, L::splat(0.5));
-            let a = field!(block, AMP);
-            (
-                L::fma(L::mul(field!(block, RCL2), v), g, field!(block, TURNS2)),
-                L::fma(L::mul(a, v), L::splat(-0.5), a),
-            )
-        } else if SERIES == SERIES_LONG {
-            // √(1+v) − 1 to v⁴ and (1+v)^−½ to v².
-            let g = L::fma(L::splat(-5.0 / 128.0), v, L::splat(1.0 / 16.0));
-            let g = L::fma(L::fma(g, v, L::splat(-1.0 / 8.0)), v, L::splat(0.5));
-            let b = L::fma(L::fma(L::splat(3.0 / 8.0), v, L::splat(-0.5)), v, one);
-            (
-                L::fma(L::mul(field!(block, RCL2), v), g, field!(block, TURNS2)),
-                L::mul(field!(block, AMP), b),
-            )
-        } else {
-            let s = L::sqrt(L::add(one, v));
             (
                 L::fma(
-                    field!(block, RCL2),
-                    L::div(v, L::add(one, s)),
-                    field!(block, TURNS2),
+                    L::fma(field!(block, P2), rho2, field!(block, P1)),
+                    rho2,
+                    field!(block, T0),
                 ),
-                L::div(field!(block, AMP), s),
+                L::fma(field!(block, A1), rho2, field!(block, A0)),
+            )
+        } else if SERIES == SERIES_LONG {
+            let p = L::fma(
+                L::fma(field!(block, P3), rho2, field!(block, P2)),
+                rho2,
+                field!(block, P1),
+            );
+            let a = L::fma(
+                L::fma(field!(block, A2), rho2, field!(block, A1)),
+                rho2,
+                field!(block, A0),
+            );
+            (L::fma(p, rho2, field!(block, T0)), a)
+        } else {
+            let dz = field!(block, DZ);
+            let r = L::sqrt(L::fma(dz, dz, rho2));
+            (
+                L::fma(
+                    L::div(rho2, L::add(r, dz)),
+                    k.two_over_lambda,
+                    field!(block, T0),
+                ),
+                L::div(field!(block, AMP), r),
             )
         };
         let (s, c) = sin_cos::<L>(t2);
@@ -401,9 +420,9 @@ unsafe fn step<L: Lanes, const CONE: u8, const SERIES: u8>(
             };
             return (a, c, s, false);
         }
-        let m = margin::<L, CONE>(block, v, k);
+        let m = margin::<L, CONE>(block, (dx, dy), rho2, k);
         let mut inside = L::le(m, L::splat(0.0));
-        let mut unsure = L::lt(L::abs(m), k.tolerance);
+        let mut unsure = L::lt(L::abs(m), field!(block, TOL));
         if let Some(live) = live {
             inside = L::and(inside, live);
             unsure = L::and(unsure, live);
@@ -426,14 +445,10 @@ unsafe fn pixel_sum<L: Lanes, const CONE: u8, const SERIES: u8>(
         let k = Splat {
             ex: L::splat(px.ex),
             ey: L::splat(px.ey),
-            e2: L::splat(px.e2),
-            ax: L::splat(px.ax),
-            ay: L::splat(px.ay),
-            az: L::splat(px.az),
-            ea: L::splat(px.ea),
-            tolerance: L::splat(h.tolerance),
-            one_m_s2: L::splat(1.0 - run.sin2),
-            m_s2: L::splat(-run.sin2),
+            axis: px.axis.map(|v| L::splat(v)),
+            across: px.across.map(|w| w.map(|v| L::splat(v))),
+            tan2: L::splat(run.tan2),
+            two_over_lambda: L::splat(run.two_over_lambda),
         };
         // At most one note per vector.
         let vectors: usize = runs.iter().map(|r| r.1 as usize / L::N + 2).sum();
@@ -494,9 +509,11 @@ unsafe fn settle<L: Lanes, const CONE: u8>(
         let mut correction = Complex64::new(0.0, 0.0);
         for &idx in noted {
             let block = block_of(h, idx as usize);
-            let m = margin::<L, CONE>(block, relative_v::<L>(block, k), k);
+            let (dx, dy) = offsets::<L>(block, k);
+            let rho2 = L::fma(dx, dx, L::mul(dy, dy));
+            let m = margin::<L, CONE>(block, (dx, dy), rho2, k);
             let inside = L::bits(L::le(m, L::splat(0.0)));
-            let unsure = L::bits(L::lt(L::abs(m), k.tolerance));
+            let unsure = L::bits(L::lt(L::abs(m), field!(block, TOL)));
             correction += decide_in_f64(h, idx as usize, unsure, inside, runs, px, run);
         }
         correction
@@ -527,7 +544,7 @@ fn decide_in_f64(
         let (q, amplitude, phase) = h.exact[point];
         let d = q - px.p;
         let r = d.norm();
-        let exact = d.dot(&px.axis) >= run.cos_max * r;
+        let exact = d.dot(&px.axis_f64) >= run.cos_max * r;
         let f32_kept = inside & (1 << lane) != 0;
         if exact != f32_kept {
             let term = Complex64::from_polar(amplitude / r, run.wavenumber * r + phase);
@@ -647,7 +664,7 @@ pub fn light_field_fast(
         hw, hh, ew, ww, wh, ..
     } = walk;
     let cos = cos_max(wavelength_m, grid.pitch_m);
-    let sin2 = 1.0 - cos * cos;
+    let tan2 = (1.0 - cos * cos) / (cos * cos);
     let tilted = grid.focal_length_m.is_some();
     let cone = match (options.angle_test, tilted) {
         (false, _) => CONE_OFF,
@@ -655,7 +672,8 @@ pub fn light_field_fast(
         (true, true) => CONE_TILTED,
     };
     let run = Run {
-        sin2: sin2 as f32,
+        tan2: tan2 as f32,
+        two_over_lambda: (2.0 / wavelength_m) as f32,
         cos_max: cos,
         wavenumber: std::f64::consts::TAU / wavelength_m,
     };
@@ -666,25 +684,24 @@ pub fn light_field_fast(
         .enumerate()
         .map(|(n, &(hi, hj))| {
             let centre = grid.pixel_center(hi * hw + hw / 2, hj * hh + hh / 2);
-            let axis_centre = grid.central_ray(&centre);
             let corners = [(0, 0), (hw - 1, 0), (0, hh - 1), (hw - 1, hh - 1)]
                 .map(|(li, lj)| grid.pixel_center(hi * hw + li, hj * hh + lj));
+            // The axes tilt most at the hogel's corners (they turn monotonically across it).
+            let tilt = corners
+                .iter()
+                .map(|p| (-grid.central_ray(p).z).clamp(-1.0, 1.0).acos())
+                .fold(0.0, f64::max);
+            let half = cos.acos();
             let frame = HogelFrame {
                 centre,
                 e_max: corners
                     .iter()
                     .map(|p| (p - centre).norm())
                     .fold(0.0, f64::max),
-                // The axis turns monotonically across the hogel: its corners bound the spread;
-                // 10 % covers the curvature.
-                axis_spread: 1.1
-                    * corners
-                        .iter()
-                        .map(|p| (grid.central_ray(p) - axis_centre).norm())
-                        .fold(0.0, f64::max),
-                axis_centre,
-                sin2,
-                tan2: sin2 / (cos * cos),
+                tan2,
+                u_max: options
+                    .angle_test
+                    .then(|| (tilt + half).min(1.5).tan().powi(2)),
                 tilted,
             };
             (centre, hogel_points(lf, n, &frame, wavelength_m, phases))
@@ -702,17 +719,18 @@ pub fn light_field_fast(
                 for li in 0..hw {
                     let p = grid.pixel_center(hi * hw + li, hj * hh + lj);
                     let axis = grid.central_ray(&p);
+                    // Two unit vectors across the axis: b₁ ⟂ a in the plane of a and x, b₂ = a × b₁.
+                    let b1 = (Vector3::x() - axis * axis.x).normalize();
+                    let b2 = axis.cross(&b1);
+                    let f32s = |v: Vector3<f64>| [v.x as f32, v.y as f32, v.z as f32];
                     let e = p - centre;
                     let pixel = Pixel {
                         ex: e.x as f32,
                         ey: e.y as f32,
-                        e2: e.norm_squared() as f32,
-                        ax: axis.x as f32,
-                        ay: axis.y as f32,
-                        az: axis.z as f32,
-                        ea: e.dot(&axis) as f32,
+                        axis: f32s(axis),
+                        across: [f32s(b1), f32s(b2)],
                         p,
-                        axis,
+                        axis_f64: axis,
                     };
                     // The window's rows, trimmed to their points; whole rows in a row join up.
                     let (sx, sy) = walk.window_start(li, lj);
