@@ -203,17 +203,22 @@ fn hogel_points(
             } else {
                 8.0 * EPS32 * (limit + root * (x.abs() + y.abs() + 2.0 * e_max + 2.0 * root))
             };
+            // One division per point; the rest are products.
+            let (inv_dz, inv_lambda) = (1.0 / dz, 1.0 / lambda);
+            let inv_dz2 = inv_dz * inv_dz;
+            let (inv_dz3, inv_dz5) = (inv_dz2 * inv_dz, inv_dz2 * inv_dz2 * inv_dz);
             let hot = [
                 x,
                 y,
                 dz,
-                2.0 * (turns - turns.floor()),
-                1.0 / (lambda * dz),
-                -1.0 / (4.0 * lambda * dz2 * dz),
-                1.0 / (8.0 * lambda * dz2 * dz2 * dz),
-                amplitude / dz,
-                -amplitude / (2.0 * dz2 * dz),
-                3.0 * amplitude / (8.0 * dz2 * dz2 * dz),
+                // turns ≥ 0: truncation is the floor, without a library call.
+                2.0 * (turns - (turns as u64) as f64),
+                inv_lambda * inv_dz,
+                -0.25 * inv_lambda * inv_dz3,
+                0.125 * inv_lambda * inv_dz5,
+                amplitude * inv_dz,
+                -0.5 * amplitude * inv_dz3,
+                0.375 * amplitude * inv_dz5,
                 amplitude,
                 limit,
                 tolerance,

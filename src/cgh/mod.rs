@@ -15,6 +15,7 @@
 
 pub mod encode;
 pub mod fast;
+pub mod layer;
 pub mod npy;
 mod simd;
 pub mod workload;
@@ -141,7 +142,12 @@ impl PhaseModel {
         match *self {
             PhaseModel::Zero => 0.0,
             PhaseModel::Random { seed } => {
-                let cell = |v: f64| (v * 1e6).round() as i64 as u64;
+                // Round to the nearest micrometre (half away from zero), without the library
+                // call `f64::round` becomes on the baseline instruction set.
+                let cell = |v: f64| {
+                    let t = v * 1e6;
+                    (t + 0.5f64.copysign(t)) as i64 as u64
+                };
                 let mut h = seed ^ 0x9e37_79b9_7f4a_7c15;
                 for v in [id as u64, cell(q.x), cell(q.y), cell(q.z)] {
                     h = splitmix(h ^ v);
