@@ -11,5 +11,6 @@ pub mod lightfield;
 pub mod metrics;
 pub mod optimize;
 pub mod plot;
+pub mod propagation;
 pub mod scene;
 pub mod sweep;
