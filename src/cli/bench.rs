@@ -168,6 +168,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         "all" => (true, true),
         "model" => (true, false),
         "render" => (false, true),
+        "propagation" => return super::bench_propagation::run(args.repeats, args.json),
         other => anyhow::bail!("bench: '{other}' is not one of model, render, kernel, all"),
     };
     let figures = if model {

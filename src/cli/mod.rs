@@ -1,11 +1,13 @@
 //! Subcommands: one file each. They read files and arguments, call the library and print.
 
 mod bench;
+mod bench_propagation;
 mod design_args;
 mod files;
 mod hologram;
 mod model;
 mod optimize;
+mod propagate;
 mod render;
 mod sweep;
 
@@ -34,6 +36,9 @@ enum Command {
     /// Compute a hologram (per wavelength) from a scene with a kernel; write .npy and PNGs.
     #[command(allow_negative_numbers = true)]
     Hologram(hologram::HologramArgs),
+    /// Propagate a complex field (.npy) by a distance with the band-limited angular spectrum.
+    #[command(allow_negative_numbers = true)]
+    Propagate(propagate::PropagateArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -57,6 +62,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Optimize(args) => optimize::run(args),
         Command::Render(args) => render::run(args),
         Command::Hologram(args) => hologram::run(args),
+        Command::Propagate(args) => propagate::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),

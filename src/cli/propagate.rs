@@ -1,0 +1,140 @@
+//! `holodesign propagate IN.npy --distance-mm Z --pitch-um P --wavelength-nm L -o OUT.npy`:
+//! band-limited angular spectrum propagation of a complex field stored as `.npy`, written
+//! atomically in the input's dtype.
+
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, bail};
+use clap::{Args, ValueEnum};
+use holodesign::cgh::npy::{self, NpyType};
+use holodesign::propagation::{self, AngularSpectrum, Grid, Method, Padding, Propagation};
+
+use super::Outcome;
+use super::files::write_atomic;
+
+/// Arguments of `propagate`.
+#[derive(Debug, Args)]
+pub struct PropagateArgs {
+    /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x.
+    #[arg(value_name = "IN.npy")]
+    input: PathBuf,
+    /// Distance to propagate (mm); negative propagates back toward −z.
+    #[arg(long, value_name = "Z")]
+    distance_mm: f64,
+    /// Sample pitch of the field (um), the same along x and y.
+    #[arg(long, value_name = "P")]
+    pitch_um: f64,
+    /// Wavelength (nm).
+    #[arg(long, value_name = "L")]
+    wavelength_nm: f64,
+    /// Zero padding against wrap-around: `double` pads to twice each side, `none` does not.
+    #[arg(long, value_enum, default_value_t = PaddingArg::Double)]
+    padding: PaddingArg,
+    /// Where to write the propagated field (.npy, the input's dtype).
+    #[arg(short = 'o', long = "output", value_name = "OUT.npy")]
+    output: PathBuf,
+}
+
+#[derive(Debug, Clone, Copy, ValueEnum)]
+enum PaddingArg {
+    Double,
+    None,
+}
+
+/// The numbers of a propagation as the user gave them, checked and in SI units.
+struct Numbers {
+    pitch_m: f64,
+    wavelength_m: f64,
+    distance_m: f64,
+    padding: Padding,
+}
+
+/// The one place the command's numbers are checked and converted to SI.
+fn numbers(args: &PropagateArgs) -> anyhow::Result<Numbers> {
+    if !(args.pitch_um.is_finite() && args.pitch_um > 0.0) {
+        bail!(
+            "pitch_um: {} is not a positive pitch; give the sample spacing in um",
+            args.pitch_um
+        );
+    }
+    if !(args.wavelength_nm.is_finite() && args.wavelength_nm > 0.0) {
+        bail!(
+            "wavelength_nm: {} is not a positive wavelength; give it in nm",
+            args.wavelength_nm
+        );
+    }
+    if !args.distance_mm.is_finite() {
+        bail!("distance_mm: {} is not a finite distance", args.distance_mm);
+    }
+    Ok(Numbers {
+        pitch_m: args.pitch_um * 1e-6,
+        wavelength_m: args.wavelength_nm * 1e-9,
+        distance_m: args.distance_mm * 1e-3,
+        padding: match args.padding {
+            PaddingArg::Double => Padding::Double,
+            PaddingArg::None => Padding::None,
+        },
+    })
+}
+
+/// The element type of a `.npy` that `npy::read` accepted: its header names `<c8` or `<c16`.
+fn dtype(bytes: &[u8]) -> NpyType {
+    let header_end = bytes
+        .iter()
+        .position(|&b| b == b'\n')
+        .unwrap_or(bytes.len());
+    if bytes[..header_end].windows(5).any(|w| w == b"'<c8'") {
+        NpyType::Complex64
+    } else {
+        NpyType::Complex128
+    }
+}
+
+fn read_field(path: &Path) -> anyhow::Result<(Vec<num_complex::Complex64>, usize, usize, NpyType)> {
+    let bytes = std::fs::read(path).with_context(|| format!("IN.npy {}", path.display()))?;
+    let (values, rows, columns) =
+        npy::read(&bytes).with_context(|| format!("IN.npy {}", path.display()))?;
+    Ok((values, rows, columns, dtype(&bytes)))
+}
+
+pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
+    let n = numbers(&args)?;
+    let (mut field, rows, columns, kind) = read_field(&args.input)?;
+    let setup = Propagation {
+        grid: Grid {
+            nx: columns,
+            ny: rows,
+            pitch_m: n.pitch_m,
+        },
+        wavelength_m: n.wavelength_m,
+        distance_m: n.distance_m,
+    };
+    let plan = AngularSpectrum::new(&setup, n.padding)
+        .with_context(|| format!("IN.npy {}", args.input.display()))?;
+    plan.propagate_with_scratch(&mut field, &mut plan.scratch())?;
+    write_atomic(&args.output, &npy::write(&field, rows, columns, kind))?;
+    let padding = match n.padding {
+        Padding::Double => "zero-padded x2",
+        Padding::None => "no padding",
+    };
+    let [fx, fy] = plan.band_limit_per_m();
+    println!(
+        "propagated {} ({columns}x{rows}, pitch {} um) by {} mm at {} nm: {} ({padding}; band limit {:.1}/mm in x, {:.1}/mm in y) -> {}",
+        args.input.display(),
+        args.pitch_um,
+        args.distance_mm,
+        args.wavelength_nm,
+        Method::AngularSpectrum,
+        fx * 1e-3,
+        fy * 1e-3,
+        args.output.display()
+    );
+    if propagation::choose_method(&setup)? == Method::Fresnel {
+        println!(
+            "note: |z| is beyond N·Δx²/λ = {:.3} mm, where the band limit discards part of the spectrum; the sampling rule picks the {} transform there",
+            setup.critical_distance_m() * 1e3,
+            Method::Fresnel
+        );
+    }
+    Ok(Outcome::Success)
+}
