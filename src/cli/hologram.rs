@@ -29,13 +29,18 @@ pub struct HologramArgs {
     #[arg(long)]
     fit: bool,
     /// Kernel: light-field (the paper's, offset cameras), reference (one camera per pixel,
-    /// exact), center-camera (Zhang et al. 2015), single-hogel (Maimone et al. 2017).
+    /// exact), center-camera (Zhang et al. 2015), single-hogel (Maimone et al. 2017), layer
+    /// (the single view sliced into --layers depth planes, each propagated by the angular
+    /// spectrum method).
     #[arg(long, default_value = "light-field", value_name = "KERNEL")]
     kernel: String,
     /// f64 (the slow exact kernel), f32 (the fast vectorised kernel; phase from a small
     /// difference) or f32-naive (shows the failure).
     #[arg(long, default_value = "f64", value_name = "PRECISION")]
     precision: String,
+    /// Depth planes of the layer kernel.
+    #[arg(long, default_value_t = 16, value_name = "N")]
+    layers: usize,
     /// Use the Fresnel (paraxial) distance instead of the exact one.
     #[arg(long)]
     fresnel: bool,
@@ -86,11 +91,22 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
         "light-field" => CameraLayout::Offset,
         "reference" => CameraLayout::PixelHogels,
         "center-camera" => CameraLayout::CenterCamera,
-        "single-hogel" => CameraLayout::SingleHogel,
+        "single-hogel" | "layer" => CameraLayout::SingleHogel,
         other => {
-            bail!("kernel: '{other}' is not light-field, reference, center-camera or single-hogel")
+            bail!(
+                "kernel: '{other}' is not light-field, reference, center-camera, single-hogel or layer"
+            )
         }
     };
+    let layered = args.kernel == "layer";
+    if layered && args.layers == 0 {
+        bail!("layers: the layer kernel needs at least one depth plane");
+    }
+    if layered && args.tile.is_some() {
+        bail!(
+            "tile: the layer kernel propagates whole planes, so it computes the whole SLM; drop --tile"
+        );
+    }
     let precision = match args.precision.as_str() {
         "f64" => Precision::F64,
         "f32" => Precision::F32,
@@ -121,7 +137,16 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     let scene = load_scene(&args.scene, args.fit, &design)?;
     let grid = SlmGrid::of(&design);
     let start = Instant::now();
-    let lf = lightfield::render(&scene, lightfield::views(&design, layout, rect)?);
+    let mut views = lightfield::views(&design, layout, rect)?;
+    if layered && views.elemental_px.x < grid.pixels.x {
+        // The layer planes are SLM-sized: render the one view at least that fine, so that
+        // every pixel of a plane can receive a sample.
+        let finer = grid.pixels.x as f64 / views.elemental_px.x as f64;
+        let mut fine = design.clone();
+        fine.angular_sampling_per_rad *= finer * 1.05;
+        views = lightfield::views(&fine, layout, rect)?;
+    }
+    let lf = lightfield::render(&scene, views);
     let render_s = start.elapsed().as_secs_f64();
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
@@ -138,7 +163,9 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
         let start = Instant::now();
         // f32 with the exact distance runs the fast kernel (checked against the slow one in
         // tests/cgh.rs); every other choice runs the slow, obviously-right one.
-        let field = if precision == Precision::F32 && options.distance == Distance::Exact {
+        let field = if layered {
+            cgh::layer::layers(&lf, &grid, l, phases, args.layers)?
+        } else if precision == Precision::F32 && options.distance == Distance::Exact {
             cgh::fast::light_field_fast(&lf, &grid, l, phases, options, cgh::fast::simd())
         } else {
             cgh::light_field(&lf, &grid, l, phases, options)
