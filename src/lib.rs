@@ -12,5 +12,6 @@ pub mod metrics;
 pub mod optimize;
 pub mod plot;
 pub mod propagation;
+pub mod reconstruct;
 pub mod scene;
 pub mod sweep;

@@ -8,6 +8,7 @@ mod hologram;
 mod model;
 mod optimize;
 mod propagate;
+mod reconstruct;
 mod render;
 mod sweep;
 
@@ -39,6 +40,10 @@ enum Command {
     /// Propagate a complex field (.npy) by a distance with the band-limited angular spectrum.
     #[command(allow_negative_numbers = true)]
     Propagate(propagate::PropagateArgs),
+    /// Reconstruct holograms as an eye sees them focused at depths: PNGs per depth and
+    /// wavelength, RGB composites, and an index of the files and methods.
+    #[command(allow_negative_numbers = true)]
+    Reconstruct(reconstruct::ReconstructArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -63,6 +68,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Render(args) => render::run(args),
         Command::Hologram(args) => hologram::run(args),
         Command::Propagate(args) => propagate::run(args),
+        Command::Reconstruct(args) => reconstruct::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),

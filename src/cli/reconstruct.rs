@@ -1,0 +1,521 @@
+//! `holodesign reconstruct`: what an eye sees focused at a list of depths, one PNG per depth
+//! and wavelength and an RGB composite per depth, with `index.json` naming the files and the
+//! propagation methods used. The holograms come from `.npy` files (one per wavelength) or are
+//! computed from a scene the way `holodesign hologram` computes them.
+
+use std::io::Cursor;
+use std::path::PathBuf;
+
+use anyhow::{Context, bail};
+use clap::Args;
+use holodesign::cgh::encode::{Encoding, encode};
+use holodesign::cgh::npy;
+use holodesign::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
+use holodesign::display::{Design, Illumination};
+use holodesign::lightfield::{self, CameraLayout};
+use holodesign::propagation::Method;
+use holodesign::reconstruct::{
+    self, Eye, ReconstructError, RgbImage, Setup, ToneMap, ViewStack, gray8, rgb_composite,
+};
+use holodesign::scene::channel_for;
+use serde_json::json;
+
+use super::Outcome;
+use super::design_args::DesignArgs;
+use super::files::write_atomic;
+use super::render::load_scene;
+
+/// Arguments of `reconstruct`.
+#[derive(Debug, Args)]
+pub struct ReconstructArgs {
+    #[command(flatten)]
+    design: DesignArgs,
+    /// Holograms to reconstruct: complex .npy files of the SLM's rows × columns (as
+    /// `holodesign hologram` writes them), one per design wavelength in the design's order,
+    /// comma-separated or repeated. Without it the holograms are computed from --scene.
+    #[arg(long, value_name = "FILE.npy", value_delimiter = ',', conflicts_with_all = ["scene", "fit"])]
+    hologram: Vec<PathBuf>,
+    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file, turned into
+    /// holograms as `holodesign hologram` does.
+    #[arg(long, value_name = "NAME|FILE")]
+    scene: Option<String>,
+    /// Scale and place the scene to fill the design's viewing volume.
+    #[arg(long)]
+    fit: bool,
+    /// Kernel: light-field, reference, center-camera or single-hogel (see `hologram`).
+    #[arg(
+        long,
+        default_value = "light-field",
+        value_name = "KERNEL",
+        conflicts_with = "hologram"
+    )]
+    kernel: String,
+    /// f64 (the slow exact kernel), f32 (the fast kernel) or f32-naive.
+    #[arg(
+        long,
+        default_value = "f64",
+        value_name = "PRECISION",
+        conflicts_with = "hologram"
+    )]
+    precision: String,
+    /// Initial phases: random (seeded by --seed), smooth or zero.
+    #[arg(
+        long,
+        default_value = "random",
+        value_name = "random|smooth|zero",
+        conflicts_with = "hologram"
+    )]
+    phases: String,
+    /// Seed of the initial phases.
+    #[arg(long, default_value_t = 1, conflicts_with = "hologram")]
+    seed: u64,
+    /// complex, phase-only, quantized:BITS (1 to 8) or double-phase.
+    #[arg(
+        long,
+        default_value = "complex",
+        value_name = "ENCODING",
+        conflicts_with = "hologram"
+    )]
+    encoding: String,
+    /// Focus depths, mm behind the (virtual) SLM, comma-separated; a negative depth focuses
+    /// in front of it (but behind the pupil).
+    #[arg(long, value_name = "D1,D2,...", value_delimiter = ',', required = true)]
+    focus_mm: Vec<f64>,
+    /// Pupil diameter, mm.
+    #[arg(long, default_value_t = 4.0, value_name = "MM")]
+    pupil_mm: f64,
+    /// Pupil centre in the pupil plane (the eye box), mm from the axis.
+    #[arg(long, value_name = "X,Y", value_delimiter = ',', default_value = "0,0")]
+    pupil_at_mm: Vec<f64>,
+    /// Image samples per pupil-limited half lobe (1: the Nyquist rate of the intensity).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    oversample: usize,
+    /// Output folder.
+    #[arg(short, long, default_value = "reconstruct", value_name = "DIR")]
+    output: PathBuf,
+}
+
+/// The command's own numbers, checked and in SI units.
+struct Numbers {
+    focus_depths_m: Vec<f64>,
+    pupil_diameter_m: f64,
+    pupil_centre_m: (f64, f64),
+    oversample: usize,
+}
+
+/// The one place the command's numbers are checked and converted.
+fn numbers(args: &ReconstructArgs) -> anyhow::Result<Numbers> {
+    if args.focus_mm.is_empty() {
+        bail!("focus_mm: give at least one focus depth, mm behind the SLM");
+    }
+    for (k, d) in args.focus_mm.iter().enumerate() {
+        if !d.is_finite() {
+            bail!("focus_mm: {d} is not a finite depth");
+        }
+        if args.focus_mm[..k].contains(d) {
+            bail!("focus_mm: {d} is given twice; its images would overwrite each other");
+        }
+    }
+    if !(args.pupil_mm.is_finite() && args.pupil_mm > 0.0) {
+        bail!(
+            "pupil_mm: {} is not a positive pupil diameter (an eye's is about 4 mm)",
+            args.pupil_mm
+        );
+    }
+    let &[x, y] = args.pupil_at_mm.as_slice() else {
+        bail!(
+            "pupil_at_mm: needs two values X,Y (mm from the axis), got {}",
+            args.pupil_at_mm.len()
+        );
+    };
+    if !(x.is_finite() && y.is_finite()) {
+        bail!("pupil_at_mm: ({x}, {y}) is not a finite position");
+    }
+    if args.oversample == 0 {
+        bail!("oversample: 0 is not a sampling factor; give 1 or more");
+    }
+    Ok(Numbers {
+        focus_depths_m: args.focus_mm.iter().map(|d| d * 1e-3).collect(),
+        pupil_diameter_m: args.pupil_mm * 1e-3,
+        pupil_centre_m: (x * 1e-3, y * 1e-3),
+        oversample: args.oversample,
+    })
+}
+
+/// The flags a library error is about, so the message names them too.
+fn flags_of(e: &ReconstructError) -> String {
+    fn flag(field: &str) -> &str {
+        match field {
+            "pupil_diameter_m" => "pupil_mm",
+            "pupil_centre_m" => "pupil_at_mm",
+            "focus_depth_m" => "focus_mm",
+            "eye_relief_m" => "eye_relief_mm",
+            other => other,
+        }
+    }
+    match e {
+        ReconstructError::TooLarge { field, .. } => {
+            field.split(", ").map(flag).collect::<Vec<_>>().join(", ")
+        }
+        ReconstructError::FocusDepth(_) | ReconstructError::FocusBeyondPupil { .. } => {
+            flag("focus_depth_m").into()
+        }
+        ReconstructError::PupilDiameter(_) => flag("pupil_diameter_m").into(),
+        ReconstructError::PupilCentre(..) | ReconstructError::PupilOutsideEyeBox { .. } => {
+            flag("pupil_centre_m").into()
+        }
+        ReconstructError::Oversample => "oversample".into(),
+        ReconstructError::EyeReliefMissing
+        | ReconstructError::EyeRelief(_)
+        | ReconstructError::EyeReliefWithSpherical(_) => flag("eye_relief_m").into(),
+        ReconstructError::Hologram(_) => "hologram".into(),
+        _ => "design".into(),
+    }
+}
+
+fn nm(wavelength_m: f64) -> u32 {
+    (wavelength_m * 1e9).round() as u32
+}
+
+/// The holograms of `--hologram`: one per wavelength, each the SLM's size.
+fn read_holograms(
+    paths: &[PathBuf],
+    design: &Design,
+    grid: &SlmGrid,
+) -> anyhow::Result<Vec<Hologram>> {
+    let wavelengths = &design.wavelengths_m;
+    if paths.len() != wavelengths.len() {
+        bail!(
+            "hologram: {} file(s) for {} wavelength(s) ({} nm); give one per wavelength, in the design's order",
+            paths.len(),
+            wavelengths.len(),
+            wavelengths
+                .iter()
+                .map(|&l| nm(l).to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        );
+    }
+    let (w, h) = (grid.pixels.x as usize, grid.pixels.y as usize);
+    paths
+        .iter()
+        .zip(wavelengths)
+        .map(|(path, &l)| {
+            let bytes = std::fs::read(path)
+                .with_context(|| format!("hologram: reading {}", path.display()))?;
+            let (field, rows, columns) =
+                npy::read(&bytes).with_context(|| format!("hologram: {}", path.display()))?;
+            if (rows, columns) != (h, w) {
+                bail!(
+                    "hologram: {} holds {rows} rows × {columns} columns but the design's SLM is {h} × {w}",
+                    path.display()
+                );
+            }
+            Ok(Hologram {
+                x0: 0,
+                y0: 0,
+                width: w as u32,
+                height: h as u32,
+                wavelength_m: l,
+                field,
+            })
+        })
+        .collect()
+}
+
+fn parse_encoding(text: &str) -> anyhow::Result<Encoding> {
+    Ok(match text {
+        "complex" => Encoding::Complex,
+        "phase-only" => Encoding::PhaseOnly,
+        "double-phase" => Encoding::DoublePhase,
+        t => match t.strip_prefix("quantized:").map(str::parse::<u8>) {
+            Some(Ok(bits)) if (1..=8).contains(&bits) => Encoding::Quantized { bits },
+            _ => bail!(
+                "encoding: '{t}' is not complex, phase-only, quantized:BITS (1 to 8) or double-phase"
+            ),
+        },
+    })
+}
+
+/// The holograms of `--scene`, computed as `holodesign hologram` computes them.
+fn compute_holograms(
+    args: &ReconstructArgs,
+    scene_name: &str,
+    design: &Design,
+    grid: &SlmGrid,
+) -> anyhow::Result<Vec<Hologram>> {
+    let layout = match args.kernel.as_str() {
+        "light-field" => CameraLayout::Offset,
+        "reference" => CameraLayout::PixelHogels,
+        "center-camera" => CameraLayout::CenterCamera,
+        "single-hogel" => CameraLayout::SingleHogel,
+        other => {
+            bail!("kernel: '{other}' is not light-field, reference, center-camera or single-hogel")
+        }
+    };
+    let precision = match args.precision.as_str() {
+        "f64" => Precision::F64,
+        "f32" => Precision::F32,
+        "f32-naive" => Precision::F32Naive,
+        other => bail!("precision: '{other}' is not f64, f32 or f32-naive"),
+    };
+    let phases = match args.phases.as_str() {
+        "random" => PhaseModel::Random { seed: args.seed },
+        "zero" => PhaseModel::Zero,
+        "smooth" => PhaseModel::Smooth { seed: args.seed },
+        other => bail!("phases: '{other}' is not random, smooth or zero"),
+    };
+    let encoding = parse_encoding(&args.encoding)?;
+    let options = KernelOptions {
+        window: matches!(layout, CameraLayout::Offset | CameraLayout::SingleHogel),
+        precision,
+        ..KernelOptions::default()
+    };
+    let scene = load_scene(scene_name, args.fit, design)?;
+    let lf = lightfield::render(&scene, lightfield::views(design, layout, None)?);
+    Ok(design
+        .wavelengths_m
+        .iter()
+        .map(|&l| {
+            let field = if precision == Precision::F32 && options.distance == Distance::Exact {
+                cgh::fast::light_field_fast(&lf, grid, l, phases, options, cgh::fast::simd())
+            } else {
+                cgh::light_field(&lf, grid, l, phases, options)
+            };
+            encode(&field, encoding)
+        })
+        .collect())
+}
+
+fn png_gray(width: usize, height: usize, bytes: Vec<u8>) -> anyhow::Result<Vec<u8>> {
+    let img = image::GrayImage::from_raw(width as u32, height as u32, bytes)
+        .context("a grey image of the right size")?;
+    let mut out = Vec::new();
+    img.write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
+        .context("encoding PNG")?;
+    Ok(out)
+}
+
+/// The display gamma of the PNGs: 8-bit = 255·(I/white)^(1/GAMMA).
+const GAMMA: f64 = 2.2;
+
+fn png_rgb(rgb: &RgbImage) -> anyhow::Result<Vec<u8>> {
+    let img = image::RgbImage::from_raw(rgb.width as u32, rgb.height as u32, rgb.rgb8(GAMMA))
+        .context("an RGB image of the right size")?;
+    let mut out = Vec::new();
+    img.write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
+        .context("encoding PNG")?;
+    Ok(out)
+}
+
+/// A method's name in `index.json`.
+fn method_key(m: Method) -> &'static str {
+    match m {
+        Method::AngularSpectrum => "angular-spectrum",
+        Method::Fresnel => "fresnel",
+    }
+}
+
+fn depth_name(depth_mm: f64) -> String {
+    format!("{depth_mm}")
+}
+
+pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
+    let n = numbers(&args)?;
+    let design = args.design.design()?;
+    let grid = SlmGrid::of(&design);
+    let holograms = match (&args.scene, args.hologram.is_empty()) {
+        (None, true) => bail!(
+            "hologram, scene: give the holograms (--hologram FILE.npy,...) or a scene to compute them from (--scene NAME)"
+        ),
+        (Some(_), false) => bail!("hologram, scene: give one of --hologram and --scene, not both"),
+        (None, false) => read_holograms(&args.hologram, &design, &grid)?,
+        (Some(scene), true) => compute_holograms(&args, scene, &design, &grid)?,
+    };
+    let eye_relief_m = match grid.focal_length_m {
+        None => Some(
+            design
+                .eye_relief_m
+                .unwrap_or_else(|| reconstruct::min_eye_relief_m(&grid, &design.wavelengths_m)),
+        ),
+        Some(_) => None,
+    };
+    let setup = Setup {
+        slm: grid,
+        eye_relief_m,
+        oversample: n.oversample,
+    };
+    let eye = Eye {
+        pupil_diameter_m: n.pupil_diameter_m,
+        pupil_centre_m: n.pupil_centre_m,
+        focus_depth_m: n.focus_depths_m[0],
+    };
+    let pupil_plane_m = match setup.illumination() {
+        Illumination::Plane => eye_relief_m.unwrap_or_default(),
+        Illumination::Spherical { focal_length_m } => focal_length_m,
+    };
+
+    // Everything is computed before anything is written, so bad input leaves no files.
+    let stacks: Vec<ViewStack> = holograms
+        .iter()
+        .map(|h| {
+            reconstruct::view_stack(h, &setup, &eye, &n.focus_depths_m).map_err(|e| {
+                let flags = flags_of(&e);
+                anyhow::Error::new(e).context(format!("{flags} (at {} nm)", nm(h.wavelength_m)))
+            })
+        })
+        .collect::<anyhow::Result<_>>()?;
+    let mut channels: [Option<&ViewStack>; 3] = [None; 3];
+    for s in &stacks {
+        let c = channel_for(s.wavelength_m);
+        match channels[c] {
+            None => channels[c] = Some(s),
+            Some(first) => println!(
+                "note: {} nm shares the composite's {} channel with {} nm; the composite shows {} nm",
+                nm(s.wavelength_m),
+                ["red", "green", "blue"][c],
+                nm(first.wavelength_m),
+                nm(first.wavelength_m)
+            ),
+        }
+    }
+    let composites = rgb_composite(channels)?;
+
+    let out = &args.output;
+    std::fs::create_dir_all(out).with_context(|| format!("creating {}", out.display()))?;
+    let illumination = match setup.illumination() {
+        Illumination::Plane => "plane",
+        Illumination::Spherical { .. } => "spherical",
+    };
+    println!(
+        "holodesign reconstruct: {} illumination, pupil {} mm at ({}, {}) mm in the plane {:.3} mm from the SLM",
+        illumination,
+        args.pupil_mm,
+        args.pupil_at_mm[0],
+        args.pupil_at_mm[1],
+        pupil_plane_m * 1e3
+    );
+    let mut images = Vec::new();
+    let mut wavelengths = Vec::new();
+    for s in &stacks {
+        let white = s.max();
+        let first = &s.views[0];
+        wavelengths.push(json!({
+            "wavelength_nm": nm(s.wavelength_m),
+            "to_pupil": method_key(first.to_pupil),
+            "pupil_clipped": first.pupil_clipped,
+            "white": white,
+        }));
+        if white == 0.0 {
+            println!(
+                "note: at {} nm the hologram is all zero (nothing in the scene reached the SLM); its images are black",
+                nm(s.wavelength_m)
+            );
+        }
+        if first.pupil_clipped {
+            println!(
+                "note: at {} nm the pupil reaches past the pupil-plane window (one diffraction order) and is clipped to it",
+                nm(s.wavelength_m)
+            );
+        }
+        for v in &s.views {
+            let depth_mm = v.focus_depth_m * 1e3;
+            let file = format!(
+                "focus_{}mm_{}nm.png",
+                depth_name(depth_mm),
+                nm(s.wavelength_m)
+            );
+            let (w, h) = (v.image.width(), v.image.height());
+            write_atomic(
+                &out.join(&file),
+                &png_gray(
+                    w,
+                    h,
+                    gray8(
+                        &v.image,
+                        ToneMap {
+                            white,
+                            gamma: GAMMA,
+                        },
+                    ),
+                )?,
+            )?;
+            println!(
+                "  {} nm focused at {depth_mm} mm: {} then {}, {w}x{h} px at {:.3} um -> {}",
+                nm(s.wavelength_m),
+                v.to_pupil,
+                v.to_focus,
+                v.geometry.pitch_m * 1e6,
+                out.join(&file).display()
+            );
+            images.push(json!({
+                "file": file,
+                "focus_mm": depth_mm,
+                "wavelength_nm": nm(s.wavelength_m),
+                "to_pupil": method_key(v.to_pupil),
+                "to_focus": method_key(v.to_focus),
+                "pitch_um": v.geometry.pitch_m * 1e6,
+                "width_px": w,
+                "height_px": h,
+                "x0_mm": v.geometry.x0_m * 1e3,
+                "y0_mm": v.geometry.y0_m * 1e3,
+                "peak": v.image.max(),
+            }));
+        }
+    }
+    let mut rgb = Vec::new();
+    for (c, d) in composites.iter().zip(&n.focus_depths_m) {
+        let depth_mm = d * 1e3;
+        let file = format!("focus_{}mm_rgb.png", depth_name(depth_mm));
+        write_atomic(&out.join(&file), &png_rgb(c)?)?;
+        rgb.push(json!({
+            "file": file,
+            "focus_mm": depth_mm,
+            "pitch_um": c.geometry.pitch_m * 1e6,
+            "width_px": c.width,
+            "height_px": c.height,
+            "x0_mm": c.geometry.x0_m * 1e3,
+            "y0_mm": c.geometry.y0_m * 1e3,
+        }));
+    }
+    let index = json!({
+        "design": design.name,
+        "illumination": illumination,
+        "pupil_plane_mm": pupil_plane_m * 1e3,
+        "pupil_mm": args.pupil_mm,
+        "pupil_at_mm": [args.pupil_at_mm[0], args.pupil_at_mm[1]],
+        "oversample": n.oversample,
+        "tone": format!("8-bit = 255·(I/white)^(1/{GAMMA}); white = the wavelength's maximum over all depths (composites: per channel)"),
+        "source": source(&args),
+        "wavelengths": wavelengths,
+        "images": images,
+        "composites": rgb,
+    });
+    let index_path = out.join("index.json");
+    write_atomic(
+        &index_path,
+        serde_json::to_string_pretty(&index)?.as_bytes(),
+    )?;
+    println!("  index -> {}", index_path.display());
+    Ok(Outcome::Success)
+}
+
+fn source(args: &ReconstructArgs) -> serde_json::Value {
+    match &args.scene {
+        Some(scene) => json!({
+            "scene": scene,
+            "kernel": args.kernel,
+            "precision": args.precision,
+            "phases": args.phases,
+            "seed": args.seed,
+            "encoding": args.encoding,
+        }),
+        None => json!({
+            "holograms": args
+                .hologram
+                .iter()
+                .map(|p: &PathBuf| p.display().to_string())
+                .collect::<Vec<_>>(),
+        }),
+    }
+}
