@@ -92,7 +92,10 @@ impl AngularSpectrum {
         let column_inverse = planner.plan_fft_inverse(my);
         let fft_scratch_len = [&row_forward, &row_inverse, &column_forward, &column_inverse]
             .iter()
-            .map(|p| p.get_inplace_scratch_len())
+            .map(|p| {
+                p.get_inplace_scratch_len()
+                    .max(p.get_outofplace_scratch_len())
+            })
             .max()
             .unwrap_or(0);
         let (hx, hy) = (mx / 2 + 1, my / 2 + 1);
@@ -230,8 +233,11 @@ impl AngularSpectrum {
                 // The field's own memory holds the tiles: each block reads only its rows.
                 fft2::for_each_block(field, mx, BLOCK, parts, |_, block, part| {
                     let buf = &mut part.rows[..block.len()];
-                    buf.copy_from_slice(block);
-                    self.row_forward.process_with_scratch(buf, &mut part.fft);
+                    // Out of place: the FFT reads the field's rows (and may clobber them).
+                    for (row, out) in block.chunks_exact_mut(mx).zip(buf.chunks_exact_mut(mx)) {
+                        self.row_forward
+                            .process_outofplace_with_scratch(row, out, &mut part.fft);
+                    }
                     fft2::rows_to_tiles(buf, block, mx);
                 });
                 field
