@@ -7,6 +7,7 @@
 pub mod catalogue;
 pub mod cgh;
 pub mod display;
+pub mod export;
 pub mod lightfield;
 pub mod metrics;
 pub mod optimize;
@@ -15,3 +16,4 @@ pub mod propagation;
 pub mod reconstruct;
 pub mod scene;
 pub mod sweep;
+pub mod validate;

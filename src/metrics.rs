@@ -674,7 +674,7 @@ pub fn compare_focal_stacks(
 
 /// Serde for dB figures that may be +∞: a number, or the string `"inf"` (JSON has no infinity;
 /// serde_json would write `null`). Reads numbers and `"inf"` / `"+inf"` / `"infinity"`.
-mod db_serde {
+pub mod db_serde {
     use serde::de::{self, Visitor};
     use serde::{Deserializer, Serializer};
 

@@ -3,6 +3,7 @@
 mod bench;
 mod bench_propagation;
 mod design_args;
+mod export;
 mod files;
 mod hologram;
 mod model;
@@ -11,6 +12,7 @@ mod propagate;
 mod reconstruct;
 mod render;
 mod sweep;
+mod validate;
 
 use clap::{Parser, Subcommand};
 
@@ -44,6 +46,13 @@ enum Command {
     /// wavelength, RGB composites, and an index of the files and methods.
     #[command(allow_negative_numbers = true)]
     Reconstruct(reconstruct::ReconstructArgs),
+    /// Validate a design: its methods against the reference kernel on tiles, reconstructed
+    /// through the eye (PSNR, SSIM, times); exit 1 when one misses the tolerance.
+    #[command(allow_negative_numbers = true)]
+    Validate(validate::ValidateArgs),
+    /// Validate a design's method and, when it passes, write the renderer configuration.
+    #[command(allow_negative_numbers = true)]
+    Export(export::ExportArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -69,6 +78,8 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Hologram(args) => hologram::run(args),
         Command::Propagate(args) => propagate::run(args),
         Command::Reconstruct(args) => reconstruct::run(args),
+        Command::Validate(args) => validate::run(args),
+        Command::Export(args) => export::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),

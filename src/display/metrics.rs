@@ -5,7 +5,7 @@
 //! they cross the edge as JSON. A metric that does not apply to the illumination is `None`
 //! (JSON `null`); no field is ever NaN or infinite.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::design::{Design, EffectiveSlm, FocalLengthSource, Grid};
 use super::layout::{HogelLayout, LayoutInputs};
@@ -185,7 +185,7 @@ pub struct SlmReport {
 }
 
 /// One hogel's camera, for renderers (`model --layout`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HogelReport {
     /// Column from −x, row from +y.
     pub index: [u32; 2],
@@ -200,7 +200,7 @@ pub struct HogelReport {
 }
 
 /// The hogel layout of the shared light field (`model --layout`).
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct LayoutReport {
     /// The wavelength it is laid out for (the widest cones).
     pub wavelength_nm: f64,

@@ -1,0 +1,301 @@
+//! `holodesign validate`: render, compute, reconstruct and measure a design's candidate methods
+//! against the reference kernel on tiles of the SLM; print the record (or JSON) and exit 1 when
+//! a method misses the tolerance.
+
+use std::io::IsTerminal;
+use std::path::PathBuf;
+
+use clap::Args;
+use holodesign::metrics::format_db;
+use holodesign::validate::{self, Method, Plan, Report};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+
+use super::Outcome;
+use super::design_args::DesignArgs;
+use super::files::write_atomic;
+use super::render::load_scene;
+
+/// Arguments of `validate`.
+#[derive(Debug, Args)]
+pub struct ValidateArgs {
+    /// Re-check an exported renderer configuration (`holodesign export`): its design, scene,
+    /// method, tiles, eye and tolerance, as recorded; fails when it no longer passes.
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["methods", "tolerance_db"])]
+    pub config: Option<PathBuf>,
+    #[command(flatten)]
+    pub design: DesignArgs,
+    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
+    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
+    pub scene: String,
+    /// Scale and place the scene to fill the design's viewing volume.
+    #[arg(long)]
+    pub fit: bool,
+    /// Methods to validate, comma-separated: a kernel (light-field, center-camera,
+    /// single-hogel, layer) with `/`-separated settings (f32, f64, fresnel, no-window,
+    /// no-angle-test, phase-only, quantized:BITS, double-phase, a number of layers).
+    #[arg(long, default_value = "light-field/f32", value_delimiter = ',')]
+    pub methods: Vec<String>,
+    /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
+    #[arg(long, default_value_t = 30.0, value_name = "DB")]
+    pub tolerance_db: f64,
+    /// Tiles of N×N hogels.
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub tile_hogels: u32,
+    /// Focus depths, mm behind the SLM (default: the nearest, middle and farthest depth of
+    /// the scene on each tile).
+    #[arg(long, value_name = "MM,...", value_delimiter = ',')]
+    pub focus_mm: Option<Vec<f64>>,
+    /// Pupil diameter, mm.
+    #[arg(long, default_value_t = 4.0, value_name = "MM")]
+    pub pupil_mm: f64,
+    /// Seed of the surface-anchored random initial phases.
+    #[arg(long, default_value_t = 1)]
+    pub seed: u64,
+    /// Validate only the central N×N pixels of each tile (the reference's one view per pixel
+    /// is the costly part); default: the whole tile.
+    #[arg(long, value_name = "N")]
+    pub reference_px: Option<u32>,
+    /// Initial phases: smooth (seeded, surface-anchored; the default) or zero.
+    #[arg(long, default_value = "smooth", value_name = "smooth|zero")]
+    pub phases: String,
+    /// Print the record as one JSON object.
+    #[arg(long)]
+    pub json: bool,
+    /// Also write the JSON record to this file.
+    #[arg(short, long, value_name = "FILE")]
+    pub output: Option<PathBuf>,
+    /// No progress bar.
+    #[arg(short, long)]
+    pub quiet: bool,
+}
+
+/// The plan the arguments describe.
+fn plan(args: &ValidateArgs) -> anyhow::Result<Plan> {
+    if !(args.tolerance_db.is_finite()) {
+        anyhow::bail!("tolerance_db: {} is not a number of dB", args.tolerance_db);
+    }
+    if !(args.pupil_mm.is_finite() && args.pupil_mm > 0.0) {
+        anyhow::bail!("pupil_mm: {} must be a positive diameter", args.pupil_mm);
+    }
+    if let Some(d) = &args.focus_mm
+        && let Some(bad) = d.iter().find(|z| !(z.is_finite() && **z > 0.0))
+    {
+        anyhow::bail!("focus_mm: {bad} must be a depth behind the SLM (> 0)");
+    }
+    Ok(Plan {
+        methods: args
+            .methods
+            .iter()
+            .map(|m| Method::parse(m))
+            .collect::<Result<_, _>>()?,
+        tolerance_psnr_db: args.tolerance_db,
+        tile_hogels: args.tile_hogels,
+        pupil_diameter_m: args.pupil_mm * 1e-3,
+        focus_depths_m: args
+            .focus_mm
+            .as_ref()
+            .map(|d| d.iter().map(|z| z * 1e-3).collect()),
+        seed: args.seed,
+        phases: Some(match args.phases.as_str() {
+            "smooth" => holodesign::cgh::PhaseModel::Smooth { seed: args.seed },
+            "zero" => holodesign::cgh::PhaseModel::Zero,
+            other => anyhow::bail!("phases: '{other}' is not smooth or zero"),
+        }),
+        reference_px: args.reference_px,
+        ..Plan::default()
+    })
+}
+
+/// A progress bar over `steps` steps, hidden when quiet or not on a terminal.
+pub fn bar(steps: u64, quiet: bool) -> ProgressBar {
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(steps)
+    };
+    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} ({elapsed})") {
+        bar.set_style(style);
+    }
+    bar
+}
+
+/// Print a validation record as a table.
+pub fn print_report(report: &Report) {
+    println!(
+        "holodesign validate: design '{}', scene '{}', tolerance {} dB",
+        report.design, report.scene, report.tolerance_psnr_db
+    );
+    println!("  tiles: {}", report.tiles);
+    println!("  compared: {}", report.comparison);
+    let (render, cgh, recon) = report.reference.iter().fold((0.0, 0.0, 0.0), |a, t| {
+        (
+            a.0 + t.times.render_s,
+            a.1 + t.times.cgh_s,
+            a.2 + t.times.reconstruct_s,
+        )
+    });
+    println!("  reference: render {render:.2} s, hologram {cgh:.2} s, reconstruction {recon:.2} s");
+    println!(
+        "  {:<34} {:>9} {:>7} {:>9} {:>9} {:>9} {:>10} {:>11}  result",
+        "method", "PSNR dB", "SSIM", "render s", "cgh s", "recon s", "pairs/s", "frame s"
+    );
+    for m in &report.methods {
+        let (render, cgh, recon) = m.tiles.iter().fold((0.0, 0.0, 0.0), |a, t| {
+            (
+                a.0 + t.times.render_s,
+                a.1 + t.times.cgh_s,
+                a.2 + t.times.reconstruct_s,
+            )
+        });
+        println!(
+            "  {:<34} {:>9} {:>7.4} {:>9.3} {:>9.3} {:>9.3} {:>10.3e} {:>11.2}  {}",
+            m.label,
+            format_db(m.worst_psnr_db),
+            m.worst_ssim,
+            render,
+            cgh,
+            recon,
+            m.pairs_per_s,
+            m.frame_s,
+            if m.passed { "pass" } else { "FAIL" }
+        );
+        for t in &m.tiles {
+            let per: Vec<String> = t
+                .depths
+                .iter()
+                .map(|w| {
+                    let d: Vec<String> = w
+                        .per_depth
+                        .iter()
+                        .map(|d| {
+                            format!("{:.0} mm {}", d.focus_depth_m * 1e3, format_db(d.psnr_db))
+                        })
+                        .collect();
+                    format!("{:.0} nm: {}", w.wavelength_nm, d.join(", "))
+                })
+                .collect();
+            println!(
+                "      {:<11} hogels {:?}: worst {} dB; {}",
+                format!("{:?}", t.site).to_lowercase(),
+                t.rect,
+                format_db(t.worst_psnr_db),
+                per.join("; ")
+            );
+        }
+    }
+    println!(
+        "  frame s: extrapolated to the whole SLM per RGB frame (render + hologram). {}",
+        if report.passed {
+            "All methods pass."
+        } else {
+            "A method misses the tolerance."
+        }
+    );
+}
+
+/// Everything a validation used and found.
+pub struct Validated {
+    /// The spec the design was made from.
+    pub spec: holodesign::display::DesignSpec,
+    /// The design.
+    pub design: holodesign::display::Design,
+    /// The plan.
+    pub plan: Plan,
+    /// The record.
+    pub report: Report,
+}
+
+/// Validate as the arguments say (a progress bar on stderr).
+pub fn validated(args: &ValidateArgs) -> anyhow::Result<Validated> {
+    let spec = args.design.spec()?;
+    let design = holodesign::display::Design::from_spec(&spec)?;
+    let plan = plan(args)?;
+    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let bar = bar(
+        (plan.sites.len() * (1 + plan.methods.len())) as u64,
+        args.quiet,
+    );
+    let report = validate::validate(&design, &scene, &plan, |step| {
+        bar.set_message(step.to_string());
+        bar.inc(1);
+    })?;
+    bar.finish_and_clear();
+    Ok(Validated {
+        spec,
+        design,
+        plan,
+        report,
+    })
+}
+
+/// The validation arguments an exported configuration records.
+fn from_config(path: &std::path::Path, quiet: bool) -> anyhow::Result<ValidateArgs> {
+    use anyhow::Context;
+    use holodesign::export::{RendererConfig, SCHEMA_VERSION};
+    let text = std::fs::read_to_string(path)
+        .with_context(|| format!("config: reading {}", path.display()))?;
+    let config: RendererConfig = serde_json::from_str(&text)
+        .with_context(|| format!("config: {} is not a renderer configuration", path.display()))?;
+    if config.schema_version != SCHEMA_VERSION {
+        anyhow::bail!(
+            "config: schema_version {} is not {SCHEMA_VERSION}, the version this tool reads",
+            config.schema_version
+        );
+    }
+    let dir = tempfile_dir_spec(&config.design)?;
+    let v = &config.validation;
+    Ok(ValidateArgs {
+        config: None,
+        design: DesignArgs {
+            design: Some(dir),
+            ..DesignArgs::default()
+        },
+        scene: v.scene.clone(),
+        fit: v.fit,
+        methods: vec![config.kernel.method.clone()],
+        tolerance_db: v.tolerance_psnr_db,
+        tile_hogels: v.tile_hogels,
+        focus_mm: (!v.focus_mm.is_empty()).then(|| v.focus_mm.clone()),
+        pupil_mm: v.pupil_mm,
+        seed: config.kernel.seed,
+        phases: config.kernel.phases.clone(),
+        reference_px: v.reference_px,
+        json: false,
+        output: None,
+        quiet,
+    })
+}
+
+/// The design spec written to a temporary TOML file, for `--design` to read.
+fn tempfile_dir_spec(spec: &holodesign::display::DesignSpec) -> anyhow::Result<String> {
+    let path = std::env::temp_dir().join(format!("holodesign-config-{}.toml", std::process::id()));
+    std::fs::write(&path, toml::to_string(spec)?)?;
+    Ok(path.to_string_lossy().into_owned())
+}
+
+/// Run `validate`.
+pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
+    let args = match &args.config {
+        Some(path) => ValidateArgs {
+            json: args.json,
+            output: args.output.clone(),
+            ..from_config(path, args.quiet)?
+        },
+        None => args,
+    };
+    let Validated { report, .. } = validated(&args)?;
+    let json = serde_json::to_string_pretty(&report)?;
+    if let Some(path) = &args.output {
+        write_atomic(path, json.as_bytes())?;
+    }
+    if args.json {
+        println!("{json}");
+    } else {
+        print_report(&report);
+    }
+    Ok(if report.passed {
+        Outcome::Success
+    } else {
+        Outcome::CheckFailed
+    })
+}

@@ -1,0 +1,237 @@
+//! The validated configuration a real-time renderer loads: the display (SLM, illumination,
+//! eyepiece, wavelengths), the hogel layout (each hogel's camera and eq. 14 projection, the
+//! elemental resolution and sliding window), the kernel settings and encoding, and the
+//! validation record that qualified them. `schema/renderer.schema.json` describes it; the
+//! `schema_version` changes when a field changes meaning or goes away.
+//!
+//! The design spec it was made from travels with it, so that `holodesign validate --config`
+//! rebuilds the same design and checks the record again.
+
+use serde::{Deserialize, Serialize};
+
+use crate::display::metrics::{LayoutReport, layout_report};
+use crate::display::{Design, DesignSpec, Illumination};
+use crate::validate::{Method, Report};
+
+/// The schema version this tool writes and reads.
+pub const SCHEMA_VERSION: u32 = 1;
+
+/// The renderer configuration.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct RendererConfig {
+    /// [`SCHEMA_VERSION`].
+    pub schema_version: u32,
+    /// The tool that wrote it.
+    pub tool: String,
+    /// The design spec, as `model --design` reads it.
+    pub design: DesignSpec,
+    /// The effective SLM the renderer drives (the virtual SLM behind an eyepiece).
+    pub slm: Slm,
+    /// Plane or converging illumination.
+    pub illumination: IlluminationConfig,
+    /// Wavelengths, nm.
+    pub wavelengths_nm: Vec<f64>,
+    /// The hogel layout: grid, cameras, projections, elemental images and windows.
+    pub layout: LayoutReport,
+    /// The kernel and its settings.
+    pub kernel: KernelConfig,
+    /// The validation that qualified this configuration.
+    pub validation: ValidationRecord,
+}
+
+/// The SLM as the kernel sees it.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct Slm {
+    /// Pixel pitch, um (of the virtual SLM behind an eyepiece).
+    pub pitch_um: f64,
+    /// Pixels.
+    pub resolution: [u32; 2],
+    /// The physical panel's pitch, um, and its eyepiece (focal length, distance), mm.
+    pub panel_pitch_um: f64,
+    /// Eyepiece (focal length, distance from the SLM), mm, if any.
+    pub eyepiece_mm: Option<[f64; 2]>,
+}
+
+/// The illumination.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct IlluminationConfig {
+    /// `plane` or `spherical`.
+    pub kind: String,
+    /// d_F of the converging wave, mm (spherical).
+    pub focal_length_mm: Option<f64>,
+}
+
+/// The kernel settings the validation used.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct KernelConfig {
+    /// The method's label (`light-field/f32` …), which `validate --methods` reads.
+    pub method: String,
+    /// `light-field`, `center-camera`, `single-hogel` or `layer`.
+    pub kernel: String,
+    /// `f32` or `f64`.
+    pub precision: String,
+    /// `exact` or `fresnel`.
+    pub distance: String,
+    /// The sliding window.
+    pub window: bool,
+    /// The diffraction-angle test.
+    pub angle_test: bool,
+    /// `complex`, `phase-only`, `quantized:BITS` or `double-phase`.
+    pub encoding: String,
+    /// Initial phases: `smooth` (seeded, surface-anchored) or `zero`.
+    pub phases: String,
+    /// Their seed.
+    pub seed: u64,
+}
+
+/// What the validation found for the exported method.
+#[derive(Debug, Clone, Serialize, Deserialize)]
+pub struct ValidationRecord {
+    /// The scene (a built-in name or an OBJ path) and whether it was fitted.
+    pub scene: String,
+    /// `--fit` was given.
+    pub fit: bool,
+    /// The tolerance, dB.
+    pub tolerance_psnr_db: f64,
+    /// The worst PSNR over tiles, wavelengths and depths, dB.
+    #[serde(with = "crate::metrics::db_serde")]
+    pub worst_psnr_db: f64,
+    /// The lowest SSIM.
+    pub worst_ssim: f64,
+    /// Focus depths used, mm (the first tile's).
+    pub focus_mm: Vec<f64>,
+    /// Tiles of this many hogels per side.
+    pub tile_hogels: u32,
+    /// Pupil diameter, mm.
+    pub pupil_mm: f64,
+    /// The central pixels validated per tile (`None`: the whole tile).
+    pub reference_px: Option<u32>,
+    /// Extrapolated seconds per RGB frame of the whole SLM.
+    pub frame_s: f64,
+    /// Hologram pairs per second measured.
+    pub pairs_per_s: f64,
+    /// The whole validation record, as `validate --json` prints it.
+    pub report: serde_json::Value,
+}
+
+/// Why a configuration cannot be written.
+#[derive(Debug, thiserror::Error)]
+pub enum ExportError {
+    /// The method did not pass.
+    #[error(
+        "design: '{method}' reached {worst_psnr_db:.2} dB against the {tolerance_db} dB tolerance; export refuses a design that did not pass validation"
+    )]
+    NotValidated {
+        /// The method.
+        method: String,
+        /// Its worst PSNR.
+        worst_psnr_db: f64,
+        /// The tolerance.
+        tolerance_db: f64,
+    },
+    /// The report does not hold the method.
+    #[error("method: the validation record has no '{0}'")]
+    Missing(String),
+}
+
+/// What the validation was asked to do, as the record keeps it.
+#[derive(Debug, Clone)]
+pub struct Provenance {
+    /// Scene name or path.
+    pub scene: String,
+    /// Fitted.
+    pub fit: bool,
+    /// Tile side, hogels.
+    pub tile_hogels: u32,
+    /// Pupil, mm.
+    pub pupil_mm: f64,
+    /// Phase seed.
+    pub seed: u64,
+    /// The phase model's name (`smooth`, `zero`).
+    pub phases: String,
+    /// Central pixels validated per tile.
+    pub reference_px: Option<u32>,
+}
+
+/// The configuration for `method` of a passed `report` on `design` (made from `spec`).
+pub fn config(
+    spec: &DesignSpec,
+    design: &Design,
+    report: &Report,
+    method: &Method,
+    provenance: &Provenance,
+) -> Result<RendererConfig, ExportError> {
+    let label = method.label();
+    let score = report
+        .methods
+        .iter()
+        .find(|m| m.label == label)
+        .ok_or_else(|| ExportError::Missing(label.clone()))?;
+    if !score.passed {
+        return Err(ExportError::NotValidated {
+            method: label,
+            worst_psnr_db: score.worst_psnr_db,
+            tolerance_db: report.tolerance_psnr_db,
+        });
+    }
+    let eff = design
+        .effective()
+        .expect("a validated design has an effective SLM");
+    let method_json = serde_json::to_value(method).unwrap_or_default();
+    let text = |k: &str| method_json[k].as_str().unwrap_or_default().to_string();
+    Ok(RendererConfig {
+        schema_version: SCHEMA_VERSION,
+        tool: format!("holodesign {}", env!("CARGO_PKG_VERSION")),
+        design: spec.clone(),
+        slm: Slm {
+            pitch_um: eff.pitch_m * 1e6,
+            resolution: [eff.pixels.x, eff.pixels.y],
+            panel_pitch_um: design.pitch_m * 1e6,
+            eyepiece_mm: design
+                .eyepiece
+                .map(|e| [e.focal_length_m * 1e3, e.distance_m * 1e3]),
+        },
+        illumination: match design.illumination {
+            Illumination::Plane => IlluminationConfig {
+                kind: "plane".into(),
+                focal_length_mm: None,
+            },
+            Illumination::Spherical { .. } => IlluminationConfig {
+                kind: "spherical".into(),
+                focal_length_mm: eff.focal_length_m.map(|f| f * 1e3),
+            },
+        },
+        wavelengths_nm: design.wavelengths_m.iter().map(|l| l * 1e9).collect(),
+        layout: layout_report(design),
+        kernel: KernelConfig {
+            method: label,
+            kernel: text("kernel"),
+            precision: text("precision"),
+            distance: text("distance"),
+            window: method.window,
+            angle_test: method.angle_test,
+            encoding: text("encoding"),
+            phases: provenance.phases.clone(),
+            seed: provenance.seed,
+        },
+        validation: ValidationRecord {
+            scene: provenance.scene.clone(),
+            fit: provenance.fit,
+            tolerance_psnr_db: report.tolerance_psnr_db,
+            worst_psnr_db: score.worst_psnr_db,
+            worst_ssim: score.worst_ssim,
+            focus_mm: score
+                .tiles
+                .first()
+                .and_then(|t| t.depths.first())
+                .map(|w| w.per_depth.iter().map(|d| d.focus_depth_m * 1e3).collect())
+                .unwrap_or_default(),
+            tile_hogels: provenance.tile_hogels,
+            pupil_mm: provenance.pupil_mm,
+            reference_px: provenance.reference_px,
+            frame_s: score.frame_s,
+            pairs_per_s: score.pairs_per_s,
+            report: serde_json::to_value(report).unwrap_or_default(),
+        },
+    })
+}

@@ -1,0 +1,224 @@
+//! `validate`, `export` and `validate --config` end to end, on a small plane-wave design
+//! (160×120 pixels of 8 um, 2×2 hogels, a coarse 10 px/deg elemental sampling) so that the
+//! reference kernel's one-view-per-pixel tiles render in seconds; the physics per pixel is
+//! the full design's.
+
+use assert_cmd::Command;
+use serde_json::Value;
+
+const DESIGN: [&str; 8] = [
+    "--pitch-um",
+    "8",
+    "--resolution",
+    "160x120",
+    "--hogels",
+    "2x2",
+    "--angular-sampling-ppd",
+    "10",
+];
+
+fn holodesign() -> Command {
+    Command::cargo_bin("holodesign").unwrap()
+}
+
+/// A tiny JSON Schema checker for the keywords `schema/renderer.schema.json` uses: type,
+/// required, properties, items, enum, minItems, maxItems, minimum, exclusiveMinimum, pattern
+/// (the one pattern there is an alternation of literals and `quantized:[1-8]`).
+fn check(schema: &Value, value: &Value, path: &str, errors: &mut Vec<String>) {
+    let type_ok = |t: &str| match t {
+        "object" => value.is_object(),
+        "array" => value.is_array(),
+        "string" => value.is_string(),
+        "number" => value.is_number(),
+        "integer" => value.is_u64() || value.is_i64(),
+        "boolean" => value.is_boolean(),
+        "null" => value.is_null(),
+        _ => false,
+    };
+    match &schema["type"] {
+        Value::String(t) if !type_ok(t) => errors.push(format!("{path}: not {t}")),
+        Value::Array(ts) if !ts.iter().any(|t| type_ok(t.as_str().unwrap())) => {
+            errors.push(format!("{path}: none of {ts:?}"))
+        }
+        _ => {}
+    }
+    if let Some(options) = schema["enum"].as_array()
+        && !options.contains(value)
+    {
+        errors.push(format!("{path}: {value} not in {options:?}"));
+    }
+    if let (Some(min), Some(x)) = (schema["minimum"].as_f64(), value.as_f64())
+        && x < min
+    {
+        errors.push(format!("{path}: {x} < {min}"));
+    }
+    if let (Some(min), Some(x)) = (schema["exclusiveMinimum"].as_f64(), value.as_f64())
+        && x <= min
+    {
+        errors.push(format!("{path}: {x} <= {min}"));
+    }
+    if let (Some(pattern), Some(s)) = (schema["pattern"].as_str(), value.as_str()) {
+        let ok = ["complex", "phase-only", "double-phase"].contains(&s)
+            || s.strip_prefix("quantized:")
+                .is_some_and(|b| b.len() == 1 && ('1'..='8').contains(&b.chars().next().unwrap()));
+        assert!(
+            pattern.contains("quantized"),
+            "the checker knows one pattern"
+        );
+        if !ok {
+            errors.push(format!("{path}: '{s}' does not match {pattern}"));
+        }
+    }
+    if let Some(object) = value.as_object() {
+        for key in schema["required"].as_array().into_iter().flatten() {
+            if !object.contains_key(key.as_str().unwrap()) {
+                errors.push(format!("{path}: missing {key}"));
+            }
+        }
+        if let Some(props) = schema["properties"].as_object() {
+            for (k, sub) in props {
+                if let Some(v) = object.get(k) {
+                    check(sub, v, &format!("{path}.{k}"), errors);
+                }
+            }
+        }
+    }
+    if let Some(items) = value.as_array() {
+        if let Some(n) = schema["minItems"].as_u64()
+            && (items.len() as u64) < n
+        {
+            errors.push(format!("{path}: fewer than {n} items"));
+        }
+        if let Some(n) = schema["maxItems"].as_u64()
+            && (items.len() as u64) > n
+        {
+            errors.push(format!("{path}: more than {n} items"));
+        }
+        if schema["items"].is_object() {
+            for (i, v) in items.iter().enumerate() {
+                check(&schema["items"], v, &format!("{path}[{i}]"), errors);
+            }
+        }
+    }
+}
+
+#[test]
+fn validate_passes_and_fails_with_the_tolerance() {
+    let out = holodesign()
+        .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert_eq!(
+        out.status.code(),
+        Some(0),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let method = &report["methods"][0];
+    assert_eq!(method["label"], "light-field/f32");
+    assert_eq!(method["passed"], true);
+    assert!(method["worst_psnr_db"].as_f64().unwrap() >= 30.0);
+    // Centre and right edge: the 2×2 grid puts the other sites on those tiles.
+    assert_eq!(report["reference"].as_array().unwrap().len(), 2);
+    assert!(report["tiles"].as_str().unwrap().contains("validated once"));
+    let depths = &method["tiles"][0]["depths"][0]["per_depth"];
+    assert_eq!(depths.as_array().unwrap().len(), 3, "near, middle, far");
+    // No kernel reaches 200 dB against the reference: exit 1, a check that failed.
+    holodesign()
+        .args(["validate", "--scene", "occluders", "--fit", "-q"])
+        .args(["--tolerance-db", "200"])
+        .args(DESIGN)
+        .assert()
+        .code(1);
+}
+
+#[test]
+fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("renderer.json");
+    holodesign()
+        .args(["export", "--scene", "occluders", "--fit", "-q", "-o"])
+        .arg(&path)
+        .args(DESIGN)
+        .assert()
+        .success();
+    let config: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    let schema: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/schema/renderer.schema.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let mut errors = Vec::new();
+    check(&schema, &config, "$", &mut errors);
+    assert!(errors.is_empty(), "{errors:#?}");
+    assert_eq!(config["layout"]["hogels"].as_array().unwrap().len(), 4);
+    assert_eq!(config["kernel"]["method"], "light-field/f32");
+    holodesign()
+        .args(["validate", "-q", "--config"])
+        .arg(&path)
+        .assert()
+        .success();
+    // A config from another schema version is refused, naming the field.
+    let mut other = config.clone();
+    other["schema_version"] = 2.into();
+    let bad = dir.path().join("other.json");
+    std::fs::write(&bad, other.to_string()).unwrap();
+    let out = holodesign()
+        .args(["validate", "-q", "--config"])
+        .arg(&bad)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("schema_version"));
+    // A tightened tolerance that the design no longer meets fails the re-check.
+    let mut strict = config;
+    strict["validation"]["tolerance_psnr_db"] = 200.0.into();
+    let strict_path = dir.path().join("strict.json");
+    std::fs::write(&strict_path, strict.to_string()).unwrap();
+    holodesign()
+        .args(["validate", "-q", "--config"])
+        .arg(&strict_path)
+        .assert()
+        .code(1);
+}
+
+#[test]
+fn export_refuses_a_design_that_did_not_pass() {
+    let dir = tempfile::tempdir().unwrap();
+    let path = dir.path().join("renderer.json");
+    let out = holodesign()
+        .args([
+            "export",
+            "--scene",
+            "occluders",
+            "--fit",
+            "-q",
+            "--tolerance-db",
+            "200",
+            "-o",
+        ])
+        .arg(&path)
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("refuses"));
+    assert!(!path.exists(), "nothing written");
+}
+
+#[test]
+fn bad_methods_are_refused_by_name() {
+    let out = holodesign()
+        .args(["validate", "--methods", "light-field/f16", "-q"])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert!(err.contains("methods") && err.contains("f16"), "{err}");
+}
