@@ -193,7 +193,8 @@ fn naive_asm(p: &Propagation, padding: Padding, u: &[Complex64]) -> Vec<Complex6
 }
 
 /// The fast angular spectrum against its naive twin on small grids whose sides are not
-/// multiples of the tile size (odd, prime, smaller than a tile), both paddings, both signs,
+/// multiples of the tile size (odd, prime, smaller than a tile, an odd number of tiles), both
+/// paddings, both signs,
 /// at distances where the band limit cuts and where it does not. Random fields, so every
 /// frequency is exercised. Tolerance 1e-10 relative rms: both are exact DFTs in f64; the
 /// naive sums lose ~1e-13.
@@ -205,6 +206,9 @@ fn angular_spectrum_matches_its_naive_twin_on_odd_grids() {
         (9, 17, Padding::None, 40.0 * MM),
         (5, 3, Padding::Double, -30.0 * MM),
         (24, 16, Padding::Double, 0.0),
+        // An odd number of strips of columns (40 columns), and a single strip.
+        (20, 6, Padding::Double, 5.0 * MM),
+        (8, 9, Padding::None, 1.0 * MM),
     ] {
         let grid = Grid {
             nx,
