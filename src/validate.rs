@@ -841,7 +841,17 @@ pub fn validate(
             let mut scores = Vec::new();
             let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
             for ((c, r), &l) in candidate.iter().zip(&ref_stacks).zip(&design.wavelengths_m) {
-                let cmp = metrics::compare_focal_stacks(c, r, CompareOptions::default())?;
+                // A candidate that shows nothing has no gain to fit: it is compared as it is
+                // (and fails unless the reference is dark too).
+                let options = CompareOptions {
+                    gain: if c.max() > 0.0 {
+                        metrics::Gain::LeastSquares
+                    } else {
+                        metrics::Gain::AsIs
+                    },
+                    ..CompareOptions::default()
+                };
+                let cmp = metrics::compare_focal_stacks(c, r, options)?;
                 for d in &cmp.per_depth {
                     worst_psnr = worst_psnr.min(d.psnr_db);
                     worst_ssim = worst_ssim.min(d.ssim);

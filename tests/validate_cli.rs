@@ -222,3 +222,35 @@ fn bad_methods_are_refused_by_name() {
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(err.contains("methods") && err.contains("f16"), "{err}");
 }
+
+#[test]
+fn hogel_predicts_measures_and_recommends_the_cheapest_that_passes() {
+    let dir = tempfile::tempdir().unwrap();
+    holodesign()
+        .args(["hogel", "--scene", "occluders", "-q", "-o"])
+        .arg(dir.path())
+        .args([
+            "--pitch-um",
+            "8",
+            "--resolution",
+            "160x120",
+            "--angular-sampling-ppd",
+            "10",
+        ])
+        .assert()
+        .success();
+    let csv = std::fs::read_to_string(dir.path().join("hogels.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    // 1.28, 0.64 and 0.32 mm hogels divide the 160 px width.
+    assert_eq!(rows.len(), 3, "{csv}");
+    assert!(dir.path().join("hogels.png").exists());
+    let summary = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
+    assert!(
+        summary.contains("the cheapest that meets 30 dB"),
+        "{summary}"
+    );
+    let config: Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join("renderer.json")).unwrap())
+            .unwrap();
+    assert_eq!(config["validation"]["tolerance_psnr_db"], 30.0);
+}

@@ -3,8 +3,10 @@
 mod bench;
 mod bench_propagation;
 mod design_args;
+mod explore;
 mod export;
 mod files;
+mod hogel;
 mod hologram;
 mod model;
 mod optimize;
@@ -27,6 +29,9 @@ pub struct Cli {
 #[derive(Debug, Subcommand)]
 #[allow(clippy::large_enum_variant)] // parsed once per run
 enum Command {
+    /// The whole path on the built-in default (the prototype and the bunny): model, optimize,
+    /// validate hogel sizes, recommend one, export results/explore/renderer.json.
+    Explore(explore::ExploreArgs),
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
     #[command(allow_negative_numbers = true)]
     Model(model::ModelArgs),
@@ -53,6 +58,10 @@ enum Command {
     /// Validate a design's method and, when it passes, write the renderer configuration.
     #[command(allow_negative_numbers = true)]
     Export(export::ExportArgs),
+    /// Pick a hogel size: predict (eq. 16, cost) and measure (validation) the sizes that divide
+    /// the SLM; recommend the cheapest that meets the tolerance.
+    #[command(allow_negative_numbers = true)]
+    Hogel(hogel::HogelArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -72,6 +81,7 @@ pub enum Outcome {
 /// Run the parsed command.
 pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
     match cli.command {
+        Command::Explore(args) => explore::run(args),
         Command::Model(args) => model::run(args),
         Command::Optimize(args) => optimize::run(args),
         Command::Render(args) => render::run(args),
@@ -80,6 +90,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Reconstruct(args) => reconstruct::run(args),
         Command::Validate(args) => validate::run(args),
         Command::Export(args) => export::run(args),
+        Command::Hogel(args) => hogel::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),
