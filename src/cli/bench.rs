@@ -20,7 +20,9 @@ use super::Outcome;
 pub struct BenchArgs {
     /// What to measure: `model` (designs and sweep rows per second), `render` (light-field
     /// pixels per second for the paper's case and for one-pixel hogels), `kernel` (hologram
-    /// point-pixel pairs per second, beside the NumPy peer), or `all` (model and render).
+    /// point-pixel pairs per second, beside the NumPy peer), `propagation` (one 2048×2048
+    /// band-limited angular spectrum propagation, beside the NumPy peer), or `all` (model and
+    /// render).
     #[arg(default_value = "all", value_name = "WHAT")]
     what: String,
     /// Repetitions per figure (the median is reported).
@@ -169,7 +171,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         "model" => (true, false),
         "render" => (false, true),
         "propagation" => return super::bench_propagation::run(args.repeats, args.json),
-        other => anyhow::bail!("bench: '{other}' is not one of model, render, kernel, all"),
+        other => {
+            anyhow::bail!("bench: '{other}' is not one of model, render, kernel, propagation, all")
+        }
     };
     let figures = if model {
         model_figures(args.repeats)?
