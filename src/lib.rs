@@ -15,5 +15,6 @@ pub mod plot;
 pub mod propagation;
 pub mod reconstruct;
 pub mod scene;
+pub mod studies;
 pub mod sweep;
 pub mod validate;

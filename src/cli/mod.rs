@@ -13,6 +13,7 @@ mod optimize;
 mod propagate;
 mod reconstruct;
 mod render;
+mod study;
 mod sweep;
 mod validate;
 
@@ -62,6 +63,9 @@ enum Command {
     /// the SLM; recommend the cheapest that meets the tolerance.
     #[command(allow_negative_numbers = true)]
     Hogel(hogel::HogelArgs),
+    /// Run one of the paper's reconstruction studies (fig14, fig18, fig10) into
+    /// results/<name>/: data.csv and chart.png.
+    Study(study::StudyArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
@@ -91,6 +95,7 @@ pub fn run(cli: Cli) -> anyhow::Result<Outcome> {
         Command::Validate(args) => validate::run(args),
         Command::Export(args) => export::run(args),
         Command::Hogel(args) => hogel::run(args),
+        Command::Study(args) => study::run(args),
         Command::Sweep(args) => sweep::run(args),
         Command::Merge(args) => sweep::merge(args),
         Command::Bench(args) => bench::run(args),
