@@ -479,6 +479,42 @@ fn hologram(
     })
 }
 
+/// Render `views` of `scene` and compute `method`'s encoded hologram at each of the design's
+/// wavelengths: the holograms, the times, and the pairs evaluated.
+fn computed(
+    design: &Design,
+    scene: &Scene,
+    views: lightfield::Views,
+    method: &Method,
+    grid: &SlmGrid,
+    phases: PhaseModel,
+) -> Result<(Vec<Hologram>, Times, u64), ValidateError> {
+    let start = Instant::now();
+    let lf = lightfield::render(scene, views);
+    let render_s = start.elapsed().as_secs_f64();
+    let start = Instant::now();
+    let holograms = design
+        .wavelengths_m
+        .iter()
+        .map(|&l| {
+            Ok(encode(
+                &hologram(method, &lf, grid, l, phases)?,
+                method.encoding,
+            ))
+        })
+        .collect::<Result<Vec<_>, ValidateError>>()?;
+    let times = Times {
+        render_s,
+        cgh_s: start.elapsed().as_secs_f64(),
+        reconstruct_s: 0.0,
+    };
+    Ok((
+        holograms,
+        times,
+        pairs(&lf, method) * design.wavelengths_m.len() as u64,
+    ))
+}
+
 /// The point-pixel pairs a light field's kernel evaluates.
 fn pairs(lf: &LightField, method: &Method) -> u64 {
     if method.kernel == Kernel::Layer {
@@ -750,36 +786,10 @@ pub fn validate(
         progress(&format!("reference, {site:?}"));
         for (m, method) in plan.methods.iter().enumerate() {
             let (holograms, mut times, pair_count) = if method.kernel.tiles() {
-                let start = Instant::now();
-                let lf = lightfield::render(
-                    scene,
-                    lightfield::views(design, method.kernel.layout(), Some(rect))?,
-                );
-                let render_s = start.elapsed().as_secs_f64();
-                let start = Instant::now();
-                let holograms = design
-                    .wavelengths_m
-                    .iter()
-                    .map(|&l| {
-                        Ok(encode(
-                            &hologram(method, &lf, &grid, l, phases)?,
-                            method.encoding,
-                        ))
-                    })
-                    .collect::<Result<Vec<_>, ValidateError>>()?;
-                let times = Times {
-                    render_s,
-                    cgh_s: start.elapsed().as_secs_f64(),
-                    reconstruct_s: 0.0,
-                };
-                (
-                    holograms,
-                    times,
-                    pairs(&lf, method) * design.wavelengths_m.len() as u64,
-                )
+                let views = lightfield::views(design, method.kernel.layout(), Some(rect))?;
+                computed(design, scene, views, method, &grid, phases)?
             } else {
                 if whole[m].is_none() {
-                    let start = Instant::now();
                     let mut views = lightfield::views(design, method.kernel.layout(), None)?;
                     if method.kernel == Kernel::Layer && views.elemental_px.x < grid.pixels.x {
                         // The layer planes are SLM-sized: render the view at least that fine.
@@ -788,26 +798,7 @@ pub fn validate(
                             1.05 * grid.pixels.x as f64 / views.elemental_px.x as f64;
                         views = lightfield::views(&fine, method.kernel.layout(), None)?;
                     }
-                    let lf = lightfield::render(scene, views);
-                    let render_s = start.elapsed().as_secs_f64();
-                    let start = Instant::now();
-                    let holograms = design
-                        .wavelengths_m
-                        .iter()
-                        .map(|&l| {
-                            Ok(encode(
-                                &hologram(method, &lf, &grid, l, phases)?,
-                                method.encoding,
-                            ))
-                        })
-                        .collect::<Result<Vec<_>, ValidateError>>()?;
-                    let times = Times {
-                        render_s,
-                        cgh_s: start.elapsed().as_secs_f64(),
-                        reconstruct_s: 0.0,
-                    };
-                    let count = pairs(&lf, method) * design.wavelengths_m.len() as u64;
-                    whole[m] = Some((holograms, times, count));
+                    whole[m] = Some(computed(design, scene, views, method, &grid, phases)?);
                 }
                 let (full, times, count) = whole[m].as_ref().expect("computed above");
                 // Per tile, its share of the whole computation.
