@@ -71,7 +71,28 @@ pub struct HologramArgs {
     output: PathBuf,
 }
 
-fn parse_encoding(text: &str) -> anyhow::Result<Encoding> {
+/// `--precision`.
+pub fn parse_precision(text: &str) -> anyhow::Result<Precision> {
+    Ok(match text {
+        "f64" => Precision::F64,
+        "f32" => Precision::F32,
+        "f32-naive" => Precision::F32Naive,
+        other => bail!("precision: '{other}' is not f64, f32 or f32-naive"),
+    })
+}
+
+/// `--phases` with `--seed`.
+pub fn parse_phases(text: &str, seed: u64) -> anyhow::Result<PhaseModel> {
+    Ok(match text {
+        "random" => PhaseModel::Random { seed },
+        "zero" => PhaseModel::Zero,
+        "smooth" => PhaseModel::Smooth { seed },
+        other => bail!("phases: '{other}' is not random, smooth or zero"),
+    })
+}
+
+/// `--encoding`.
+pub fn parse_encoding(text: &str) -> anyhow::Result<Encoding> {
     Ok(match text {
         "complex" => Encoding::Complex,
         "phase-only" => Encoding::PhaseOnly,
@@ -107,18 +128,8 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
             "tile: the layer kernel propagates whole planes, so it computes the whole SLM; drop --tile"
         );
     }
-    let precision = match args.precision.as_str() {
-        "f64" => Precision::F64,
-        "f32" => Precision::F32,
-        "f32-naive" => Precision::F32Naive,
-        other => bail!("precision: '{other}' is not f64, f32 or f32-naive"),
-    };
-    let phases = match args.phases.as_str() {
-        "random" => PhaseModel::Random { seed: args.seed },
-        "zero" => PhaseModel::Zero,
-        "smooth" => PhaseModel::Smooth { seed: args.seed },
-        other => bail!("phases: '{other}' is not random, smooth or zero"),
-    };
+    let precision = parse_precision(&args.precision)?;
+    let phases = parse_phases(&args.phases, args.seed)?;
     let encoding = parse_encoding(&args.encoding)?;
     let rect = parse_tile(args.tile.as_deref())?;
     // The reference kernel has one view per pixel: tiles are in pixels there.

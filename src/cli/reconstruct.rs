@@ -8,9 +8,9 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use holodesign::cgh::encode::{Encoding, encode};
+use holodesign::cgh::encode::encode;
 use holodesign::cgh::npy;
-use holodesign::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
+use holodesign::cgh::{self, Distance, Hologram, KernelOptions, Precision, SlmGrid};
 use holodesign::display::{Design, Illumination};
 use holodesign::lightfield::{self, CameraLayout};
 use holodesign::propagation::Method;
@@ -23,6 +23,7 @@ use serde_json::json;
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::files::write_atomic;
+use super::hologram::{parse_encoding, parse_phases, parse_precision};
 use super::render::load_scene;
 
 /// Arguments of `reconstruct`.
@@ -223,20 +224,6 @@ fn read_holograms(
         .collect()
 }
 
-fn parse_encoding(text: &str) -> anyhow::Result<Encoding> {
-    Ok(match text {
-        "complex" => Encoding::Complex,
-        "phase-only" => Encoding::PhaseOnly,
-        "double-phase" => Encoding::DoublePhase,
-        t => match t.strip_prefix("quantized:").map(str::parse::<u8>) {
-            Some(Ok(bits)) if (1..=8).contains(&bits) => Encoding::Quantized { bits },
-            _ => bail!(
-                "encoding: '{t}' is not complex, phase-only, quantized:BITS (1 to 8) or double-phase"
-            ),
-        },
-    })
-}
-
 /// The holograms of `--scene`, computed as `holodesign hologram` computes them.
 fn compute_holograms(
     args: &ReconstructArgs,
@@ -253,18 +240,8 @@ fn compute_holograms(
             bail!("kernel: '{other}' is not light-field, reference, center-camera or single-hogel")
         }
     };
-    let precision = match args.precision.as_str() {
-        "f64" => Precision::F64,
-        "f32" => Precision::F32,
-        "f32-naive" => Precision::F32Naive,
-        other => bail!("precision: '{other}' is not f64, f32 or f32-naive"),
-    };
-    let phases = match args.phases.as_str() {
-        "random" => PhaseModel::Random { seed: args.seed },
-        "zero" => PhaseModel::Zero,
-        "smooth" => PhaseModel::Smooth { seed: args.seed },
-        other => bail!("phases: '{other}' is not random, smooth or zero"),
-    };
+    let precision = parse_precision(&args.precision)?;
+    let phases = parse_phases(&args.phases, args.seed)?;
     let encoding = parse_encoding(&args.encoding)?;
     let options = KernelOptions {
         window: matches!(layout, CameraLayout::Offset | CameraLayout::SingleHogel),
