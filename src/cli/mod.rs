@@ -14,6 +14,12 @@ mod propagate;
 mod reconstruct;
 mod render;
 mod study;
+mod study_fig11;
+mod study_fig17;
+mod study_fresnel;
+mod study_precision;
+mod study_fig15;
+mod study_occlusion;
 mod sweep;
 mod validate;
 
@@ -63,7 +69,7 @@ enum Command {
     /// the SLM; recommend the cheapest that meets the tolerance.
     #[command(allow_negative_numbers = true)]
     Hogel(hogel::HogelArgs),
-    /// Run one of the paper's reconstruction studies (fig14, fig18, fig10) into
+    /// Run one of the paper's studies (fig14, fig18, fig10; failures: fig11, fig17, fresnel, precision, fig15, occlusion) into
     /// results/<name>/: data.csv and chart.png.
     Study(study::StudyArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.

@@ -1,5 +1,5 @@
 //! `holodesign study NAME`: run one of the paper's reconstruction studies (fig14, fig18,
-//! fig10) and write `<DIR>/<NAME>/data.csv` and `<DIR>/<NAME>/chart.png`.
+//! fig10) or one of the failure studies (fig11, fig17, fresnel, precision, fig15, occlusion) and write `<DIR>/<NAME>/data.csv` and `<DIR>/<NAME>/chart.png`.
 
 use std::path::{Path, PathBuf};
 
@@ -22,6 +22,18 @@ enum Name {
     Fig18,
     /// Fig. 10: complex, phase-only, and phase-only with a low-resolution amplitude.
     Fig10,
+    /// Fig. 11: the centre camera against the offset camera over object depth (0.5–3·d_min): clipping and aliasing below d_min.
+    Fig11,
+    /// Fig. 17: sampling outside the diffraction cone (no window, no angle test) against the sliding window: aliased copies.
+    Fig17,
+    /// The Fresnel approximation against the exact distance over off-axis angle: where its error crosses the tolerance.
+    Fresnel,
+    /// f32 against f64 over distance: the naive single-precision phase against the one computed from a small difference.
+    Precision,
+    /// Fig. 15: elemental-image resolution (6, 18, 30, 45 px/deg): the sampling grid the eye sees.
+    Fig15,
+    /// Hogel size against occlusion error on the occluders scene (eq. 16).
+    Occlusion,
 }
 
 impl Name {
@@ -30,6 +42,12 @@ impl Name {
             Name::Fig14 => "fig14",
             Name::Fig18 => "fig18",
             Name::Fig10 => "fig10",
+            Name::Fig11 => "fig11",
+            Name::Fig17 => "fig17",
+            Name::Fresnel => "fresnel",
+            Name::Precision => "precision",
+            Name::Fig15 => "fig15",
+            Name::Occlusion => "occlusion",
         }
     }
 }
@@ -65,6 +83,12 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
             write_csv(&out, &rows)?;
             fig10_chart(&rows)
         }
+        Name::Fig11 => super::study_fig11::run(&out)?,
+        Name::Fig17 => super::study_fig17::run(&out)?,
+        Name::Fresnel => super::study_fresnel::run(&out)?,
+        Name::Precision => super::study_precision::run(&out)?,
+        Name::Fig15 => super::study_fig15::run(&out)?,
+        Name::Occlusion => super::study_occlusion::run(&out)?,
     };
     write_atomic(&out.join("chart.png"), &render_png(&chart)?)?;
     println!(
@@ -75,7 +99,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
     Ok(Outcome::Success)
 }
 
-fn write_csv<T: Serialize>(out: &Path, rows: &[T]) -> anyhow::Result<()> {
+pub(super) fn write_csv<T: Serialize>(out: &Path, rows: &[T]) -> anyhow::Result<()> {
     let mut csv = csv::Writer::from_writer(Vec::new());
     for row in rows {
         csv.serialize(row)?;

@@ -8,6 +8,13 @@
 //! the same factor, which keeps z0/z_min (eq. 22), Δp and eq. 25's z0·λ/w_s unchanged. Depths
 //! in the rows are the paper's (uncropped) depths; the crop's are beside them.
 
+pub mod fig11;
+pub mod fig17;
+pub mod fresnel;
+pub mod precision;
+pub mod fig15;
+pub mod occlusion;
+
 use nalgebra::Point3;
 use num_complex::Complex64;
 use serde::Serialize;

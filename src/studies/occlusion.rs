@@ -1,0 +1,3 @@
+//! Hogel size against occlusion error on the occluders scene (eq. 16).
+//!
+//! Not built yet.
