@@ -11,13 +11,21 @@
 //! the largest offset along each axis and the diagonal, and by the SLM's mirror symmetry the
 //! other edges and corners repeat their geometry. The worst site bounds the error.
 //!
-//! **Reference.** The reference kernel (one view per pixel, every visible point in each
-//! pixel's cone, exact distance, f64) on the same tile, with the same initial phases and the
-//! same eye. The phases are the smooth surface-anchored ones ([`PhaseModel::Smooth`]): each
-//! kernel samples the surface at its own points, so independent random phases per point would
-//! give each its own speckle, and the comparison would measure speckle; a phase that varies
-//! over millimetres gives nearby samples nearly the same phase and a speckle-free image. Each tile is reconstructed as an SLM of its own size
-//! (the tile's aperture sets the reconstruction's resolution, the same for both).
+//! **Reference.** The reference kernel ([`cgh::reference`]) on the same tile, with the same
+//! initial phases and the same eye: every pixel its own view, every surface point that view
+//! sees inside the pixel's cone, exact distance, f64. The points are the method's own surface
+//! samples, each summed at every pixel that sees it, plus the surface only the pixel sees
+//! (taken from its own view): a point-sampled surface leaves an interference pattern of its
+//! samples in the eye's image, so two kernels that put their samples elsewhere differ by a
+//! speckle-like pattern of 15–25 dB whatever either gets right (measured on the bunny through
+//! prototype tiles), and a reference of its own samples would measure that pattern instead of
+//! the method. What the reference changes is what the hogel methods approximate: visibility
+//! per pixel (occlusion, eqs. 11, 15, 16), the surface the hogel camera misses (the centre
+//! camera's clipping, eq. 10), the cone and the distance. Methods that sample alike (the same
+//! camera layout) share one reference. What the sampling density itself costs (Fig. 15) is
+//! a study of its own (`holodesign study fig15`). The phases are the smooth surface-anchored
+//! ones ([`PhaseModel::Smooth`]) unless given. Each tile is reconstructed as an SLM of its own
+//! size (the tile's aperture sets the reconstruction's resolution, the same for both).
 //!
 //! **Extrapolation.** The time per RGB frame of the whole SLM: the hologram time per pixel
 //! measured on the tiles times the SLM's pixels, summed over its wavelengths, plus the render
@@ -319,8 +327,9 @@ pub struct Plan {
     pub seed: u64,
     /// The initial phases: [`PhaseModel::Smooth`] with `seed` unless given.
     pub phases: Option<PhaseModel>,
-    /// Validate only the central `n`×`n` pixels of each tile (the reference kernel's views
-    /// are the costly part); `None`: the whole tile.
+    /// Validate only `n`×`n` pixels of each tile, at its corner farthest from the SLM's
+    /// centre (a hogel corner: where the hogel approximation errs most; the reference
+    /// kernel's views are the costly part); `None`: the whole tile.
     pub reference_px: Option<u32>,
 }
 
@@ -479,26 +488,30 @@ fn hologram(
     })
 }
 
-/// Render `views` of `scene` and compute `method`'s encoded hologram at each of the design's
-/// wavelengths: the holograms, the times, and the pairs evaluated.
+/// Render `views` of `scene`: the light field and the render time.
+fn rendered(scene: &Scene, views: lightfield::Views) -> (LightField, f64) {
+    let start = Instant::now();
+    let lf = lightfield::render(scene, views);
+    (lf, start.elapsed().as_secs_f64())
+}
+
+/// `method`'s encoded hologram of `lf` at each of the design's wavelengths: the holograms,
+/// the times (render time `render_s` as given), and the pairs evaluated.
 fn computed(
     design: &Design,
-    scene: &Scene,
-    views: lightfield::Views,
+    lf: &LightField,
+    render_s: f64,
     method: &Method,
     grid: &SlmGrid,
     phases: PhaseModel,
 ) -> Result<(Vec<Hologram>, Times, u64), ValidateError> {
-    let start = Instant::now();
-    let lf = lightfield::render(scene, views);
-    let render_s = start.elapsed().as_secs_f64();
     let start = Instant::now();
     let holograms = design
         .wavelengths_m
         .iter()
         .map(|&l| {
             Ok(encode(
-                &hologram(method, &lf, grid, l, phases)?,
+                &hologram(method, lf, grid, l, phases)?,
                 method.encoding,
             ))
         })
@@ -511,7 +524,7 @@ fn computed(
     Ok((
         holograms,
         times,
-        pairs(&lf, method) * design.wavelengths_m.len() as u64,
+        pairs(lf, method) * design.wavelengths_m.len() as u64,
     ))
 }
 
@@ -665,8 +678,28 @@ pub fn validate(
     let slm_px = grid.pixels.x as f64 * grid.pixels.y as f64;
     let mut reference = Vec::new();
     let mut per_method: Vec<Vec<TileScore>> = vec![Vec::new(); plan.methods.len()];
-    // Whole-SLM methods are computed once and cropped per tile.
-    let mut whole: Vec<Option<(Vec<Hologram>, Times, u64)>> = vec![None; plan.methods.len()];
+    // Methods that sample the surface alike share a reference: the first such method's index.
+    let sampling = |m: &Method| {
+        (
+            m.kernel.layout(),
+            m.kernel.tiles(),
+            m.kernel == Kernel::Layer,
+        )
+    };
+    let key: Vec<usize> = plan
+        .methods
+        .iter()
+        .map(|m| {
+            plan.methods
+                .iter()
+                .position(|o| sampling(o) == sampling(m))
+                .expect("the method itself")
+        })
+        .collect();
+    // Whole-SLM methods are rendered and computed once, and cropped per tile.
+    let mut whole: Vec<Option<(LightField, f64)>> = (0..plan.methods.len()).map(|_| None).collect();
+    let mut whole_holograms: Vec<Option<(Vec<Hologram>, Times, u64)>> =
+        vec![None; plan.methods.len()];
     let mut seen = Vec::new();
     for &site in &plan.sites {
         let rect = site.rect(hogel_grid, plan.tile_hogels);
@@ -683,23 +716,48 @@ pub fn validate(
         };
         let px = match plan.reference_px {
             Some(n) if n < whole_tile.width || n < whole_tile.height => {
+                // The tile's corner farthest from the SLM's centre: a hogel's corner, where
+                // its pixels' views differ most from its camera's, at the largest cone tilt.
                 let (w, h) = (n.min(whole_tile.width), n.min(whole_tile.height));
+                let right = 2 * whole_tile.x0 + whole_tile.width >= grid.pixels.x;
+                let top = 2 * whole_tile.y0 + whole_tile.height <= grid.pixels.y;
                 HogelRect {
-                    x0: whole_tile.x0 + (whole_tile.width - w) / 2,
-                    y0: whole_tile.y0 + (whole_tile.height - h) / 2,
+                    x0: whole_tile.x0 + if right { whole_tile.width - w } else { 0 },
+                    y0: whole_tile.y0 + if top { 0 } else { whole_tile.height - h },
                     width: w,
                     height: h,
                 }
             }
             _ => whole_tile,
         };
-        // The reference: one view per pixel of the tile, rendered and summed a band of rows
-        // at a time (a tile's views all at once would not fit in memory).
-        let exact = Method {
-            precision: Precision::F64,
-            window: false,
-            ..Method::paper()
+        // Each method's surface samples on this tile (its light field).
+        let mut tile_lf: Vec<Option<(LightField, f64)>> =
+            (0..plan.methods.len()).map(|_| None).collect();
+        for (m, method) in plan.methods.iter().enumerate() {
+            if method.kernel.tiles() {
+                let views = lightfield::views(design, method.kernel.layout(), Some(rect))?;
+                tile_lf[m] = Some(rendered(scene, views));
+            } else if whole[m].is_none() {
+                let mut views = lightfield::views(design, method.kernel.layout(), None)?;
+                if method.kernel == Kernel::Layer && views.elemental_px.x < grid.pixels.x {
+                    // The layer planes are SLM-sized: render the view at least that fine.
+                    let mut fine = design.clone();
+                    fine.angular_sampling_per_rad *=
+                        1.05 * grid.pixels.x as f64 / views.elemental_px.x as f64;
+                    views = lightfield::views(&fine, method.kernel.layout(), None)?;
+                }
+                whole[m] = Some(rendered(scene, views));
+            }
+        }
+        let samples_of = |m: usize| -> &LightField {
+            match (&tile_lf[m], &whole[m]) {
+                (Some((lf, _)), _) | (None, Some((lf, _))) => lf,
+                (None, None) => unreachable!("rendered above"),
+            }
         };
+        // The references: every pixel of the tile's own view (rendered a band of rows at a
+        // time: a tile's views all at once would not fit in memory), deciding which of each
+        // sampling's points it sees (`cgh::reference`).
         let per_view = {
             let v = lightfield::views(
                 design,
@@ -713,15 +771,15 @@ pub fn validate(
             (v.elemental_px.x * v.elemental_px.y) as usize
         };
         let band = (REFERENCE_BAND_PX / (per_view * px.width as usize)).max(1) as u32;
+        let keys: Vec<usize> = (0..plan.methods.len()).filter(|&m| key[m] == m).collect();
         let mut ref_fields: Vec<Vec<Vec<num_complex::Complex64>>> =
-            vec![Vec::new(); design.wavelengths_m.len()];
+            vec![vec![Vec::new(); design.wavelengths_m.len()]; plan.methods.len()];
         let (mut render_s, mut cgh_s, mut ref_pairs) = (0.0, 0.0, 0u64);
         let mut depth_range = (f64::MAX, f64::MIN);
         let mut y = px.y0;
         while y < px.y0 + px.height {
             let rows = band.min(px.y0 + px.height - y);
-            let start = Instant::now();
-            let lf = lightfield::render(
+            let (lf, band_s) = rendered(
                 scene,
                 lightfield::views(
                     design,
@@ -733,16 +791,26 @@ pub fn validate(
                     }),
                 )?,
             );
-            render_s += start.elapsed().as_secs_f64();
+            render_s += band_s;
             if let Some(d) = depth_span(&lf) {
                 depth_range = (depth_range.0.min(d[0]), depth_range.1.max(d[d.len() - 1]));
             }
             let start = Instant::now();
-            for (f, &l) in ref_fields.iter_mut().zip(&design.wavelengths_m) {
-                f.push(cgh::light_field(&lf, &grid, l, phases, exact.options()).field);
+            for &k in &keys {
+                let (fields, pairs) = cgh::reference::reference(
+                    samples_of(k),
+                    &lf,
+                    &grid,
+                    &design.wavelengths_m,
+                    phases,
+                )
+                .expect("the tile's pixels lie in the method's hogels");
+                for (acc, f) in ref_fields[k].iter_mut().zip(fields) {
+                    acc.extend(f);
+                }
+                ref_pairs += pairs;
             }
             cgh_s += start.elapsed().as_secs_f64();
-            ref_pairs += pairs(&lf, &exact);
             y += rows;
         }
         let depths = match &plan.focus_depths_m {
@@ -755,20 +823,24 @@ pub fn validate(
                 depth_range.1,
             ],
         };
-        let ref_holograms: Vec<Hologram> = ref_fields
-            .into_iter()
-            .zip(&design.wavelengths_m)
-            .map(|(bands, &l)| Hologram::over(px, l, bands.concat()))
-            .collect();
         let start = Instant::now();
-        let ref_stacks = stacks(
-            &ref_holograms,
-            &grid,
-            eye_relief_m,
-            plan.pupil_diameter_m,
-            &depths,
-            design.angular_sampling_per_rad,
-        )?;
+        let mut ref_stacks: Vec<Option<Vec<metrics::FocalStack>>> =
+            (0..plan.methods.len()).map(|_| None).collect();
+        for &k in &keys {
+            let holograms: Vec<Hologram> = std::mem::take(&mut ref_fields[k])
+                .into_iter()
+                .zip(&design.wavelengths_m)
+                .map(|(field, &l)| Hologram::over(px, l, field))
+                .collect();
+            ref_stacks[k] = Some(stacks(
+                &holograms,
+                &grid,
+                eye_relief_m,
+                plan.pupil_diameter_m,
+                &depths,
+                design.angular_sampling_per_rad,
+            )?);
+        }
         let reconstruct_s = start.elapsed().as_secs_f64();
         reference.push(TileScore {
             site,
@@ -785,22 +857,15 @@ pub fn validate(
         });
         progress(&format!("reference, {site:?}"));
         for (m, method) in plan.methods.iter().enumerate() {
-            let (holograms, mut times, pair_count) = if method.kernel.tiles() {
-                let views = lightfield::views(design, method.kernel.layout(), Some(rect))?;
-                computed(design, scene, views, method, &grid, phases)?
+            let (holograms, mut times, pair_count) = if let Some((lf, render_s)) = &tile_lf[m] {
+                computed(design, lf, *render_s, method, &grid, phases)?
             } else {
-                if whole[m].is_none() {
-                    let mut views = lightfield::views(design, method.kernel.layout(), None)?;
-                    if method.kernel == Kernel::Layer && views.elemental_px.x < grid.pixels.x {
-                        // The layer planes are SLM-sized: render the view at least that fine.
-                        let mut fine = design.clone();
-                        fine.angular_sampling_per_rad *=
-                            1.05 * grid.pixels.x as f64 / views.elemental_px.x as f64;
-                        views = lightfield::views(&fine, method.kernel.layout(), None)?;
-                    }
-                    whole[m] = Some(computed(design, scene, views, method, &grid, phases)?);
+                if whole_holograms[m].is_none() {
+                    let (lf, render_s) = whole[m].as_ref().expect("rendered above");
+                    whole_holograms[m] =
+                        Some(computed(design, lf, *render_s, method, &grid, phases)?);
                 }
-                let (full, times, count) = whole[m].as_ref().expect("computed above");
+                let (full, times, count) = whole_holograms[m].as_ref().expect("computed above");
                 // Per tile, its share of the whole computation.
                 let share = px.width as f64 * px.height as f64 / slm_px;
                 (
@@ -831,7 +896,8 @@ pub fn validate(
             times.reconstruct_s = start.elapsed().as_secs_f64();
             let mut scores = Vec::new();
             let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
-            for ((c, r), &l) in candidate.iter().zip(&ref_stacks).zip(&design.wavelengths_m) {
+            let ref_stack = ref_stacks[key[m]].as_ref().expect("computed above");
+            for ((c, r), &l) in candidate.iter().zip(ref_stack).zip(&design.wavelengths_m) {
                 // A candidate that shows nothing has no gain to fit: it is compared as it is
                 // (and fails unless the reference is dark too).
                 let options = CompareOptions {
@@ -924,9 +990,10 @@ pub fn validate(
         tolerance_psnr_db: plan.tolerance_psnr_db,
         comparison: format!(
             "focal stacks through a {:.1} mm pupil at the eye box centre, against the reference \
-             kernel (one view per pixel, exact distance, f64) with the same smooth \
-             surface-anchored initial phases (seed {}), so that no kernel's speckle enters the \
-             figure; one least-squares gain per stack",
+             kernel on each method's own surface samples (every pixel summing the samples its \
+             own view sees in its cone, plus the surface only it sees; exact distance, f64), \
+             with the same smooth surface-anchored initial phases (seed {}); one least-squares \
+             gain per stack",
             plan.pupil_diameter_m * 1e3,
             plan.seed
         ),

@@ -17,6 +17,7 @@ pub mod encode;
 pub mod fast;
 pub mod layer;
 pub mod npy;
+pub mod reference;
 mod simd;
 pub mod workload;
 

@@ -32,7 +32,7 @@ pub struct ExploreArgs {
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
     #[arg(long, default_value_t = 30.0, value_name = "DB")]
     tolerance_db: f64,
-    /// The central N×N pixels of each tile validated (the reference kernel's cost).
+    /// The N×N pixels of each tile validated, at its corner farthest from the SLM centre (the reference kernel's cost).
     #[arg(long, default_value_t = 48, value_name = "N")]
     reference_px: u32,
     /// No progress bars.
@@ -267,7 +267,7 @@ pub fn hogel_study(
     writeln!(summary, "## 3. Hogel sizes, predicted and measured\n")?;
     writeln!(
         summary,
-        "Validated with light-field/f32 on the {} scene: {} tiles (centre and corner), the central {}x{} pixels of each against the reference kernel, every wavelength of the design, tolerance {} dB. Chart: hogels.png; data: hogels.csv.\n",
+        "Validated with light-field/f32 on the {} scene: {} tiles (centre and corner), the {}x{} pixels at the corner of each farthest from the SLM centre (a hogel corner, where the hogel approximation errs most) against the reference kernel on the same surface samples, every wavelength of the design, tolerance {} dB. Chart: hogels.png; data: hogels.csv.\n",
         scene.name,
         plan.sites.len(),
         study.reference_px,

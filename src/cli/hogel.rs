@@ -26,7 +26,7 @@ pub struct HogelArgs {
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
     #[arg(long, default_value_t = 30.0, value_name = "DB")]
     tolerance_db: f64,
-    /// The central N×N pixels of each tile validated (the reference kernel's cost).
+    /// The N×N pixels of each tile validated, at its corner farthest from the SLM centre (the reference kernel's cost).
     #[arg(long, default_value_t = 48, value_name = "N")]
     reference_px: u32,
     /// Output folder.

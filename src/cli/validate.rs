@@ -51,8 +51,9 @@ pub struct ValidateArgs {
     /// Seed of the surface-anchored random initial phases.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Validate only the central N×N pixels of each tile (the reference's one view per pixel
-    /// is the costly part); default: the whole tile.
+    /// Validate only N×N pixels of each tile, at its corner farthest from the SLM centre (a
+    /// hogel corner, where the hogel approximation errs most; the reference's one view per
+    /// pixel is the costly part); default: the whole tile.
     #[arg(long, value_name = "N")]
     pub reference_px: Option<u32>,
     /// Initial phases: smooth (seeded, surface-anchored; the default) or zero.
