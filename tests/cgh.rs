@@ -421,12 +421,16 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
             meshes: Vec::new(),
             points,
         };
-        let lf = lightfield::render(
-            &scene,
-            lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
-        );
-        let phases = PhaseModel::Random { seed };
-        for (window, angle_test) in [(false, false), (true, false), (true, true)] {
+        // The centre camera without the window sums whole elemental images through the cone
+        // test: the exact (not the series) form, at the hogel-centre pixel too.
+        for (layout, window, angle_test) in [
+            (CameraLayout::Offset, false, false),
+            (CameraLayout::Offset, true, false),
+            (CameraLayout::Offset, true, true),
+            (CameraLayout::CenterCamera, false, true),
+        ] {
+            let lf = lightfield::render(&scene, lightfield::views(&d, layout, None).unwrap());
+            let phases = PhaseModel::Random { seed };
             let options = KernelOptions {
                 window,
                 angle_test,
@@ -445,10 +449,12 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
                 let over: Vec<f64> = differences
                     .iter()
                     .copied()
-                    .filter(|&e| e > 2e-5 * peak)
+                    // NaN counts as over.
+                    .filter(|&e| !(e <= 2e-5 * peak))
                     .collect();
-                let what =
-                    format!("seed {seed}, {simd:?}, window {window}, angle test {angle_test}");
+                let what = format!(
+                    "seed {seed}, {layout:?}, {simd:?}, window {window}, angle test {angle_test}"
+                );
                 assert!(
                     over.is_empty(),
                     "{what}: {} pixels over, worst {:e} of the peak",

@@ -245,10 +245,7 @@ fn hogel_predicts_measures_and_recommends_the_cheapest_that_passes() {
     assert_eq!(rows.len(), 3, "{csv}");
     assert!(dir.path().join("hogels.png").exists());
     let summary = std::fs::read_to_string(dir.path().join("summary.md")).unwrap();
-    assert!(
-        summary.contains("the cheapest that meets 30 dB"),
-        "{summary}"
-    );
+    assert!(summary.contains("that meets 30 dB"), "{summary}");
     let config: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("renderer.json")).unwrap())
             .unwrap();

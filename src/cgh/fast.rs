@@ -151,8 +151,14 @@ fn hogel_points(
 ) -> HogelPoints {
     let per = lf.view_px();
     let channel = channel_for(wavelength_m);
+    // Lanes past the last point stay at Δz = 1 m and zero amplitude: finite in every path
+    // (at Δz = 0 the exact form's ρ²/(r + Δz) is 0/0 for the pixel at the hogel centre).
+    let mut data = vec![0.0f32; (per / BLOCK + 2) * BLOCK * FIELDS];
+    for block in data.chunks_exact_mut(BLOCK * FIELDS) {
+        block[DZ * BLOCK..(DZ + 1) * BLOCK].fill(1.0);
+    }
     let mut h = HogelPoints {
-        data: vec![0.0f32; (per / BLOCK + 2) * BLOCK * FIELDS],
+        data,
         exact: Vec::with_capacity(per),
         rows: Vec::with_capacity(lf.views.elemental_px.y as usize),
         series: EXACT,

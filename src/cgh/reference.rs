@@ -54,15 +54,15 @@ fn project(view: &View, q: &Point3<f64>) -> Option<(u32, u32)> {
     Some((i, j))
 }
 
-/// Whether view `n` of `lf` sees `q` (see the module's notes).
-fn visible(lf: &LightField, n: usize, q: &Point3<f64>) -> bool {
+/// The nearest and farthest surface (distance from the camera) among the 3×3 pixels of view
+/// `n` of `lf` around `q`'s projection, an empty pixel counting as infinitely far; `None`
+/// outside the view's frustum.
+fn surfaces_around(lf: &LightField, n: usize, q: &Point3<f64>) -> Option<(f64, f64)> {
     let view = &lf.views.views[n];
-    let Some((i, j)) = project(view, q) else {
-        return false;
-    };
+    let (i, j) = project(view, q)?;
     let per = lf.view_px();
     let (w, h) = (view.width as i64, view.height as i64);
-    let mut farthest = 0.0f64;
+    let (mut nearest, mut farthest) = (f64::INFINITY, 0.0f64);
     for dj in -1..=1 {
         for di in -1..=1 {
             let (x, y) = (i as i64 + di, j as i64 + dj);
@@ -70,13 +70,38 @@ fn visible(lf: &LightField, n: usize, q: &Point3<f64>) -> bool {
                 continue;
             }
             let s = n * per + (y * w + x) as usize;
-            if !lf.depth[s].is_finite() {
-                return true;
-            }
-            farthest = farthest.max((lf.position[s] - view.camera).norm());
+            let d = if lf.depth[s].is_finite() {
+                (lf.position[s] - view.camera).norm()
+            } else {
+                f64::INFINITY
+            };
+            nearest = nearest.min(d);
+            farthest = farthest.max(d);
         }
     }
-    (q - view.camera).norm() <= farthest * (1.0 + DEPTH_MARGIN)
+    Some((nearest, farthest))
+}
+
+/// Whether view `n` of `lf` sees `q`: inside its frustum and not behind every surface around
+/// its projection.
+fn visible(lf: &LightField, n: usize, q: &Point3<f64>) -> bool {
+    let camera = lf.views.views[n].camera;
+    surfaces_around(lf, n, q)
+        .is_some_and(|(_, farthest)| (q - camera).norm() <= farthest * (1.0 + DEPTH_MARGIN))
+}
+
+/// Whether view `n` of `lf` holds samples of `q`'s surface: a surface around its projection
+/// at `q`'s distance (between the nearest and the farthest there, within the margin). An
+/// empty view there, or only nearer surfaces (`q` hidden) or farther ones (`q` missed), do
+/// not.
+fn represented(lf: &LightField, n: usize, q: &Point3<f64>) -> bool {
+    let camera = lf.views.views[n].camera;
+    let d = (q - camera).norm();
+    surfaces_around(lf, n, q).is_some_and(|(nearest, farthest)| {
+        nearest.is_finite()
+            && d >= nearest * (1.0 - DEPTH_MARGIN)
+            && d <= farthest.min(f64::MAX) * (1.0 + DEPTH_MARGIN)
+    })
 }
 
 /// One sample a reference pixel sums: which light field and pixel, and its amplitude weight.
@@ -155,7 +180,10 @@ pub fn reference(
             }
             for s in m * p_per..(m + 1) * p_per {
                 let q = &pixels.position[s];
-                if pixels.depth[s].is_finite() && in_cone(q, c_widest) && !visible(samples, n, q) {
+                if pixels.depth[s].is_finite()
+                    && in_cone(q, c_widest)
+                    && !represented(samples, n, q)
+                {
                     picks.push(Pick {
                         own: true,
                         s,

@@ -292,12 +292,14 @@ pub fn hogel_study(
             if r.passed { "pass" } else { "fail" }
         )?;
     }
-    // 4. The recommendation: the cheapest candidate that passes.
+    // 4. The recommendation: the cheapest candidate that passes, by the cost model's pairs
+    // per frame (measured seconds on a shared machine move by 2× between runs; they are
+    // reported, not ranked on).
     let pick = records
         .iter()
         .zip(&rows)
         .filter(|(_, r)| r.passed)
-        .min_by(|a, b| a.1.frame_s.total_cmp(&b.1.frame_s));
+        .min_by_key(|(_, r)| r.pairs_per_frame);
     writeln!(summary, "\n## 4. Recommendation\n")?;
     let outcome = match pick {
         Some(((spec, candidate, record), row)) => {
@@ -323,7 +325,7 @@ pub fn hogel_study(
             )?;
             writeln!(
                 summary,
-                "{} hogels: the cheapest that meets {} dB ({} dB measured, {:.1} s per RGB frame extrapolated). Written: renderer.json (re-check with `holodesign validate --config {}/renderer.json`).",
+                "{} hogels: the cheapest by the cost model (fewest point-pixel pairs per frame) that meets {} dB ({} dB measured, {:.1} s per RGB frame extrapolated on this machine). Written: renderer.json (re-check with `holodesign validate --config {}/renderer.json`).",
                 row.hogels,
                 study.tolerance_db,
                 format_db(row.worst_psnr_db),
