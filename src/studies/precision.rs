@@ -1,3 +1,361 @@
-//! f32 against f64 over distance: the naive single-precision phase against the one computed from a small difference.
+//! f32 against f64 over distance: the naive single-precision phase against the ones computed
+//! from a small difference (issue 7, a failure study; NOTES.md, "f32 phase").
 //!
-//! Not built yet.
+//! One unit point at distance r from the centre of a small SLM tile, on the axis or at a
+//! fraction of the diffraction cone's half-angle off it (along x), is summed over the tile by
+//! three single-precision paths and by the f64 direct sum ([`cgh::direct`], the naive twin
+//! the tests check against closed forms), no cone test (the study is about arithmetic, and the
+//! paths then sum the same pairs):
+//! - **naive f32** ([`Precision::F32Naive`]): r from f32 coordinate differences and the phase
+//!   2π·r/λ in f32, the textbook way;
+//! - **slow f32** ([`Precision::F32`], the slow kernel's `term_f32`): the distance r_c to the
+//!   hogel's centre pixel in f64, reduced to a fraction of a turn, plus the small difference
+//!   r − r_c = (ρ² − ρ_c²)/(r + r_c) in f32;
+//! - **fast f32** ([`crate::cgh::fast::light_field_fast`]): the depth Δz/λ reduced in f64, plus
+//!   the expansion of r − Δz in ρ²/Δz² in f32.
+//!
+//! Per path: max |E − E₆₄| / rms |E₆₄| over the tile (the relative field error) and
+//! max |arg(E·E₆₄*)|/2π (the phase error in turns).
+//!
+//! **Closed form.** An f32 value v carries a rounding of about u·|v| (u = 2⁻²⁴ ≈ 6·10⁻⁸, half
+//! an ulp at 1), so a path that holds T turns of phase in f32 errs by about u·T turns, and
+//! its field by 2π·u·T (at most 2, the error of a random phase). The naive path holds
+//! T = r/λ (1.9·10⁶ turns at 1 m for 532 nm: 0.11 turn); the slow f32 path holds under a turn
+//! plus |r − r_c|/λ (at most the tile's extent times sin θ, over λ); the fast path holds
+//! ρ²/(2λΔz) with ρ the largest lateral distance from the point to a pixel (≈ r·tan²θ/(2λ)
+//! off the axis: it grows with r at a fixed angle). A path crosses a field tolerance τ where
+//! 2π·u·T = τ: the naive one at r* = τ·λ/(2π·u), 14 mm for τ = 10⁻² and 532 nm. u·T is one
+//! rounding of the phase; the naive chain rounds several times to first order (the cast of
+//! Δz, u; its square and the sum, u/2 each through the root; the root, u; 2π's and λ's f32
+//! values, 0.47u and 0.04u; the product and the quotient, u each), so its error lies below
+//! 5.5·u·T, and its crossing between r*/5.5 and about r*.
+//!
+//! **Tolerances.** 10⁻² on the maximum relative field error (a per-pixel bound; the RMS error
+//! is no larger, so the field's signal-to-error ratio is then above 40 dB, beyond the 30 dB
+//! `validate` asks of a PSNR) marks the failure; 10⁻⁴ marks a careful path, which should be
+//! limited by the f32 sine and amplitude (10⁻⁷ to 10⁻⁶), not by the size of the phase.
+
+use nalgebra::Point3;
+use num_complex::Complex64;
+use serde::Serialize;
+
+use super::fresnel::points_light_field;
+use super::{StudyError, WAVELENGTH_M, config};
+use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
+use crate::display::{Grid, optics};
+use crate::lightfield::HogelRect;
+
+/// u = 2⁻²⁴: half an ulp of f32 at 1, the bound on its relative rounding.
+pub const F32_UNIT_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
+
+/// The precision study's configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PrecisionConfig {
+    /// Pixel pitch (m).
+    pub pitch_m: f64,
+    /// Pixels per side of the square tile.
+    pub tile_px: u32,
+    /// Distances from the point to the tile's centre (m).
+    pub distances_m: Vec<f64>,
+    /// Off-axis angles as fractions of the cone's half-angle asin(λ/2Δp), in [0, 1].
+    pub cone_fractions: Vec<f64>,
+    /// The maximum relative field error that marks a failure.
+    pub fail_tolerance: f64,
+    /// The maximum relative field error a careful path stays below.
+    pub careful_tolerance: f64,
+}
+
+impl Default for PrecisionConfig {
+    /// 8 um pitch (the paper's SLM), a 16×16 tile, distances 1 mm to 10 m at four per decade
+    /// (from 1 mm so that the naive path's crossing, 14 mm, lies inside the sweep), on the axis
+    /// and at 0.9 of the cone, tolerances 10⁻² and 10⁻⁴.
+    fn default() -> Self {
+        PrecisionConfig {
+            pitch_m: 8e-6,
+            tile_px: 16,
+            distances_m: super::log_space(1e-3, 10.0, 17),
+            cone_fractions: vec![0.0, 0.9],
+            fail_tolerance: 1e-2,
+            careful_tolerance: 1e-4,
+        }
+    }
+}
+
+impl PrecisionConfig {
+    fn check(&self) -> Result<(), StudyError> {
+        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
+            return Err(config(
+                "pitch_m",
+                format!(
+                    "is {} m; it must be finite and above half the wavelength ({} m)",
+                    self.pitch_m,
+                    WAVELENGTH_M / 2.0
+                ),
+            ));
+        }
+        if !(2..=256).contains(&self.tile_px) {
+            return Err(config(
+                "tile_px",
+                format!("is {}; use 2 to 256 pixels", self.tile_px),
+            ));
+        }
+        let extent = self.tile_px as f64 * self.pitch_m;
+        if self.distances_m.is_empty()
+            || self
+                .distances_m
+                .iter()
+                .any(|d| !d.is_finite() || *d < 2.0 * extent || *d > 1e3)
+        {
+            return Err(config(
+                "distances_m",
+                format!("needs finite distances from twice the tile's extent ({extent} m) to 1 km"),
+            ));
+        }
+        if self.cone_fractions.is_empty()
+            || self.cone_fractions.iter().any(|f| !(0.0..=1.0).contains(f))
+        {
+            return Err(config("cone_fractions", "needs fractions in [0, 1]"));
+        }
+        for (field, t) in [
+            ("fail_tolerance", self.fail_tolerance),
+            ("careful_tolerance", self.careful_tolerance),
+        ] {
+            if !(t.is_finite() && t > 0.0 && t < 2.0) {
+                return Err(config(
+                    field,
+                    format!("is {t}; a relative field error lies in (0, 2)"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    fn slm(&self) -> SlmGrid {
+        SlmGrid {
+            pitch_m: self.pitch_m,
+            pixels: Grid {
+                x: self.tile_px,
+                y: self.tile_px,
+            },
+            focal_length_m: None,
+        }
+    }
+}
+
+/// The closed form's crossing distance of the naive path: 2π·u·r/λ = τ.
+pub fn naive_crossing_m(tolerance: f64) -> f64 {
+    tolerance * WAVELENGTH_M / (std::f64::consts::TAU * F32_UNIT_ROUNDOFF)
+}
+
+/// A single-precision path.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Path {
+    /// 2π·r/λ in f32.
+    Naive,
+    /// The slow kernel's f32 (`term_f32`).
+    SlowF32,
+    /// The fast f32 kernel.
+    FastF32,
+}
+
+impl Path {
+    /// All, in the order of the rows.
+    pub const ALL: [Path; 3] = [Path::Naive, Path::SlowF32, Path::FastF32];
+
+    /// The name in the rows.
+    pub fn name(self) -> &'static str {
+        match self {
+            Path::Naive => "naive f32",
+            Path::SlowF32 => "slow kernel f32",
+            Path::FastF32 => "fast kernel f32",
+        }
+    }
+}
+
+/// One (distance, angle, path) of the study.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct PrecisionRow {
+    /// "naive f32", "slow kernel f32" or "fast kernel f32".
+    pub path: String,
+    /// The point's distance from the tile's centre (m).
+    pub distance_m: f64,
+    /// Its off-axis angle as a fraction of the cone's half-angle.
+    pub cone_fraction: f64,
+    /// Its off-axis angle (deg).
+    pub angle_deg: f64,
+    /// max |E − E₆₄| / rms |E₆₄| over the tile.
+    pub max_field_error: f64,
+    /// max |arg(E·E₆₄*)| / 2π over the tile (turns).
+    pub max_phase_error_turns: f64,
+    /// The turns of phase this path holds in f32, T (see the module's closed form).
+    pub f32_turns: f64,
+    /// The closed form's phase error u·T (turns).
+    pub closed_form_phase_turns: f64,
+    /// The closed form's field error min(2π·u·T, 2).
+    pub closed_form_field_error: f64,
+    /// The failure tolerance on the field error.
+    pub fail_tolerance: f64,
+    /// The careful paths' tolerance on the field error.
+    pub careful_tolerance: f64,
+    /// The naive path's closed-form crossing distance r* = τ·λ/(2π·u) (m).
+    pub naive_crossing_m: f64,
+    /// This path's measured crossing of the failure tolerance at this angle (m; empty if
+    /// none): the first distance where the field error rises through it, log-log
+    /// interpolated.
+    pub fail_crossing_m: Option<f64>,
+    /// This path's measured crossing of the careful tolerance at this angle (m; empty if none).
+    pub careful_crossing_m: Option<f64>,
+}
+
+/// The study: per angle and distance, each f32 path's field and phase error against the f64
+/// direct sum, with the closed form.
+pub fn precision(cfg: &PrecisionConfig) -> Result<Vec<PrecisionRow>, StudyError> {
+    cfg.check()?;
+    let slm = cfg.slm();
+    let rect = HogelRect {
+        x0: 0,
+        y0: 0,
+        width: cfg.tile_px,
+        height: cfg.tile_px,
+    };
+    let cone = optics::max_deflection_half_angle(WAVELENGTH_M, cfg.pitch_m);
+    let options = |precision| KernelOptions {
+        window: false,
+        angle_test: false,
+        distance: Distance::Exact,
+        precision,
+    };
+    let pixels: Vec<Point3<f64>> = (0..cfg.tile_px)
+        .flat_map(|j| (0..cfg.tile_px).map(move |i| (i, j)))
+        .map(|(i, j)| slm.pixel_center(i, j))
+        .collect();
+    // The slow kernel's reference pixel: its hogel's centre pixel.
+    let centre = slm.pixel_center(cfg.tile_px / 2, cfg.tile_px / 2);
+    let mut rows = Vec::new();
+    for &fraction in &cfg.cone_fractions {
+        let theta = fraction * cone;
+        for &r in &cfg.distances_m {
+            let q = Point3::new(r * theta.sin(), 0.0, -r * theta.cos());
+            let unit = cgh::Emitter {
+                position: q,
+                amplitude: 1.0,
+                phase: 0.0,
+            };
+            let reference = cgh::direct(&[unit], &slm, rect, WAVELENGTH_M, false);
+            let lf = points_light_field(&slm, &[q]);
+            for path in Path::ALL {
+                let h: Hologram = match path {
+                    Path::Naive => cgh::light_field(
+                        &lf,
+                        &slm,
+                        WAVELENGTH_M,
+                        PhaseModel::Zero,
+                        options(Precision::F32Naive),
+                    ),
+                    Path::SlowF32 => cgh::light_field(
+                        &lf,
+                        &slm,
+                        WAVELENGTH_M,
+                        PhaseModel::Zero,
+                        options(Precision::F32),
+                    ),
+                    Path::FastF32 => fast::light_field_fast(
+                        &lf,
+                        &slm,
+                        WAVELENGTH_M,
+                        PhaseModel::Zero,
+                        options(Precision::F32),
+                        fast::simd(),
+                    ),
+                };
+                let turns = match path {
+                    Path::Naive => {
+                        pixels.iter().map(|p| (q - p).norm()).fold(0.0, f64::max) / WAVELENGTH_M
+                    }
+                    Path::SlowF32 => {
+                        let r_c = (q - centre).norm();
+                        1.0 + pixels
+                            .iter()
+                            .map(|p| ((q - p).norm() - r_c).abs())
+                            .fold(0.0, f64::max)
+                            / WAVELENGTH_M
+                    }
+                    Path::FastF32 => {
+                        let dz = (q.z - centre.z).abs();
+                        1.0 + pixels
+                            .iter()
+                            .map(|p| (q.x - p.x).powi(2) + (q.y - p.y).powi(2))
+                            .fold(0.0, f64::max)
+                            / (2.0 * WAVELENGTH_M * dz)
+                    }
+                };
+                let (field, phase) = errors(&h.field, &reference.field);
+                let closed = F32_UNIT_ROUNDOFF * turns;
+                rows.push(PrecisionRow {
+                    path: path.name().into(),
+                    distance_m: r,
+                    cone_fraction: fraction,
+                    angle_deg: theta.to_degrees(),
+                    max_field_error: field,
+                    max_phase_error_turns: phase,
+                    f32_turns: turns,
+                    closed_form_phase_turns: closed,
+                    closed_form_field_error: (std::f64::consts::TAU * closed).min(2.0),
+                    fail_tolerance: cfg.fail_tolerance,
+                    careful_tolerance: cfg.careful_tolerance,
+                    naive_crossing_m: naive_crossing_m(cfg.fail_tolerance),
+                    fail_crossing_m: None,
+                    careful_crossing_m: None,
+                });
+            }
+        }
+        for path in Path::ALL {
+            let of = |r: &&mut PrecisionRow| r.cone_fraction == fraction && r.path == path.name();
+            let series: Vec<(f64, f64)> = rows
+                .iter_mut()
+                .filter(of)
+                .map(|r| (r.distance_m, r.max_field_error))
+                .collect();
+            let fail = crossing(&series, cfg.fail_tolerance);
+            let careful = crossing(&series, cfg.careful_tolerance);
+            for r in rows.iter_mut().filter(of) {
+                r.fail_crossing_m = fail;
+                r.careful_crossing_m = careful;
+            }
+        }
+    }
+    Ok(rows)
+}
+
+/// The first x at which y rises through `tolerance`, interpolated linearly in log x and
+/// log y between the samples either side (the samples in increasing x); the first x if it
+/// starts above; `None` if it never exceeds it.
+fn crossing(points: &[(f64, f64)], tolerance: f64) -> Option<f64> {
+    if let Some(&(x, y)) = points.first()
+        && y > tolerance
+    {
+        return Some(x);
+    }
+    let l = |v: f64| v.max(1e-300).ln();
+    points.windows(2).find_map(|w| {
+        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
+        (y0 <= tolerance && y1 > tolerance)
+            .then(|| (l(x0) + (l(x1) - l(x0)) * (l(tolerance) - l(y0)) / (l(y1) - l(y0))).exp())
+    })
+}
+
+/// max |a − b| / rms |b|, and max |arg(a·b*)| / 2π.
+fn errors(a: &[Complex64], b: &[Complex64]) -> (f64, f64) {
+    let rms = (b.iter().map(|z| z.norm_sqr()).sum::<f64>() / b.len() as f64).sqrt();
+    let field = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x - y).norm())
+        .fold(0.0, f64::max);
+    let phase = a
+        .iter()
+        .zip(b)
+        .map(|(x, y)| (x * y.conj()).arg().abs())
+        .fold(0.0, f64::max);
+    (field / rms, phase / std::f64::consts::TAU)
+}
