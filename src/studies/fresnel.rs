@@ -36,6 +36,11 @@
 //!
 //! The sweep runs from the axis to the largest angle at which every pixel of the tile still
 //! sees the point inside its cone (eq. 2), so both kernels sum it everywhere.
+//!
+//! **Measured** (the default configuration, `holodesign study fresnel`): the Fresnel kernel
+//! crosses the tolerance at 3.82°, 2.19° and 1.23° at 1, 10 and 100 mm (closed form 3.89°,
+//! 2.19°, 1.23°), a quarter of the cone or less; past it the error oscillates about 1 (a random
+//! phase). The exact kernel's error is f64 rounding, at most 1.2·10⁻¹⁰, at every angle.
 
 use nalgebra::{Matrix4, Point3};
 use num_complex::Complex64;

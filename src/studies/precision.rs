@@ -34,6 +34,14 @@
 //! is no larger, so the field's signal-to-error ratio is then above 40 dB, beyond the 30 dB
 //! `validate` asks of a PSNR) marks the failure; 10⁻⁴ marks a careful path, which should be
 //! limited by the f32 sine and amplitude (10⁻⁷ to 10⁻⁶), not by the size of the phase.
+//!
+//! **Measured** (the default configuration, `holodesign study precision`): the naive path
+//! crosses 10⁻² at 5.4 mm on the axis and 5.2 mm off it (between r*/5.5 and r*) and errs
+//! by order 1 (a random phase) from about 1 m; the slow kernel's f32 stays below 10⁻⁵ at
+//! every distance. The fast kernel stays below 10⁻⁵ on the axis, but at 0.9 of the cone its
+//! error follows 2π·u·ρ²/(2λΔz) (about 3× it): above 10⁻⁴ from 91 mm, 10⁻² at 10 m. It
+//! keeps Δz/λ out of f32 but not the lateral term, which an expansion about the distance to
+//! the hogel's centre (as `term_f32` does) would also remove.
 
 use nalgebra::Point3;
 use num_complex::Complex64;
