@@ -1,3 +1,428 @@
-//! Hogel size against occlusion error on the occluders scene (eq. 16).
+//! Hogel size against occlusion error on the `occluders` scene (secs. 5.1, 7.6, eq. 16).
 //!
-//! Not built yet.
+//! The hogel approximation renders one view per hogel, from a camera d_cz in front of the
+//! hogel's centre (eq. 10), so an SLM pixel p away from that centre receives the surface points
+//! its hogel's camera sees, not the ones p sees itself: where an occluder's silhouette falls
+//! differently from the two viewpoints, p gets background it should not see ("leaks") and
+//! misses background it should see ("holes"). The difference in viewpoint grows with the
+//! hogel: a lateral offset up to w_h/2 and an axial one d_cz ∝ w_h.
+//!
+//! **Measure (geometric, no waves).** For each of a fixed set of SLM pixels spread over the SLM
+//! (the same pixels for every hogel size, at low-discrepancy positions so that they fall at
+//! every place in their hogels), p's own view is rendered ([`CameraLayout::PixelHogels`], the
+//! reference kernel's view) and compared with what the light-field kernel gives p: its hogel's
+//! elemental image inside p's sliding window ([`Walk::window_start`], the kernel's own rule)
+//! whose points pass p's cone test. Per direction of p's cone (a pixel of p's own view whose
+//! surface point lies in the cone):
+//! - *hole*: the surface p sees there (near or far square) is not what the hogel camera sees at
+//!   that point's projection in its image (inside the window): the kernel has no such point;
+//! - *window miss*: the point projects outside p's window (counted apart: the window, not
+//!   occlusion);
+//! - *leak*: a kernel point in p's window and cone lies on a different surface from the one p
+//!   sees in its direction (p sees an occluder in front of it); its weight is the number of
+//!   p's directions it covers, (D_C/D_p)², the ratio of the two cameras' pixel footprints at
+//!   its depth (both sample the same angle Δθ, from distances D_C = d_cz + z and D_p).
+//!
+//! The occlusion error is (holes + leaks) / p's directions with a surface: the share of p's
+//! cone where the visible surface differs. With one-pixel hogels the hogel camera is p's own,
+//! so it is exactly zero.
+//!
+//! **Eq. 16 and what is measured.** w3/w2 = 1 − (D2 − D1)·d_cz/(D1·(D2 − d_cz)) is the
+//! fraction of the sliding window (one axis) whose directions from the hogel camera stay
+//! inside the pixel's cone at every depth in [d1, d2]; the rest, 1 − w3/w2, is ambiguous:
+//! there the kernel relies on the angle test, and a point seen from the camera may not be the
+//! point the pixel sees. It bounds where visibility *can* differ, in the scene-free worst case
+//! (a surface at d1 in front of one at d2); the measured error is where it *does* differ for
+//! this scene, whose silhouettes cover only part of the cone and whose depths (at 25 % and
+//! 60 % of the logarithmic depth range) are not the extremes. Both grow linearly with w_h for
+//! small hogels (d_cz ∝ w_h, eq. 10) and saturate for large ones; the chart draws the 2-D
+//! form 1 − (w3/w2)² beside the measurement.
+
+use std::collections::HashMap;
+
+use nalgebra::{Point3, Vector3, Vector4};
+use serde::Serialize;
+
+use super::{StudyError, WAVELENGTH_M, config};
+use crate::cgh::{KernelOptions, SlmGrid, Walk};
+use crate::display::metrics::{hogel_layout, layout_wavelength};
+use crate::display::{Design, DesignSpec, optics};
+use crate::lightfield::{self, CameraLayout, HogelRect, LightField, View};
+use crate::scene::{Scene, SceneParams, Triangle, occluders};
+
+/// The occlusion study's configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct OcclusionConfig {
+    /// Pixel pitch (m).
+    pub pitch_m: f64,
+    /// Pixels per side of the square SLM.
+    pub slm_px: u32,
+    /// Hogel sizes to sweep (pixels per side); each must divide `slm_px`.
+    pub hogel_px: Vec<u32>,
+    /// Scene depth range [d1, d2] from the SLM (m).
+    pub depth_range_m: (f64, f64),
+    /// Angular sampling of the elemental images (px/deg).
+    pub sampling_ppd: f64,
+    /// SLM pixels compared per hogel size.
+    pub pixels: u32,
+}
+
+impl Default for OcclusionConfig {
+    /// 240×240 at 8 um (1.92 mm), hogels of 1 to 240 px, the design default depth range
+    /// 10–1000 mm (occluders at 31.6 and 158 mm), 30 px/deg, 256 pixels.
+    fn default() -> Self {
+        OcclusionConfig {
+            pitch_m: 8e-6,
+            slm_px: 240,
+            hogel_px: vec![1, 2, 4, 8, 12, 24, 40, 60, 120, 240],
+            depth_range_m: (10e-3, 1.0),
+            sampling_ppd: 30.0,
+            pixels: 256,
+        }
+    }
+}
+
+/// One hogel size.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct OcclusionRow {
+    /// Pixels per hogel side.
+    pub hogel_px: u32,
+    /// Hogel width w_h (mm).
+    pub hogel_mm: f64,
+    /// d_cz (eq. 10, mm).
+    pub camera_distance_mm: f64,
+    /// P_w1 and P_w2 (pixels per side).
+    pub elemental_px: u32,
+    /// Sliding window pixels per side.
+    pub window_px: u32,
+    /// SLM pixels compared.
+    pub pixels_compared: u32,
+    /// Their cone directions (own-view pixels inside the cone), in all.
+    pub cone_directions: u64,
+    /// Of them, those that see a surface.
+    pub surface_directions: u64,
+    /// Share of the cone's directions whose surface the kernel lacks (hidden from the hogel
+    /// camera).
+    pub hole_fraction: f64,
+    /// Share of the cone's directions given a surface p cannot see (by solid angle).
+    pub leak_fraction: f64,
+    /// Holes plus leaks: the measured occlusion error, as a share of the cone.
+    pub occlusion_error: f64,
+    /// The same error as a share of the directions that see a surface.
+    pub occlusion_error_of_surface: f64,
+    /// Share of the cone's directions whose point falls outside p's sliding window (the
+    /// window's rounding, not occlusion).
+    pub window_miss_fraction: f64,
+    /// The scene's nearest depth (mm).
+    pub scene_near_mm: f64,
+    /// The scene's farthest depth (mm).
+    pub scene_far_mm: f64,
+    /// Eq. 16's 1 − w3/w2 with the scene's own depths for [d1, d2].
+    pub eq16_scene_ambiguous_1d: f64,
+    /// Eq. 16: w3/w2 along one axis.
+    pub eq16_error_free: f64,
+    /// 1 − w3/w2: the ambiguous share of the window along one axis.
+    pub eq16_ambiguous_1d: f64,
+    /// 1 − (w3/w2)²: the ambiguous share of the window's area.
+    pub eq16_ambiguous_2d: f64,
+}
+
+impl OcclusionConfig {
+    fn check(&self) -> Result<(), StudyError> {
+        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
+            return Err(config(
+                "pitch_m",
+                "must be finite and above half the wavelength",
+            ));
+        }
+        if self.slm_px == 0 || self.slm_px > 4096 {
+            return Err(config("slm_px", "must be between 1 and 4096"));
+        }
+        if self.hogel_px.is_empty() {
+            return Err(config("hogel_px", "needs at least one hogel size"));
+        }
+        if let Some(h) = self
+            .hogel_px
+            .iter()
+            .find(|&&h| h == 0 || !self.slm_px.is_multiple_of(h))
+        {
+            return Err(config(
+                "hogel_px",
+                format!("{h} does not divide the {} px SLM", self.slm_px),
+            ));
+        }
+        let (d1, d2) = self.depth_range_m;
+        if !(d1.is_finite() && d2.is_finite() && 0.0 < d1 && d1 < d2) {
+            return Err(config(
+                "depth_range_m",
+                "needs 0 < d1 < d2, finite (metres)",
+            ));
+        }
+        if !(self.sampling_ppd.is_finite() && self.sampling_ppd > 0.0) {
+            return Err(config("sampling_ppd", "must be finite and positive"));
+        }
+        if self.pixels == 0 {
+            return Err(config("pixels", "must be at least 1"));
+        }
+        Ok(())
+    }
+
+    fn design(&self, hogel_px: u32) -> Result<Design, StudyError> {
+        let n = self.slm_px;
+        let hogels = n / hogel_px;
+        Design::from_spec(&DesignSpec {
+            name: Some(format!("occlusion {hogel_px} px hogels")),
+            pitch_um: Some(self.pitch_m / 1e-6),
+            resolution: Some(format!("{n}x{n}")),
+            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
+            illumination: Some("plane".into()),
+            hogels: Some(format!("{hogels}x{hogels}")),
+            depth_range_mm: Some(vec![
+                self.depth_range_m.0 / 1e-3,
+                self.depth_range_m.1 / 1e-3,
+            ]),
+            angular_sampling_ppd: Some(self.sampling_ppd),
+            ..DesignSpec::default()
+        })
+        .map_err(|e| config(e.field, e.reason))
+    }
+
+    /// The compared SLM pixels: a 2-D golden-ratio (Kronecker) sequence over the SLM, so that
+    /// for every hogel size they fall at well-spread places inside their hogels.
+    pub fn sample_pixels(&self) -> Vec<(u32, u32)> {
+        let n = self.slm_px as f64;
+        let (a, b) = (0.754_877_666_246_692_8, 0.569_840_290_998_053_3); // 1/φ₂, 1/φ₂²
+        (0..self.pixels)
+            .map(|k| {
+                let u = (0.5 + a * k as f64).fract();
+                let v = (0.5 + b * k as f64).fract();
+                (
+                    ((u * n) as u32).min(self.slm_px - 1),
+                    ((v * n) as u32).min(self.slm_px - 1),
+                )
+            })
+            .collect()
+    }
+}
+
+/// The pixel of `view` that `q` (world) projects to, if inside its frustum.
+fn project(view: &View, q: &Point3<f64>) -> Option<(u32, u32)> {
+    let rel = q - view.camera;
+    let clip = view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0);
+    if clip.w <= 0.0 {
+        return None;
+    }
+    let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+    if !(-1.0..=1.0).contains(&x) || !(-1.0..=1.0).contains(&y) {
+        return None;
+    }
+    let (w, h) = (view.width, view.height);
+    let i = (((x + 1.0) / 2.0 * w as f64) as u32).min(w - 1);
+    let j = (((1.0 - y) / 2.0 * h as f64) as u32).min(h - 1);
+    Some((i, j))
+}
+
+/// Whether the segment from `eye` to `q` (a point on mesh `mesh`) crosses a triangle of
+/// another mesh (Möller–Trumbore): `q` is hidden from `eye`. A flat mesh cannot hide its own
+/// points, so its triangles are skipped, which also keeps `q`'s own triangle out.
+fn hidden(eye: &Point3<f64>, q: &Point3<f64>, mesh: u32, triangles: &[Triangle]) -> bool {
+    let d = q - eye;
+    triangles.iter().filter(|t| t.id.0 != mesh).any(|t| {
+        let [a, b, c] = t.positions;
+        let (e1, e2) = (b - a, c - a);
+        let h = d.cross(&e2);
+        let det = e1.dot(&h);
+        if det.abs() < 1e-30 {
+            return false; // the segment is parallel to the triangle
+        }
+        let s = eye - a;
+        let u = s.dot(&h) / det;
+        if !(0.0..=1.0).contains(&u) {
+            return false;
+        }
+        let qv = s.cross(&e1);
+        let v = d.dot(&qv) / det;
+        if v < 0.0 || u + v > 1.0 {
+            return false;
+        }
+        let t = e2.dot(&qv) / det;
+        t > 1e-9 && t < 1.0 - 1e-9
+    })
+}
+
+/// Counts over the compared pixels.
+#[derive(Debug, Default, Clone, Copy)]
+struct Tally {
+    /// p's cone directions (pixels of its own view inside the cone).
+    cone: u64,
+    /// Of them, those with a surface.
+    surface: u64,
+    holes: u64,
+    misses: u64,
+    leaks: f64,
+}
+
+/// What one pixel is compared with.
+struct Pixel<'a> {
+    /// SLM pixel (column, row).
+    at: (u32, u32),
+    /// Its place in its hogel.
+    local: (u32, u32),
+    /// Its own view (the reference kernel's).
+    own: &'a LightField,
+    /// Its hogel's light field (one view).
+    hogel: &'a LightField,
+}
+
+/// Compare one pixel's own view with what the kernel gives it from its hogel.
+fn compare_pixel(
+    grid: &SlmGrid,
+    px: &Pixel,
+    triangles: &[Triangle],
+    cos_max: f64,
+    tally: &mut Tally,
+) {
+    let (own, hogel) = (px.own, px.hogel);
+    let p = grid.pixel_center(px.at.0, px.at.1);
+    let axis = grid.central_ray(&p);
+    let in_cone = |q: &Point3<f64>| (q - p).dot(&axis) >= cos_max * (q - p).norm();
+    let mesh = |t: u32| triangles[t as usize].id.0;
+    let walk = Walk::new(hogel, KernelOptions::default());
+    let (sx, sy) = walk.window_start(px.local.0, px.local.1);
+    let in_window = |(x, y): (u32, u32)| x >= sx && x < sx + walk.ww && y >= sy && y < sy + walk.wh;
+    let own_view = &own.views.views[0];
+    let hogel_view = &hogel.views.views[0];
+    let (ow, oh) = (own_view.width, own_view.height);
+    // p's cone directions: its own view's pixel centres (from its camera) inside the cone.
+    let inverse = own_view
+        .projection
+        .try_inverse()
+        .expect("a perspective projection is invertible");
+    for m in 0..own.len() {
+        let (i, j) = ((m as u32 % ow) as f64, (m as u32 / ow) as f64);
+        let ndc = Vector4::new(
+            (2.0 * i + 1.0) / ow as f64 - 1.0,
+            1.0 - (2.0 * j + 1.0) / oh as f64,
+            1.0,
+            1.0,
+        );
+        // The pixel centre's direction from the camera (camera space, on the far plane).
+        let far = inverse * ndc;
+        let dir = Vector3::new(far.x, far.y, far.z) / far.w;
+        if dir.dot(&axis) < cos_max * dir.norm() {
+            continue;
+        }
+        tally.cone += 1;
+        if !own.depth[m].is_finite() {
+            continue;
+        }
+        let q = own.position[m];
+        tally.surface += 1;
+        match project(hogel_view, &q) {
+            Some(k) if in_window(k) => {
+                if hidden(&hogel_view.camera, &q, mesh(own.triangle[m]), triangles) {
+                    tally.holes += 1;
+                }
+            }
+            _ => tally.misses += 1,
+        }
+    }
+    // Leaks: the kernel's points, in p's window and cone, that p cannot see.
+    for y in sy..sy + walk.wh {
+        for x in sx..sx + walk.ww {
+            let s = (y * hogel_view.width + x) as usize;
+            if !hogel.depth[s].is_finite() {
+                continue;
+            }
+            let q = hogel.position[s];
+            if !in_cone(&q) {
+                continue;
+            }
+            if hidden(&own_view.camera, &q, mesh(hogel.triangle[s]), triangles) {
+                let (d_c, d_p) = (hogel_view.camera.z - q.z, own_view.camera.z - q.z);
+                tally.leaks += (d_c / d_p).powi(2);
+            }
+        }
+    }
+}
+
+/// The study: one row per hogel size.
+pub fn occlusion(cfg: &OcclusionConfig) -> Result<Vec<OcclusionRow>, StudyError> {
+    cfg.check()?;
+    let samples = cfg.sample_pixels();
+    let render_error = |e: lightfield::RenderError| config("slm_px", e.to_string());
+    let mut rows = Vec::new();
+    for &hp in &cfg.hogel_px {
+        let design = cfg.design(hp)?;
+        let grid = SlmGrid::of(&design);
+        let l = layout_wavelength(&design);
+        let layout = hogel_layout(&design, l);
+        let scene: Scene = occluders(&SceneParams::for_design(&design));
+        let triangles = scene.triangles();
+        let depths = triangles
+            .iter()
+            .flat_map(|t| t.positions.iter().map(|p| -p.z))
+            .fold((f64::MAX, f64::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)));
+        let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
+        let mut hogels: HashMap<(u32, u32), LightField> = HashMap::new();
+        let mut tally = Tally::default();
+        for &(i, j) in &samples {
+            let (hi, hj) = (i / hp, j / hp);
+            if !hogels.contains_key(&(hi, hj)) {
+                let rect = HogelRect {
+                    x0: hi,
+                    y0: hj,
+                    width: 1,
+                    height: 1,
+                };
+                let views = lightfield::views(&design, CameraLayout::Offset, Some(rect))
+                    .map_err(render_error)?;
+                hogels.insert((hi, hj), lightfield::render(&scene, views));
+            }
+            let own_rect = HogelRect {
+                x0: i,
+                y0: j,
+                width: 1,
+                height: 1,
+            };
+            let own = lightfield::render(
+                &scene,
+                lightfield::views(&design, CameraLayout::PixelHogels, Some(own_rect))
+                    .map_err(render_error)?,
+            );
+            let px = Pixel {
+                at: (i, j),
+                local: (i % hp, j % hp),
+                own: &own,
+                hogel: &hogels[&(hi, hj)],
+            };
+            compare_pixel(&grid, &px, &triangles, cos_max, &mut tally);
+        }
+        let n = tally.cone.max(1) as f64;
+        let errors = tally.holes as f64 + tally.leaks;
+        let w = layout.error_free_fraction;
+        let scene_w = optics::error_free_fraction(depths.0, depths.1, layout.camera_distance_m);
+        rows.push(OcclusionRow {
+            hogel_px: hp,
+            hogel_mm: layout.hogel_size_m.x / 1e-3,
+            camera_distance_mm: layout.camera_distance_m / 1e-3,
+            elemental_px: layout.elemental_px.x,
+            window_px: layout.window_px.x,
+            pixels_compared: samples.len() as u32,
+            cone_directions: tally.cone,
+            surface_directions: tally.surface,
+            hole_fraction: tally.holes as f64 / n,
+            leak_fraction: tally.leaks / n,
+            occlusion_error: errors / n,
+            occlusion_error_of_surface: errors / tally.surface.max(1) as f64,
+            window_miss_fraction: tally.misses as f64 / n,
+            scene_near_mm: depths.0 / 1e-3,
+            scene_far_mm: depths.1 / 1e-3,
+            eq16_scene_ambiguous_1d: 1.0 - scene_w,
+            eq16_error_free: w,
+            eq16_ambiguous_1d: 1.0 - w,
+            eq16_ambiguous_2d: 1.0 - w * w,
+        });
+    }
+    Ok(rows)
+}
