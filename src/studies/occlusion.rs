@@ -11,34 +11,39 @@
 //! (the same pixels for every hogel size, at low-discrepancy positions so that they fall at
 //! every place in their hogels), p's own view is rendered ([`CameraLayout::PixelHogels`], the
 //! reference kernel's view) and compared with what the light-field kernel gives p: its hogel's
-//! elemental image inside p's sliding window ([`Walk::window_start`], the kernel's own rule)
-//! whose points pass p's cone test. Per direction of p's cone (a pixel of p's own view whose
-//! surface point lies in the cone):
-//! - *hole*: the surface p sees there (near or far square) is not what the hogel camera sees at
-//!   that point's projection in its image (inside the window): the kernel has no such point;
-//! - *window miss*: the point projects outside p's window (counted apart: the window, not
-//!   occlusion);
-//! - *leak*: a kernel point in p's window and cone lies on a different surface from the one p
-//!   sees in its direction (p sees an occluder in front of it); its weight is the number of
-//!   p's directions it covers, (D_C/D_p)², the ratio of the two cameras' pixel footprints at
-//!   its depth (both sample the same angle Δθ, from distances D_C = d_cz + z and D_p).
+//! elemental image inside p's sliding window (`Walk::window_start` in `crate::cgh`, the kernel's own rule)
+//! whose points pass p's cone test. Visibility is decided by casting the segment between a
+//! camera and a surface point against the scene's triangles (Möller–Trumbore), so neither
+//! camera's pixel grid decides it and the sampling of silhouettes is not counted as occlusion.
+//! Over p's cone directions (the pixels of p's own view whose direction lies in the cone):
+//! - *hole*: the surface point p sees there projects inside p's window but is hidden from the
+//!   hogel camera: the kernel has no such point;
+//! - *window miss*: the point projects outside p's window (counted apart: the window's
+//!   rounding, not occlusion);
+//! - *leak*: a kernel point in p's window and cone is hidden from p; its weight is the number
+//!   of p's directions it covers, (D_C/D_p)², the ratio of the two cameras' pixel footprints
+//!   at its depth (both sample the same angle Δθ, from distances D_C = d_cz + z and D_p).
 //!
-//! The occlusion error is (holes + leaks) / p's directions with a surface: the share of p's
-//! cone where the visible surface differs. With one-pixel hogels the hogel camera is p's own,
-//! so it is exactly zero.
+//! The occlusion error is (holes + leaks) / p's cone directions, and also given per direction
+//! that sees a surface (the scene fills about 8 % of the cone). With one-pixel hogels the hogel
+//! camera is p's own, so it is exactly zero.
 //!
 //! **Eq. 16 and what is measured.** w3/w2 = 1 − (D2 − D1)·d_cz/(D1·(D2 − d_cz)) is the
 //! fraction of the sliding window (one axis) whose directions from the hogel camera stay
-//! inside the pixel's cone at every depth in [d1, d2]; the rest, 1 − w3/w2, is ambiguous:
-//! there the kernel relies on the angle test, and a point seen from the camera may not be the
-//! point the pixel sees. It bounds where visibility *can* differ, in the scene-free worst case
-//! (a surface at d1 in front of one at d2); the measured error is where it *does* differ for
-//! this scene, whose silhouettes cover only part of the cone and whose depths (at 25 % and
-//! 60 % of the logarithmic depth range) are not the extremes. Both grow linearly with w_h for
-//! small hogels (d_cz ∝ w_h, eq. 10) and saturate for large ones; the chart draws the 2-D
-//! form 1 − (w3/w2)² beside the measurement.
+//! inside the pixel's cone at every depth in [d1, d2]; the rest, 1 − w3/w2 ≈ d_cz·(1/d1 −
+//! 1/d2), is ambiguous: the parallax between d1 and d2 for a viewpoint moved by d_cz, as a
+//! share of the window. There the camera's point and the pixel's may differ. It is a
+//! scene-free bound: the design's range [d1, d2] stands for an occluder at d1 in front of a
+//! background at d2. The measured error is where visibility does differ for this scene: a band
+//! along each occluding edge, as wide as the parallax between the occluder's and the
+//! background's depths (lateral offset ≤ w_h/2 = d_cz·tan θ, axial d_cz), i.e. at most eq. 16
+//! with the scene's depths for [d1, d2] (`eq16_scene_ambiguous_1d`), times the share of the
+//! surface that lies along such edges. Both grow linearly with w_h for small hogels (d_cz ∝
+//! w_h, eq. 10) and saturate when the band outgrows the background. The chart draws eq. 16
+//! for the design's range (1-D and the 2-D area form 1 − (w3/w2)²) and for the scene's depths.
 
 use std::collections::HashMap;
+use std::collections::hash_map::Entry;
 
 use nalgebra::{Point3, Vector3, Vector4};
 use serde::Serialize;
@@ -368,17 +373,20 @@ pub fn occlusion(cfg: &OcclusionConfig) -> Result<Vec<OcclusionRow>, StudyError>
         let mut tally = Tally::default();
         for &(i, j) in &samples {
             let (hi, hj) = (i / hp, j / hp);
-            if !hogels.contains_key(&(hi, hj)) {
-                let rect = HogelRect {
-                    x0: hi,
-                    y0: hj,
-                    width: 1,
-                    height: 1,
-                };
-                let views = lightfield::views(&design, CameraLayout::Offset, Some(rect))
-                    .map_err(render_error)?;
-                hogels.insert((hi, hj), lightfield::render(&scene, views));
-            }
+            let hogel = match hogels.entry((hi, hj)) {
+                Entry::Occupied(e) => e.into_mut(),
+                Entry::Vacant(e) => {
+                    let rect = HogelRect {
+                        x0: hi,
+                        y0: hj,
+                        width: 1,
+                        height: 1,
+                    };
+                    let views = lightfield::views(&design, CameraLayout::Offset, Some(rect))
+                        .map_err(render_error)?;
+                    e.insert(lightfield::render(&scene, views))
+                }
+            };
             let own_rect = HogelRect {
                 x0: i,
                 y0: j,
@@ -394,7 +402,7 @@ pub fn occlusion(cfg: &OcclusionConfig) -> Result<Vec<OcclusionRow>, StudyError>
                 at: (i, j),
                 local: (i % hp, j % hp),
                 own: &own,
-                hogel: &hogels[&(hi, hj)],
+                hogel,
             };
             compare_pixel(&grid, &px, &triangles, cos_max, &mut tally);
         }
