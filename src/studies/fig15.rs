@@ -14,20 +14,27 @@
 //! `tests/cgh.rs`), reconstructed through a 4 mm pupil on the axis at the crop's eq. 3 eye
 //! relief, focused on the plane.
 //!
-//! **Measure.** Over the central half of the image of the SLM's area: the contrast std/mean,
-//! and the modulation 2|F(f)|/F(0) of the row- and column-averaged profiles (Hann-windowed) at
-//! the grid's predicted frequency 1/s; a scan of the same band for the strongest frequency
-//! gives the measured period, checked against s. A cosine of modulation m has m here.
+//! **Measure.** Over the central half of the image of the SLM's area (Hann-windowed): the
+//! contrast std/mean; the modulation 2|F(f)|/F(0) at the grid's predicted frequencies (m/s,
+//! n/s), |m|, |n| ≤ 2, folded by the SLM's sampling k/Δp (a cosine of modulation m gives m);
+//! and the strongest frequency of the image's 2-D spectrum, which must lie on that predicted
+//! lattice. Row- or column-averaged profiles do not do: the zero order and the first orders
+//! can arrive in quadrature, and then the pattern's fundamental is along the diagonal
+//! (1/s, 1/s) and averages out of a profile.
 //!
 //! **Thresholds.** The grid's fundamental is a plane wave at sin α = λ/s; the SLM emits only
 //! inside sin θ = λ/2Δp (eq. 2, the kernel's cone test), so a grid finer than 2Δp cannot be
-//! shown at all (`within_slm_band`). Seen from the camera the grid's period is Δθ, and from
-//! any eye at or beyond the camera distance (d_e ≥ d_cz) it is at most Δθ; the 20/20 eye
-//! resolves 1 arcmin per bar, a period of 2 arcmin (30 cycles/deg), which Δθ reaches at 30
-//! px/deg. A diffraction-limited 4 mm pupil in coherent light resolves periods down to λ/r ≈
-//! 0.9 arcmin, so the simulated eye still shows a 30 px/deg grid that is within the SLM's
-//! band; the 30 px/deg threshold is the human eye's, as the paper says ("without strong
-//! perceivable aliasing").
+//! shown as such (`within_slm_band`): what the cone's edge leaves of it is sampled by the
+//! pixels at Δp and shows at its alias 1/Δp − 1/s (at 45 px/deg and 20 mm: 20 um, the same
+//! 2 arcmin as the 30 px/deg grid). Seen from the camera the grid's period is Δθ, and from any
+//! eye at or beyond the camera distance (d_e ≥ d_cz) it is at most Δθ; the 20/20 eye resolves
+//! 1 arcmin per bar, a period of 2 arcmin (30 cycles/deg), which Δθ reaches at 30 px/deg. A
+//! diffraction-limited 4 mm pupil in coherent light resolves periods down to λ/r ≈ 0.9
+//! arcmin, so the simulated image still shows the 30 px/deg grid (its contrast stays well
+//! above a few %); the 30 px/deg threshold is the human eye's acuity, as the paper says
+//! ("without strong perceivable aliasing"). The study reports, for each sampling, the coarsest
+//! period whose modulation reaches [`VISIBLE_MODULATION`], as an angle from the camera and
+//! from the simulated eye.
 
 use serde::Serialize;
 
