@@ -119,7 +119,17 @@ fn chart(cfg: &Fig15Config, rows: &[Fig15Row]) -> Figure {
                     },
                 ],
                 vlines: vec![threshold()],
-                markers: vec![],
+                markers: rows
+                    .iter()
+                    .filter(|r| !r.within_slm_band)
+                    .filter_map(|r| {
+                        r.coarsest_visible_from_camera_arcmin.map(|y| Marker {
+                            label: "s < 2Δp: the alias 1/Δp − 1/s".into(),
+                            x: r.sampling_ppd,
+                            y,
+                        })
+                    })
+                    .collect(),
             }),
         ],
         panel_width: 760,
