@@ -898,6 +898,17 @@ pub fn validate(
             let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
             let ref_stack = ref_stacks[key[m]].as_ref().expect("computed above");
             for ((c, r), &l) in candidate.iter().zip(ref_stack).zip(&design.wavelengths_m) {
+                // No light of the scene reaches the pupil from these pixels in the reference
+                // (their cones miss the scene): there is no image to compare, and the
+                // candidate must be dark too; light where the reference has none fails at
+                // 0 dB.
+                if r.max() <= 0.0 {
+                    if c.max() > 0.0 {
+                        worst_psnr = worst_psnr.min(0.0);
+                        worst_ssim = worst_ssim.min(0.0);
+                    }
+                    continue;
+                }
                 // A candidate that shows nothing has no gain to fit: it is compared as it is
                 // (and fails unless the reference is dark too).
                 let options = CompareOptions {
