@@ -1,3 +1,318 @@
-//! Fig. 17: sampling outside the diffraction cone (no window, no angle test) against the sliding window: aliased copies.
+//! Fig. 17 (sec. 7.4): a point sampled outside the pixels' maximum diffraction cone aliases.
+//! Without the sliding window and the angle test (`KernelOptions { window: false, angle_test:
+//! false, .. }`), every pixel of a hogel sums every point of its elemental image, whose offset
+//! camera sees the union of the hogel's pixels' cones: the point reaches pixels up to one hogel
+//! width beyond its own cone. There its wavefront's local frequency (x − x0)/(λ·z0) exceeds the
+//! SLM's Nyquist limit 1/(2Δp) and folds back by 1/Δp: a copy of the point displaced by
+//! Δs = z0·λ/Δp (sec. 7.4). The paper's kernel (window and angle test) sums only the cone.
 //!
-//! Not built yet.
+//! **Setting** (that of `tests/reconstruct.rs`'s aliasing test): an 8 um SLM of 240×120
+//! pixels (the 1920×1080 panel's width ÷8), plane wave, 532 nm, one point source at
+//! (0.2 mm, 0) and depth z0 rendered by the offset cameras at its exact position; the hologram
+//! by [`crate::cgh::light_field`] with zero initial phase; the eye on the axis at eq. 3's
+//! width eye relief, a 4 mm pupil, focused at z0. The sweep is the hogel width, which is how
+//! far beyond the cone the light field reaches, at a few depths.
+//!
+//! **Measures.** The copies' energy: the fraction of the image's energy outside the square
+//! ±Δs/2 about the point (the main lobe and its rings out to half the distance to the first
+//! copy); the peaks along the point's row of at least `peak_threshold` of the brightest and
+//! their mean spacing, against Δs. And, from the light field and the kernel's rules, how many
+//! SLM pixels sum the point and which fraction of them lie outside their own cone.
+
+use nalgebra::Point3;
+use serde::Serialize;
+
+use super::{StudyError, WAVELENGTH_M, config, width_eye_relief_m};
+use crate::cgh::{self, KernelOptions, PhaseModel, SlmGrid, Walk};
+use crate::display::metrics::layout_wavelength;
+use crate::display::{Design, DesignSpec, optics};
+use crate::lightfield::{self, CameraLayout};
+use crate::metrics::{self, PixelRect};
+use crate::reconstruct::{self, Eye, Setup};
+use crate::scene::PointSource;
+
+/// Fig. 17's configuration.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Fig17Config {
+    /// SLM pixels across.
+    pub pixels_x: u32,
+    /// SLM pixels down.
+    pub pixels_y: u32,
+    /// Pixel pitch (m).
+    pub pitch_m: f64,
+    /// Hogel sides to sweep (pixels; each must divide both SLM sides).
+    pub hogel_px: Vec<u32>,
+    /// Point depths behind the SLM (m).
+    pub depths_m: Vec<f64>,
+    /// The point's lateral position along x (m).
+    pub point_x_m: f64,
+    /// Elemental-image sampling, pixels per degree.
+    pub angular_sampling_ppd: f64,
+    /// Pupil diameter (m).
+    pub pupil_diameter_m: f64,
+    /// Image oversampling ([`Setup::oversample`]).
+    pub oversample: usize,
+    /// Peaks of at least this fraction of the brightest pixel count as copies.
+    pub peak_threshold: f64,
+}
+
+impl Default for Fig17Config {
+    /// 240×120 at 8 um, hogels of 8 to 120 px (64 um to 0.96 mm), depths 6 to 14 mm (inside
+    /// eq. 22's DoF, 35 mm, where the cone is smaller than the SLM), the point at 0.2 mm,
+    /// 30 px/deg, a 4 mm pupil, oversampling 2, peaks above 10 % (above a square aperture's
+    /// sidelobes, 4.7 %).
+    fn default() -> Self {
+        Fig17Config {
+            pixels_x: 240,
+            pixels_y: 120,
+            pitch_m: 8e-6,
+            hogel_px: vec![8, 15, 24, 40, 60, 120],
+            depths_m: vec![6e-3, 8e-3, 10e-3, 12e-3, 14e-3],
+            point_x_m: 0.2e-3,
+            angular_sampling_ppd: 30.0,
+            pupil_diameter_m: 4e-3,
+            oversample: 2,
+            peak_threshold: 0.1,
+        }
+    }
+}
+
+impl Fig17Config {
+    fn check(&self) -> Result<(), StudyError> {
+        if self.pixels_x < 16 || self.pixels_y < 16 {
+            return Err(config("pixels_x", "use at least 16 pixels on each side"));
+        }
+        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
+            return Err(config(
+                "pitch_m",
+                format!(
+                    "{} m must be finite and above half the wavelength ({} m)",
+                    self.pitch_m,
+                    WAVELENGTH_M / 2.0
+                ),
+            ));
+        }
+        if self.hogel_px.is_empty()
+            || self
+                .hogel_px
+                .iter()
+                .any(|&h| h == 0 || self.pixels_x % h != 0 || self.pixels_y % h != 0)
+        {
+            return Err(config(
+                "hogel_px",
+                format!(
+                    "{:?}: every hogel side must divide both {} and {}",
+                    self.hogel_px, self.pixels_x, self.pixels_y
+                ),
+            ));
+        }
+        if self.depths_m.is_empty() || self.depths_m.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
+            return Err(config("depths_m", "needs finite, positive depths"));
+        }
+        let half = self.pixels_x as f64 * self.pitch_m / 2.0;
+        if !(self.point_x_m.is_finite() && self.point_x_m.abs() < half) {
+            return Err(config(
+                "point_x_m",
+                format!("must lie over the SLM, within ±{} m", half),
+            ));
+        }
+        if !(self.angular_sampling_ppd.is_finite() && self.angular_sampling_ppd > 0.0) {
+            return Err(config(
+                "angular_sampling_ppd",
+                "must be finite and positive",
+            ));
+        }
+        if !(self.pupil_diameter_m.is_finite() && self.pupil_diameter_m > 0.0) {
+            return Err(config("pupil_diameter_m", "must be finite and positive"));
+        }
+        if self.oversample == 0 {
+            return Err(config("oversample", "use 1 or more"));
+        }
+        if !(self.peak_threshold > 0.0 && self.peak_threshold < 1.0) {
+            return Err(config("peak_threshold", "must lie between 0 and 1"));
+        }
+        Ok(())
+    }
+
+    fn design(&self, hogel_px: u32) -> Result<Design, StudyError> {
+        let (lo, hi) = self
+            .depths_m
+            .iter()
+            .fold((f64::MAX, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
+        Design::from_spec(&DesignSpec {
+            pitch_um: Some(self.pitch_m / 1e-6),
+            resolution: Some(format!("{}x{}", self.pixels_x, self.pixels_y)),
+            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
+            illumination: Some("plane".into()),
+            hogels: Some(format!(
+                "{}x{}",
+                self.pixels_x / hogel_px,
+                self.pixels_y / hogel_px
+            )),
+            depth_range_mm: Some(vec![0.5 * lo / 1e-3, 2.0 * hi / 1e-3]),
+            angular_sampling_ppd: Some(self.angular_sampling_ppd),
+            ..DesignSpec::default()
+        })
+        .map_err(|e| StudyError::Config {
+            field: e.field,
+            reason: e.reason,
+        })
+    }
+}
+
+/// One method, hogel size and depth.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Fig17Row {
+    /// `no-window/no-angle-test` or `light-field` (the paper's window and angle test).
+    pub method: String,
+    /// Hogel side (pixels).
+    pub hogel_px: u32,
+    /// Hogel width (um).
+    pub hogel_um: f64,
+    /// Point depth z0 (m).
+    pub depth_m: f64,
+    /// The radius of the point's cone on the SLM, z0·tan θ (um).
+    pub cone_radius_um: f64,
+    /// SLM pixels whose sum includes the point.
+    pub pixels_summing: usize,
+    /// The fraction of those that lie outside the point's diffraction cone.
+    pub outside_cone_fraction: f64,
+    /// Fraction of the image's energy outside ±Δs/2 of the point: the aliased copies.
+    pub copy_energy_fraction: f64,
+    /// Peaks along the point's row farther than Δs/2 from it (the copies seen).
+    pub copies_on_row: usize,
+    /// Mean spacing of the peaks along the row, point included (m; empty with fewer than two).
+    pub measured_spacing_m: Option<f64>,
+    /// Sec. 7.4's Δs = z0·λ/Δp (m).
+    pub spacing_formula_m: f64,
+}
+
+/// Fig. 17: for each hogel size and depth, the point's hologram without the window and the
+/// angle test and with them, reconstructed and measured for aliased copies.
+pub fn fig17(cfg: &Fig17Config) -> Result<Vec<Fig17Row>, StudyError> {
+    cfg.check()?;
+    let paper = KernelOptions::default();
+    let methods = [
+        (
+            "no-window/no-angle-test",
+            KernelOptions {
+                window: false,
+                angle_test: false,
+                ..paper
+            },
+        ),
+        ("light-field", paper),
+    ];
+    let mut rows = Vec::new();
+    for &hogel_px in &cfg.hogel_px {
+        let design = cfg.design(hogel_px)?;
+        let grid = SlmGrid::of(&design);
+        let l = layout_wavelength(&design);
+        let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
+        let tan_max = optics::tan_max_deflection(l, grid.pitch_m);
+        let setup = Setup {
+            slm: grid,
+            eye_relief_m: Some(width_eye_relief_m(&grid)),
+            oversample: cfg.oversample,
+        };
+        for &z0 in &cfg.depths_m {
+            let q = Point3::new(cfg.point_x_m, 0.0, -z0);
+            let views = lightfield::views(&design, CameraLayout::Offset, None)
+                .map_err(|e| config("hogel_px", e.to_string()))?;
+            let lf = lightfield::render_primitives(
+                &[],
+                &[PointSource {
+                    position: q,
+                    colour: [1.0; 3],
+                }],
+                views,
+            );
+            let spacing = z0 * WAVELENGTH_M / grid.pitch_m;
+            for (name, options) in methods {
+                let walk = Walk::new(&lf, options);
+                // Which SLM pixels sum the point, by the kernel's rules.
+                let per = lf.view_px();
+                let (mut summing, mut outside) = (0usize, 0usize);
+                for (v, &(hi, hj)) in lf.views.hogels.iter().enumerate() {
+                    let Some(k) = (0..per).find(|&k| lf.hit(v, k)) else {
+                        continue;
+                    };
+                    let (x, y) = ((k as u32) % walk.ew, (k as u32) / walk.ew);
+                    for lj in 0..walk.hh {
+                        for li in 0..walk.hw {
+                            let (sx, sy) = walk.window_start(li, lj);
+                            if !((sx..sx + walk.ww).contains(&x) && (sy..sy + walk.wh).contains(&y))
+                            {
+                                continue;
+                            }
+                            let p = grid.pixel_center(hi * walk.hw + li, hj * walk.hh + lj);
+                            let d = q - p;
+                            let inside = d.dot(&grid.central_ray(&p)) >= cos_max * d.norm();
+                            if options.angle_test && !inside {
+                                continue;
+                            }
+                            summing += 1;
+                            outside += (!inside) as usize;
+                        }
+                    }
+                }
+                let h = cgh::light_field(&lf, &grid, WAVELENGTH_M, PhaseModel::Zero, options);
+                let eye = Eye {
+                    pupil_diameter_m: cfg.pupil_diameter_m,
+                    pupil_centre_m: (0.0, 0.0),
+                    focus_depth_m: z0,
+                };
+                let view = reconstruct::reconstruct(&h, &setup, &eye)?;
+                let image = &view.image;
+                let g = view.geometry;
+                let (px, py) = g.pixel_of(q.x, q.y);
+                let half = spacing / 2.0 / g.pitch_m;
+                let clamp = |a: f64, n: usize| a.max(0.0).min(n as f64) as usize;
+                let (x0, x1) = (
+                    clamp(px - half, image.width()),
+                    clamp(px + half, image.width()),
+                );
+                let (y0, y1) = (
+                    clamp(py - half, image.height()),
+                    clamp(py + half, image.height()),
+                );
+                let copy_energy = metrics::energy_outside_rect(
+                    image,
+                    PixelRect {
+                        x: x0,
+                        y: y0,
+                        width: x1 - x0,
+                        height: y1 - y0,
+                    },
+                )?;
+                let mut xs: Vec<f64> = metrics::find_peaks(image, cfg.peak_threshold)?
+                    .iter()
+                    .filter(|p| (p.y_px - py).abs() < 2.0)
+                    .map(|p| g.x_m(p.x_px))
+                    .collect();
+                xs.sort_by(f64::total_cmp);
+                rows.push(Fig17Row {
+                    method: name.into(),
+                    hogel_px,
+                    hogel_um: hogel_px as f64 * grid.pitch_m / 1e-6,
+                    depth_m: z0,
+                    cone_radius_um: z0 * tan_max / 1e-6,
+                    pixels_summing: summing,
+                    outside_cone_fraction: if summing > 0 {
+                        outside as f64 / summing as f64
+                    } else {
+                        0.0
+                    },
+                    copy_energy_fraction: copy_energy,
+                    copies_on_row: xs
+                        .iter()
+                        .filter(|&&x| (x - q.x).abs() > spacing / 2.0)
+                        .count(),
+                    measured_spacing_m: metrics::mean_spacing(&xs),
+                    spacing_formula_m: spacing,
+                });
+            }
+        }
+    }
+    Ok(rows)
+}
