@@ -15,6 +15,16 @@ pub fn run(out: &Path) -> anyhow::Result<Figure> {
     Ok(chart(&rows, &cfg))
 }
 
+/// A method's name for the legend.
+fn label(method: &str) -> &str {
+    match method {
+        "light-field" => "offset camera, window + angle test (the paper)",
+        "center-camera" => "centre camera + angle test",
+        "center-camera/no-angle-test" => "centre camera, no angle test (Zhang et al.)",
+        other => other,
+    }
+}
+
 fn chart(rows: &[Fig11Row], cfg: &Fig11Config) -> Figure {
     let mut names: Vec<&str> = rows.iter().map(|r| r.method.as_str()).collect();
     names.dedup();
@@ -40,7 +50,7 @@ fn chart(rows: &[Fig11Row], cfg: &Fig11Config) -> Figure {
     let panel = |title: &str, y_label: &str, value: fn(&Fig11Row) -> f64, eq10: bool| {
         let mut curves: Vec<Curve> = names
             .iter()
-            .map(|n| curve(n, value, false, n.to_string()))
+            .map(|n| curve(n, value, false, label(n).to_string()))
             .collect();
         if eq10 {
             curves.push(curve(
@@ -70,7 +80,7 @@ fn chart(rows: &[Fig11Row], cfg: &Fig11Config) -> Figure {
         ),
         panels: vec![
             panel(
-                "surface no pixel receives (clipping)",
+                "surface no pixel receives (clipping; both centre cameras lie on eq. 10)",
                 "clipped fraction of the surface",
                 |r| r.clipped_fraction,
                 true,

@@ -37,6 +37,33 @@ fn chart(rows: &[Fig17Row], cfg: &Fig17Config) -> Figure {
             });
         }
     }
+    // The same energies against how much of the sum lies outside the cone: the hogel grid's
+    // alignment with the cone makes the reach in pixels uneven, this measures it.
+    let mut reach = Vec::new();
+    for &z0 in &cfg.depths_m {
+        let mut points: Vec<(f64, f64)> = rows
+            .iter()
+            .filter(|r| r.method == "no-window/no-angle-test" && r.depth_m == z0)
+            .map(|r| (r.outside_cone_fraction, r.copy_energy_fraction))
+            .collect();
+        points.sort_by(|a, b| a.0.total_cmp(&b.0));
+        reach.push(Curve {
+            label: format!("no window, no angle test, z0 = {:.0} mm", z0 / 1e-3),
+            points,
+            dashed: false,
+        });
+    }
+    // The paper's kernel sums nothing outside the cone: all its rows sit at x = 0.
+    let worst = rows
+        .iter()
+        .filter(|r| r.method == "light-field")
+        .map(|r| r.copy_energy_fraction)
+        .fold(0.0, f64::max);
+    let clean = vec![Marker {
+        label: format!("window + angle test, every row: ≤ {worst:.3}"),
+        x: 0.0,
+        y: worst,
+    }];
     // Spacing over depth at the largest hogel, where the copies are strongest.
     let largest = cfg.hogel_px.iter().copied().max().unwrap_or(0);
     let at_largest: Vec<&Fig17Row> = rows
@@ -81,6 +108,17 @@ fn chart(rows: &[Fig17Row], cfg: &Fig17Config) -> Figure {
                 markers: vec![],
             }),
             Panel::Lines(Lines {
+                title: "copy energy against the sum's reach outside the cone".into(),
+                x_label: "fraction of the pixels summing the point that lie outside its cone"
+                    .into(),
+                y_label: "fraction of the image's energy".into(),
+                log_x: false,
+                log_y: false,
+                curves: reach,
+                vlines: vec![],
+                markers: clean,
+            }),
+            Panel::Lines(Lines {
                 title: "spacing of the copies along the point's row".into(),
                 x_label: "point depth z0 (mm)".into(),
                 y_label: "spacing (mm)".into(),
@@ -98,7 +136,7 @@ fn chart(rows: &[Fig17Row], cfg: &Fig17Config) -> Figure {
                     .collect(),
             }),
         ],
-        panel_width: 700,
+        panel_width: 620,
         height: 560,
     }
 }

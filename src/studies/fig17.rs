@@ -93,10 +93,9 @@ impl Fig17Config {
             ));
         }
         if self.hogel_px.is_empty()
-            || self
-                .hogel_px
-                .iter()
-                .any(|&h| h == 0 || self.pixels_x % h != 0 || self.pixels_y % h != 0)
+            || self.hogel_px.iter().any(|&h| {
+                h == 0 || !self.pixels_x.is_multiple_of(h) || !self.pixels_y.is_multiple_of(h)
+            })
         {
             return Err(config(
                 "hogel_px",
