@@ -175,9 +175,16 @@ pub fn print_report(report: &Report) {
                     format!("{:.0} nm: {}", w.wavelength_nm, d.join(", "))
                 })
                 .collect();
+            let site = format!("{:?}", t.site).to_lowercase();
+            if t.depths.is_empty() && t.worst_psnr_db.is_infinite() {
+                println!(
+                    "      {site:<11} hogels {:?}: not compared: no light of the scene reaches the pupil from these pixels, in the reference or the method",
+                    t.rect
+                );
+                continue;
+            }
             println!(
-                "      {:<11} hogels {:?}: worst {} dB; {}",
-                format!("{:?}", t.site).to_lowercase(),
+                "      {site:<11} hogels {:?}: worst {} dB; {}",
                 t.rect,
                 format_db(t.worst_psnr_db),
                 per.join("; ")
