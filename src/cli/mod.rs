@@ -15,11 +15,11 @@ mod reconstruct;
 mod render;
 mod study;
 mod study_fig11;
+mod study_fig15;
 mod study_fig17;
 mod study_fresnel;
-mod study_precision;
-mod study_fig15;
 mod study_occlusion;
+mod study_precision;
 mod sweep;
 mod validate;
 

@@ -9,11 +9,11 @@
 //! in the rows are the paper's (uncropped) depths; the crop's are beside them.
 
 pub mod fig11;
+pub mod fig15;
 pub mod fig17;
 pub mod fresnel;
-pub mod precision;
-pub mod fig15;
 pub mod occlusion;
+pub mod precision;
 
 use nalgebra::Point3;
 use num_complex::Complex64;
