@@ -31,7 +31,7 @@ use nalgebra::{Point3, Vector4};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, config};
+use super::{StudyError, WAVELENGTH_M, check_pitch, config};
 use crate::cgh::{KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, DesignSpec, hogel_layout, optics};
@@ -79,16 +79,7 @@ impl Default for Fig11Config {
 
 impl Fig11Config {
     fn check(&self) -> Result<(), StudyError> {
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                format!(
-                    "{} m must be finite and above half the wavelength ({} m)",
-                    self.pitch_m,
-                    WAVELENGTH_M / 2.0
-                ),
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if self.hogel_px < 2 {
             return Err(config("hogel_px", "use at least 2 pixels per hogel"));
         }

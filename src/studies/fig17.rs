@@ -22,7 +22,7 @@
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, config, width_eye_relief_m};
+use super::{StudyError, WAVELENGTH_M, check_pitch, config, width_eye_relief_m};
 use crate::cgh::{self, KernelOptions, PhaseModel, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, DesignSpec, optics};
@@ -82,16 +82,7 @@ impl Fig17Config {
         if self.pixels_x < 16 || self.pixels_y < 16 {
             return Err(config("pixels_x", "use at least 16 pixels on each side"));
         }
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                format!(
-                    "{} m must be finite and above half the wavelength ({} m)",
-                    self.pitch_m,
-                    WAVELENGTH_M / 2.0
-                ),
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if self.hogel_px.is_empty()
             || self.hogel_px.iter().any(|&h| {
                 h == 0 || !self.pixels_x.is_multiple_of(h) || !self.pixels_y.is_multiple_of(h)

@@ -46,7 +46,7 @@ use nalgebra::{Matrix4, Point3};
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, config};
+use super::{StudyError, WAVELENGTH_M, check_pitch, config};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
 use crate::display::{Grid, optics};
 use crate::lightfield::{CameraLayout, HogelRect, LightField, View, Views};
@@ -82,16 +82,7 @@ impl Default for FresnelConfig {
 
 impl FresnelConfig {
     fn check(&self) -> Result<(), StudyError> {
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                format!(
-                    "is {} m; it must be finite and above half the wavelength ({} m)",
-                    self.pitch_m,
-                    WAVELENGTH_M / 2.0
-                ),
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if !(2..=256).contains(&self.tile_px) {
             return Err(config(
                 "tile_px",

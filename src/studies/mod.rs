@@ -55,6 +55,21 @@ fn config(field: &'static str, reason: impl Into<String>) -> StudyError {
     }
 }
 
+/// A pitch the studies accept: finite and above half their wavelength (eq. 2's limit).
+fn check_pitch(pitch_m: f64) -> Result<(), StudyError> {
+    if pitch_m.is_finite() && pitch_m > WAVELENGTH_M / 2.0 {
+        Ok(())
+    } else {
+        Err(config(
+            "pitch_m",
+            format!(
+                "is {pitch_m} m; it must be finite and above half the wavelength ({} m)",
+                WAVELENGTH_M / 2.0
+            ),
+        ))
+    }
+}
+
 /// The SLM's whole area as a hogel rectangle.
 fn whole(slm: &SlmGrid) -> HogelRect {
     HogelRect {

@@ -48,7 +48,7 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 use super::fresnel::points_light_field;
-use super::{StudyError, WAVELENGTH_M, config};
+use super::{StudyError, WAVELENGTH_M, check_pitch, config};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
 use crate::display::{Grid, optics};
 use crate::lightfield::HogelRect;
@@ -91,16 +91,7 @@ impl Default for PrecisionConfig {
 
 impl PrecisionConfig {
     fn check(&self) -> Result<(), StudyError> {
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                format!(
-                    "is {} m; it must be finite and above half the wavelength ({} m)",
-                    self.pitch_m,
-                    WAVELENGTH_M / 2.0
-                ),
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if !(2..=256).contains(&self.tile_px) {
             return Err(config(
                 "tile_px",
