@@ -450,7 +450,7 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
                     .iter()
                     .copied()
                     // NaN counts as over.
-                    .filter(|&e| !(e <= 2e-5 * peak))
+                    .filter(|&e| e.is_nan() || e > 2e-5 * peak)
                     .collect();
                 let what = format!(
                     "seed {seed}, {layout:?}, {simd:?}, window {window}, angle test {angle_test}"
