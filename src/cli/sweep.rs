@@ -7,6 +7,9 @@
 //! - `.data.csv.partial`: while running, a `# spec <hash>` line, the header and each finished
 //!   row as one appended line. A killed run leaves whole rows (and at most one cut-off line,
 //!   dropped on resume); the next run computes only the points it lacks.
+//! - `.data.csv.spec`: for a sweep with `[validate]`, the spec hash of `data.csv`: a re-run
+//!   of the same spec and version keeps its rows instead of validating them again (`--fresh`
+//!   starts over). Analytic sweeps are cheap and always recompute.
 //! - `shard-K-of-N.csv` (and `.shard-K-of-N.csv.partial` while running): with `--shard K/N`,
 //!   the points whose index is K modulo N, with the spec line. `merge` checks that all N
 //!   shards of the same spec are there and writes exactly the `data.csv` a single run writes.
@@ -132,10 +135,39 @@ fn halt_after() -> Option<usize> {
         .ok()
 }
 
+/// The spec hash beside a validating sweep's `data.csv`.
+fn data_spec_path(dir: &Path) -> PathBuf {
+    dir.join(".data.csv.spec")
+}
+
+/// Rows of a finished validating run of the same spec and version (its `data.csv`), or none.
+fn finished_rows(loaded: &Loaded) -> BTreeMap<usize, Row> {
+    if loaded.plan.validation.is_none() {
+        return BTreeMap::new();
+    }
+    let hash = fs::read_to_string(data_spec_path(&loaded.dir)).unwrap_or_default();
+    if hash.trim() != loaded.hash {
+        return BTreeMap::new();
+    }
+    fs::read(loaded.dir.join("data.csv"))
+        .ok()
+        .and_then(|bytes| table::read_rows(&bytes, &loaded.columns).ok())
+        .map(|back| back.rows)
+        .unwrap_or_default()
+}
+
 /// Rows of an interrupted run that can be kept, or none (with the reason on stderr).
 fn resume(partial: &Path, loaded: &Loaded, quiet: bool) -> anyhow::Result<BTreeMap<usize, Row>> {
     let Ok(bytes) = fs::read(partial) else {
-        return Ok(BTreeMap::new());
+        let rows = finished_rows(loaded);
+        if !rows.is_empty() && !quiet {
+            eprintln!(
+                "{}: resuming: {} rows of the finished run kept (--fresh recomputes them)",
+                loaded.name,
+                rows.len()
+            );
+        }
+        return Ok(rows);
     };
     let say = |m: String| {
         if !quiet {
@@ -146,9 +178,10 @@ fn resume(partial: &Path, loaded: &Loaded, quiet: bool) -> anyhow::Result<BTreeM
         Ok(back) if back.spec_hash.as_deref() == Some(&loaded.hash) => {
             if !back.rows.is_empty() {
                 say(format!(
-                    "{}: resuming: {} finished points kept{}",
+                    "{}: resuming: {} finished {} kept{}",
                     loaded.name,
                     back.rows.len(),
+                    unit(loaded),
                     if back.dropped > 0 {
                         format!(", {} cut-off line dropped", back.dropped)
                     } else {
@@ -175,7 +208,18 @@ fn resume(partial: &Path, loaded: &Loaded, quiet: bool) -> anyhow::Result<BTreeM
     }
 }
 
-/// Compute every point of `todo` in parallel, appending each finished row to `partial`.
+/// What a row is, in messages.
+fn unit(loaded: &Loaded) -> &'static str {
+    if loaded.plan.validation.is_some() {
+        "rows"
+    } else {
+        "points"
+    }
+}
+
+/// Compute every job of `todo`, appending each finished row to `partial`. Analytic points
+/// run in parallel; validations run one at a time (each is parallel inside), so that the
+/// times they measure are not shared with another validation.
 fn compute(
     loaded: &Loaded,
     todo: &[usize],
@@ -184,31 +228,39 @@ fn compute(
 ) -> anyhow::Result<Vec<Row>> {
     let halt = halt_after();
     let sink = Mutex::new((partial, 0usize, None::<std::io::Error>));
-    let rows: Vec<Row> = todo
-        .par_iter()
-        .map(|&i| {
-            let row = run::compute(&loaded.plan, i);
-            let line = table::row_line(&row);
-            let mut guard = sink.lock().expect("no writer panics");
-            let (file, written, error) = &mut *guard;
-            if error.is_none() {
-                // One write of the whole line: a kill leaves whole rows and at most one cut line.
-                if let Err(e) = file.write_all(&line) {
-                    *error = Some(e);
-                }
-                *written += 1;
-                if halt == Some(*written) {
-                    let _ = file.sync_all();
-                    loop {
-                        std::thread::park();
-                    }
+    let one = |job: usize| {
+        let rows = run::compute_job(&loaded.plan, job, &mut |note: &str| {
+            bar.set_message(note.to_string())
+        });
+        let mut lines = Vec::new();
+        for r in &rows {
+            lines.extend(table::row_line(r));
+        }
+        let mut guard = sink.lock().expect("no writer panics");
+        let (file, written, error) = &mut *guard;
+        if error.is_none() {
+            // One write of the job's whole lines: a kill leaves whole rows and at most one
+            // cut line.
+            if let Err(e) = file.write_all(&lines) {
+                *error = Some(e);
+            }
+            *written += rows.len();
+            if halt.is_some_and(|h| *written >= h) {
+                let _ = file.sync_all();
+                loop {
+                    std::thread::park();
                 }
             }
-            drop(guard);
-            bar.inc(1);
-            row
-        })
-        .collect();
+        }
+        drop(guard);
+        bar.inc(rows.len() as u64);
+        rows
+    };
+    let rows: Vec<Row> = if loaded.plan.validation.is_some() {
+        todo.iter().flat_map(|&j| one(j)).collect()
+    } else {
+        todo.par_iter().flat_map_iter(|&j| one(j)).collect()
+    };
     let (_, _, error) = sink.into_inner().expect("no writer panics");
     if let Some(e) = error {
         return Err(e).context("appending to the sweep's partial file");
@@ -225,6 +277,12 @@ fn write_outputs(
     let data = loaded.dir.join("data.csv");
     write_atomic(&data, &table::data_file(&loaded.columns, rows.values()))?;
     written.push(data);
+    if loaded.plan.validation.is_some() {
+        write_atomic(
+            &data_spec_path(&loaded.dir),
+            format!("{}\n", loaded.hash).as_bytes(),
+        )?;
+    }
     if charts {
         let rows: Vec<Row> = rows.values().cloned().collect();
         for spec in &loaded.plan.spec.figures {
@@ -259,15 +317,23 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
     } else {
         resume(&partial, &loaded, args.quiet)?
     };
-    let mine: Vec<usize> = (0..loaded.plan.len())
-        .filter(|i| shard.is_none_or(|(k, n)| i % n == k))
+    let plan = &loaded.plan;
+    let mine: Vec<usize> = (0..plan.job_count())
+        .filter(|j| shard.is_none_or(|(k, n)| j % n == k))
         .collect();
-    rows.retain(|i, _| shard.is_none_or(|(k, n)| i % n == k));
     let todo: Vec<usize> = mine
         .iter()
         .copied()
-        .filter(|i| !rows.contains_key(i))
+        .filter(|&j| plan.job_rows(j).any(|r| !rows.contains_key(&r)))
         .collect();
+    // A job is kept whole or computed again.
+    rows.retain(|&r, _| {
+        let j = plan.job_of_row(r);
+        r < plan.row_count()
+            && shard.is_none_or(|(k, n)| j % n == k)
+            && todo.binary_search(&j).is_err()
+    });
+    let mine_rows = mine.len() * plan.rows_per_job();
 
     // Start the partial file afresh with the rows kept, so that a cut-off line never sits in
     // the middle of it.
@@ -283,19 +349,20 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
         .with_context(|| format!("opening {}", partial.display()))?;
 
     let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(mine.len() as u64), ProgressDrawTarget::hidden())
+        ProgressBar::with_draw_target(Some(mine_rows as u64), ProgressDrawTarget::hidden())
     } else {
-        ProgressBar::new(mine.len() as u64)
+        ProgressBar::new(mine_rows as u64)
     };
     bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {pos}/{len} points, {elapsed} elapsed, eta {eta}",
-        )
+        ProgressStyle::with_template(&format!(
+            "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {}, {{elapsed}} elapsed, eta {{eta}} {{msg}}",
+            unit(&loaded)
+        ))
         .expect("a valid template")
         .progress_chars("=> "),
     );
     bar.set_prefix(loaded.name.clone());
-    bar.set_position((mine.len() - todo.len()) as u64);
+    bar.set_position((mine_rows - todo.len() * plan.rows_per_job()) as u64);
     let computed = compute(&loaded, &todo, &mut file, &bar)?;
     bar.finish_and_clear();
     drop(file);
@@ -320,9 +387,10 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
         .count();
     if !args.quiet {
         eprintln!(
-            "{}: {} points ({} computed, {} resumed{}) in {:.2} s -> {}",
+            "{}: {} {} ({} computed, {} resumed{}) in {:.2} s -> {}",
             loaded.name,
             rows.len(),
+            unit(&loaded),
             fresh,
             rows.len() - fresh,
             if errors > 0 {
@@ -405,7 +473,12 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
                 path.display()
             );
         }
-        if back.dropped > 0 || back.rows.keys().any(|i| i % n != *k) {
+        if back.dropped > 0
+            || back
+                .rows
+                .keys()
+                .any(|&i| loaded.plan.job_of_row(i) % n != *k)
+        {
             bail!(
                 "merge: {} is damaged or not shard {k} of {n}",
                 path.display()
@@ -413,11 +486,12 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
         }
         rows.extend(back.rows);
     }
-    if rows.len() != loaded.plan.len() {
+    if rows.len() != loaded.plan.row_count() {
         bail!(
-            "merge: the shards hold {} of the sweep's {} points",
+            "merge: the shards hold {} of the sweep's {} {}",
             rows.len(),
-            loaded.plan.len()
+            loaded.plan.row_count(),
+            unit(&loaded)
         );
     }
     let written = write_outputs(&loaded, &rows, !args.no_charts)?;

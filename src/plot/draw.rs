@@ -608,6 +608,74 @@ pub(crate) enum Swatch {
     Line(Pen),
     /// A filled square.
     Fill(RGBColor),
+    /// A scatter point of this colour and shape.
+    Point(RGBColor, Shape),
+}
+
+/// The shape of a scatter point.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) enum Shape {
+    /// A disc.
+    Circle,
+    /// A square.
+    Square,
+    /// An upward triangle.
+    Triangle,
+    /// A diamond.
+    Diamond,
+}
+
+impl Shape {
+    /// The shapes in the order series take them.
+    pub const ALL: [Shape; 4] = [
+        Shape::Circle,
+        Shape::Square,
+        Shape::Triangle,
+        Shape::Diamond,
+    ];
+}
+
+/// Draws a scatter point of radius `r` at pixel `at`: the shape filled, with a white rim so
+/// that overlapping points stay apart.
+pub(crate) fn draw_point(
+    area: &Area,
+    at: (f64, f64),
+    r: f64,
+    color: RGBColor,
+    shape: Shape,
+) -> Result<(), DrawError> {
+    let (x, y) = (at.0, at.1);
+    let outline = |r: f64| -> Vec<(i32, i32)> {
+        let pts: Vec<(f64, f64)> = match shape {
+            Shape::Circle => (0..24)
+                .map(|k| {
+                    let a = k as f64 * std::f64::consts::TAU / 24.0;
+                    (x + r * a.cos(), y + r * a.sin())
+                })
+                .collect(),
+            Shape::Square => {
+                let h = r * 0.85;
+                vec![
+                    (x - h, y - h),
+                    (x + h, y - h),
+                    (x + h, y + h),
+                    (x - h, y + h),
+                ]
+            }
+            Shape::Triangle => vec![
+                (x, y - 1.15 * r),
+                (x + r, y + 0.75 * r),
+                (x - r, y + 0.75 * r),
+            ],
+            Shape::Diamond => vec![(x, y - 1.2 * r), (x + r, y), (x, y + 1.2 * r), (x - r, y)],
+        };
+        pts.into_iter()
+            .map(|(a, b)| (a.round() as i32, b.round() as i32))
+            .collect()
+    };
+    area.draw(&Polygon::new(outline(r + 1.5), WHITE.filled()))?;
+    area.draw(&Polygon::new(outline(r), color.filled()))?;
+    Ok(())
 }
 
 /// A legend: rows of swatch and text in a white, slightly transparent box, put in the
@@ -676,6 +744,45 @@ impl Legend {
             .unwrap_or(corners[0])
     }
 
+    /// Like [`Legend::place`], but also along the edges and inside the area on a 5 x 5 grid
+    /// of positions (corners first on ties): for scatter points, which fill corners too.
+    pub fn place_anywhere(&self, frame: &Frame, obstacles: &[(f64, f64)], inset: i32) -> PxBox {
+        let (w, h) = self.size_px();
+        let (free_w, free_h) = (
+            (frame.w - 2 * inset - w).max(0),
+            (frame.h - 2 * inset - h).max(0),
+        );
+        let mut spots: Vec<PxBox> = Vec::new();
+        for (i, j) in [(4, 0), (0, 0), (4, 4), (0, 4)] {
+            spots.push(PxBox::at(
+                inset + free_w * i / 4,
+                inset + free_h * j / 4,
+                w,
+                h,
+            ));
+        }
+        for j in 0..5 {
+            for i in 0..5 {
+                spots.push(PxBox::at(
+                    inset + free_w * i / 4,
+                    inset + free_h * j / 4,
+                    w,
+                    h,
+                ));
+            }
+        }
+        spots
+            .iter()
+            .min_by_key(|b| {
+                obstacles
+                    .iter()
+                    .filter(|&&p| b.grown(4).contains(p))
+                    .count()
+            })
+            .copied()
+            .unwrap_or(spots[0])
+    }
+
     /// Draws the legend in `b` (from [`Legend::place`]).
     pub fn draw(&self, area: &Area, b: PxBox, sizes: &Sizes) -> Result<(), DrawError> {
         area.draw(&Rectangle::new(
@@ -713,6 +820,10 @@ impl Legend {
                         ],
                         RGBColor(120, 120, 120).stroke_width(1),
                     ))?;
+                }
+                Swatch::Point(color, shape) => {
+                    let r = f64::from(ink_h) * 0.45;
+                    draw_point(area, ((x0 + x1) / 2.0, mid), r, *color, *shape)?;
                 }
             }
             font::draw_text(

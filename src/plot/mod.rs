@@ -15,6 +15,7 @@ mod font;
 mod heatmap;
 mod layout;
 mod lines;
+mod scatter;
 
 use plotters::prelude::*;
 
@@ -84,6 +85,7 @@ fn check_figure(figure: &Figure) -> Result<(u32, u32), PlotError> {
         let (title, result) = match panel {
             Panel::Heatmap(h) => (&h.title, heatmap::check(h)),
             Panel::Lines(l) => (&l.title, lines::check(l)),
+            Panel::Scatter(s) => (&s.title, scatter::check(s)),
         };
         result.map_err(|reason| PlotError::Data {
             chart: match (title.is_empty(), figure.title.is_empty()) {
@@ -109,6 +111,7 @@ fn draw_figure(figure: &Figure, buffer: &mut [u8], size: (u32, u32)) -> Result<(
         match panel {
             Panel::Heatmap(h) => heatmap::draw(area, h, &sizes)?,
             Panel::Lines(l) => lines::draw(area, l, &sizes)?,
+            Panel::Scatter(s) => scatter::draw(area, s, &sizes)?,
         }
     }
     root.present().map_err(&be)?;
@@ -135,6 +138,42 @@ pub enum Panel {
     Heatmap(Heatmap),
     /// Curves y(x).
     Lines(Lines),
+    /// Points without lines, in series.
+    Scatter(Scatter),
+}
+
+/// Points in series (each its own colour and shape, in the legend), curves drawn over them
+/// (for example a Pareto front) and labelled, highlighted points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Scatter {
+    /// Panel title.
+    pub title: String,
+    /// Axis labels, with units.
+    pub x_label: String,
+    /// Axis labels, with units.
+    pub y_label: String,
+    /// Logarithmic axes.
+    pub log_x: bool,
+    /// Logarithmic axes.
+    pub log_y: bool,
+    /// The series of points; a point with a non-finite coordinate is left out.
+    pub series: Vec<Series>,
+    /// Curves over the points, in the legend (black, dashed or solid).
+    pub curves: Vec<Curve>,
+    /// Labelled points drawn over the series (the text placed clear of other labels).
+    pub markers: Vec<Marker>,
+    /// Points ringed and labelled in bold colour (for example an operating point), in the
+    /// legend by their label.
+    pub highlights: Vec<Marker>,
+}
+
+/// One series of points.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Series {
+    /// Legend label.
+    pub label: String,
+    /// The points.
+    pub points: Vec<(f64, f64)>,
 }
 
 /// A scalar field z(x, y) on a grid, drawn as coloured cells with a colour bar, optional

@@ -5,7 +5,7 @@ use std::collections::BTreeMap;
 
 use super::spec::{FigureSpec, PanelSpec, Plan};
 use super::table::Row;
-use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel};
+use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel, Scatter, Series};
 
 /// The columns of a table, by name.
 struct Columns<'a> {
@@ -209,6 +209,7 @@ pub fn figure(plan: &Plan, spec: &FigureSpec, rows: &[Row]) -> Figure {
             let kept = filtered(p, &cols, rows);
             match p.kind.as_str() {
                 "heatmap" => Panel::Heatmap(heatmap(plan, p, &cols, &kept)),
+                "scatter" => Panel::Scatter(scatter(p, &cols, &kept)),
                 _ => Panel::Lines(lines(p, &cols, &kept)),
             }
         })
@@ -219,4 +220,221 @@ pub fn figure(plan: &Plan, spec: &FigureSpec, rows: &[Row]) -> Figure {
         panel_width: spec.panel_width.unwrap_or(800),
         height: spec.height.unwrap_or(650),
     }
+}
+
+/// The Pareto front of `points` (x, y): the indices of the points that no other point
+/// dominates (as good on both axes and better on one), sorted by x from best to worst.
+/// `lower_x` and `higher_y` say which way each axis is better (for time against PSNR: both
+/// true). Non-finite points are never on the front; of points that tie exactly, the first
+/// is kept.
+pub fn pareto_front(points: &[(f64, f64)], lower_x: bool, higher_y: bool) -> Vec<usize> {
+    // Map both axes to "smaller is better".
+    let key = |&(x, y): &(f64, f64)| (if lower_x { x } else { -x }, if higher_y { -y } else { y });
+    let mut order: Vec<usize> = (0..points.len())
+        .filter(|&i| points[i].0.is_finite() && points[i].1.is_finite())
+        .collect();
+    order.sort_by(|&a, &b| {
+        let (ka, kb) = (key(&points[a]), key(&points[b]));
+        ka.0.total_cmp(&kb.0)
+            .then(ka.1.total_cmp(&kb.1))
+            .then(a.cmp(&b))
+    });
+    let mut front = Vec::new();
+    let mut best_y = f64::INFINITY;
+    for i in order {
+        let (_, y) = key(&points[i]);
+        if y < best_y {
+            front.push(i);
+            best_y = y;
+        }
+    }
+    front
+}
+
+/// One candidate of a scatter panel: its rows merged over `worst_over`.
+struct Candidate<'a> {
+    row: &'a Row,
+    x: f64,
+    y: f64,
+}
+
+/// A short name for a cell in a point label: units where the column has them.
+fn label_cell(column: &str, value: &str) -> String {
+    match column {
+        "angular_sampling_ppd" => format!("{value} px/deg"),
+        "hogels" => format!("{value} hogels"),
+        "hogel_px" => format!("{value} px hogels"),
+        "method" | "scene" | "slm" => value.to_string(),
+        c => series_label(c, value),
+    }
+}
+
+fn scatter(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Scatter {
+    let (cx, cy) = (cols.index(&panel.x), cols.index(&panel.y));
+    let merged: Vec<usize> = panel.worst_over.iter().map(|c| cols.index(c)).collect();
+    let lower_x = !panel.higher_x_better;
+    let higher_y = !panel.lower_y_better;
+    // Candidates: rows equal but for `worst_over` (and the row's own index and figures),
+    // keyed by the axis and series cells, in first-seen order.
+    let key_cols: Vec<usize> = (0..cols.names.len())
+        .filter(|c| {
+            let name = cols.names[*c].as_str();
+            !merged.contains(c)
+                && *c != cx
+                && *c != cy
+                && (name == "point"
+                    || name == "method"
+                    || panel.series.iter().any(|s| s == name)
+                    || panel.label_columns.iter().any(|s| s == name)
+                    || panel.highlight.contains_key(name))
+        })
+        .collect();
+    let mut order: Vec<Vec<String>> = Vec::new();
+    let mut candidates: BTreeMap<Vec<String>, Candidate> = BTreeMap::new();
+    for r in rows {
+        let (Some(x), Some(y)) = (number(r, cx), number(r, cy)) else {
+            continue;
+        };
+        let key: Vec<String> = key_cols.iter().map(|&c| r.cells[c].clone()).collect();
+        match candidates.get_mut(&key) {
+            None => {
+                order.push(key.clone());
+                candidates.insert(key, Candidate { row: r, x, y });
+            }
+            Some(c) => {
+                c.x = if lower_x { c.x.max(x) } else { c.x.min(x) };
+                c.y = if higher_y { c.y.min(y) } else { c.y.max(y) };
+            }
+        }
+    }
+    let all: Vec<&Candidate> = order.iter().map(|k| &candidates[k]).collect();
+    let series_cols: Vec<usize> = panel.series.iter().map(|c| cols.index(c)).collect();
+    let mut series_order: Vec<Vec<String>> = Vec::new();
+    let mut groups: BTreeMap<Vec<String>, Vec<(f64, f64)>> = BTreeMap::new();
+    for c in &all {
+        let key: Vec<String> = series_cols
+            .iter()
+            .map(|&k| c.row.cells[k].clone())
+            .collect();
+        if !groups.contains_key(&key) {
+            series_order.push(key.clone());
+        }
+        groups.entry(key).or_default().push((c.x, c.y));
+    }
+    let series = series_order
+        .into_iter()
+        .map(|key| Series {
+            label: if key.is_empty() {
+                panel.y.clone()
+            } else {
+                panel
+                    .series
+                    .iter()
+                    .zip(&key)
+                    .map(|(c, v)| label_cell(c, v))
+                    .collect::<Vec<_>>()
+                    .join(", ")
+            },
+            points: groups.remove(&key).unwrap_or_default(),
+        })
+        .collect();
+    let label_cols: Vec<(usize, &str)> = if panel.label_columns.is_empty() {
+        &panel.series
+    } else {
+        &panel.label_columns
+    }
+    .iter()
+    .map(|c| (cols.index(c), c.as_str()))
+    .collect();
+    let name = |c: &Candidate| {
+        label_cols
+            .iter()
+            .map(|&(k, n)| label_cell(n, &c.row.cells[k]))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let highlighted = |c: &Candidate| {
+        !panel.highlight.is_empty()
+            && panel
+                .highlight
+                .iter()
+                .all(|(col, v)| &c.row.cells[cols.index(col)] == v)
+    };
+    let highlights: Vec<Marker> = all
+        .iter()
+        .filter(|c| highlighted(c))
+        .map(|c| Marker {
+            label: match &panel.highlight_label {
+                Some(l) => format!("{l}: {}", fmt_point((c.x, &panel.x), (c.y, &panel.y))),
+                None => name(c),
+            },
+            x: c.x,
+            y: c.y,
+        })
+        .collect();
+    let mut curves = Vec::new();
+    let mut markers = Vec::new();
+    if panel.pareto {
+        let points: Vec<(f64, f64)> = all.iter().map(|c| (c.x, c.y)).collect();
+        let front = pareto_front(&points, lower_x, higher_y);
+        // A staircase: each member is the best y until the next member's x.
+        let mut stairs = Vec::new();
+        for (k, &i) in front.iter().enumerate() {
+            if k > 0 {
+                stairs.push((points[i].0, points[front[k - 1]].1));
+            }
+            stairs.push(points[i]);
+        }
+        curves.push(Curve {
+            label: "Pareto front".into(),
+            points: stairs,
+            dashed: true,
+        });
+        for &i in &front {
+            if !highlighted(all[i]) {
+                markers.push(Marker {
+                    label: name(all[i]),
+                    x: points[i].0,
+                    y: points[i].1,
+                });
+            }
+        }
+    }
+    Scatter {
+        title: panel.title.clone(),
+        x_label: label(&panel.x_label, &panel.x),
+        y_label: label(&panel.y_label, &panel.y),
+        log_x: panel.log_x,
+        log_y: panel.log_y,
+        series,
+        curves,
+        markers,
+        highlights,
+    }
+}
+
+/// A point's coordinates for a label, about three digits each, with the unit its column
+/// name ends in (`frame_s`: s, `worst_psnr_db`: dB).
+fn fmt_point((x, x_col): (f64, &str), (y, y_col): (f64, &str)) -> String {
+    let one = |v: f64, col: &str| {
+        // Three significant digits, no exponent above 0.001.
+        let text = if v == 0.0 {
+            "0".to_string()
+        } else if (0.001..1e6).contains(&v.abs()) {
+            let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
+            format!("{v:.decimals$}")
+        } else {
+            format!("{v:.2e}")
+        };
+        let unit = match col.rsplit_once('_').map(|(_, u)| u) {
+            Some("s") => " s",
+            Some("db") => " dB",
+            Some("mm") => " mm",
+            Some("um") => " um",
+            Some("deg") => " deg",
+            _ => "",
+        };
+        format!("{text}{unit}")
+    };
+    format!("{}, {}", one(x, x_col), one(y, y_col))
 }

@@ -8,5 +8,5 @@ pub mod run;
 pub mod spec;
 pub mod table;
 
-pub use spec::{Plan, SweepSpec};
+pub use spec::{Plan, SweepSpec, ValidateSpec, Validation};
 pub use table::Row;

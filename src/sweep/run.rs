@@ -70,3 +70,98 @@ pub fn compute(plan: &Plan, index: usize) -> Row {
     }
     Row { index, cells }
 }
+
+/// Compute job `job` of a plan (see [`Plan::job_count`]): the point's row, or, when the plan
+/// validates, the point validated on one scene, one row per method. `progress` gets a short
+/// note after each validation step. A design or scene the tool refuses becomes rows with
+/// empty figures and the reason in `error`.
+pub fn compute_job(plan: &Plan, job: usize, progress: &mut dyn FnMut(&str)) -> Vec<Row> {
+    let Some(validation) = &plan.validation else {
+        return vec![compute(plan, job)];
+    };
+    let n_scenes = validation.scenes.len();
+    let (point, scene_index) = (job / n_scenes, job % n_scenes);
+    let scene_name = &validation.scenes[scene_index];
+    let analytic = compute(plan, point);
+    // The analytic row: point, axes, recorded metrics, unmet, error.
+    let n_axes = plan.fields.len();
+    let n_record = plan.spec.record.len();
+    let axes = &analytic.cells[1..1 + n_axes];
+    let record = &analytic.cells[1 + n_axes..1 + n_axes + n_record];
+    let unmet = &analytic.cells[1 + n_axes + n_record];
+    let analytic_error = analytic.cells.last().cloned().unwrap_or_default();
+    let outcome: Result<Vec<Vec<String>>, String> = if !analytic_error.is_empty() {
+        Err(analytic_error)
+    } else {
+        validated(plan, validation, point, scene_name, progress)
+    };
+    let n_methods = validation.plan.methods.len();
+    plan.job_rows(job)
+        .zip(0..n_methods)
+        .map(|(row, m)| {
+            let mut cells = vec![row.to_string(), point.to_string()];
+            cells.extend(axes.iter().cloned());
+            cells.push(scene_name.clone());
+            cells.push(validation.plan.methods[m].label());
+            cells.extend(record.iter().cloned());
+            match &outcome {
+                Ok(figures) => {
+                    cells.extend(figures[m].iter().cloned());
+                    cells.push(unmet.clone());
+                    cells.push(String::new());
+                }
+                Err(reason) => {
+                    cells.extend(std::iter::repeat_n(
+                        String::new(),
+                        super::spec::VALIDATE_COLUMNS.len(),
+                    ));
+                    cells.push(unmet.clone());
+                    cells.push(reason.clone());
+                }
+            }
+            Row { index: row, cells }
+        })
+        .collect()
+}
+
+/// The validation figures of each method at `point` on `scene_name`, in
+/// [`super::spec::VALIDATE_COLUMNS`] order.
+fn validated(
+    plan: &Plan,
+    validation: &super::spec::Validation,
+    point: usize,
+    scene_name: &str,
+    progress: &mut dyn FnMut(&str),
+) -> Result<Vec<Vec<String>>, String> {
+    let spec = plan.design_spec(point)?;
+    let design = Design::from_spec(&spec).map_err(|e| e.to_string())?;
+    let params = crate::scene::SceneParams::for_design(&design);
+    let scene = crate::scene::builtin(scene_name, &params).map_err(|e| e.to_string())?;
+    let scene = if validation.fit {
+        crate::scene::fit(&scene, &params)
+    } else {
+        scene
+    };
+    let report =
+        crate::validate::validate(&design, &scene, &validation.plan, |note| progress(note))
+            .map_err(|e| e.to_string())?;
+    Ok(report
+        .methods
+        .iter()
+        .map(|m| {
+            let sum = |f: fn(&crate::validate::Times) -> f64| {
+                format_number(m.tiles.iter().map(|t| f(&t.times)).sum::<f64>())
+            };
+            vec![
+                format_number(m.worst_psnr_db),
+                format_number(m.worst_ssim),
+                format_number(m.frame_s),
+                format_number(m.pairs_per_s),
+                m.passed.to_string(),
+                sum(|t| t.render_s),
+                sum(|t| t.cgh_s),
+                sum(|t| t.reconstruct_s),
+            ]
+        })
+        .collect())
+}

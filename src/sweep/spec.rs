@@ -31,6 +31,32 @@ pub struct SweepSpec {
     /// The charts to draw.
     #[serde(default)]
     pub figures: Vec<FigureSpec>,
+    /// Validate every design point on scenes with hologram methods (`holodesign validate`),
+    /// one row per (point, scene, method), instead of one row per point.
+    pub validate: Option<ValidateSpec>,
+}
+
+/// The `[validate]` table: what each design point is validated with.
+#[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
+#[serde(deny_unknown_fields)]
+pub struct ValidateSpec {
+    /// Built-in scenes (`bunny`, `occluders`, ...).
+    pub scenes: Vec<String>,
+    /// Method labels (`light-field/f32`, `center-camera/f64`, `layer/16`, ...).
+    pub methods: Vec<String>,
+    /// Tiles of N×N hogels (default 1).
+    pub tile_hogels: Option<u32>,
+    /// Validate N×N pixels of each tile (default: the whole tile).
+    pub reference_px: Option<u32>,
+    /// Sites: `centre`, `right-edge`, `top-edge`, `corner` (default: all four).
+    pub sites: Option<Vec<String>>,
+    /// Pass threshold, dB (default 30).
+    pub tolerance_db: Option<f64>,
+    /// Scale and place each scene to fill the design's viewing volume.
+    #[serde(default)]
+    pub fit: bool,
+    /// Seed of the initial phases (default 1).
+    pub seed: Option<u64>,
 }
 
 /// One axis: a field and its values.
@@ -162,6 +188,27 @@ pub struct PanelSpec {
     /// Keep only rows whose column equals this value (as written in the CSV).
     #[serde(default)]
     pub filter: std::collections::BTreeMap<String, String>,
+    /// Scatter: rows that differ only in these columns are one candidate, drawn at its worst
+    /// x and worst y (e.g. `["scene"]`: the slowest time and the lowest PSNR over scenes).
+    #[serde(default)]
+    pub worst_over: Vec<String>,
+    /// Scatter: whether a higher x is better (default: lower is, as for a time).
+    #[serde(default)]
+    pub higher_x_better: bool,
+    /// Scatter: whether a lower y is better (default: higher is, as for a PSNR).
+    #[serde(default)]
+    pub lower_y_better: bool,
+    /// Scatter: draw the Pareto front and label its members.
+    #[serde(default)]
+    pub pareto: bool,
+    /// Scatter: columns whose values name a labelled point (default: the series columns).
+    #[serde(default)]
+    pub label_columns: Vec<String>,
+    /// Scatter: the candidate to highlight (column = value, as written in the CSV).
+    #[serde(default)]
+    pub highlight: std::collections::BTreeMap<String, String>,
+    /// Scatter: the highlighted candidate's label.
+    pub highlight_label: Option<String>,
 }
 
 /// A spec error: the spec file is malformed; names the part.
@@ -229,6 +276,120 @@ pub struct Plan {
     pub values: Vec<Vec<AxisValue>>,
     /// The catalogue the `slm` axis and markers use.
     pub catalogue: Vec<Slm>,
+    /// What each point is validated with, if the spec has `[validate]`.
+    pub validation: Option<Validation>,
+}
+
+/// A `[validate]` table, checked: scene names and the validation plan.
+#[derive(Debug, Clone)]
+pub struct Validation {
+    /// Built-in scene names.
+    pub scenes: Vec<String>,
+    /// Scale and place each scene in the design's viewing volume.
+    pub fit: bool,
+    /// Methods, tiles, sites, tolerance.
+    pub plan: crate::validate::Plan,
+}
+
+/// The columns a validation adds, from its report: the worst PSNR (dB) and SSIM over tiles,
+/// wavelengths and depths, the extrapolated time per RGB frame (s), the kernel's throughput
+/// (point-pixel pairs per s), whether it passed, and the seconds per stage summed over tiles.
+pub const VALIDATE_COLUMNS: &[&str] = &[
+    "worst_psnr_db",
+    "worst_ssim",
+    "frame_s",
+    "pairs_per_s",
+    "passed",
+    "render_s",
+    "cgh_s",
+    "reconstruct_s",
+];
+
+fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
+    use crate::validate::{Method, Plan as VPlan, Site};
+    if v.scenes.is_empty() {
+        return Err(err("validate.scenes", "name at least one scene"));
+    }
+    for (i, s) in v.scenes.iter().enumerate() {
+        if !crate::scene::BUILTIN_NAMES.contains(&s.as_str()) {
+            return Err(err(
+                format!("validate.scenes[{i}]"),
+                format!(
+                    "'{s}' is not a built-in scene ({})",
+                    crate::scene::BUILTIN_NAMES.join(", ")
+                ),
+            ));
+        }
+    }
+    if v.methods.is_empty() {
+        return Err(err("validate.methods", "name at least one method"));
+    }
+    let mut methods = Vec::new();
+    for (i, label) in v.methods.iter().enumerate() {
+        let m = Method::parse(label).map_err(|e| {
+            let reason = match e {
+                crate::validate::ValidateError::Plan { reason, .. } => reason,
+                other => other.to_string(),
+            };
+            err(format!("validate.methods[{i}] ('{label}')"), reason)
+        })?;
+        if methods.iter().any(|o: &Method| o.label() == m.label()) {
+            return Err(err(
+                format!("validate.methods[{i}] ('{label}')"),
+                "the method is listed twice",
+            ));
+        }
+        methods.push(m);
+    }
+    let mut plan = VPlan {
+        methods,
+        ..VPlan::default()
+    };
+    if let Some(t) = v.tile_hogels {
+        if t == 0 {
+            return Err(err("validate.tile_hogels", "a tile has at least one hogel"));
+        }
+        plan.tile_hogels = t;
+    }
+    if let Some(px) = v.reference_px {
+        if px == 0 {
+            return Err(err("validate.reference_px", "validate at least one pixel"));
+        }
+        plan.reference_px = Some(px);
+    }
+    if let Some(db) = v.tolerance_db {
+        if !db.is_finite() {
+            return Err(err("validate.tolerance_db", "must be finite"));
+        }
+        plan.tolerance_psnr_db = db;
+    }
+    if let Some(seed) = v.seed {
+        plan.seed = seed;
+    }
+    if let Some(sites) = &v.sites {
+        if sites.is_empty() {
+            return Err(err("validate.sites", "name at least one site"));
+        }
+        plan.sites = sites
+            .iter()
+            .enumerate()
+            .map(|(i, s)| match s.as_str() {
+                "centre" | "center" => Ok(Site::Centre),
+                "right-edge" => Ok(Site::RightEdge),
+                "top-edge" => Ok(Site::TopEdge),
+                "corner" => Ok(Site::Corner),
+                other => Err(err(
+                    format!("validate.sites[{i}]"),
+                    format!("'{other}' is not centre, right-edge, top-edge or corner"),
+                )),
+            })
+            .collect::<Result<_, _>>()?;
+    }
+    Ok(Validation {
+        scenes: v.scenes.clone(),
+        fit: v.fit,
+        plan,
+    })
 }
 
 const NUMERIC_FIELDS: &[&str] = &[
@@ -256,9 +417,10 @@ impl Plan {
         if spec.axes.is_empty() {
             return Err(err("axes", "a sweep needs at least one axis"));
         }
-        if spec.record.is_empty() {
+        if spec.record.is_empty() && spec.validate.is_none() {
             return Err(err("record", "name at least one metric to record"));
         }
+        let validation = spec.validate.as_ref().map(validation_of).transpose()?;
         let mut fields = Vec::new();
         let mut values = Vec::new();
         for (i, axis) in spec.axes.iter().enumerate() {
@@ -276,6 +438,9 @@ impl Plan {
         for (i, r) in spec.record.iter().enumerate() {
             if fields.iter().any(|f| f == r.column())
                 || ["point", "unmet", "error"].contains(&r.column())
+                || (validation.is_some()
+                    && (["row", "scene", "method"].contains(&r.column())
+                        || VALIDATE_COLUMNS.contains(&r.column())))
             {
                 return Err(err(
                     format!("record[{i}]"),
@@ -289,6 +454,7 @@ impl Plan {
             fields,
             values,
             catalogue,
+            validation,
         };
         let columns = plan.columns();
         for (f, fig) in plan.spec.figures.iter().enumerate() {
@@ -303,6 +469,9 @@ impl Plan {
                 used.extend(panel.vline.iter());
                 used.extend(panel.series.iter());
                 used.extend(panel.filter.keys());
+                used.extend(panel.worst_over.iter());
+                used.extend(panel.label_columns.iter());
+                used.extend(panel.highlight.keys());
                 for c in used {
                     if !columns.contains(c) {
                         return Err(err(
@@ -313,9 +482,12 @@ impl Plan {
                 }
                 match panel.kind.as_str() {
                     "heatmap" if panel.z.is_none() => return Err(err(part, "a heatmap needs z")),
-                    "heatmap" | "lines" => {}
+                    "heatmap" | "lines" | "scatter" => {}
                     other => {
-                        return Err(err(part, format!("kind '{other}' is not heatmap or lines")));
+                        return Err(err(
+                            part,
+                            format!("kind '{other}' is not heatmap, lines or scatter"),
+                        ));
                     }
                 }
             }
@@ -323,9 +495,43 @@ impl Plan {
         Ok(plan)
     }
 
-    /// Number of points.
+    /// Number of design points.
     pub fn len(&self) -> usize {
         self.values.iter().map(Vec::len).product()
+    }
+
+    /// Rows per design point: one, or one per (scene, method) when validating.
+    pub fn rows_per_point(&self) -> usize {
+        self.validation
+            .as_ref()
+            .map_or(1, |v| v.scenes.len() * v.plan.methods.len())
+    }
+
+    /// Number of rows (the CSV's, and the index space of [`crate::sweep::Row::index`]).
+    pub fn row_count(&self) -> usize {
+        self.len() * self.rows_per_point()
+    }
+
+    /// Number of jobs: units computed together (a design point, or a design point on one
+    /// scene when validating: its methods share a reference).
+    pub fn job_count(&self) -> usize {
+        self.len() * self.validation.as_ref().map_or(1, |v| v.scenes.len())
+    }
+
+    /// Rows per job.
+    pub fn rows_per_job(&self) -> usize {
+        self.validation.as_ref().map_or(1, |v| v.plan.methods.len())
+    }
+
+    /// The rows job `job` computes.
+    pub fn job_rows(&self, job: usize) -> std::ops::Range<usize> {
+        let n = self.rows_per_job();
+        job * n..(job + 1) * n
+    }
+
+    /// The job that computes row `row`.
+    pub fn job_of_row(&self, row: usize) -> usize {
+        row / self.rows_per_job()
     }
 
     /// Whether the plan has no points (never, for a valid plan).
@@ -333,11 +539,24 @@ impl Plan {
         self.len() == 0
     }
 
-    /// CSV columns: `point`, the axes, the recorded metrics, `unmet`, `error`.
+    /// CSV columns: `point`, the axes, the recorded metrics, `unmet`, `error`. When
+    /// validating: `row`, `point`, the axes, `scene`, `method`, the recorded metrics, the
+    /// validation's ([`VALIDATE_COLUMNS`]), `unmet`, `error`.
     pub fn columns(&self) -> Vec<String> {
-        let mut c = vec!["point".to_string()];
+        let mut c = Vec::new();
+        if self.validation.is_some() {
+            c.push("row".to_string());
+        }
+        c.push("point".to_string());
         c.extend(self.fields.iter().cloned());
+        if self.validation.is_some() {
+            c.push("scene".into());
+            c.push("method".into());
+        }
         c.extend(self.spec.record.iter().map(|r| r.column().to_string()));
+        if self.validation.is_some() {
+            c.extend(VALIDATE_COLUMNS.iter().map(|s| s.to_string()));
+        }
         c.push("unmet".into());
         c.push("error".into());
         c
