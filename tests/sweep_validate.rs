@@ -20,7 +20,7 @@ resolution = "240x120"
 wavelength_nm = [532.0]
 
 [validate]
-scenes = ["points"]
+scenes = ["plane"]
 methods = ["light-field/f32", "light-field/f32/phase-only"]
 reference_px = 8
 sites = ["centre"]
