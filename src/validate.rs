@@ -823,6 +823,17 @@ pub fn validate(
                 depth_range.1,
             ],
         };
+        // The reference and every candidate are seen by the same eye at the same depths.
+        let stack = |holograms: &[Hologram]| {
+            stacks(
+                holograms,
+                &grid,
+                eye_relief_m,
+                plan.pupil_diameter_m,
+                &depths,
+                design.angular_sampling_per_rad,
+            )
+        };
         let start = Instant::now();
         let mut ref_stacks: Vec<Option<Vec<metrics::FocalStack>>> =
             (0..plan.methods.len()).map(|_| None).collect();
@@ -832,14 +843,7 @@ pub fn validate(
                 .zip(&design.wavelengths_m)
                 .map(|(field, &l)| Hologram::over(px, l, field))
                 .collect();
-            ref_stacks[k] = Some(stacks(
-                &holograms,
-                &grid,
-                eye_relief_m,
-                plan.pupil_diameter_m,
-                &depths,
-                design.angular_sampling_per_rad,
-            )?);
+            ref_stacks[k] = Some(stack(&holograms)?);
         }
         let reconstruct_s = start.elapsed().as_secs_f64();
         reference.push(TileScore {
@@ -885,14 +889,7 @@ pub fn validate(
                 holograms
             };
             let start = Instant::now();
-            let candidate = stacks(
-                &holograms,
-                &grid,
-                eye_relief_m,
-                plan.pupil_diameter_m,
-                &depths,
-                design.angular_sampling_per_rad,
-            )?;
+            let candidate = stack(&holograms)?;
             times.reconstruct_s = start.elapsed().as_secs_f64();
             let mut scores = Vec::new();
             let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
