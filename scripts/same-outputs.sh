@@ -42,7 +42,7 @@ run_all() {
   for study in fig14 fig18 fig10 fig11 fig17 fresnel precision fig15 occlusion; do
     "$bin" study "$study" -o "$out/studies" > /dev/null
   done
-  "$bin" sweep -q --output "$out/sweeps" "${sweeps[@]}" > /dev/null
+  "$bin" sweep -q --results "$out/sweeps" "${sweeps[@]}" > /dev/null
   # validate --json: plane and converging illumination, every kernel, encodings, sites.
   "$bin" validate --json -q --reference-px 16 \
     --methods light-field/f32,light-field/f64,center-camera/f32,light-field/f32/phase-only,light-field/f32/quantized:4,light-field/f32/fresnel \
