@@ -9,9 +9,10 @@
 
 use serde::{Deserialize, Serialize};
 
+use crate::cgh::{Method, PhaseModel};
 use crate::display::metrics::{LayoutReport, layout_report};
 use crate::display::{Design, DesignSpec, Illumination};
-use crate::validate::{Method, Report};
+use crate::validate::{Plan, Report, Request};
 
 /// The schema version this tool writes and reads.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -132,35 +133,92 @@ pub enum ExportError {
     /// The report does not hold the method.
     #[error("method: the validation record has no '{0}'")]
     Missing(String),
+    /// A configuration that cannot be validated again.
+    #[error("{field}: {reason}")]
+    Field {
+        /// The field, as the file names it.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
 }
 
-/// What the validation was asked to do, as the record keeps it.
-#[derive(Debug, Clone)]
-pub struct Provenance {
-    /// Scene name or path.
-    pub scene: String,
-    /// Fitted.
-    pub fit: bool,
-    /// Tile side, hogels.
-    pub tile_hogels: u32,
-    /// Pupil, mm.
-    pub pupil_mm: f64,
-    /// Phase seed.
-    pub seed: u64,
-    /// The phase model's name (`smooth`, `zero`).
-    pub phases: String,
-    /// Central pixels validated per tile.
-    pub reference_px: Option<u32>,
+impl RendererConfig {
+    /// The validation this configuration records, to run again: its design spec, scene, method,
+    /// tiles, eye and tolerance.
+    pub fn request(&self) -> Result<Request, ExportError> {
+        let bad = |field: &'static str, reason: String| ExportError::Field { field, reason };
+        if self.schema_version != SCHEMA_VERSION {
+            return Err(bad(
+                "schema_version",
+                format!(
+                    "{} is not {SCHEMA_VERSION}, the version this tool reads",
+                    self.schema_version
+                ),
+            ));
+        }
+        let v = &self.validation;
+        let k = &self.kernel;
+        let method: Method = k
+            .method
+            .parse()
+            .map_err(|e: crate::cgh::method::MethodError| bad("kernel.method", e.0))?;
+        let phases = match k.phases.as_str() {
+            "smooth" => PhaseModel::Smooth { seed: k.seed },
+            "zero" => PhaseModel::Zero,
+            other => {
+                return Err(bad(
+                    "kernel.phases",
+                    format!("'{other}' is not smooth or zero"),
+                ));
+            }
+        };
+        if !v.tolerance_psnr_db.is_finite() {
+            return Err(bad(
+                "validation.tolerance_psnr_db",
+                format!("{} is not a number of dB", v.tolerance_psnr_db),
+            ));
+        }
+        if !(v.pupil_mm.is_finite() && v.pupil_mm > 0.0) {
+            return Err(bad(
+                "validation.pupil_mm",
+                format!("{} must be a positive diameter", v.pupil_mm),
+            ));
+        }
+        if let Some(d) = v.focus_mm.iter().find(|z| !(z.is_finite() && **z > 0.0)) {
+            return Err(bad(
+                "validation.focus_mm",
+                format!("{d} must be a depth behind the SLM (> 0)"),
+            ));
+        }
+        Ok(Request {
+            spec: self.design.clone(),
+            scene: v.scene.clone(),
+            fit: v.fit,
+            plan: Plan {
+                methods: vec![method],
+                tolerance_psnr_db: v.tolerance_psnr_db,
+                tile_hogels: v.tile_hogels,
+                pupil_diameter_m: v.pupil_mm * 1e-3,
+                focus_depths_m: (!v.focus_mm.is_empty())
+                    .then(|| v.focus_mm.iter().map(|z| z * 1e-3).collect()),
+                seed: k.seed,
+                phases: Some(phases),
+                reference_px: v.reference_px,
+                ..Plan::default()
+            },
+        })
+    }
 }
 
-/// The configuration for `method` of a passed `report` on `design` (made from `spec`).
+/// The configuration for `method` of a passed `report` of `request` on `design`.
 pub fn config(
-    spec: &DesignSpec,
+    request: &Request,
     design: &Design,
     report: &Report,
     method: &Method,
-    provenance: &Provenance,
 ) -> Result<RendererConfig, ExportError> {
+    let plan = &request.plan;
     let label = method.label();
     let score = report
         .methods
@@ -182,7 +240,7 @@ pub fn config(
     Ok(RendererConfig {
         schema_version: SCHEMA_VERSION,
         tool: format!("holodesign {}", env!("CARGO_PKG_VERSION")),
-        design: spec.clone(),
+        design: request.spec.clone(),
         slm: Slm {
             pitch_um: eff.pitch_m * 1e6,
             resolution: [eff.pixels.x, eff.pixels.y],
@@ -211,12 +269,12 @@ pub fn config(
             window: method.window,
             angle_test: method.angle_test,
             encoding: text("encoding"),
-            phases: provenance.phases.clone(),
-            seed: provenance.seed,
+            phases: plan.phases().name().into(),
+            seed: plan.seed,
         },
         validation: ValidationRecord {
-            scene: provenance.scene.clone(),
-            fit: provenance.fit,
+            scene: request.scene.clone(),
+            fit: request.fit,
             tolerance_psnr_db: report.tolerance_psnr_db,
             worst_psnr_db: score.worst_psnr_db,
             worst_ssim: score.worst_ssim,
@@ -226,9 +284,9 @@ pub fn config(
                 .and_then(|t| t.depths.first())
                 .map(|w| w.per_depth.iter().map(|d| d.focus_depth_m * 1e3).collect())
                 .unwrap_or_default(),
-            tile_hogels: provenance.tile_hogels,
-            pupil_mm: provenance.pupil_mm,
-            reference_px: provenance.reference_px,
+            tile_hogels: plan.tile_hogels,
+            pupil_mm: plan.pupil_diameter_m * 1e3,
+            reference_px: plan.reference_px,
             frame_s: score.frame_s,
             pairs_per_s: score.pairs_per_s,
             report: serde_json::to_value(report).unwrap_or_default(),

@@ -33,231 +33,18 @@
 
 use std::time::Instant;
 
+use num_complex::Complex64;
 use serde::Serialize;
 
-use crate::cgh::encode::{Encoding, encode};
-use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
-use crate::display::Design;
+use crate::cgh::method::{Kernel, Method};
+use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
 use crate::display::design::Grid;
+use crate::display::{Design, DesignSpec};
 use crate::lightfield::{self, CameraLayout, HogelRect, LightField};
 use crate::metrics::{self, CompareOptions, DepthScore};
+use crate::pipeline::{self, Computed, Rendered};
 use crate::reconstruct::{self, Eye, Setup};
 use crate::scene::Scene;
-
-/// A hologram method under test.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
-pub struct Method {
-    /// `light-field` (the paper's), `center-camera` (Zhang et al.), `single-hogel` (Maimone et
-    /// al.) or `layer`.
-    pub kernel: Kernel,
-    /// f32 runs the fast vectorised kernel (light-field with the exact distance), f64 the slow
-    /// one.
-    #[serde(serialize_with = "precision_name")]
-    pub precision: Precision,
-    /// Exact or Fresnel distance.
-    #[serde(serialize_with = "distance_name")]
-    pub distance: Distance,
-    /// The sliding window (light-field, single-hogel).
-    pub window: bool,
-    /// The diffraction-angle test.
-    pub angle_test: bool,
-    /// How the hologram is encoded for the SLM.
-    #[serde(serialize_with = "encoding_name")]
-    pub encoding: Encoding,
-    /// Depth planes of the layer kernel.
-    pub layers: usize,
-}
-
-/// The kernels a method can use.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
-#[serde(rename_all = "kebab-case")]
-pub enum Kernel {
-    /// Algorithm 1 with offset cameras.
-    LightField,
-    /// Zhang et al. 2015: the camera on the SLM, no window.
-    CenterCamera,
-    /// Maimone et al. 2017: one hogel for the whole SLM.
-    SingleHogel,
-    /// Depth planes propagated by the angular spectrum method.
-    Layer,
-}
-
-impl Kernel {
-    /// The name on the command line.
-    pub fn name(self) -> &'static str {
-        match self {
-            Kernel::LightField => "light-field",
-            Kernel::CenterCamera => "center-camera",
-            Kernel::SingleHogel => "single-hogel",
-            Kernel::Layer => "layer",
-        }
-    }
-
-    /// Parse a name.
-    pub fn parse(text: &str) -> Option<Kernel> {
-        [
-            Kernel::LightField,
-            Kernel::CenterCamera,
-            Kernel::SingleHogel,
-            Kernel::Layer,
-        ]
-        .into_iter()
-        .find(|k| k.name() == text)
-    }
-
-    /// Whether the kernel computes a tile of hogels on its own (else the whole SLM, cropped).
-    pub fn tiles(self) -> bool {
-        matches!(self, Kernel::LightField | Kernel::CenterCamera)
-    }
-
-    fn layout(self) -> CameraLayout {
-        match self {
-            Kernel::LightField => CameraLayout::Offset,
-            Kernel::CenterCamera => CameraLayout::CenterCamera,
-            Kernel::SingleHogel | Kernel::Layer => CameraLayout::SingleHogel,
-        }
-    }
-}
-
-fn precision_name<S: serde::Serializer>(p: &Precision, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(match p {
-        Precision::F64 => "f64",
-        Precision::F32 => "f32",
-        Precision::F32Naive => "f32-naive",
-    })
-}
-
-fn distance_name<S: serde::Serializer>(d: &Distance, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(match d {
-        Distance::Exact => "exact",
-        Distance::Fresnel => "fresnel",
-    })
-}
-
-fn encoding_name<S: serde::Serializer>(e: &Encoding, s: S) -> Result<S::Ok, S::Error> {
-    s.serialize_str(&encoding_label(*e))
-}
-
-/// An encoding's name on the command line.
-pub fn encoding_label(e: Encoding) -> String {
-    match e {
-        Encoding::Complex => "complex".into(),
-        Encoding::PhaseOnly => "phase-only".into(),
-        Encoding::Quantized { bits } => format!("quantized:{bits}"),
-        Encoding::DoublePhase => "double-phase".into(),
-    }
-}
-
-impl Method {
-    /// The paper's method as the tool runs it by default: light-field, fast f32, exact
-    /// distance, window and angle test, complex encoding.
-    pub fn paper() -> Method {
-        Method {
-            kernel: Kernel::LightField,
-            precision: Precision::F32,
-            distance: Distance::Exact,
-            window: true,
-            angle_test: true,
-            encoding: Encoding::Complex,
-            layers: 16,
-        }
-    }
-
-    /// A short label: kernel, precision, distance and encoding where not the default.
-    pub fn label(&self) -> String {
-        let mut s = self.kernel.name().to_string();
-        if self.kernel != Kernel::Layer {
-            s += match self.precision {
-                Precision::F64 => "/f64",
-                Precision::F32 => "/f32",
-                Precision::F32Naive => "/f32-naive",
-            };
-        } else {
-            s += &format!("/{}", self.layers);
-        }
-        if self.distance == Distance::Fresnel {
-            s += "/fresnel";
-        }
-        if !self.window {
-            s += "/no-window";
-        }
-        if !self.angle_test {
-            s += "/no-angle-test";
-        }
-        if self.encoding != Encoding::Complex {
-            s += &format!("/{}", encoding_label(self.encoding));
-        }
-        s
-    }
-
-    /// Parse a label: a kernel, then `/`-separated modifiers: `f32`, `f64`, `f32-naive`,
-    /// `fresnel`, `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`,
-    /// `quantized:BITS`, `double-phase`), or a number of layers (the layer kernel). Unnamed
-    /// settings are the paper method's.
-    pub fn parse(label: &str) -> Result<Method, ValidateError> {
-        let bad = |reason: String| ValidateError::Plan {
-            field: "methods",
-            reason,
-        };
-        let mut parts = label.split('/');
-        let name = parts.next().unwrap_or_default();
-        let kernel = Kernel::parse(name).ok_or_else(|| {
-            bad(format!(
-                "'{name}' is not light-field, center-camera, single-hogel or layer"
-            ))
-        })?;
-        let mut m = Method {
-            kernel,
-            ..Method::paper()
-        };
-        for part in parts {
-            match part {
-                "f32" => m.precision = Precision::F32,
-                "f64" => m.precision = Precision::F64,
-                "f32-naive" => m.precision = Precision::F32Naive,
-                "fresnel" => m.distance = Distance::Fresnel,
-                "no-window" => m.window = false,
-                "no-angle-test" => m.angle_test = false,
-                "complex" => m.encoding = Encoding::Complex,
-                "phase-only" => m.encoding = Encoding::PhaseOnly,
-                "double-phase" => m.encoding = Encoding::DoublePhase,
-                other => {
-                    if let Some(bits) = other.strip_prefix("quantized:") {
-                        match bits.parse::<u8>() {
-                            Ok(b) if (1..=8).contains(&b) => {
-                                m.encoding = Encoding::Quantized { bits: b }
-                            }
-                            _ => {
-                                return Err(bad(format!("'{other}': quantized takes 1 to 8 bits")));
-                            }
-                        }
-                    } else if let Ok(n) = other.parse::<usize>() {
-                        if n == 0 || kernel != Kernel::Layer {
-                            return Err(bad(format!(
-                                "'{other}': a number of layers (≥ 1) belongs to the layer kernel"
-                            )));
-                        }
-                        m.layers = n;
-                    } else {
-                        return Err(bad(format!(
-                            "'{other}' in '{label}' is not a method setting"
-                        )));
-                    }
-                }
-            }
-        }
-        Ok(m)
-    }
-
-    fn options(&self) -> KernelOptions {
-        KernelOptions {
-            window: self.window && matches!(self.kernel, Kernel::LightField | Kernel::SingleHogel),
-            angle_test: self.angle_test,
-            distance: self.distance,
-            precision: self.precision,
-        }
-    }
-}
 
 /// Where on the SLM a tile sits.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -333,6 +120,14 @@ pub struct Plan {
     pub reference_px: Option<u32>,
 }
 
+impl Plan {
+    /// The initial phases: [`PhaseModel::Smooth`] with the seed unless given.
+    pub fn phases(&self) -> PhaseModel {
+        self.phases
+            .unwrap_or(PhaseModel::Smooth { seed: self.seed })
+    }
+}
+
 impl Default for Plan {
     fn default() -> Self {
         Plan {
@@ -347,6 +142,20 @@ impl Default for Plan {
             reference_px: None,
         }
     }
+}
+
+/// A validation as a user asks for it: the design's spec, the scene (a built-in name or an OBJ
+/// path, loaded at the edge) and the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request {
+    /// The design spec.
+    pub spec: DesignSpec,
+    /// The scene's name or path.
+    pub scene: String,
+    /// Scale and place the scene in the design's viewing volume.
+    pub fit: bool,
+    /// What to run.
+    pub plan: Plan,
 }
 
 /// Seconds spent per stage.
@@ -444,9 +253,9 @@ pub enum ValidateError {
     /// A metric refusal.
     #[error(transparent)]
     Metrics(#[from] metrics::MetricsError),
-    /// A propagation refusal (the layer kernel).
+    /// A refusal of the method's pipeline (render, layer propagation, pixels).
     #[error(transparent)]
-    Propagation(#[from] crate::propagation::PropagationError),
+    Pipeline(#[from] pipeline::PipelineError),
     /// Bad plan.
     #[error("{field}: {reason}")]
     Plan {
@@ -460,87 +269,516 @@ pub enum ValidateError {
 /// Light-field pixels the reference renders at a time (about 44 bytes each).
 const REFERENCE_BAND_PX: usize = 8_000_000;
 
-/// The tile `rect` (hogels) of a whole-SLM hologram.
-fn crop(full: &Hologram, px: HogelRect) -> Hologram {
-    let mut field = Vec::with_capacity((px.width * px.height) as usize);
-    for j in px.y0..px.y0 + px.height {
-        let row = ((j - full.y0) * full.width + px.x0 - full.x0) as usize;
-        field.extend_from_slice(&full.field[row..row + px.width as usize]);
-    }
-    Hologram::over(px, full.wavelength_m, field)
+/// What every tile of one validation shares.
+struct Context<'a> {
+    design: &'a Design,
+    scene: &'a Scene,
+    plan: &'a Plan,
+    grid: SlmGrid,
+    /// The pupil plane's distance from the SLM under a plane wave (`None`: at the focus).
+    eye_relief_m: Option<f64>,
+    phases: PhaseModel,
+    /// The design's hogel grid and its hogels' size in pixels.
+    hogel_grid: Grid,
+    hogel_px: Grid,
+    /// For each method, the first method that samples the surface alike: they share a
+    /// reference.
+    reference_of: Vec<usize>,
 }
 
-/// A hologram of `lf` by `method` at one wavelength.
-fn hologram(
-    method: &Method,
-    lf: &LightField,
-    grid: &SlmGrid,
-    wavelength_m: f64,
-    phases: PhaseModel,
-) -> Result<Hologram, ValidateError> {
-    let options = method.options();
-    Ok(match method.kernel {
-        Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
-        _ if method.precision == Precision::F32 && method.distance == Distance::Exact => {
-            cgh::fast::light_field_fast(lf, grid, wavelength_m, phases, options, cgh::fast::simd())
+/// A tile validated: where, its hogels, its pixels, and the pixels compared.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Tile {
+    site: Site,
+    /// The tile, hogels of the design's grid.
+    hogels: HogelRect,
+    /// The tile, pixels.
+    pixels: HogelRect,
+    /// The pixels compared (all of the tile's unless `plan.reference_px` says fewer).
+    compared: HogelRect,
+}
+
+impl Tile {
+    fn rect(&self) -> [u32; 4] {
+        let h = self.hogels;
+        [h.x0, h.y0, h.width, h.height]
+    }
+}
+
+/// The reference on one tile: its record, the focus depths it chose, and its focal stacks
+/// (one per wavelength) for each method that owns a reference.
+struct ReferenceTile {
+    score: TileScore,
+    depths: Vec<f64>,
+    stacks: Vec<Option<Vec<metrics::FocalStack>>>,
+}
+
+/// Each method's surface samples and holograms: per tile for the kernels that tile, once for
+/// the whole SLM for the others (cropped per tile).
+struct Candidates {
+    tile: Vec<Option<Rendered>>,
+    whole: Vec<Option<Rendered>>,
+    whole_holograms: Vec<Option<Computed>>,
+}
+
+impl Candidates {
+    fn new(methods: usize) -> Candidates {
+        Candidates {
+            tile: vec![None; methods],
+            whole: vec![None; methods],
+            whole_holograms: vec![None; methods],
         }
-        _ => cgh::light_field(lf, grid, wavelength_m, phases, options),
-    })
-}
-
-/// Render `views` of `scene`: the light field and the render time.
-fn rendered(scene: &Scene, views: lightfield::Views) -> (LightField, f64) {
-    let start = Instant::now();
-    let lf = lightfield::render(scene, views);
-    (lf, start.elapsed().as_secs_f64())
-}
-
-/// `method`'s encoded hologram of `lf` at each of the design's wavelengths: the holograms,
-/// the times (render time `render_s` as given), and the pairs evaluated.
-fn computed(
-    design: &Design,
-    lf: &LightField,
-    render_s: f64,
-    method: &Method,
-    grid: &SlmGrid,
-    phases: PhaseModel,
-) -> Result<(Vec<Hologram>, Times, u64), ValidateError> {
-    let start = Instant::now();
-    let holograms = design
-        .wavelengths_m
-        .iter()
-        .map(|&l| {
-            Ok(encode(
-                &hologram(method, lf, grid, l, phases)?,
-                method.encoding,
-            ))
-        })
-        .collect::<Result<Vec<_>, ValidateError>>()?;
-    let times = Times {
-        render_s,
-        cgh_s: start.elapsed().as_secs_f64(),
-        reconstruct_s: 0.0,
-    };
-    Ok((
-        holograms,
-        times,
-        pairs(lf, method) * design.wavelengths_m.len() as u64,
-    ))
-}
-
-/// The point-pixel pairs a light field's kernel evaluates.
-fn pairs(lf: &LightField, method: &Method) -> u64 {
-    if method.kernel == Kernel::Layer {
-        return 0;
     }
-    let v = &lf.views;
-    let window = if method.options().window {
-        v.window_px
-    } else {
-        v.elemental_px
-    };
-    let pixels = v.views.len() as u64 * (v.hogel_px.x * v.hogel_px.y) as u64;
-    pixels * (window.x.min(v.elemental_px.x) * window.y.min(v.elemental_px.y)) as u64
+
+    fn samples(&self, m: usize) -> &LightField {
+        match (&self.tile[m], &self.whole[m]) {
+            (Some(r), _) | (None, Some(r)) => &r.light_field,
+            (None, None) => unreachable!("rendered before it is asked for"),
+        }
+    }
+}
+
+impl<'a> Context<'a> {
+    fn new(design: &'a Design, scene: &'a Scene, plan: &'a Plan) -> Result<Self, ValidateError> {
+        if plan.methods.is_empty() {
+            return Err(ValidateError::Plan {
+                field: "methods",
+                reason: "no method to validate".into(),
+            });
+        }
+        if plan.sites.is_empty() || plan.tile_hogels == 0 {
+            return Err(ValidateError::Plan {
+                field: "tiles",
+                reason: "at least one tile of at least one hogel is needed".into(),
+            });
+        }
+        let grid = SlmGrid::of(design);
+        let eye_relief_m = match grid.focal_length_m {
+            None => Some(reconstruct::min_eye_relief_m(&grid, &design.wavelengths_m)),
+            Some(_) => None,
+        };
+        let layout = lightfield::views(design, CameraLayout::Offset, None)?;
+        // Methods that sample the surface alike share a reference: the same cameras, tiled or
+        // not, the layer kernel's finer view apart.
+        let sampling = |m: &Method| {
+            (
+                m.kernel.layout(),
+                m.kernel.tiles(),
+                m.kernel == Kernel::Layer,
+            )
+        };
+        let reference_of = plan
+            .methods
+            .iter()
+            .map(|m| {
+                plan.methods
+                    .iter()
+                    .position(|o| sampling(o) == sampling(m))
+                    .expect("the method itself")
+            })
+            .collect();
+        Ok(Context {
+            design,
+            scene,
+            plan,
+            grid,
+            eye_relief_m,
+            phases: plan.phases(),
+            hogel_grid: layout.grid,
+            hogel_px: layout.hogel_px,
+            reference_of,
+        })
+    }
+
+    fn slm_px(&self) -> f64 {
+        self.grid.pixels.x as f64 * self.grid.pixels.y as f64
+    }
+
+    /// The tiles of the plan's sites; a small grid puts several sites on one tile, validated
+    /// once.
+    fn tiles(&self) -> Vec<Tile> {
+        let (hw, hh) = (self.hogel_px.x, self.hogel_px.y);
+        let mut tiles: Vec<Tile> = Vec::new();
+        for &site in &self.plan.sites {
+            let hogels = site.rect(self.hogel_grid, self.plan.tile_hogels);
+            if tiles.iter().any(|t| t.hogels == hogels) {
+                continue;
+            }
+            let pixels = HogelRect {
+                x0: hogels.x0 * hw,
+                y0: hogels.y0 * hh,
+                width: hogels.width * hw,
+                height: hogels.height * hh,
+            };
+            tiles.push(Tile {
+                site,
+                hogels,
+                pixels,
+                compared: self.compared(pixels),
+            });
+        }
+        tiles
+    }
+
+    /// The pixels of `tile` compared: `plan.reference_px` square at the tile's corner
+    /// farthest from the SLM's centre (a hogel's corner, where its pixels' views differ most
+    /// from its camera's, at the largest cone tilt), or the whole tile.
+    fn compared(&self, tile: HogelRect) -> HogelRect {
+        match self.plan.reference_px {
+            Some(n) if n < tile.width || n < tile.height => {
+                let (w, h) = (n.min(tile.width), n.min(tile.height));
+                let right = 2 * tile.x0 + tile.width >= self.grid.pixels.x;
+                let top = 2 * tile.y0 + tile.height <= self.grid.pixels.y;
+                HogelRect {
+                    x0: tile.x0 + if right { tile.width - w } else { 0 },
+                    y0: tile.y0 + if top { 0 } else { tile.height - h },
+                    width: w,
+                    height: h,
+                }
+            }
+            _ => tile,
+        }
+    }
+
+    /// Render each method's surface samples for `tile` (the whole-SLM ones only once).
+    fn render_samples(&self, tile: &Tile, c: &mut Candidates) -> Result<(), ValidateError> {
+        for (m, method) in self.plan.methods.iter().enumerate() {
+            c.tile[m] = None;
+            if method.kernel.tiles() {
+                c.tile[m] = Some(pipeline::render(
+                    self.design,
+                    self.scene,
+                    method,
+                    Some(tile.pixels),
+                )?);
+            } else if c.whole[m].is_none() {
+                c.whole[m] = Some(pipeline::render(self.design, self.scene, method, None)?);
+            }
+        }
+        Ok(())
+    }
+
+    /// The reference on `tile`: every compared pixel's own view (rendered a band of rows at a
+    /// time: a tile's views all at once would not fit in memory) deciding which of each
+    /// sampling's points it sees ([`cgh::reference`]), reconstructed at the focus depths.
+    /// `None` when no depths are given and no pixel sees any of the scene.
+    fn reference(
+        &self,
+        tile: &Tile,
+        c: &Candidates,
+    ) -> Result<Option<ReferenceTile>, ValidateError> {
+        let (design, px) = (self.design, tile.compared);
+        let one_view = HogelRect {
+            height: 1,
+            width: 1,
+            ..px
+        };
+        let per_view = {
+            let v = lightfield::views(design, CameraLayout::PixelHogels, Some(one_view))?;
+            (v.elemental_px.x * v.elemental_px.y) as usize
+        };
+        let band = (REFERENCE_BAND_PX / (per_view * px.width as usize)).max(1) as u32;
+        let n = self.plan.methods.len();
+        let owners: Vec<usize> = (0..n).filter(|&m| self.reference_of[m] == m).collect();
+        let mut fields: Vec<Vec<Vec<Complex64>>> =
+            vec![vec![Vec::new(); design.wavelengths_m.len()]; n];
+        let (mut render_s, mut cgh_s, mut pairs) = (0.0, 0.0, 0u64);
+        let mut depth_range = (f64::MAX, f64::MIN);
+        let mut y = px.y0;
+        while y < px.y0 + px.height {
+            let rows = band.min(px.y0 + px.height - y);
+            let views = lightfield::views(
+                design,
+                CameraLayout::PixelHogels,
+                Some(HogelRect {
+                    y0: y,
+                    height: rows,
+                    ..px
+                }),
+            )?;
+            let start = Instant::now();
+            let lf = lightfield::render(self.scene, views);
+            render_s += start.elapsed().as_secs_f64();
+            if let Some(d) = depth_span(&lf) {
+                depth_range = (depth_range.0.min(d[0]), depth_range.1.max(d[d.len() - 1]));
+            }
+            let start = Instant::now();
+            for &k in &owners {
+                let (band_fields, band_pairs) = cgh::reference::reference(
+                    c.samples(k),
+                    &lf,
+                    &self.grid,
+                    &design.wavelengths_m,
+                    self.phases,
+                )
+                .expect("the tile's pixels lie in the method's hogels");
+                for (acc, f) in fields[k].iter_mut().zip(band_fields) {
+                    acc.extend(f);
+                }
+                pairs += band_pairs;
+            }
+            cgh_s += start.elapsed().as_secs_f64();
+            y += rows;
+        }
+        let Some(depths) = self.focus_depths(depth_range) else {
+            return Ok(None);
+        };
+        let start = Instant::now();
+        let mut stacks: Vec<Option<Vec<metrics::FocalStack>>> = vec![None; n];
+        for &k in &owners {
+            let holograms: Vec<Hologram> = std::mem::take(&mut fields[k])
+                .into_iter()
+                .zip(&design.wavelengths_m)
+                .map(|(field, &l)| Hologram::over(px, l, field))
+                .collect();
+            stacks[k] = Some(self.stacks(&holograms, &depths)?);
+        }
+        let times = Times {
+            render_s,
+            cgh_s,
+            reconstruct_s: start.elapsed().as_secs_f64(),
+        };
+        Ok(Some(ReferenceTile {
+            score: TileScore {
+                site: tile.site,
+                rect: tile.rect(),
+                depths: Vec::new(),
+                worst_psnr_db: f64::INFINITY,
+                worst_ssim: 1.0,
+                times,
+                pairs,
+            },
+            depths,
+            stacks,
+        }))
+    }
+
+    /// The plan's focus depths, or the nearest, middle and farthest depth the reference saw
+    /// (`None` when it saw nothing).
+    fn focus_depths(&self, (near, far): (f64, f64)) -> Option<Vec<f64>> {
+        match &self.plan.focus_depths_m {
+            Some(d) => Some(d.clone()),
+            None if near > far => None,
+            None if far - near < 1e-9 => Some(vec![near]),
+            None => Some(vec![near, 0.5 * (near + far), far]),
+        }
+    }
+
+    /// The focal stacks of holograms as the validation's eye sees them.
+    fn stacks(
+        &self,
+        holograms: &[Hologram],
+        depths: &[f64],
+    ) -> Result<Vec<metrics::FocalStack>, ValidateError> {
+        stacks(
+            holograms,
+            &self.grid,
+            self.eye_relief_m,
+            self.plan.pupil_diameter_m,
+            depths,
+            self.design.angular_sampling_per_rad,
+        )
+    }
+
+    /// Method `m`'s holograms on `tile`'s compared pixels: computed on the tile, or its share
+    /// of the whole-SLM computation.
+    fn candidate_holograms(
+        &self,
+        tile: &Tile,
+        m: usize,
+        c: &mut Candidates,
+    ) -> Result<(Vec<Hologram>, Times, u64), ValidateError> {
+        let method = &self.plan.methods[m];
+        let px = tile.compared;
+        if let Some(r) = &c.tile[m] {
+            let out = pipeline::compute(self.design, r, method, self.phases, Some(px))?;
+            let times = Times {
+                render_s: out.render_s,
+                cgh_s: out.cgh_s,
+                reconstruct_s: 0.0,
+            };
+            return Ok((out.holograms, times, out.pairs));
+        }
+        if c.whole_holograms[m].is_none() {
+            let r = c.whole[m].as_ref().expect("rendered before");
+            c.whole_holograms[m] = Some(pipeline::compute(
+                self.design,
+                r,
+                method,
+                self.phases,
+                None,
+            )?);
+        }
+        let full = c.whole_holograms[m].as_ref().expect("computed above");
+        // Per tile, its share of the whole computation.
+        let share = px.width as f64 * px.height as f64 / self.slm_px();
+        Ok((
+            full.holograms
+                .iter()
+                .map(|h| pipeline::crop(h, px))
+                .collect(),
+            Times {
+                render_s: full.render_s * share,
+                cgh_s: full.cgh_s * share,
+                reconstruct_s: 0.0,
+            },
+            (full.pairs as f64 * share) as u64,
+        ))
+    }
+
+    /// Method `m` on `tile`, reconstructed and compared with the reference.
+    fn candidate(
+        &self,
+        tile: &Tile,
+        m: usize,
+        c: &mut Candidates,
+        reference: &ReferenceTile,
+    ) -> Result<TileScore, ValidateError> {
+        let (holograms, mut times, pairs) = self.candidate_holograms(tile, m, c)?;
+        let start = Instant::now();
+        let candidate = self.stacks(&holograms, &reference.depths)?;
+        times.reconstruct_s = start.elapsed().as_secs_f64();
+        let against = reference.stacks[self.reference_of[m]]
+            .as_ref()
+            .expect("computed with the reference");
+        let (depths, worst_psnr_db, worst_ssim) =
+            compare(&candidate, against, &self.design.wavelengths_m)?;
+        Ok(TileScore {
+            site: tile.site,
+            rect: tile.rect(),
+            depths,
+            worst_psnr_db,
+            worst_ssim,
+            times,
+            pairs,
+        })
+    }
+
+    /// A method's record over its tiles, with its time per RGB frame extrapolated to the whole
+    /// SLM.
+    fn method_score(&self, method: &Method, tiles: Vec<TileScore>) -> MethodScore {
+        let worst_psnr_db = tiles
+            .iter()
+            .map(|t| t.worst_psnr_db)
+            .fold(f64::INFINITY, f64::min);
+        let worst_ssim = tiles.iter().map(|t| t.worst_ssim).fold(1.0, f64::min);
+        let hogel_px = (self.hogel_px.x * self.hogel_px.y) as f64;
+        let (mut tile_px, mut tile_hogels, mut render, mut cgh_s, mut pairs) =
+            (0.0, 0.0, 0.0, 0.0, 0u64);
+        for t in &tiles {
+            let (w, h) = (t.rect[2] as f64, t.rect[3] as f64);
+            tile_px += w * h * hogel_px;
+            tile_hogels += w * h;
+            render += t.times.render_s;
+            cgh_s += t.times.cgh_s;
+            pairs += t.pairs;
+        }
+        let slm_px = self.slm_px();
+        let frame_s = if method.kernel.tiles() {
+            let hogels = self.hogel_grid.x as f64 * self.hogel_grid.y as f64;
+            render / tile_hogels * hogels + cgh_s / tile_px * slm_px
+        } else {
+            // Whole-SLM methods were timed on the whole SLM.
+            (render + cgh_s) / tile_px * slm_px
+        };
+        MethodScore {
+            method: *method,
+            label: method.label(),
+            passed: worst_psnr_db >= self.plan.tolerance_psnr_db,
+            worst_psnr_db,
+            worst_ssim,
+            pairs_per_s: if cgh_s > 0.0 {
+                pairs as f64 / cgh_s
+            } else {
+                0.0
+            },
+            // The wavelengths computed are the frame's: RGB when the design has three.
+            frame_s: frame_s * 3.0 / self.design.wavelengths_m.len() as f64,
+            tiles,
+        }
+    }
+
+    /// How the holograms were compared, in words.
+    fn comparison(&self) -> String {
+        format!(
+            "focal stacks through a {:.1} mm pupil at the eye box centre, against the reference \
+             kernel on each method's own surface samples (every pixel summing the samples its \
+             own view sees in its cone, plus the surface only it sees; exact distance, f64), \
+             with the same smooth surface-anchored initial phases (seed {}); one least-squares \
+             gain per stack",
+            self.plan.pupil_diameter_m * 1e3,
+            self.plan.seed
+        )
+    }
+
+    /// Which tiles were validated and why, in words.
+    fn tiles_text(&self, reference: &[TileScore]) -> String {
+        let (hw, hh) = (self.hogel_px.x, self.hogel_px.y);
+        let (tx, ty) = (
+            self.plan.tile_hogels.min(self.hogel_grid.x),
+            self.plan.tile_hogels.min(self.hogel_grid.y),
+        );
+        format!(
+            "{} tiles of {}x{} hogels ({}x{} px) at {} of the SLM; the sites span on-axis to \
+             the largest offsets along x, y and the diagonal, where the kernels' \
+             position-dependent errors (cone tilt, off-axis angle) are largest, and the SLM's \
+             mirror symmetry repeats them at the other edges and corners; sites that fall on \
+             the same tile of a small grid are validated once",
+            reference.len(),
+            tx,
+            ty,
+            tx * hw,
+            ty * hh,
+            reference
+                .iter()
+                .map(|t| site_name(t.site))
+                .collect::<Vec<_>>()
+                .join(", ")
+        )
+    }
+}
+
+/// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
+/// PSNR and the lowest SSIM.
+fn compare(
+    candidate: &[metrics::FocalStack],
+    reference: &[metrics::FocalStack],
+    wavelengths_m: &[f64],
+) -> Result<(Vec<WavelengthScore>, f64, f64), ValidateError> {
+    let mut scores = Vec::new();
+    let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
+    for ((c, r), &l) in candidate.iter().zip(reference).zip(wavelengths_m) {
+        // No light of the scene reaches the pupil from these pixels in the reference (their
+        // cones miss the scene): there is no image to compare, and the candidate must be dark
+        // too; light where the reference has none fails at 0 dB.
+        if r.max() <= 0.0 {
+            if c.max() > 0.0 {
+                worst_psnr = worst_psnr.min(0.0);
+                worst_ssim = worst_ssim.min(0.0);
+            }
+            continue;
+        }
+        // A candidate that shows nothing has no gain to fit: it is compared as it is (and
+        // fails unless the reference is dark too).
+        let options = CompareOptions {
+            gain: if c.max() > 0.0 {
+                metrics::Gain::LeastSquares
+            } else {
+                metrics::Gain::AsIs
+            },
+            ..CompareOptions::default()
+        };
+        let cmp = metrics::compare_focal_stacks(c, r, options)?;
+        for d in &cmp.per_depth {
+            worst_psnr = worst_psnr.min(d.psnr_db);
+            worst_ssim = worst_ssim.min(d.ssim);
+        }
+        scores.push(WavelengthScore {
+            wavelength_nm: l * 1e9,
+            per_depth: cmp.per_depth,
+        });
+    }
+    Ok((scores, worst_psnr, worst_ssim))
 }
 
 /// A tile's focal stacks (one per wavelength) of holograms, reconstructed and low-passed to the
@@ -644,299 +882,30 @@ fn depth_span(lf: &LightField) -> Option<Vec<f64>> {
     })
 }
 
-/// Validate `plan.methods` for `design` on `scene`. `progress` is called with a short note
-/// after each step (for a progress bar at the edge).
+/// Validate `plan.methods` for `design` on `scene`: for each tile, the reference, then each
+/// method through the pipeline, reconstructed and compared with it. `progress` is called with
+/// a short note after each step (for a progress bar at the edge).
 pub fn validate(
     design: &Design,
     scene: &Scene,
     plan: &Plan,
     mut progress: impl FnMut(&str),
 ) -> Result<Report, ValidateError> {
-    if plan.methods.is_empty() {
-        return Err(ValidateError::Plan {
-            field: "methods",
-            reason: "no method to validate".into(),
-        });
-    }
-    if plan.sites.is_empty() || plan.tile_hogels == 0 {
-        return Err(ValidateError::Plan {
-            field: "tiles",
-            reason: "at least one tile of at least one hogel is needed".into(),
-        });
-    }
-    let grid = SlmGrid::of(design);
-    let eye_relief_m = match grid.focal_length_m {
-        None => Some(reconstruct::min_eye_relief_m(&grid, &design.wavelengths_m)),
-        Some(_) => None,
-    };
-    let phases = plan
-        .phases
-        .unwrap_or(PhaseModel::Smooth { seed: plan.seed });
-    let layout = lightfield::views(design, CameraLayout::Offset, None)?;
-    let hogel_grid = layout.grid;
-    let (hw, hh) = (layout.hogel_px.x, layout.hogel_px.y);
-    let slm_px = grid.pixels.x as f64 * grid.pixels.y as f64;
+    let cx = Context::new(design, scene, plan)?;
+    let mut candidates = Candidates::new(plan.methods.len());
     let mut reference = Vec::new();
     let mut per_method: Vec<Vec<TileScore>> = vec![Vec::new(); plan.methods.len()];
-    // Methods that sample the surface alike share a reference: the first such method's index.
-    let sampling = |m: &Method| {
-        (
-            m.kernel.layout(),
-            m.kernel.tiles(),
-            m.kernel == Kernel::Layer,
-        )
-    };
-    let key: Vec<usize> = plan
-        .methods
-        .iter()
-        .map(|m| {
-            plan.methods
-                .iter()
-                .position(|o| sampling(o) == sampling(m))
-                .expect("the method itself")
-        })
-        .collect();
-    // Whole-SLM methods are rendered and computed once, and cropped per tile.
-    let mut whole: Vec<Option<(LightField, f64)>> = (0..plan.methods.len()).map(|_| None).collect();
-    let mut whole_holograms: Vec<Option<(Vec<Hologram>, Times, u64)>> =
-        vec![None; plan.methods.len()];
-    let mut seen = Vec::new();
-    for &site in &plan.sites {
-        let rect = site.rect(hogel_grid, plan.tile_hogels);
-        // A small grid puts several sites on one tile: validate it once.
-        if seen.contains(&rect) {
-            continue;
-        }
-        seen.push(rect);
-        let whole_tile = HogelRect {
-            x0: rect.x0 * hw,
-            y0: rect.y0 * hh,
-            width: rect.width * hw,
-            height: rect.height * hh,
+    for tile in cx.tiles() {
+        cx.render_samples(&tile, &mut candidates)?;
+        let Some(reference_tile) = cx.reference(&tile, &candidates)? else {
+            continue; // nothing visible on this tile
         };
-        let px = match plan.reference_px {
-            Some(n) if n < whole_tile.width || n < whole_tile.height => {
-                // The tile's corner farthest from the SLM's centre: a hogel's corner, where
-                // its pixels' views differ most from its camera's, at the largest cone tilt.
-                let (w, h) = (n.min(whole_tile.width), n.min(whole_tile.height));
-                let right = 2 * whole_tile.x0 + whole_tile.width >= grid.pixels.x;
-                let top = 2 * whole_tile.y0 + whole_tile.height <= grid.pixels.y;
-                HogelRect {
-                    x0: whole_tile.x0 + if right { whole_tile.width - w } else { 0 },
-                    y0: whole_tile.y0 + if top { 0 } else { whole_tile.height - h },
-                    width: w,
-                    height: h,
-                }
-            }
-            _ => whole_tile,
-        };
-        // Each method's surface samples on this tile (its light field).
-        let mut tile_lf: Vec<Option<(LightField, f64)>> =
-            (0..plan.methods.len()).map(|_| None).collect();
+        progress(&format!("reference, {:?}", tile.site));
         for (m, method) in plan.methods.iter().enumerate() {
-            if method.kernel.tiles() {
-                let views = lightfield::views(design, method.kernel.layout(), Some(rect))?;
-                tile_lf[m] = Some(rendered(scene, views));
-            } else if whole[m].is_none() {
-                let mut views = lightfield::views(design, method.kernel.layout(), None)?;
-                if method.kernel == Kernel::Layer && views.elemental_px.x < grid.pixels.x {
-                    // The layer planes are SLM-sized: render the view at least that fine.
-                    let mut fine = design.clone();
-                    fine.angular_sampling_per_rad *=
-                        1.05 * grid.pixels.x as f64 / views.elemental_px.x as f64;
-                    views = lightfield::views(&fine, method.kernel.layout(), None)?;
-                }
-                whole[m] = Some(rendered(scene, views));
-            }
+            per_method[m].push(cx.candidate(&tile, m, &mut candidates, &reference_tile)?);
+            progress(&format!("{}, {:?}", method.label(), tile.site));
         }
-        let samples_of = |m: usize| -> &LightField {
-            match (&tile_lf[m], &whole[m]) {
-                (Some((lf, _)), _) | (None, Some((lf, _))) => lf,
-                (None, None) => unreachable!("rendered above"),
-            }
-        };
-        // The references: every pixel of the tile's own view (rendered a band of rows at a
-        // time: a tile's views all at once would not fit in memory), deciding which of each
-        // sampling's points it sees (`cgh::reference`).
-        let per_view = {
-            let v = lightfield::views(
-                design,
-                CameraLayout::PixelHogels,
-                Some(HogelRect {
-                    height: 1,
-                    width: 1,
-                    ..px
-                }),
-            )?;
-            (v.elemental_px.x * v.elemental_px.y) as usize
-        };
-        let band = (REFERENCE_BAND_PX / (per_view * px.width as usize)).max(1) as u32;
-        let keys: Vec<usize> = (0..plan.methods.len()).filter(|&m| key[m] == m).collect();
-        let mut ref_fields: Vec<Vec<Vec<num_complex::Complex64>>> =
-            vec![vec![Vec::new(); design.wavelengths_m.len()]; plan.methods.len()];
-        let (mut render_s, mut cgh_s, mut ref_pairs) = (0.0, 0.0, 0u64);
-        let mut depth_range = (f64::MAX, f64::MIN);
-        let mut y = px.y0;
-        while y < px.y0 + px.height {
-            let rows = band.min(px.y0 + px.height - y);
-            let (lf, band_s) = rendered(
-                scene,
-                lightfield::views(
-                    design,
-                    CameraLayout::PixelHogels,
-                    Some(HogelRect {
-                        y0: y,
-                        height: rows,
-                        ..px
-                    }),
-                )?,
-            );
-            render_s += band_s;
-            if let Some(d) = depth_span(&lf) {
-                depth_range = (depth_range.0.min(d[0]), depth_range.1.max(d[d.len() - 1]));
-            }
-            let start = Instant::now();
-            for &k in &keys {
-                let (fields, pairs) = cgh::reference::reference(
-                    samples_of(k),
-                    &lf,
-                    &grid,
-                    &design.wavelengths_m,
-                    phases,
-                )
-                .expect("the tile's pixels lie in the method's hogels");
-                for (acc, f) in ref_fields[k].iter_mut().zip(fields) {
-                    acc.extend(f);
-                }
-                ref_pairs += pairs;
-            }
-            cgh_s += start.elapsed().as_secs_f64();
-            y += rows;
-        }
-        let depths = match &plan.focus_depths_m {
-            Some(d) => d.clone(),
-            None if depth_range.0 > depth_range.1 => continue, // nothing visible on this tile
-            None if depth_range.1 - depth_range.0 < 1e-9 => vec![depth_range.0],
-            None => vec![
-                depth_range.0,
-                0.5 * (depth_range.0 + depth_range.1),
-                depth_range.1,
-            ],
-        };
-        // The reference and every candidate are seen by the same eye at the same depths.
-        let stack = |holograms: &[Hologram]| {
-            stacks(
-                holograms,
-                &grid,
-                eye_relief_m,
-                plan.pupil_diameter_m,
-                &depths,
-                design.angular_sampling_per_rad,
-            )
-        };
-        let start = Instant::now();
-        let mut ref_stacks: Vec<Option<Vec<metrics::FocalStack>>> =
-            (0..plan.methods.len()).map(|_| None).collect();
-        for &k in &keys {
-            let holograms: Vec<Hologram> = std::mem::take(&mut ref_fields[k])
-                .into_iter()
-                .zip(&design.wavelengths_m)
-                .map(|(field, &l)| Hologram::over(px, l, field))
-                .collect();
-            ref_stacks[k] = Some(stack(&holograms)?);
-        }
-        let reconstruct_s = start.elapsed().as_secs_f64();
-        reference.push(TileScore {
-            site,
-            rect: [rect.x0, rect.y0, rect.width, rect.height],
-            depths: Vec::new(),
-            worst_psnr_db: f64::INFINITY,
-            worst_ssim: 1.0,
-            times: Times {
-                render_s,
-                cgh_s,
-                reconstruct_s,
-            },
-            pairs: ref_pairs,
-        });
-        progress(&format!("reference, {site:?}"));
-        for (m, method) in plan.methods.iter().enumerate() {
-            let (holograms, mut times, pair_count) = if let Some((lf, render_s)) = &tile_lf[m] {
-                computed(design, lf, *render_s, method, &grid, phases)?
-            } else {
-                if whole_holograms[m].is_none() {
-                    let (lf, render_s) = whole[m].as_ref().expect("rendered above");
-                    whole_holograms[m] =
-                        Some(computed(design, lf, *render_s, method, &grid, phases)?);
-                }
-                let (full, times, count) = whole_holograms[m].as_ref().expect("computed above");
-                // Per tile, its share of the whole computation.
-                let share = px.width as f64 * px.height as f64 / slm_px;
-                (
-                    full.iter().map(|h| crop(h, px)).collect(),
-                    Times {
-                        render_s: times.render_s * share,
-                        cgh_s: times.cgh_s * share,
-                        reconstruct_s: 0.0,
-                    },
-                    (*count as f64 * share) as u64,
-                )
-            };
-            // Measured on the same pixels as the reference.
-            let holograms: Vec<Hologram> = if method.kernel.tiles() && px != whole_tile {
-                holograms.iter().map(|h| crop(h, px)).collect()
-            } else {
-                holograms
-            };
-            let start = Instant::now();
-            let candidate = stack(&holograms)?;
-            times.reconstruct_s = start.elapsed().as_secs_f64();
-            let mut scores = Vec::new();
-            let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
-            let ref_stack = ref_stacks[key[m]].as_ref().expect("computed above");
-            for ((c, r), &l) in candidate.iter().zip(ref_stack).zip(&design.wavelengths_m) {
-                // No light of the scene reaches the pupil from these pixels in the reference
-                // (their cones miss the scene): there is no image to compare, and the
-                // candidate must be dark too; light where the reference has none fails at
-                // 0 dB.
-                if r.max() <= 0.0 {
-                    if c.max() > 0.0 {
-                        worst_psnr = worst_psnr.min(0.0);
-                        worst_ssim = worst_ssim.min(0.0);
-                    }
-                    continue;
-                }
-                // A candidate that shows nothing has no gain to fit: it is compared as it is
-                // (and fails unless the reference is dark too).
-                let options = CompareOptions {
-                    gain: if c.max() > 0.0 {
-                        metrics::Gain::LeastSquares
-                    } else {
-                        metrics::Gain::AsIs
-                    },
-                    ..CompareOptions::default()
-                };
-                let cmp = metrics::compare_focal_stacks(c, r, options)?;
-                for d in &cmp.per_depth {
-                    worst_psnr = worst_psnr.min(d.psnr_db);
-                    worst_ssim = worst_ssim.min(d.ssim);
-                }
-                scores.push(WavelengthScore {
-                    wavelength_nm: l * 1e9,
-                    per_depth: cmp.per_depth,
-                });
-            }
-            per_method[m].push(TileScore {
-                site,
-                rect: [rect.x0, rect.y0, rect.width, rect.height],
-                depths: scores,
-                worst_psnr_db: worst_psnr,
-                worst_ssim,
-                times,
-                pairs: pair_count,
-            });
-            progress(&format!("{}, {site:?}", method.label()));
-        }
+        reference.push(reference_tile.score);
     }
     if reference.is_empty() {
         return Err(ValidateError::Plan {
@@ -944,86 +913,20 @@ pub fn validate(
             reason: "no tile sees any of the scene; fit it to the viewing volume (--fit)".into(),
         });
     }
-    let hogels = hogel_grid.x as f64 * hogel_grid.y as f64;
     let methods: Vec<MethodScore> = plan
         .methods
         .iter()
         .zip(per_method)
-        .map(|(method, tiles)| {
-            let worst_psnr_db = tiles
-                .iter()
-                .map(|t| t.worst_psnr_db)
-                .fold(f64::INFINITY, f64::min);
-            let worst_ssim = tiles.iter().map(|t| t.worst_ssim).fold(1.0, f64::min);
-            let (tile_px, tile_hogels, render, cgh_s, pair_count) =
-                tiles
-                    .iter()
-                    .fold((0.0, 0.0, 0.0, 0.0, 0u64), |(p, h, r, c, n), t| {
-                        let (w, ht) = (t.rect[2] as f64, t.rect[3] as f64);
-                        (
-                            p + w * ht * (hw * hh) as f64,
-                            h + w * ht,
-                            r + t.times.render_s,
-                            c + t.times.cgh_s,
-                            n + t.pairs,
-                        )
-                    });
-            let frame_s = if method.kernel.tiles() {
-                render / tile_hogels * hogels + cgh_s / tile_px * slm_px
-            } else {
-                // Whole-SLM methods were timed on the whole SLM.
-                (render + cgh_s) / tile_px * slm_px
-            };
-            MethodScore {
-                method: *method,
-                label: method.label(),
-                passed: worst_psnr_db >= plan.tolerance_psnr_db,
-                worst_psnr_db,
-                worst_ssim,
-                pairs_per_s: if cgh_s > 0.0 {
-                    pair_count as f64 / cgh_s
-                } else {
-                    0.0
-                },
-                // The wavelengths computed are the frame's: RGB when the design has three.
-                frame_s: frame_s * 3.0 / design.wavelengths_m.len() as f64,
-                tiles,
-            }
-        })
+        .map(|(method, tiles)| cx.method_score(method, tiles))
         .collect();
-    let passed = methods.iter().all(|m| m.passed);
     Ok(Report {
         design: design.name.clone(),
         scene: scene.name.clone(),
         tolerance_psnr_db: plan.tolerance_psnr_db,
-        comparison: format!(
-            "focal stacks through a {:.1} mm pupil at the eye box centre, against the reference \
-             kernel on each method's own surface samples (every pixel summing the samples its \
-             own view sees in its cone, plus the surface only it sees; exact distance, f64), \
-             with the same smooth surface-anchored initial phases (seed {}); one least-squares \
-             gain per stack",
-            plan.pupil_diameter_m * 1e3,
-            plan.seed
-        ),
-        tiles: format!(
-            "{} tiles of {}x{} hogels ({}x{} px) at {} of the SLM; the sites span on-axis to \
-             the largest offsets along x, y and the diagonal, where the kernels' \
-             position-dependent errors (cone tilt, off-axis angle) are largest, and the SLM's \
-             mirror symmetry repeats them at the other edges and corners; sites that fall on \
-             the same tile of a small grid are validated once",
-            reference.len(),
-            plan.tile_hogels.min(hogel_grid.x),
-            plan.tile_hogels.min(hogel_grid.y),
-            plan.tile_hogels.min(hogel_grid.x) * hw,
-            plan.tile_hogels.min(hogel_grid.y) * hh,
-            reference
-                .iter()
-                .map(|t| site_name(t.site))
-                .collect::<Vec<_>>()
-                .join(", ")
-        ),
+        comparison: cx.comparison(),
+        tiles: cx.tiles_text(&reference),
+        passed: methods.iter().all(|m| m.passed),
         reference,
         methods,
-        passed,
     })
 }

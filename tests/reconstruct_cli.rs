@@ -107,8 +107,8 @@ fn reconstruct_from_a_scene_writes_pngs_composites_and_an_index() {
             "5,60",
             "--scene",
             "occluders",
-            "--precision",
-            "f32",
+            "--method",
+            "light-field/f32",
             "--pupil-mm",
             "2",
             "--focus-mm",
@@ -239,10 +239,6 @@ fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
             with(&["--scene", "occluders", "--focus-mm", "10"]),
             "--scene",
         ),
-        (
-            with(&["--kernel", "reference", "--focus-mm", "10"]),
-            "--kernel",
-        ),
         (with(&["--focus-mm", "10", "--pupil-mm", "0"]), "pupil_mm"),
         (
             with(&["--focus-mm", "10", "--pupil-at-mm", "1"]),
@@ -300,12 +296,12 @@ fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
             vec![
                 "--scene".into(),
                 "occluders".into(),
-                "--kernel".into(),
+                "--method".into(),
                 "fisheye".into(),
                 "--focus-mm".into(),
                 "10".into(),
             ],
-            "kernel",
+            "method",
         ),
     ];
     for (args, needle) in cases {

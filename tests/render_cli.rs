@@ -160,9 +160,9 @@ fn hologram_writes_npy_and_pngs_and_a_tile_matches_the_whole() {
         }
     }
     for (flag, value) in [
-        ("--kernel", "magic"),
-        ("--precision", "f16"),
-        ("--encoding", "quantized:9"),
+        ("--method", "magic"),
+        ("--method", "light-field/f16"),
+        ("--method", "light-field/quantized:9"),
         ("--phases", "pink"),
     ] {
         let out = holodesign()

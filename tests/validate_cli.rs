@@ -220,7 +220,7 @@ fn bad_methods_are_refused_by_name() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
-    assert!(err.contains("methods") && err.contains("f16"), "{err}");
+    assert!(err.contains("method") && err.contains("f16"), "{err}");
 }
 
 #[test]
@@ -250,4 +250,102 @@ fn hogel_predicts_measures_and_recommends_the_cheapest_that_passes() {
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("renderer.json")).unwrap())
             .unwrap();
     assert_eq!(config["validation"]["tolerance_psnr_db"], 30.0);
+}
+
+/// Every command that computes holograms takes the same method labels, in the one grammar of
+/// `cgh::method`: one list of labels (every kernel, both precisions, the distance, window and
+/// angle-test settings, every encoding and a layer count) runs through `hologram`,
+/// `reconstruct` and `validate`, and a bad label is refused by each with the same message.
+/// On the small design above (the reference's one view per pixel keeps it to seconds).
+#[test]
+fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
+    let labels = [
+        "light-field/f32",
+        "light-field/f64/fresnel",
+        "light-field/f64/no-window/no-angle-test",
+        "reference",
+        "center-camera/f32/phase-only",
+        "single-hogel/f64/quantized:4",
+        "layer/4/double-phase",
+    ];
+    let dir = tempfile::tempdir().unwrap();
+    for label in labels {
+        let out = dir.path().join("h");
+        holodesign()
+            .args([
+                "hologram",
+                "--scene",
+                "occluders",
+                "--fit",
+                "--method",
+                label,
+            ])
+            .args(DESIGN)
+            .arg("-o")
+            .arg(&out)
+            .assert()
+            .success();
+        holodesign()
+            .args([
+                "reconstruct",
+                "--scene",
+                "occluders",
+                "--fit",
+                "--method",
+                label,
+            ])
+            .args(["--focus-mm", "60", "-o"])
+            .arg(dir.path().join("r"))
+            .args(DESIGN)
+            .assert()
+            .success();
+        let index: Value =
+            serde_json::from_slice(&std::fs::read(dir.path().join("r/index.json")).unwrap())
+                .unwrap();
+        assert_eq!(
+            index["source"]["method"].as_str().unwrap(),
+            label
+                .parse::<holodesign::cgh::Method>()
+                .unwrap()
+                .to_string()
+        );
+    }
+    let out = holodesign()
+        .args(["validate", "--json", "-q", "--scene", "occluders", "--fit"])
+        .args(["--reference-px", "8", "--method", &labels.join(",")])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert!(out.status.code().unwrap() <= 1, "{:?}", out);
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let validated: Vec<&str> = report["methods"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|m| m["label"].as_str().unwrap())
+        .collect();
+    let canonical: Vec<String> = labels
+        .iter()
+        .map(|l| l.parse::<holodesign::cgh::Method>().unwrap().to_string())
+        .collect();
+    assert_eq!(validated, canonical);
+    for command in ["hologram", "reconstruct", "validate"] {
+        let out = holodesign()
+            .args([
+                command,
+                "--scene",
+                "occluders",
+                "--method",
+                "light-field/f16",
+            ])
+            .args(DESIGN)
+            .output()
+            .unwrap();
+        assert_eq!(out.status.code(), Some(2), "{command}");
+        let err = String::from_utf8_lossy(&out.stderr);
+        assert!(
+            err.contains("method: 'f16' in 'light-field/f16' is not a method setting"),
+            "{command}: {err}"
+        );
+    }
 }

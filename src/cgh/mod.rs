@@ -16,10 +16,13 @@
 pub mod encode;
 pub mod fast;
 pub mod layer;
+pub mod method;
 pub mod npy;
 pub mod reference;
 mod simd;
 pub mod workload;
+
+pub use method::{Kernel, Method};
 
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
@@ -138,6 +141,15 @@ pub enum PhaseModel {
 }
 
 impl PhaseModel {
+    /// The model's name on the command line and in files: `zero`, `random` or `smooth`.
+    pub fn name(&self) -> &'static str {
+        match self {
+            PhaseModel::Zero => "zero",
+            PhaseModel::Random { .. } => "random",
+            PhaseModel::Smooth { .. } => "smooth",
+        }
+    }
+
     /// The phase of a point of primitive `id` at `q`.
     pub fn phase(&self, id: u32, q: &Point3<f64>) -> f64 {
         match *self {

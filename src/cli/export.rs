@@ -3,11 +3,11 @@
 
 use anyhow::bail;
 use clap::Args;
-use holodesign::export::{self, Provenance};
+use holodesign::export;
 
 use super::Outcome;
 use super::files::write_atomic;
-use super::validate::{ValidateArgs, Validated, print_report, validated};
+use super::validate::{ValidateArgs, Validated, print_report, request, validated};
 
 /// Arguments of `export`.
 #[derive(Debug, Args)]
@@ -29,13 +29,12 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
             "config: export validates a design; re-check an exported file with `validate --config`"
         );
     }
-    v.methods.truncate(1);
+    v.method.methods.truncate(1);
     let Validated {
-        spec,
+        request,
         design,
-        plan,
         report,
-    } = validated(&v)?;
+    } = validated(request(&v)?, v.quiet)?;
     print_report(&report);
     if let Some(m) = report.methods.first()
         && !m.passed
@@ -48,21 +47,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
         );
         return Ok(Outcome::CheckFailed);
     }
-    let config = export::config(
-        &spec,
-        &design,
-        &report,
-        &plan.methods[0],
-        &Provenance {
-            scene: v.scene.clone(),
-            fit: v.fit,
-            tile_hogels: v.tile_hogels,
-            pupil_mm: v.pupil_mm,
-            seed: v.seed,
-            phases: v.phases.clone(),
-            reference_px: v.reference_px,
-        },
-    )?;
+    let config = export::config(&request, &design, &report, &request.plan.methods[0])?;
     write_atomic(&path, serde_json::to_string_pretty(&config)?.as_bytes())?;
     println!("wrote {}", path.display());
     Ok(Outcome::Success)

@@ -12,7 +12,7 @@ use holodesign::display::design::divisors;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::explore::{Study, hogel_study};
+use super::explore::{HogelStudyArgs, hogel_study};
 use super::files::write_atomic;
 
 /// Arguments of `hogel`.
@@ -20,21 +20,11 @@ use super::files::write_atomic;
 pub struct HogelArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file (fitted).
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    scene: String,
-    /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
-    #[arg(long, default_value_t = 30.0, value_name = "DB")]
-    tolerance_db: f64,
-    /// The N×N pixels of each tile validated, at its corner farthest from the SLM centre (the reference kernel's cost).
-    #[arg(long, default_value_t = 48, value_name = "N")]
-    reference_px: u32,
+    #[command(flatten)]
+    study: HogelStudyArgs,
     /// Output folder.
     #[arg(short, long, default_value = "results/hogel", value_name = "DIR")]
     output: PathBuf,
-    /// No progress bar.
-    #[arg(short, long)]
-    quiet: bool,
 }
 
 /// Run `hogel`.
@@ -69,19 +59,8 @@ pub fn run(args: HogelArgs) -> anyhow::Result<Outcome> {
     std::fs::create_dir_all(&args.output)?;
     let mut summary = String::new();
     writeln!(summary, "# holodesign hogel: {}\n", design.name)?;
-    let outcome = hogel_study(
-        &spec,
-        &design,
-        &grids,
-        &Study {
-            scene: args.scene.clone(),
-            tolerance_db: args.tolerance_db,
-            reference_px: args.reference_px,
-            quiet: args.quiet,
-        },
-        &args.output,
-        &mut summary,
-    )?;
+    let study = args.study.study(spec, &design, grids)?;
+    let outcome = hogel_study(&study, args.study.quiet, &args.output, &mut summary)?;
     write_atomic(&args.output.join("summary.md"), summary.as_bytes())?;
     print!("{summary}");
     Ok(outcome)

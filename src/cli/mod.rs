@@ -8,6 +8,7 @@ mod export;
 mod files;
 mod hogel;
 mod hologram;
+mod method_args;
 mod model;
 mod optimize;
 mod propagate;

@@ -8,11 +8,10 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
-use holodesign::cgh::encode::encode;
 use holodesign::cgh::npy;
-use holodesign::cgh::{self, Distance, Hologram, KernelOptions, Precision, SlmGrid};
+use holodesign::cgh::{Hologram, SlmGrid};
 use holodesign::display::{Design, Illumination};
-use holodesign::lightfield::{self, CameraLayout};
+use holodesign::pipeline;
 use holodesign::propagation::Method;
 use holodesign::reconstruct::{
     self, Eye, ReconstructError, RgbImage, Setup, ToneMap, ViewStack, gray8, rgb_composite,
@@ -23,7 +22,7 @@ use serde_json::json;
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::files::write_atomic;
-use super::hologram::{parse_encoding, parse_phases, parse_precision};
+use super::method_args::{MethodArgs, parse_phases};
 use super::render::load_scene;
 
 /// Arguments of `reconstruct`.
@@ -43,22 +42,8 @@ pub struct ReconstructArgs {
     /// Scale and place the scene to fill the design's viewing volume.
     #[arg(long)]
     fit: bool,
-    /// Kernel: light-field, reference, center-camera or single-hogel (see `hologram`).
-    #[arg(
-        long,
-        default_value = "light-field",
-        value_name = "KERNEL",
-        conflicts_with = "hologram"
-    )]
-    kernel: String,
-    /// f64 (the slow exact kernel), f32 (the fast kernel) or f32-naive.
-    #[arg(
-        long,
-        default_value = "f64",
-        value_name = "PRECISION",
-        conflicts_with = "hologram"
-    )]
-    precision: String,
+    #[command(flatten)]
+    method: MethodArgs,
     /// Initial phases: random (seeded by --seed), smooth or zero.
     #[arg(
         long,
@@ -70,14 +55,6 @@ pub struct ReconstructArgs {
     /// Seed of the initial phases.
     #[arg(long, default_value_t = 1, conflicts_with = "hologram")]
     seed: u64,
-    /// complex, phase-only, quantized:BITS (1 to 8) or double-phase.
-    #[arg(
-        long,
-        default_value = "complex",
-        value_name = "ENCODING",
-        conflicts_with = "hologram"
-    )]
-    encoding: String,
     /// Focus depths, mm behind the (virtual) SLM, comma-separated; a negative depth focuses
     /// in front of it (but behind the pupil).
     #[arg(long, value_name = "D1,D2,...", value_delimiter = ',', required = true)]
@@ -229,39 +206,11 @@ fn compute_holograms(
     args: &ReconstructArgs,
     scene_name: &str,
     design: &Design,
-    grid: &SlmGrid,
 ) -> anyhow::Result<Vec<Hologram>> {
-    let layout = match args.kernel.as_str() {
-        "light-field" => CameraLayout::Offset,
-        "reference" => CameraLayout::PixelHogels,
-        "center-camera" => CameraLayout::CenterCamera,
-        "single-hogel" => CameraLayout::SingleHogel,
-        other => {
-            bail!("kernel: '{other}' is not light-field, reference, center-camera or single-hogel")
-        }
-    };
-    let precision = parse_precision(&args.precision)?;
+    let method = args.method.one()?;
     let phases = parse_phases(&args.phases, args.seed)?;
-    let encoding = parse_encoding(&args.encoding)?;
-    let options = KernelOptions {
-        window: matches!(layout, CameraLayout::Offset | CameraLayout::SingleHogel),
-        precision,
-        ..KernelOptions::default()
-    };
     let scene = load_scene(scene_name, args.fit, design)?;
-    let lf = lightfield::render(&scene, lightfield::views(design, layout, None)?);
-    Ok(design
-        .wavelengths_m
-        .iter()
-        .map(|&l| {
-            let field = if precision == Precision::F32 && options.distance == Distance::Exact {
-                cgh::fast::light_field_fast(&lf, grid, l, phases, options, cgh::fast::simd())
-            } else {
-                cgh::light_field(&lf, grid, l, phases, options)
-            };
-            encode(&field, encoding)
-        })
-        .collect())
+    Ok(pipeline::holograms(design, &scene, &method, phases, None)?.holograms)
 }
 
 fn png_gray(width: usize, height: usize, bytes: Vec<u8>) -> anyhow::Result<Vec<u8>> {
@@ -307,7 +256,7 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
         ),
         (Some(_), false) => bail!("hologram, scene: give one of --hologram and --scene, not both"),
         (None, false) => read_holograms(&args.hologram, &design, &grid)?,
-        (Some(scene), true) => compute_holograms(&args, scene, &design, &grid)?,
+        (Some(scene), true) => compute_holograms(&args, scene, &design)?,
     };
     let eye_relief_m = match grid.focal_length_m {
         None => Some(
@@ -372,9 +321,57 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
         args.pupil_at_mm[1],
         pupil_plane_m * 1e3
     );
+    let (wavelengths, images) = write_wavelengths(out, &stacks)?;
+    let rgb = write_composites(out, &composites, &n.focus_depths_m)?;
+    let index = json!({
+        "design": design.name,
+        "illumination": illumination,
+        "pupil_plane_mm": pupil_plane_m * 1e3,
+        "pupil_mm": args.pupil_mm,
+        "pupil_at_mm": [args.pupil_at_mm[0], args.pupil_at_mm[1]],
+        "oversample": n.oversample,
+        "tone": format!("8-bit = 255·(I/white)^(1/{GAMMA}); white = the wavelength's maximum over all depths (composites: per channel)"),
+        "source": source(&args),
+        "wavelengths": wavelengths,
+        "images": images,
+        "composites": rgb,
+    });
+    let index_path = out.join("index.json");
+    write_atomic(
+        &index_path,
+        serde_json::to_string_pretty(&index)?.as_bytes(),
+    )?;
+    println!("  index -> {}", index_path.display());
+    Ok(Outcome::Success)
+}
+
+fn source(args: &ReconstructArgs) -> serde_json::Value {
+    match &args.scene {
+        Some(scene) => json!({
+            "scene": scene,
+            "method": args.method.methods.iter().map(ToString::to_string).collect::<Vec<_>>().join(","),
+            "phases": args.phases,
+            "seed": args.seed,
+        }),
+        None => json!({
+            "holograms": args
+                .hologram
+                .iter()
+                .map(|p: &PathBuf| p.display().to_string())
+                .collect::<Vec<_>>(),
+        }),
+    }
+}
+
+/// Each wavelength's focused images as PNGs in `out`: the index entries of the wavelengths and
+/// of the images.
+fn write_wavelengths(
+    out: &std::path::Path,
+    stacks: &[ViewStack],
+) -> anyhow::Result<(Vec<serde_json::Value>, Vec<serde_json::Value>)> {
     let mut images = Vec::new();
     let mut wavelengths = Vec::new();
-    for s in &stacks {
+    for s in stacks {
         let white = s.max();
         let first = &s.views[0];
         wavelengths.push(json!({
@@ -440,8 +437,17 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
             }));
         }
     }
+    Ok((wavelengths, images))
+}
+
+/// The RGB composites as PNGs in `out`: their index entries.
+fn write_composites(
+    out: &std::path::Path,
+    composites: &[RgbImage],
+    depths_m: &[f64],
+) -> anyhow::Result<Vec<serde_json::Value>> {
     let mut rgb = Vec::new();
-    for (c, d) in composites.iter().zip(&n.focus_depths_m) {
+    for (c, d) in composites.iter().zip(depths_m) {
         let depth_mm = d * 1e3;
         let file = format!("focus_{}mm_rgb.png", depth_name(depth_mm));
         write_atomic(&out.join(&file), &png_rgb(c)?)?;
@@ -455,44 +461,5 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
             "y0_mm": c.geometry.y0_m * 1e3,
         }));
     }
-    let index = json!({
-        "design": design.name,
-        "illumination": illumination,
-        "pupil_plane_mm": pupil_plane_m * 1e3,
-        "pupil_mm": args.pupil_mm,
-        "pupil_at_mm": [args.pupil_at_mm[0], args.pupil_at_mm[1]],
-        "oversample": n.oversample,
-        "tone": format!("8-bit = 255·(I/white)^(1/{GAMMA}); white = the wavelength's maximum over all depths (composites: per channel)"),
-        "source": source(&args),
-        "wavelengths": wavelengths,
-        "images": images,
-        "composites": rgb,
-    });
-    let index_path = out.join("index.json");
-    write_atomic(
-        &index_path,
-        serde_json::to_string_pretty(&index)?.as_bytes(),
-    )?;
-    println!("  index -> {}", index_path.display());
-    Ok(Outcome::Success)
-}
-
-fn source(args: &ReconstructArgs) -> serde_json::Value {
-    match &args.scene {
-        Some(scene) => json!({
-            "scene": scene,
-            "kernel": args.kernel,
-            "precision": args.precision,
-            "phases": args.phases,
-            "seed": args.seed,
-            "encoding": args.encoding,
-        }),
-        None => json!({
-            "holograms": args
-                .hologram
-                .iter()
-                .map(|p: &PathBuf| p.display().to_string())
-                .collect::<Vec<_>>(),
-        }),
-    }
+    Ok(rgb)
 }

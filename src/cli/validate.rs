@@ -6,13 +6,15 @@ use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
+use holodesign::export::RendererConfig;
 use holodesign::metrics::format_db;
-use holodesign::validate::{self, Method, Plan, Report};
+use holodesign::validate::{self, Plan, Report, Request};
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::files::write_atomic;
+use super::method_args::MethodArgs;
 use super::render::load_scene;
 
 /// Arguments of `validate`.
@@ -30,11 +32,8 @@ pub struct ValidateArgs {
     /// Scale and place the scene to fill the design's viewing volume.
     #[arg(long)]
     pub fit: bool,
-    /// Methods to validate, comma-separated: a kernel (light-field, center-camera,
-    /// single-hogel, layer) with `/`-separated settings (f32, f64, fresnel, no-window,
-    /// no-angle-test, phase-only, quantized:BITS, double-phase, a number of layers).
-    #[arg(long, default_value = "light-field/f32", value_delimiter = ',')]
-    pub methods: Vec<String>,
+    #[command(flatten)]
+    pub method: MethodArgs,
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
     #[arg(long, default_value_t = 30.0, value_name = "DB")]
     pub tolerance_db: f64,
@@ -70,8 +69,8 @@ pub struct ValidateArgs {
     pub quiet: bool,
 }
 
-/// The plan the arguments describe.
-fn plan(args: &ValidateArgs) -> anyhow::Result<Plan> {
+/// The validation the arguments describe.
+pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
     if !(args.tolerance_db.is_finite()) {
         anyhow::bail!("tolerance_db: {} is not a number of dB", args.tolerance_db);
     }
@@ -83,12 +82,8 @@ fn plan(args: &ValidateArgs) -> anyhow::Result<Plan> {
     {
         anyhow::bail!("focus_mm: {bad} must be a depth behind the SLM (> 0)");
     }
-    Ok(Plan {
-        methods: args
-            .methods
-            .iter()
-            .map(|m| Method::parse(m))
-            .collect::<Result<_, _>>()?,
+    let plan = Plan {
+        methods: args.method.methods.clone(),
         tolerance_psnr_db: args.tolerance_db,
         tile_hogels: args.tile_hogels,
         pupil_diameter_m: args.pupil_mm * 1e-3,
@@ -104,6 +99,12 @@ fn plan(args: &ValidateArgs) -> anyhow::Result<Plan> {
         }),
         reference_px: args.reference_px,
         ..Plan::default()
+    };
+    Ok(Request {
+        spec: args.design.spec()?,
+        scene: args.scene.clone(),
+        fit: args.fit,
+        plan,
     })
 }
 
@@ -203,95 +204,51 @@ pub fn print_report(report: &Report) {
 
 /// Everything a validation used and found.
 pub struct Validated {
-    /// The spec the design was made from.
-    pub spec: holodesign::display::DesignSpec,
+    /// What was asked.
+    pub request: Request,
     /// The design.
     pub design: holodesign::display::Design,
-    /// The plan.
-    pub plan: Plan,
     /// The record.
     pub report: Report,
 }
 
-/// Validate as the arguments say (a progress bar on stderr).
-pub fn validated(args: &ValidateArgs) -> anyhow::Result<Validated> {
-    let spec = args.design.spec()?;
-    let design = holodesign::display::Design::from_spec(&spec)?;
-    let plan = plan(args)?;
-    let scene = load_scene(&args.scene, args.fit, &design)?;
-    let bar = bar(
-        (plan.sites.len() * (1 + plan.methods.len())) as u64,
-        args.quiet,
-    );
-    let report = validate::validate(&design, &scene, &plan, |step| {
+/// Run a validation (a progress bar on stderr unless `quiet`).
+pub fn validated(request: Request, quiet: bool) -> anyhow::Result<Validated> {
+    let design = holodesign::display::Design::from_spec(&request.spec)?;
+    let scene = load_scene(&request.scene, request.fit, &design)?;
+    let plan = &request.plan;
+    let bar = bar((plan.sites.len() * (1 + plan.methods.len())) as u64, quiet);
+    let report = validate::validate(&design, &scene, plan, |step| {
         bar.set_message(step.to_string());
         bar.inc(1);
     })?;
     bar.finish_and_clear();
     Ok(Validated {
-        spec,
+        request,
         design,
-        plan,
         report,
     })
 }
 
-/// The validation arguments an exported configuration records.
-fn from_config(path: &std::path::Path, quiet: bool) -> anyhow::Result<ValidateArgs> {
+/// The validation an exported configuration records.
+fn from_config(path: &std::path::Path) -> anyhow::Result<Request> {
     use anyhow::Context;
-    use holodesign::export::{RendererConfig, SCHEMA_VERSION};
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("config: reading {}", path.display()))?;
     let config: RendererConfig = serde_json::from_str(&text)
         .with_context(|| format!("config: {} is not a renderer configuration", path.display()))?;
-    if config.schema_version != SCHEMA_VERSION {
-        anyhow::bail!(
-            "config: schema_version {} is not {SCHEMA_VERSION}, the version this tool reads",
-            config.schema_version
-        );
-    }
-    let dir = tempfile_dir_spec(&config.design)?;
-    let v = &config.validation;
-    Ok(ValidateArgs {
-        config: None,
-        design: DesignArgs {
-            design: Some(dir),
-            ..DesignArgs::default()
-        },
-        scene: v.scene.clone(),
-        fit: v.fit,
-        methods: vec![config.kernel.method.clone()],
-        tolerance_db: v.tolerance_psnr_db,
-        tile_hogels: v.tile_hogels,
-        focus_mm: (!v.focus_mm.is_empty()).then(|| v.focus_mm.clone()),
-        pupil_mm: v.pupil_mm,
-        seed: config.kernel.seed,
-        phases: config.kernel.phases.clone(),
-        reference_px: v.reference_px,
-        json: false,
-        output: None,
-        quiet,
-    })
-}
-
-/// The design spec written to a temporary TOML file, for `--design` to read.
-fn tempfile_dir_spec(spec: &holodesign::display::DesignSpec) -> anyhow::Result<String> {
-    let path = std::env::temp_dir().join(format!("holodesign-config-{}.toml", std::process::id()));
-    std::fs::write(&path, toml::to_string(spec)?)?;
-    Ok(path.to_string_lossy().into_owned())
+    config
+        .request()
+        .with_context(|| format!("config: {}", path.display()))
 }
 
 /// Run `validate`.
 pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
-    let args = match &args.config {
-        Some(path) => ValidateArgs {
-            json: args.json,
-            output: args.output.clone(),
-            ..from_config(path, args.quiet)?
-        },
-        None => args,
+    let request = match &args.config {
+        Some(path) => from_config(path)?,
+        None => request(&args)?,
     };
-    let Validated { report, .. } = validated(&args)?;
+    let Validated { report, .. } = validated(request, args.quiet)?;
     let json = serde_json::to_string_pretty(&report)?;
     if let Some(path) = &args.output {
         write_atomic(path, json.as_bytes())?;

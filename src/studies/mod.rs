@@ -12,6 +12,7 @@ pub mod fig11;
 pub mod fig15;
 pub mod fig17;
 pub mod fresnel;
+pub mod hogel;
 pub mod occlusion;
 pub mod precision;
 
@@ -46,6 +47,9 @@ pub enum StudyError {
     /// A metric failed.
     #[error(transparent)]
     Metrics(#[from] MetricsError),
+    /// A validation failed.
+    #[error(transparent)]
+    Validate(#[from] crate::validate::ValidateError),
 }
 
 fn config(field: &'static str, reason: impl Into<String>) -> StudyError {

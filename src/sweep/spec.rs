@@ -306,7 +306,8 @@ pub const VALIDATE_COLUMNS: &[&str] = &[
 ];
 
 fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
-    use crate::validate::{Method, Plan as VPlan, Site};
+    use crate::cgh::Method;
+    use crate::validate::{Plan as VPlan, Site};
     if v.scenes.is_empty() {
         return Err(err("validate.scenes", "name at least one scene"));
     }
@@ -326,13 +327,11 @@ fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
     }
     let mut methods = Vec::new();
     for (i, label) in v.methods.iter().enumerate() {
-        let m = Method::parse(label).map_err(|e| {
-            let reason = match e {
-                crate::validate::ValidateError::Plan { reason, .. } => reason,
-                other => other.to_string(),
-            };
-            err(format!("validate.methods[{i}] ('{label}')"), reason)
-        })?;
+        let m: Method = label
+            .parse()
+            .map_err(|e: crate::cgh::method::MethodError| {
+                err(format!("validate.methods[{i}] ('{label}')"), e.0)
+            })?;
         if methods.iter().any(|o: &Method| o.label() == m.label()) {
             return Err(err(
                 format!("validate.methods[{i}] ('{label}')"),

@@ -1,0 +1,412 @@
+//! The one form of a hologram method: which kernel, in what precision, with which distance,
+//! window and angle test, how it is encoded for the SLM, and (the layer kernel) how many depth
+//! planes. Every command and study names a method by its label, in one grammar:
+//!
+//! `KERNEL[/SETTING]...`, the kernel one of `reference`, `light-field`, `center-camera`,
+//! `single-hogel`, `layer`, each setting one of `f32`, `f64`, `f32-naive`, `fresnel`,
+//! `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`, `quantized:BITS`,
+//! `double-phase`) or a number of depth planes (the layer kernel only). Settings not named
+//! are the paper method's ([`Method::paper`]); the reference kernel is exact f64 unless told.
+//! [`Method`]'s `Display` writes the label back with only the settings that differ from those
+//! defaults (and always the precision, or the layer count), so `label.parse()` round-trips.
+
+use std::fmt;
+use std::str::FromStr;
+
+use serde::Serialize;
+
+use super::encode::Encoding;
+use super::{Distance, KernelOptions, Precision};
+use crate::lightfield::CameraLayout;
+
+/// The kernels a method can use.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Kernel {
+    /// Every SLM pixel its own view (a hogel of one pixel): exact, slow.
+    Reference,
+    /// Algorithm 1 with offset cameras (the paper).
+    LightField,
+    /// Zhang et al. 2015: the camera on the SLM, no window.
+    CenterCamera,
+    /// Maimone et al. 2017: one hogel for the whole SLM.
+    SingleHogel,
+    /// Depth planes propagated by the angular spectrum method.
+    Layer,
+}
+
+impl Kernel {
+    /// Every kernel, in the order the help lists them.
+    pub const ALL: [Kernel; 5] = [
+        Kernel::Reference,
+        Kernel::LightField,
+        Kernel::CenterCamera,
+        Kernel::SingleHogel,
+        Kernel::Layer,
+    ];
+
+    /// The name in a label.
+    pub fn name(self) -> &'static str {
+        match self {
+            Kernel::Reference => "reference",
+            Kernel::LightField => "light-field",
+            Kernel::CenterCamera => "center-camera",
+            Kernel::SingleHogel => "single-hogel",
+            Kernel::Layer => "layer",
+        }
+    }
+
+    /// Whether the kernel computes a rectangle of hogels on its own (else the whole SLM, which
+    /// is cropped).
+    pub fn tiles(self) -> bool {
+        matches!(
+            self,
+            Kernel::Reference | Kernel::LightField | Kernel::CenterCamera
+        )
+    }
+
+    /// The cameras its light field is rendered with.
+    pub fn layout(self) -> CameraLayout {
+        match self {
+            Kernel::Reference => CameraLayout::PixelHogels,
+            Kernel::LightField => CameraLayout::Offset,
+            Kernel::CenterCamera => CameraLayout::CenterCamera,
+            Kernel::SingleHogel | Kernel::Layer => CameraLayout::SingleHogel,
+        }
+    }
+
+    /// Whether it slides a window over its elemental images (the others use each view whole).
+    fn has_window(self) -> bool {
+        matches!(self, Kernel::LightField | Kernel::SingleHogel)
+    }
+}
+
+impl fmt::Display for Kernel {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(self.name())
+    }
+}
+
+/// A hologram method.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Method {
+    /// The kernel.
+    pub kernel: Kernel,
+    /// f32 runs the fast vectorised kernel (with the exact distance), f64 the slow one.
+    #[serde(serialize_with = "serialize_display")]
+    pub precision: Precision,
+    /// Exact or Fresnel distance.
+    #[serde(serialize_with = "serialize_display")]
+    pub distance: Distance,
+    /// The sliding window (light-field, single-hogel).
+    pub window: bool,
+    /// The diffraction-angle test.
+    pub angle_test: bool,
+    /// How the hologram is encoded for the SLM.
+    #[serde(serialize_with = "serialize_display")]
+    pub encoding: Encoding,
+    /// Depth planes of the layer kernel.
+    pub layers: usize,
+}
+
+fn serialize_display<T: fmt::Display, S: serde::Serializer>(
+    value: &T,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    s.collect_str(value)
+}
+
+impl Method {
+    /// The paper's method as the tool runs it by default: light-field, fast f32, exact
+    /// distance, window and angle test, complex encoding.
+    pub fn paper() -> Method {
+        Method {
+            kernel: Kernel::LightField,
+            precision: Precision::F32,
+            distance: Distance::Exact,
+            window: true,
+            angle_test: true,
+            encoding: Encoding::Complex,
+            layers: 16,
+        }
+    }
+
+    /// The defaults of `kernel`: the paper method's settings, and exact f64 for the reference.
+    pub fn of(kernel: Kernel) -> Method {
+        Method {
+            kernel,
+            precision: match kernel {
+                Kernel::Reference => Precision::F64,
+                _ => Precision::F32,
+            },
+            ..Method::paper()
+        }
+    }
+
+    /// The label (the `Display` form).
+    pub fn label(&self) -> String {
+        self.to_string()
+    }
+
+    /// The kernel's options for this method.
+    pub fn options(&self) -> KernelOptions {
+        KernelOptions {
+            window: self.window && self.kernel.has_window(),
+            angle_test: self.angle_test,
+            distance: self.distance,
+            precision: self.precision,
+        }
+    }
+
+    /// Whether the fast vectorised kernel computes it (f32 with the exact distance; checked
+    /// against the slow one in the tests), else the slow, obviously-right one.
+    pub fn runs_fast(&self) -> bool {
+        self.precision == Precision::F32 && self.distance == Distance::Exact
+    }
+}
+
+impl fmt::Display for Method {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.kernel)?;
+        if self.kernel == Kernel::Layer {
+            write!(f, "/{}", self.layers)?;
+        } else {
+            write!(f, "/{}", self.precision)?;
+        }
+        if self.distance == Distance::Fresnel {
+            f.write_str("/fresnel")?;
+        }
+        if !self.window {
+            f.write_str("/no-window")?;
+        }
+        if !self.angle_test {
+            f.write_str("/no-angle-test")?;
+        }
+        if self.encoding != Encoding::Complex {
+            write!(f, "/{}", self.encoding)?;
+        }
+        Ok(())
+    }
+}
+
+/// Why a label is not a method.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+#[error("method: {0}")]
+pub struct MethodError(pub String);
+
+impl FromStr for Method {
+    type Err = MethodError;
+
+    fn from_str(label: &str) -> Result<Method, MethodError> {
+        let mut parts = label.split('/');
+        let name = parts.next().unwrap_or_default();
+        let kernel = Kernel::ALL
+            .into_iter()
+            .find(|k| k.name() == name)
+            .ok_or_else(|| {
+                MethodError(format!(
+                    "'{name}' is not {}",
+                    or_list(&Kernel::ALL.map(Kernel::name))
+                ))
+            })?;
+        let mut m = Method::of(kernel);
+        for part in parts {
+            match part {
+                "fresnel" => m.distance = Distance::Fresnel,
+                "no-window" => m.window = false,
+                "no-angle-test" => m.angle_test = false,
+                other => {
+                    if let Ok(p) = other.parse::<Precision>() {
+                        m.precision = p;
+                    } else if let Ok(e) = other.parse::<Encoding>() {
+                        m.encoding = e;
+                    } else if other.starts_with("quantized:") {
+                        return Err(MethodError(format!(
+                            "'{other}': quantized takes 1 to 8 bits"
+                        )));
+                    } else if let Ok(n) = other.parse::<usize>() {
+                        if n == 0 || kernel != Kernel::Layer {
+                            return Err(MethodError(format!(
+                                "'{other}': a number of layers (≥ 1) belongs to the layer kernel"
+                            )));
+                        }
+                        m.layers = n;
+                    } else {
+                        return Err(MethodError(format!(
+                            "'{other}' in '{label}' is not a method setting"
+                        )));
+                    }
+                }
+            }
+        }
+        Ok(m)
+    }
+}
+
+/// `a, b or c`.
+fn or_list(names: &[&str]) -> String {
+    match names.split_last() {
+        Some((last, rest)) if !rest.is_empty() => format!("{} or {last}", rest.join(", ")),
+        _ => names.join(""),
+    }
+}
+
+/// The names of a setting's values, in the order the messages list them.
+const PRECISIONS: [(&str, Precision); 3] = [
+    ("f64", Precision::F64),
+    ("f32", Precision::F32),
+    ("f32-naive", Precision::F32Naive),
+];
+const DISTANCES: [(&str, Distance); 2] =
+    [("exact", Distance::Exact), ("fresnel", Distance::Fresnel)];
+const ENCODINGS: [(&str, Encoding); 3] = [
+    ("complex", Encoding::Complex),
+    ("phase-only", Encoding::PhaseOnly),
+    ("double-phase", Encoding::DoublePhase),
+];
+
+fn name_of<T: PartialEq>(table: &[(&'static str, T)], value: &T) -> &'static str {
+    table
+        .iter()
+        .find(|(_, v)| v == value)
+        .map_or("?", |(n, _)| n)
+}
+
+fn value_of<T: Copy>(table: &[(&str, T)], name: &str) -> Option<T> {
+    table.iter().find(|(n, _)| *n == name).map(|&(_, v)| v)
+}
+
+impl fmt::Display for Precision {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(name_of(&PRECISIONS, self))
+    }
+}
+
+impl FromStr for Precision {
+    type Err = MethodError;
+
+    fn from_str(text: &str) -> Result<Precision, MethodError> {
+        value_of(&PRECISIONS, text)
+            .ok_or_else(|| MethodError(format!("precision '{text}' is not f64, f32 or f32-naive")))
+    }
+}
+
+impl fmt::Display for Distance {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(name_of(&DISTANCES, self))
+    }
+}
+
+impl fmt::Display for Encoding {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Encoding::Quantized { bits } => write!(f, "quantized:{bits}"),
+            other => f.write_str(name_of(&ENCODINGS, other)),
+        }
+    }
+}
+
+impl FromStr for Encoding {
+    type Err = MethodError;
+
+    fn from_str(text: &str) -> Result<Encoding, MethodError> {
+        let quantized = match text.strip_prefix("quantized:").map(str::parse::<u8>) {
+            Some(Ok(bits)) if (1..=8).contains(&bits) => Some(Encoding::Quantized { bits }),
+            _ => None,
+        };
+        quantized.or_else(|| value_of(&ENCODINGS, text)).ok_or_else(|| {
+            MethodError(format!(
+                "encoding '{text}' is not complex, phase-only, quantized:BITS (1 to 8) or double-phase"
+            ))
+        })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every label the grammar can write parses back to the same method, and the method's
+    /// `Display` is the label it was parsed from when that label is written in canonical order.
+    #[test]
+    fn labels_round_trip() {
+        let encodings = [
+            Encoding::Complex,
+            Encoding::PhaseOnly,
+            Encoding::Quantized { bits: 1 },
+            Encoding::Quantized { bits: 8 },
+            Encoding::DoublePhase,
+        ];
+        let mut n = 0;
+        for kernel in Kernel::ALL {
+            for precision in [Precision::F64, Precision::F32, Precision::F32Naive] {
+                for distance in [Distance::Exact, Distance::Fresnel] {
+                    for (window, angle_test) in
+                        [(true, true), (false, true), (true, false), (false, false)]
+                    {
+                        for encoding in encodings {
+                            let m = Method {
+                                kernel,
+                                // The layer kernel has no precision in its label.
+                                precision: if kernel == Kernel::Layer {
+                                    Method::of(kernel).precision
+                                } else {
+                                    precision
+                                },
+                                distance,
+                                window,
+                                angle_test,
+                                encoding,
+                                layers: if kernel == Kernel::Layer { 7 } else { 16 },
+                            };
+                            let label = m.to_string();
+                            assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
+                            n += 1;
+                        }
+                    }
+                }
+            }
+        }
+        assert_eq!(n, 5 * 3 * 2 * 4 * 5);
+        for label in [
+            "light-field/f32",
+            "reference/f64",
+            "layer/16",
+            "center-camera/f64/no-angle-test",
+            "light-field/f32/fresnel/no-window/quantized:4",
+        ] {
+            assert_eq!(label.parse::<Method>().unwrap().to_string(), label);
+        }
+    }
+
+    #[test]
+    fn defaults_are_the_papers_and_the_reference_is_exact() {
+        assert_eq!("light-field".parse::<Method>(), Ok(Method::paper()));
+        let r: Method = "reference".parse().unwrap();
+        assert_eq!(r.precision, Precision::F64);
+        assert_eq!(r.to_string(), "reference/f64");
+        assert!(!r.options().window, "the reference uses each view whole");
+        let c: Method = "center-camera".parse().unwrap();
+        assert!(!c.options().window);
+        assert!(c.window, "the setting is kept; the kernel has none");
+    }
+
+    #[test]
+    fn bad_labels_name_the_part_and_the_reason() {
+        let err = |label: &str| label.parse::<Method>().unwrap_err().to_string();
+        assert_eq!(
+            err("magic"),
+            "method: 'magic' is not reference, light-field, center-camera, single-hogel or layer"
+        );
+        assert_eq!(
+            err("light-field/quantized:9"),
+            "method: 'quantized:9': quantized takes 1 to 8 bits"
+        );
+        assert!(err("light-field/4").contains("belongs to the layer kernel"));
+        assert!(err("layer/0").contains("belongs to the layer kernel"));
+        assert_eq!(
+            err("light-field/f16"),
+            "method: 'f16' in 'light-field/f16' is not a method setting"
+        );
+    }
+}

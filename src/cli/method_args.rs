@@ -1,0 +1,50 @@
+//! The method flags every command that computes holograms shares: `--method` takes labels in
+//! the one grammar of [`holodesign::cgh::method`].
+
+use anyhow::bail;
+use clap::Args;
+use holodesign::cgh::{Method, PhaseModel};
+
+/// `--method LABEL[,LABEL...]`.
+#[derive(Debug, Clone, Args)]
+pub struct MethodArgs {
+    /// Methods, comma-separated: a kernel (reference: one view per pixel, exact; light-field:
+    /// the paper's offset cameras; center-camera: Zhang et al. 2015; single-hogel: Maimone et
+    /// al. 2017; layer: the single view sliced into depth planes, each propagated by the
+    /// angular spectrum method) with `/`-separated settings: f32 (the fast vectorised kernel,
+    /// the default), f64 (the slow exact one; the reference's default), f32-naive (shows the
+    /// failure), fresnel, no-window, no-angle-test, an encoding (complex, phase-only,
+    /// quantized:BITS with 1 to 8 bits, double-phase), or a number of depth planes (layer,
+    /// default 16). E.g. light-field/f64/phase-only, layer/8.
+    #[arg(
+        long = "method",
+        visible_alias = "methods",
+        default_value = "light-field/f32",
+        value_name = "LABEL,...",
+        value_delimiter = ','
+    )]
+    pub methods: Vec<Method>,
+}
+
+impl MethodArgs {
+    /// The one method a command that computes a single hologram takes.
+    pub fn one(&self) -> anyhow::Result<Method> {
+        match self.methods.as_slice() {
+            [m] => Ok(*m),
+            many => bail!(
+                "method: this command computes one method; {} were given",
+                many.len()
+            ),
+        }
+    }
+}
+
+/// `--phases NAME` with `--seed`: random, smooth or zero.
+pub fn parse_phases(text: &str, seed: u64) -> anyhow::Result<PhaseModel> {
+    Ok(match text {
+        "random" => PhaseModel::Random { seed },
+        "zero" => PhaseModel::Zero,
+        "smooth" => PhaseModel::Smooth { seed },
+        other => bail!("phases: '{other}' is not random, smooth or zero"),
+    })
+}

@@ -1,0 +1,268 @@
+//! The one path from a design, a scene and a [`Method`] to holograms: the views the method
+//! needs, the rendered light field, the kernel per wavelength, the encoding, and the crop to the
+//! pixels asked for. `hologram`, `reconstruct`, `validate` and the studies that compute a
+//! hologram from a scene all come through here, so a method means the same thing everywhere.
+//!
+//! **Pixels.** A region is a rectangle of SLM pixels (a [`HogelRect`] counted in pixels, row 0
+//! at the top). Kernels that tile ([`Kernel::tiles`]) render only the hogels the rectangle
+//! touches; the others compute the whole SLM. Either way the holograms returned cover exactly
+//! the rectangle. A pixel's value depends only on its own hogel's elemental image, so a crop
+//! of a larger computation equals the computation of the crop.
+//!
+//! **Layers.** The layer kernel's planes are SLM-sized: its one view is rendered at least as
+//! finely as the SLM's columns (5 % finer), so that every pixel of a plane can receive a
+//! sample.
+
+use std::time::Instant;
+
+use crate::cgh::encode::encode;
+use crate::cgh::method::{Kernel, Method};
+use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
+use crate::display::Design;
+use crate::display::design::Grid;
+use crate::lightfield::{self, HogelRect, LightField, Views};
+use crate::propagation::PropagationError;
+use crate::scene::Scene;
+
+/// Why a method cannot be computed as asked.
+#[derive(Debug, thiserror::Error)]
+pub enum PipelineError {
+    /// A renderer refusal (a tile outside the grid, too large a light field).
+    #[error(transparent)]
+    Render(#[from] lightfield::RenderError),
+    /// A propagation refusal (the layer kernel).
+    #[error(transparent)]
+    Propagation(#[from] PropagationError),
+    /// The pixel rectangle leaves the SLM.
+    #[error("tile: pixels {rect:?} are outside the {width}x{height} SLM")]
+    Pixels {
+        /// The rectangle asked for.
+        rect: HogelRect,
+        /// SLM columns.
+        width: u32,
+        /// SLM rows.
+        height: u32,
+    },
+}
+
+/// A method's light field and the time it took.
+#[derive(Debug, Clone)]
+pub struct Rendered {
+    /// The light field (the method's surface samples).
+    pub light_field: LightField,
+    /// Seconds spent rendering it.
+    pub render_s: f64,
+}
+
+/// A method's holograms, one per wavelength of the design, with what they cost.
+#[derive(Debug, Clone)]
+pub struct Computed {
+    /// The encoded holograms over the pixels asked for, in the design's wavelength order.
+    pub holograms: Vec<Hologram>,
+    /// Seconds spent rendering.
+    pub render_s: f64,
+    /// Seconds spent computing and encoding, all wavelengths.
+    pub cgh_s: f64,
+    /// Point-pixel pairs evaluated, all wavelengths (0 for the layer kernel).
+    pub pairs: u64,
+}
+
+/// Every pixel of the design's effective SLM.
+pub fn whole_slm(design: &Design) -> HogelRect {
+    let g = SlmGrid::of(design).pixels;
+    HogelRect {
+        x0: 0,
+        y0: 0,
+        width: g.x,
+        height: g.y,
+    }
+}
+
+/// SLM pixels per hogel of `kernel`'s cameras on `design` (one for the reference).
+pub fn hogel_px(design: &Design, kernel: Kernel) -> Grid {
+    let slm = SlmGrid::of(design).pixels;
+    match kernel {
+        Kernel::Reference => Grid { x: 1, y: 1 },
+        Kernel::SingleHogel | Kernel::Layer => slm,
+        Kernel::LightField | Kernel::CenterCamera => Grid {
+            x: slm.x / design.hogels.x,
+            y: slm.y / design.hogels.y,
+        },
+    }
+}
+
+/// The pixels of a rectangle of `kernel`'s hogels.
+pub fn hogels_to_pixels(design: &Design, kernel: Kernel, hogels: HogelRect) -> HogelRect {
+    let g = hogel_px(design, kernel);
+    HogelRect {
+        x0: hogels.x0 * g.x,
+        y0: hogels.y0 * g.y,
+        width: hogels.width * g.x,
+        height: hogels.height * g.y,
+    }
+}
+
+/// The views `method` renders for `pixels` (`None`: the whole SLM).
+pub fn views(
+    design: &Design,
+    method: &Method,
+    pixels: Option<HogelRect>,
+) -> Result<Views, PipelineError> {
+    let layout = method.kernel.layout();
+    let hogels = match pixels {
+        Some(px) if method.kernel.tiles() => Some(covering_hogels(design, method.kernel, px)?),
+        Some(px) => {
+            check_pixels(design, px)?;
+            None
+        }
+        None => None,
+    };
+    let views = lightfield::views(design, layout, hogels)?;
+    let slm = SlmGrid::of(design).pixels;
+    if method.kernel == Kernel::Layer && views.elemental_px.x < slm.x {
+        let mut fine = design.clone();
+        fine.angular_sampling_per_rad *= 1.05 * slm.x as f64 / views.elemental_px.x as f64;
+        return Ok(lightfield::views(&fine, layout, hogels)?);
+    }
+    Ok(views)
+}
+
+/// The rectangle of `kernel`'s hogels that the pixel rectangle `px` touches.
+fn covering_hogels(
+    design: &Design,
+    kernel: Kernel,
+    px: HogelRect,
+) -> Result<HogelRect, PipelineError> {
+    check_pixels(design, px)?;
+    let g = hogel_px(design, kernel);
+    let (x0, y0) = (px.x0 / g.x, px.y0 / g.y);
+    Ok(HogelRect {
+        x0,
+        y0,
+        width: (px.x0 + px.width).div_ceil(g.x) - x0,
+        height: (px.y0 + px.height).div_ceil(g.y) - y0,
+    })
+}
+
+fn check_pixels(design: &Design, px: HogelRect) -> Result<(), PipelineError> {
+    let slm = SlmGrid::of(design).pixels;
+    if px.width == 0
+        || px.height == 0
+        || px.x0 as u64 + px.width as u64 > slm.x as u64
+        || px.y0 as u64 + px.height as u64 > slm.y as u64
+    {
+        return Err(PipelineError::Pixels {
+            rect: px,
+            width: slm.x,
+            height: slm.y,
+        });
+    }
+    Ok(())
+}
+
+/// Render `method`'s light field of `scene` for `pixels` (`None`: the whole SLM).
+pub fn render(
+    design: &Design,
+    scene: &Scene,
+    method: &Method,
+    pixels: Option<HogelRect>,
+) -> Result<Rendered, PipelineError> {
+    let views = views(design, method, pixels)?;
+    let start = Instant::now();
+    let light_field = lightfield::render(scene, views);
+    Ok(Rendered {
+        light_field,
+        render_s: start.elapsed().as_secs_f64(),
+    })
+}
+
+/// `method`'s unencoded hologram of `lf` at one wavelength, over the pixels `lf` covers.
+pub fn kernel(
+    method: &Method,
+    lf: &LightField,
+    grid: &SlmGrid,
+    wavelength_m: f64,
+    phases: PhaseModel,
+) -> Result<Hologram, PipelineError> {
+    let options = method.options();
+    Ok(match method.kernel {
+        Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
+        _ if method.runs_fast() => {
+            cgh::fast::light_field_fast(lf, grid, wavelength_m, phases, options, cgh::fast::simd())
+        }
+        _ => cgh::light_field(lf, grid, wavelength_m, phases, options),
+    })
+}
+
+/// `method`'s encoded holograms of a rendered light field at each of the design's
+/// wavelengths, cropped to `pixels` (`None`: all the light field covers).
+pub fn compute(
+    design: &Design,
+    rendered: &Rendered,
+    method: &Method,
+    phases: PhaseModel,
+    pixels: Option<HogelRect>,
+) -> Result<Computed, PipelineError> {
+    let grid = SlmGrid::of(design);
+    let lf = &rendered.light_field;
+    let start = Instant::now();
+    let holograms = design
+        .wavelengths_m
+        .iter()
+        .map(|&l| {
+            let h = encode(&kernel(method, lf, &grid, l, phases)?, method.encoding);
+            Ok(match pixels {
+                Some(px) if !covers_exactly(&h, px) => crop(&h, px),
+                _ => h,
+            })
+        })
+        .collect::<Result<Vec<_>, PipelineError>>()?;
+    Ok(Computed {
+        holograms,
+        render_s: rendered.render_s,
+        cgh_s: start.elapsed().as_secs_f64(),
+        pairs: pairs(lf, method) * design.wavelengths_m.len() as u64,
+    })
+}
+
+/// `method`'s holograms of `scene` over `pixels` (`None`: the whole SLM): render, kernel,
+/// encoding, crop.
+pub fn holograms(
+    design: &Design,
+    scene: &Scene,
+    method: &Method,
+    phases: PhaseModel,
+    pixels: Option<HogelRect>,
+) -> Result<Computed, PipelineError> {
+    let rendered = render(design, scene, method, pixels)?;
+    compute(design, &rendered, method, phases, pixels)
+}
+
+fn covers_exactly(h: &Hologram, px: HogelRect) -> bool {
+    (h.x0, h.y0, h.width, h.height) == (px.x0, px.y0, px.width, px.height)
+}
+
+/// The pixels `px` of a hologram that covers them.
+pub fn crop(full: &Hologram, px: HogelRect) -> Hologram {
+    let mut field = Vec::with_capacity((px.width * px.height) as usize);
+    for j in px.y0..px.y0 + px.height {
+        let row = ((j - full.y0) * full.width + px.x0 - full.x0) as usize;
+        field.extend_from_slice(&full.field[row..row + px.width as usize]);
+    }
+    Hologram::over(px, full.wavelength_m, field)
+}
+
+/// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength.
+pub fn pairs(lf: &LightField, method: &Method) -> u64 {
+    if method.kernel == Kernel::Layer {
+        return 0;
+    }
+    let v = &lf.views;
+    let window = if method.options().window {
+        v.window_px
+    } else {
+        v.elemental_px
+    };
+    let pixels = v.views.len() as u64 * (v.hogel_px.x * v.hogel_px.y) as u64;
+    pixels * (window.x.min(v.elemental_px.x) * window.y.min(v.elemental_px.y)) as u64
+}
