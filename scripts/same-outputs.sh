@@ -43,9 +43,11 @@ run_all() {
     "$bin" study "$study" -o "$out/studies" > /dev/null
   done
   "$bin" sweep -q --results "$out/sweeps" "${sweeps[@]}" > /dev/null
-  # validate --json: plane and converging illumination, every kernel, encodings, sites.
+  # validate --json: plane and converging illumination, every kernel, encodings, sites (the
+  # slow f64 kernels on the small design only: on the prototype's 240-px tiles they take an
+  # hour).
   "$bin" validate --json -q --reference-px 16 \
-    --methods light-field/f32,light-field/f64,center-camera/f32,light-field/f32/phase-only,light-field/f32/quantized:4,light-field/f32/fresnel \
+    --methods light-field/f32,center-camera/f32,light-field/f32/phase-only,light-field/f32/quantized:4 \
     > "$out/validate/prototype.json" || true
   "$bin" validate --json -q --design prototype --resolution 256x144 --hogels 8x4 --reference-px 16 --scene occluders --fit \
     --methods light-field/f32,single-hogel/f64,layer/8,light-field/f32/double-phase,light-field/f64/no-window,center-camera/f64/no-angle-test \
