@@ -3,17 +3,19 @@
 //! d_min (eq. 10, Fig. 11) and the aliased copies of a point summed outside its diffraction
 //! cone (sec. 7.4, Fig. 17).
 
-use holodesign::studies::fig11::{Fig11Config, Fig11Row, fig11};
-use holodesign::studies::fig17::{Fig17Config, Fig17Row, fig17};
+use holodesign::studies::Study;
+use holodesign::studies::fig11::{Fig11Config, Fig11Row};
+use holodesign::studies::fig17::{Fig17Config, Fig17Row};
 
 fn fig11_rows() -> Vec<Fig11Row> {
-    fig11(&Fig11Config {
+    Fig11Config {
         depth_over_d_min: vec![0.5, 0.9, 1.25, 2.5],
         surface_samples: 60,
         pixel_stride: 30,
         cone_samples: 60,
         ..Fig11Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap()
 }
 
@@ -82,21 +84,23 @@ fn the_centre_camera_clips_nearer_than_d_min_and_the_offset_camera_does_not() {
 
 #[test]
 fn fig11_refuses_too_few_hogels_naming_the_field() {
-    let e = fig11(&Fig11Config {
+    let e = Fig11Config {
         hogels: 2,
         ..Fig11Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("hogels"), "{e}");
 }
 
 fn fig17_rows() -> Vec<Fig17Row> {
-    fig17(&Fig17Config {
+    Fig17Config {
         hogel_px: vec![15, 120],
         depths_m: vec![10e-3],
         angular_sampling_ppd: 10.0,
         ..Fig17Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap()
 }
 
@@ -165,10 +169,11 @@ fn summing_outside_the_cone_aliases_into_copies_spaced_z0_lambda_over_pitch() {
 
 #[test]
 fn fig17_refuses_a_hogel_that_does_not_divide_the_slm_naming_the_field() {
-    let e = fig17(&Fig17Config {
+    let e = Fig17Config {
         hogel_px: vec![7],
         ..Fig17Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("hogel_px"), "{e}");
 }

@@ -15,8 +15,9 @@
 //! places inside a hogel more coarsely; the geometry (viewpoints, windows, cone test) is the
 //! same.
 
-use holodesign::studies::fig15::{Fig15Config, fig15};
-use holodesign::studies::occlusion::{OcclusionConfig, occlusion};
+use holodesign::studies::Study;
+use holodesign::studies::fig15::Fig15Config;
+use holodesign::studies::occlusion::OcclusionConfig;
 
 fn fig15_small() -> Fig15Config {
     Fig15Config {
@@ -42,7 +43,7 @@ fn fig15_small() -> Fig15Config {
 #[test]
 fn fig15_the_sampling_grid_is_seen_at_6_ppd_and_fades_above_30() {
     let cfg = fig15_small();
-    let rows = fig15(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     assert_eq!(rows.len(), 4);
     for r in &rows {
         eprintln!("{r:?}");
@@ -73,10 +74,11 @@ fn fig15_the_sampling_grid_is_seen_at_6_ppd_and_fades_above_30() {
 
 #[test]
 fn fig15_refuses_a_plane_outside_the_depth_range_naming_the_field() {
-    let e = fig15(&Fig15Config {
+    let e = Fig15Config {
         plane_depth_m: 0.5,
         ..Fig15Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("plane_depth_m"), "{e}");
 }
@@ -103,7 +105,7 @@ fn occlusion_small() -> OcclusionConfig {
 ///   from 4 to 120 px (beyond that the band outgrows the background square and saturates).
 #[test]
 fn occlusion_error_is_zero_for_one_pixel_hogels_and_grows_like_eq16() {
-    let rows = occlusion(&occlusion_small()).unwrap();
+    let rows = occlusion_small().run(&mut |_| {}).unwrap();
     for r in &rows {
         eprintln!("{r:?}");
     }
@@ -140,10 +142,11 @@ fn occlusion_error_is_zero_for_one_pixel_hogels_and_grows_like_eq16() {
 
 #[test]
 fn occlusion_refuses_a_hogel_that_does_not_divide_the_slm_naming_the_field() {
-    let e = occlusion(&OcclusionConfig {
+    let e = OcclusionConfig {
         hogel_px: vec![7],
         ..OcclusionConfig::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("hogel_px"), "{e}");
 }

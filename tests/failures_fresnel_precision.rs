@@ -11,6 +11,7 @@
 //! of an f32 phase depends on the phase's size (r/λ, or what a careful path keeps of it), not
 //! on how many pixels share it; 64 pixels still sample the rounding of each distance.
 
+use holodesign::studies::Study;
 use holodesign::studies::fresnel::{self, FresnelConfig, FresnelRow};
 use holodesign::studies::log_space;
 use holodesign::studies::precision::{self, Path, PrecisionConfig, PrecisionRow};
@@ -33,7 +34,7 @@ fn small_fresnel() -> FresnelConfig {
 #[test]
 fn fresnel_crosses_near_the_closed_form_angle_and_the_exact_kernel_never_does() {
     let cfg = small_fresnel();
-    let rows = fresnel::fresnel(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     assert_eq!(rows.len(), 2 * 61);
     for &z in &cfg.depths_m {
         let of: Vec<&FresnelRow> = rows.iter().filter(|r| r.depth_m == z).collect();
@@ -69,7 +70,7 @@ fn fresnel_crosses_near_the_closed_form_angle_and_the_exact_kernel_never_does() 
 #[test]
 fn fresnel_error_follows_the_fourth_power_of_tan_theta() {
     let cfg = small_fresnel();
-    let rows = fresnel::fresnel(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     let mut checked = 0;
     for r in &rows {
         let far_off_axis = r.offset_um > 10.0 * 8.0 * cfg.pitch_m / 1e-6;
@@ -85,16 +86,18 @@ fn fresnel_error_follows_the_fourth_power_of_tan_theta() {
 
 #[test]
 fn fresnel_refuses_a_tile_wider_than_the_cone_naming_the_field() {
-    let e = fresnel::fresnel(&FresnelConfig {
+    let e = FresnelConfig {
         depths_m: vec![10e-6],
         ..FresnelConfig::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("depths_m"), "{e}");
-    let e = fresnel::fresnel(&FresnelConfig {
+    let e = FresnelConfig {
         pitch_m: 0.2e-6,
         ..FresnelConfig::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("pitch_m"), "{e}");
 }
@@ -119,7 +122,7 @@ fn of(rows: &[PrecisionRow], path: Path) -> impl Iterator<Item = &PrecisionRow> 
 #[test]
 fn naive_f32_fails_beyond_the_closed_form_distance() {
     let cfg = small_precision();
-    let rows = precision::precision(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     let r_star = precision::naive_crossing_m(cfg.fail_tolerance);
     assert!((r_star - 14.2e-3).abs() < 0.1e-3, "{r_star}");
     let (mut beyond, mut below) = (0, 0);
@@ -147,7 +150,7 @@ fn naive_f32_fails_beyond_the_closed_form_distance() {
 #[test]
 fn the_slow_kernels_f32_stays_careful_at_all_distances() {
     let cfg = small_precision();
-    let rows = precision::precision(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     for r in of(&rows, Path::SlowF32) {
         assert!(r.max_field_error < cfg.careful_tolerance, "{r:?}");
         assert!(r.careful_crossing_m.is_none(), "{r:?}");
@@ -161,7 +164,7 @@ fn the_slow_kernels_f32_stays_careful_at_all_distances() {
 #[test]
 fn the_fast_kernels_f32_is_careful_on_the_axis_and_follows_its_closed_form_off_it() {
     let cfg = small_precision();
-    let rows = precision::precision(&cfg).unwrap();
+    let rows = cfg.run(&mut |_| {}).unwrap();
     let mut checked = 0;
     for r in of(&rows, Path::FastF32) {
         if r.cone_fraction == 0.0 {
@@ -177,10 +180,11 @@ fn the_fast_kernels_f32_is_careful_on_the_axis_and_follows_its_closed_form_off_i
 
 #[test]
 fn precision_refuses_a_fraction_outside_the_cone_naming_the_field() {
-    let e = precision::precision(&PrecisionConfig {
+    let e = PrecisionConfig {
         cone_fractions: vec![1.5],
         ..PrecisionConfig::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("cone_fractions"), "{e}");
 }

@@ -1,7 +1,7 @@
 //! The studies (`holodesign::studies`) on tiny sizes: Fig. 14's spots against eqs. 25/26,
 //! Fig. 18's PSNR rising with the phase bits, Fig. 10's encodings against the complex field.
 
-use holodesign::studies::{self, Fig14Config, SceneConfig};
+use holodesign::studies::{Fig10Config, Fig14Config, Fig18Config, SceneConfig, Study};
 
 /// A 64×64, 8 um SLM (DoF 7.7 mm) with 4×4 points at 3 and 5 mm.
 fn tiny_scene() -> SceneConfig {
@@ -20,11 +20,12 @@ fn tiny_scene() -> SceneConfig {
 /// tests/reconstruct.rs measure within 10 % on crops twice as large.
 #[test]
 fn fig14_spots_beyond_the_dof_follow_eq25() {
-    let rows = studies::fig14(&Fig14Config {
+    let rows = Fig14Config {
         crop: 32,
         depths_m: vec![1.0, 2.0],
         ..Fig14Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap();
     assert_eq!(rows.len(), 4);
     for r in &rows {
@@ -36,10 +37,11 @@ fn fig14_spots_beyond_the_dof_follow_eq25() {
 
 #[test]
 fn fig14_refuses_a_zero_crop_naming_the_field() {
-    let e = studies::fig14(&Fig14Config {
+    let e = Fig14Config {
         crop: 0,
         ..Fig14Config::default()
-    })
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("crop"), "{e}");
 }
@@ -47,7 +49,11 @@ fn fig14_refuses_a_zero_crop_naming_the_field() {
 /// Sec. 7.2, Fig. 18: more phase bits, closer to the unquantized phase-only hologram.
 #[test]
 fn fig18_psnr_rises_with_bits_and_8_bits_reach_40_db() {
-    let rows = studies::fig18(&tiny_scene()).unwrap();
+    let rows = Fig18Config {
+        scene: tiny_scene(),
+    }
+    .run(&mut |_| {})
+    .unwrap();
     assert_eq!(rows.len(), 8);
     for pair in rows.windows(2) {
         assert!(
@@ -64,7 +70,11 @@ fn fig18_psnr_rises_with_bits_and_8_bits_reach_40_db() {
 /// amplitude helps.
 #[test]
 fn fig10_complex_is_exact_and_phase_only_is_worse() {
-    let rows = studies::fig10(&tiny_scene()).unwrap();
+    let rows = Fig10Config {
+        scene: tiny_scene(),
+    }
+    .run(&mut |_| {})
+    .unwrap();
     let by = |block: u32| rows.iter().find(|r| r.amplitude_block_px == block).unwrap();
     assert_eq!(by(1).psnr_db, f64::INFINITY);
     assert!(by(0).psnr_db < by(1).psnr_db && by(0).ssim < 1.0);
@@ -73,10 +83,13 @@ fn fig10_complex_is_exact_and_phase_only_is_worse() {
 
 #[test]
 fn scene_refuses_a_pitch_below_half_the_wavelength_naming_the_field() {
-    let e = studies::fig18(&SceneConfig {
-        pitch_m: 0.2e-6,
-        ..tiny_scene()
-    })
+    let e = Fig18Config {
+        scene: SceneConfig {
+            pitch_m: 0.2e-6,
+            ..tiny_scene()
+        },
+    }
+    .run(&mut |_| {})
     .unwrap_err();
     assert!(e.to_string().contains("pitch_m"), "{e}");
 }

@@ -14,12 +14,6 @@ mod propagate;
 mod reconstruct;
 mod render;
 mod study;
-mod study_fig11;
-mod study_fig15;
-mod study_fig17;
-mod study_fresnel;
-mod study_occlusion;
-mod study_precision;
 mod sweep;
 mod validate;
 

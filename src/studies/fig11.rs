@@ -31,11 +31,13 @@ use nalgebra::{Point3, Vector4};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, check_pitch, config};
+use super::chart::{dashed, lines, runs, series, solid, vline};
+use super::{PlaneWaveCrop, Study, StudyError, check_pitch, check_positive, config, span};
 use crate::cgh::{KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
-use crate::display::{Design, DesignSpec, hogel_layout, optics};
+use crate::display::{Design, Grid, hogel_layout, optics};
 use crate::lightfield::{self, CameraLayout, LightField};
+use crate::plot::{Curve, Figure, Lines, Panel};
 use crate::scene::Triangle;
 
 /// Fig. 11's configuration.
@@ -92,12 +94,7 @@ impl Fig11Config {
                 ),
             ));
         }
-        if !(self.angular_sampling_ppd.is_finite() && self.angular_sampling_ppd > 0.0) {
-            return Err(config(
-                "angular_sampling_ppd",
-                "must be finite and positive",
-            ));
-        }
+        check_positive("angular_sampling_ppd", self.angular_sampling_ppd)?;
         if self.depth_over_d_min.is_empty()
             || self
                 .depth_over_d_min
@@ -127,31 +124,25 @@ impl Fig11Config {
     /// The cropped design with a depth range that holds every plane, and its d_min.
     fn design(&self) -> Result<(Design, f64), StudyError> {
         let n = self.hogels * self.hogel_px;
-        let spec = |range_mm: Vec<f64>| DesignSpec {
-            pitch_um: Some(self.pitch_m / 1e-6),
-            resolution: Some(format!("{n}x{n}")),
-            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
-            illumination: Some("plane".into()),
-            hogels: Some(format!("{0}x{0}", self.hogels)),
-            depth_range_mm: Some(range_mm),
-            angular_sampling_ppd: Some(self.angular_sampling_ppd),
-            ..DesignSpec::default()
-        };
-        let design = |spec: &DesignSpec| {
-            Design::from_spec(spec).map_err(|e| StudyError::Config {
-                field: e.field,
-                reason: e.reason,
-            })
+        let crop = |depth_range_m| {
+            PlaneWaveCrop {
+                name: None,
+                pitch_m: self.pitch_m,
+                pixels: Grid { x: n, y: n },
+                hogels: Grid {
+                    x: self.hogels,
+                    y: self.hogels,
+                },
+                depth_range_m,
+                angular_sampling_ppd: self.angular_sampling_ppd,
+            }
+            .design()
         };
         // d_min does not depend on the depth range: take it from a first design.
-        let probe = design(&spec(vec![1.0, 100.0]))?;
+        let probe = crop((1e-3, 0.1))?;
         let d_min = hogel_layout(&probe, layout_wavelength(&probe)).camera_distance_m;
-        let (lo, hi) = self
-            .depth_over_d_min
-            .iter()
-            .fold((f64::MAX, 0.0f64), |(lo, hi), &f| (lo.min(f), hi.max(f)));
-        let range_mm = vec![0.8 * lo * d_min / 1e-3, 1.2 * hi * d_min / 1e-3];
-        Ok((design(&spec(range_mm))?, d_min))
+        let (lo, hi) = span(self.depth_over_d_min.iter().copied());
+        Ok((crop((0.8 * lo * d_min, 1.2 * hi * d_min))?, d_min))
     }
 }
 
@@ -279,148 +270,272 @@ fn in_cone(grid: &SlmGrid, p: &Point3<f64>, q: &Point3<f64>, cos_max: f64) -> bo
     d.dot(&grid.central_ray(p)) >= cos_max * d.norm()
 }
 
-/// Fig. 11: for each depth and method, the clipped fraction, the per-pixel coverage and the
-/// over-sampling of a plane facing the SLM.
-pub fn fig11(cfg: &Fig11Config) -> Result<Vec<Fig11Row>, StudyError> {
-    cfg.check()?;
-    let (design, d_min) = cfg.design()?;
-    let grid = SlmGrid::of(&design);
-    let l = layout_wavelength(&design);
-    let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
-    let tan_max = optics::tan_max_deflection(l, grid.pitch_m);
-    let (hw, n) = (cfg.hogel_px, cfg.hogels);
-    let w_h = hw as f64 * grid.pitch_m;
-    let half_slm = n as f64 * w_h / 2.0;
-    let mut rows = Vec::new();
-    for &factor in &cfg.depth_over_d_min {
-        let depth = factor * d_min;
-        let radius = depth * tan_max;
-        // The plane reaches past every frustum and cone of the SLM.
-        let triangles = plane(depth, half_slm + 2.0 * radius + w_h);
-        for (name, layout, options) in methods() {
-            let views = lightfield::views(&design, layout, None)
-                .map_err(|e| config("hogels", e.to_string()))?;
-            let lf = lightfield::render_triangles(&triangles, views);
-            let walk = Walk::new(&lf, options);
-            let cols = window_ranges(&walk, true);
-            let rows_r = window_ranges(&walk, false);
-            let view_of = |hi: u32, hj: u32| (hj * n + hi) as usize;
-            // The pixel range whose window holds light-field pixel (i, j).
-            let range = |i: u32, j: u32| -> Option<((u32, u32), (u32, u32))> {
-                if options.window {
-                    Some((cols[i as usize]?, rows_r[j as usize]?))
-                } else {
-                    Some(((0, hw - 1), (0, hw - 1)))
-                }
+/// One method's light field of the plane at one depth, and what its measures share.
+struct Rendered<'a> {
+    cfg: &'a Fig11Config,
+    grid: &'a SlmGrid,
+    options: KernelOptions,
+    lf: LightField,
+    walk: Walk,
+    /// Per elemental-image column, the hogel pixels whose window holds it.
+    cols: Vec<Option<(u32, u32)>>,
+    /// Per elemental-image row, the same.
+    rows: Vec<Option<(u32, u32)>>,
+    /// The plane's depth (m).
+    depth: f64,
+    /// cos θ of the pixels' cone.
+    cos_max: f64,
+}
+
+impl Rendered<'_> {
+    /// The pixel range whose window holds light-field pixel (i, j).
+    fn range(&self, i: u32, j: u32) -> Option<((u32, u32), (u32, u32))> {
+        let hw = self.cfg.hogel_px;
+        if self.options.window {
+            Some((self.cols[i as usize]?, self.rows[j as usize]?))
+        } else {
+            Some(((0, hw - 1), (0, hw - 1)))
+        }
+    }
+
+    /// Whether some pixel receives the surface point `s`.
+    fn received(&self, s: &Point3<f64>) -> bool {
+        let (lf, grid, hw) = (&self.lf, self.grid, self.cfg.hogel_px);
+        (0..lf.views.views.len()).any(|v| {
+            let Some((i, j, k)) = hit(lf, v, s) else {
+                return false;
             };
+            let Some(((li0, li1), (lj0, lj1))) = self.range(i, j) else {
+                return false;
+            };
+            if !self.options.angle_test {
+                return true;
+            }
+            let (hi, hj) = lf.views.hogels[v];
+            let q = lf.position[k];
+            // The laterally nearest pixel of the range (plane wave).
+            let gi = ((q.x / grid.pitch_m + grid.pixels.x as f64 / 2.0 - 0.5)
+                .round()
+                .max(0.0) as u32)
+                .clamp(hi * hw + li0, hi * hw + li1);
+            let gj = ((grid.pixels.y as f64 / 2.0 - 0.5 - q.y / grid.pitch_m)
+                .round()
+                .max(0.0) as u32)
+                .clamp(hj * hw + lj0, hj * hw + lj1);
+            in_cone(grid, &grid.pixel_center(gi, gj), &q, self.cos_max)
+        })
+    }
 
-            // Clipped: interior hogels 1..n−1 on both axes.
-            let m = cfg.surface_samples * (n - 2);
-            let g = (n - 2) as f64 * w_h / m as f64;
-            let x0 = -half_slm + w_h;
-            let received: usize = (0..m)
-                .into_par_iter()
-                .map(|b| {
-                    let y = half_slm - w_h - (b as f64 + 0.5) * g;
-                    (0..m)
-                        .filter(|&a| {
-                            let s = Point3::new(x0 + (a as f64 + 0.5) * g, y, -depth);
-                            (0..lf.views.views.len()).any(|v| {
-                                let Some((i, j, k)) = hit(&lf, v, &s) else {
-                                    return false;
-                                };
-                                let Some(((li0, li1), (lj0, lj1))) = range(i, j) else {
-                                    return false;
-                                };
-                                if !options.angle_test {
-                                    return true;
-                                }
-                                let (hi, hj) = lf.views.hogels[v];
-                                let q = lf.position[k];
-                                // The laterally nearest pixel of the range (plane wave).
-                                let gi = ((q.x / grid.pitch_m + grid.pixels.x as f64 / 2.0 - 0.5)
-                                    .round()
-                                    .max(0.0) as u32)
-                                    .clamp(hi * hw + li0, hi * hw + li1);
-                                let gj = ((grid.pixels.y as f64 / 2.0 - 0.5 - q.y / grid.pitch_m)
-                                    .round()
-                                    .max(0.0) as u32)
-                                    .clamp(hj * hw + lj0, hj * hw + lj1);
-                                in_cone(&grid, &grid.pixel_center(gi, gj), &q, cos_max)
-                            })
-                        })
-                        .count()
-                })
-                .sum();
-            let clipped = 1.0 - received as f64 / (m as f64 * m as f64);
+    /// The fraction of the interior hogels' surface (hogels 1..n−1 on both axes) that no
+    /// pixel receives.
+    fn clipped(&self) -> f64 {
+        let n = self.cfg.hogels;
+        let w_h = self.cfg.hogel_px as f64 * self.grid.pitch_m;
+        let half_slm = n as f64 * w_h / 2.0;
+        let m = self.cfg.surface_samples * (n - 2);
+        let g = (n - 2) as f64 * w_h / m as f64;
+        let x0 = -half_slm + w_h;
+        let received: usize = (0..m)
+            .into_par_iter()
+            .map(|b| {
+                let y = half_slm - w_h - (b as f64 + 0.5) * g;
+                (0..m)
+                    .filter(|&a| {
+                        self.received(&Point3::new(x0 + (a as f64 + 0.5) * g, y, -self.depth))
+                    })
+                    .count()
+            })
+            .sum();
+        1.0 - received as f64 / (m as f64 * m as f64)
+    }
 
-            // Per pixel.
-            let mut pixels = Vec::new();
-            for hj in 1..n - 1 {
-                for hi in 1..n - 1 {
-                    for lj in (cfg.pixel_stride / 2..hw).step_by(cfg.pixel_stride as usize) {
-                        for li in (cfg.pixel_stride / 2..hw).step_by(cfg.pixel_stride as usize) {
-                            pixels.push((hi, hj, li, lj));
-                        }
+    /// Per sampled pixel of the interior hogels: the fraction of the surface in its cone
+    /// (of radius `radius` on the plane) that it receives, and the surface it receives from
+    /// outside its cone over the surface inside it.
+    fn per_pixel(&self, radius: f64) -> Vec<(f64, f64)> {
+        let (cfg, grid, lf, walk) = (self.cfg, self.grid, &self.lf, &self.walk);
+        let (hw, n) = (cfg.hogel_px, cfg.hogels);
+        let w_h = hw as f64 * grid.pitch_m;
+        let mut pixels = Vec::new();
+        for hj in 1..n - 1 {
+            for hi in 1..n - 1 {
+                for lj in (cfg.pixel_stride / 2..hw).step_by(cfg.pixel_stride as usize) {
+                    for li in (cfg.pixel_stride / 2..hw).step_by(cfg.pixel_stride as usize) {
+                        pixels.push((hi, hj, li, lj));
                     }
                 }
             }
-            let per_pixel: Vec<(f64, f64)> = pixels
-                .par_iter()
-                .map(|&(hi, hj, li, lj)| {
-                    let v = view_of(hi, hj);
-                    let p = grid.pixel_center(hi * hw + li, hj * hw + lj);
-                    let centre = lf.views.views[v].camera;
-                    let (sx, sy) = walk.window_start(li, lj);
-                    let half = w_h / 2.0 + radius;
-                    let c = cfg.cone_samples;
-                    let step = 2.0 * half / c as f64;
-                    let (mut inside, mut got, mut extra) = (0usize, 0usize, 0usize);
-                    for b in 0..c {
-                        for a in 0..c {
-                            let s = Point3::new(
-                                centre.x - half + (a as f64 + 0.5) * step,
-                                centre.y - half + (b as f64 + 0.5) * step,
-                                -depth,
-                            );
-                            let cone = in_cone(&grid, &p, &s, cos_max);
-                            let supplied = hit(&lf, v, &s).is_some_and(|(i, j, k)| {
-                                (!options.window
-                                    || (sx..sx + walk.ww).contains(&i)
-                                        && (sy..sy + walk.wh).contains(&j))
-                                    && (!options.angle_test
-                                        || in_cone(&grid, &p, &lf.position[k], cos_max))
-                            });
-                            inside += cone as usize;
-                            got += (cone && supplied) as usize;
-                            extra += (!cone && supplied) as usize;
-                        }
+        }
+        pixels
+            .par_iter()
+            .map(|&(hi, hj, li, lj)| {
+                let v = (hj * n + hi) as usize;
+                let p = grid.pixel_center(hi * hw + li, hj * hw + lj);
+                let centre = lf.views.views[v].camera;
+                let (sx, sy) = walk.window_start(li, lj);
+                let half = w_h / 2.0 + radius;
+                let c = cfg.cone_samples;
+                let step = 2.0 * half / c as f64;
+                let (mut inside, mut got, mut extra) = (0usize, 0usize, 0usize);
+                for b in 0..c {
+                    for a in 0..c {
+                        let s = Point3::new(
+                            centre.x - half + (a as f64 + 0.5) * step,
+                            centre.y - half + (b as f64 + 0.5) * step,
+                            -self.depth,
+                        );
+                        let cone = in_cone(grid, &p, &s, self.cos_max);
+                        let supplied = hit(lf, v, &s).is_some_and(|(i, j, k)| {
+                            (!self.options.window
+                                || (sx..sx + walk.ww).contains(&i)
+                                    && (sy..sy + walk.wh).contains(&j))
+                                && (!self.options.angle_test
+                                    || in_cone(grid, &p, &lf.position[k], self.cos_max))
+                        });
+                        inside += cone as usize;
+                        got += (cone && supplied) as usize;
+                        extra += (!cone && supplied) as usize;
                     }
-                    let inside = inside.max(1) as f64;
-                    (got as f64 / inside, extra as f64 / inside)
-                })
+                }
+                let inside = inside.max(1) as f64;
+                (got as f64 / inside, extra as f64 / inside)
+            })
+            .collect()
+    }
+}
+
+/// A method's name for the legend.
+fn label(method: &str) -> &str {
+    match method {
+        "light-field" => "offset camera, window + angle test (the paper)",
+        "center-camera" => "centre camera + angle test",
+        "center-camera/no-angle-test" => "centre camera, no angle test (Zhang et al.)",
+        other => other,
+    }
+}
+
+impl Study for Fig11Config {
+    type Row = Fig11Row;
+    const NAME: &'static str = "fig11";
+
+    /// For each depth and method, the clipped fraction, the per-pixel coverage and the
+    /// over-sampling of a plane facing the SLM; a note after each.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<Fig11Row>, StudyError> {
+        self.check()?;
+        let (design, d_min) = self.design()?;
+        let grid = SlmGrid::of(&design);
+        let l = layout_wavelength(&design);
+        let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
+        let tan_max = optics::tan_max_deflection(l, grid.pitch_m);
+        let w_h = self.hogel_px as f64 * grid.pitch_m;
+        let half_slm = self.hogels as f64 * w_h / 2.0;
+        let mut rows = Vec::new();
+        for &factor in &self.depth_over_d_min {
+            let depth = factor * d_min;
+            let radius = depth * tan_max;
+            // The plane reaches past every frustum and cone of the SLM.
+            let triangles = plane(depth, half_slm + 2.0 * radius + w_h);
+            for (name, layout, options) in methods() {
+                let views = lightfield::views(&design, layout, None)
+                    .map_err(|e| config("hogels", e.to_string()))?;
+                let lf = lightfield::render_triangles(&triangles, views);
+                let walk = Walk::new(&lf, options);
+                let rendered = Rendered {
+                    cfg: self,
+                    grid: &grid,
+                    options,
+                    cols: window_ranges(&walk, true),
+                    rows: window_ranges(&walk, false),
+                    lf,
+                    walk,
+                    depth,
+                    cos_max,
+                };
+                let clipped = rendered.clipped();
+                let per_pixel = rendered.per_pixel(radius);
+                let count = per_pixel.len();
+                let mean =
+                    |f: fn(&(f64, f64)) -> f64| per_pixel.iter().map(f).sum::<f64>() / count as f64;
+                rows.push(Fig11Row {
+                    method: name.into(),
+                    depth_m: depth,
+                    depth_over_d_min: factor,
+                    d_min_m: d_min,
+                    clipped_fraction: clipped,
+                    clipped_eq10: if layout == CameraLayout::CenterCamera {
+                        1.0 - factor.min(1.0).powi(2)
+                    } else {
+                        0.0
+                    },
+                    pixel_coverage_mean: mean(|r| r.0),
+                    pixel_coverage_min: per_pixel.iter().map(|r| r.0).fold(1.0, f64::min),
+                    oversampled_mean: mean(|r| r.1),
+                    pixels_sampled: count,
+                });
+                progress(&format!("{name} at {factor}·d_min"));
+            }
+        }
+        Ok(rows)
+    }
+
+    /// Clipping (with eq. 10), per-pixel coverage and over-sampling over depth, per method.
+    fn chart(&self, rows: &[Fig11Row]) -> Figure {
+        let mut names = runs(rows, |r| r.method.as_str());
+        names.sort();
+        names.dedup();
+        let d_min = rows.first().map_or(0.0, |r| r.d_min_m);
+        let curve = |name: &str, value: fn(&Fig11Row) -> f64| {
+            series(rows, |r| r.method == name, |r| (r.depth_m / 1e-3, value(r)))
+        };
+        let panel = |title: &str, y_label: &str, value: fn(&Fig11Row) -> f64, eq10: bool| {
+            let mut curves: Vec<Curve> = names
+                .iter()
+                .map(|n| solid(label(n), curve(n, value)))
                 .collect();
-            let count = per_pixel.len();
-            let mean =
-                |f: fn(&(f64, f64)) -> f64| per_pixel.iter().map(f).sum::<f64>() / count as f64;
-            let centre_camera = layout == CameraLayout::CenterCamera;
-            rows.push(Fig11Row {
-                method: name.into(),
-                depth_m: depth,
-                depth_over_d_min: factor,
-                d_min_m: d_min,
-                clipped_fraction: clipped,
-                clipped_eq10: if centre_camera {
-                    1.0 - factor.min(1.0).powi(2)
-                } else {
-                    0.0
-                },
-                pixel_coverage_mean: mean(|r| r.0),
-                pixel_coverage_min: per_pixel.iter().map(|r| r.0).fold(1.0, f64::min),
-                oversampled_mean: mean(|r| r.1),
-                pixels_sampled: count,
-            });
+            if eq10 {
+                curves.push(dashed(
+                    "centre camera, eq. 10: 1 − (d/d_min)²",
+                    curve("center-camera", |r| r.clipped_eq10),
+                ));
+            }
+            Panel::Lines(Lines {
+                curves,
+                vlines: vec![vline(
+                    format!("d_min = {:.1} mm (eq. 10)", d_min / 1e-3),
+                    d_min / 1e-3,
+                )],
+                ..lines(title, "plane depth from the SLM (mm)", y_label)
+            })
+        };
+        let n = self.hogels * self.hogel_px;
+        Figure {
+            title: format!(
+                "Fig. 11: centre camera (Zhang et al. 2015) vs offset camera, plane wave, 532 nm, {n}×{n} at {} um, {}-px hogels",
+                self.pitch_m / 1e-6,
+                self.hogel_px
+            ),
+            panels: vec![
+                panel(
+                    "surface no pixel receives (clipping; both centre cameras lie on eq. 10)",
+                    "clipped fraction of the surface",
+                    |r| r.clipped_fraction,
+                    true,
+                ),
+                panel(
+                    "surface in a pixel's cone that it receives",
+                    "mean fraction per pixel",
+                    |r| r.pixel_coverage_mean,
+                    false,
+                ),
+                panel(
+                    "surface a pixel receives from outside its cone",
+                    "mean, relative to the cone's surface",
+                    |r| r.oversampled_mean,
+                    false,
+                ),
+            ],
+            panel_width: 560,
+            height: 520,
         }
     }
-    Ok(rows)
 }

@@ -38,12 +38,15 @@
 
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, config, width_eye_relief_m};
+use super::chart::{dashed, level, lines, marker, solid, vline};
+use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
+use super::{check_depth_range, check_pitch, check_positive};
 use crate::cgh::{KernelOptions, PhaseModel, SlmGrid, fast};
 use crate::display::metrics::{hogel_layout, layout_wavelength};
-use crate::display::{Design, DesignSpec, optics};
+use crate::display::{Design, Grid, optics};
 use crate::lightfield::{self, CameraLayout};
 use crate::metrics::Image;
+use crate::plot::{Figure, Lines, Panel};
 use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Colours, Mesh, Scene};
 use nalgebra::{Matrix4, Point3};
@@ -144,12 +147,7 @@ pub struct Fig15Row {
 
 impl Fig15Config {
     fn check(&self) -> Result<(), StudyError> {
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                "must be finite and above half the wavelength",
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if self.hogel_px == 0 || self.hogels_across == 0 {
             return Err(config(
                 "hogel_px, hogels_across",
@@ -173,13 +171,8 @@ impl Fig15Config {
                 "needs finite, positive samplings (px/deg)",
             ));
         }
+        check_depth_range("depth_range_m", self.depth_range_m)?;
         let (d1, d2) = self.depth_range_m;
-        if !(d1.is_finite() && d2.is_finite() && 0.0 < d1 && d1 < d2) {
-            return Err(config(
-                "depth_range_m",
-                "needs 0 < d1 < d2, finite (metres)",
-            ));
-        }
         if !(self.plane_depth_m >= d1 && self.plane_depth_m <= d2) {
             return Err(config(
                 "plane_depth_m",
@@ -189,9 +182,7 @@ impl Fig15Config {
                 ),
             ));
         }
-        if !(self.pupil_diameter_m.is_finite() && self.pupil_diameter_m > 0.0) {
-            return Err(config("pupil_diameter_m", "must be finite and positive"));
-        }
+        check_positive("pupil_diameter_m", self.pupil_diameter_m)?;
         if self.oversample == 0 {
             return Err(config("oversample", "must be at least 1"));
         }
@@ -200,21 +191,18 @@ impl Fig15Config {
 
     fn design(&self, ppd: f64) -> Result<Design, StudyError> {
         let n = self.hogel_px * self.hogels_across;
-        Design::from_spec(&DesignSpec {
+        PlaneWaveCrop {
             name: Some(format!("fig15 {ppd} px/deg")),
-            pitch_um: Some(self.pitch_m / 1e-6),
-            resolution: Some(format!("{n}x{n}")),
-            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
-            illumination: Some("plane".into()),
-            hogels: Some(format!("{0}x{0}", self.hogels_across)),
-            depth_range_mm: Some(vec![
-                self.depth_range_m.0 / 1e-3,
-                self.depth_range_m.1 / 1e-3,
-            ]),
-            angular_sampling_ppd: Some(ppd),
-            ..DesignSpec::default()
-        })
-        .map_err(|e| config(e.field, e.reason))
+            pitch_m: self.pitch_m,
+            pixels: Grid { x: n, y: n },
+            hogels: Grid {
+                x: self.hogels_across,
+                y: self.hogels_across,
+            },
+            depth_range_m: self.depth_range_m,
+            angular_sampling_ppd: ppd,
+        }
+        .design()
     }
 }
 
@@ -370,112 +358,224 @@ impl Region {
 /// contrast threshold of the eye at a few cycles/deg (and far above it at the acuity limit).
 pub const VISIBLE_MODULATION: f64 = 0.03;
 
-/// Fig. 15: one row per angular sampling.
-pub fn fig15(cfg: &Fig15Config) -> Result<Vec<Fig15Row>, StudyError> {
-    cfg.check()?;
-    let z = cfg.plane_depth_m;
-    let mut rows = Vec::new();
-    for &ppd in &cfg.sampling_ppd {
-        let design = cfg.design(ppd)?;
-        let layout = hogel_layout(&design, layout_wavelength(&design));
-        let grid = SlmGrid::of(&design);
-        let w_s = grid.pixels.x as f64 * grid.pitch_m;
-        let d_cz = layout.camera_distance_m;
-        let p_w1 = layout.elemental_px.x;
-        // Larger than every pixel's cone (±z·tan θ about the pixel) with a margin: no edge.
-        let tan = optics::tan_max_deflection(WAVELENGTH_M, grid.pitch_m);
-        let scene = uniform_plane(z, w_s + 4.0 * z * tan);
-        let views = lightfield::views(&design, CameraLayout::Offset, None)
-            .map_err(|e| config("hogels_across", e.to_string()))?;
-        let lf = lightfield::render(&scene, views);
-        let h = fast::light_field_fast(
-            &lf,
-            &grid,
-            WAVELENGTH_M,
-            PhaseModel::Zero,
-            KernelOptions::default(),
-            fast::simd(),
-        );
-        let eye_relief_m = width_eye_relief_m(&grid);
-        let setup = Setup {
-            slm: grid,
-            eye_relief_m: Some(eye_relief_m),
-            oversample: cfg.oversample,
-        };
-        let eye = Eye {
-            pupil_diameter_m: cfg.pupil_diameter_m,
-            pupil_centre_m: (0.0, 0.0),
-            focus_depth_m: z,
-        };
-        let view = reconstruct::reconstruct(&h, &setup, &eye)?;
-        let r = region(&view.image, &view.geometry, w_s / 4.0);
-        // The grid: the frustum's width at camera distance z + d_cz over P_w1 samples.
-        let period = layout.hogel_size_m.x * (z + d_cz) / (d_cz * p_w1 as f64);
-        // The image's band: the intensity of a field band-limited to ±1/2Δp per axis reaches
-        // ±1/Δp; from 3/L up, above the window's leakage of the mean and hogel-scale shading.
-        let length = w_s / 2.0;
-        let lo = 3.0 / length;
-        let hi = (1.0 / grid.pitch_m).min(0.5 / view.geometry.pitch_m);
-        // The grid's reciprocal lattice (m/s, n/s), folded by the SLM's sampling (k/Δp): the
-        // hologram is sampled at Δp, so an order beyond ±1/2Δp appears at its alias.
-        let f_s = 1.0 / period;
-        let f_p = 1.0 / grid.pitch_m;
-        let mut lattice: Vec<(f64, f64)> = Vec::new();
-        for m in -2i32..=2 {
-            for k in -1i32..=1 {
-                let fx = (m as f64 * f_s + k as f64 * f_p).abs();
-                for n in -2i32..=2 {
-                    for l in -1i32..=1 {
-                        let fy = (n as f64 * f_s + l as f64 * f_p).abs();
-                        let f = fx.hypot(fy);
-                        let known = lattice.iter().any(|&(a, b)| {
-                            (a - fx).abs() < 1e-6 * f_s && (b - fy).abs() < 1e-6 * f_s
-                        });
-                        if f >= lo && fx <= hi && fy <= hi && !known {
-                            lattice.push((fx, fy));
+/// The paper's threshold (sec. 7.6, Fig. 15), px/deg.
+const PAPER_THRESHOLD_PPD: f64 = 30.0;
+
+impl Study for Fig15Config {
+    type Row = Fig15Row;
+    const NAME: &'static str = "fig15";
+
+    /// One row per angular sampling; a note after each.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<Fig15Row>, StudyError> {
+        self.check()?;
+        let z = self.plane_depth_m;
+        let mut rows = Vec::new();
+        for &ppd in &self.sampling_ppd {
+            let design = self.design(ppd)?;
+            let layout = hogel_layout(&design, layout_wavelength(&design));
+            let grid = SlmGrid::of(&design);
+            let w_s = grid.pixels.x as f64 * grid.pitch_m;
+            let d_cz = layout.camera_distance_m;
+            let p_w1 = layout.elemental_px.x;
+            // Larger than every pixel's cone (±z·tan θ about the pixel) with a margin: no edge.
+            let tan = optics::tan_max_deflection(WAVELENGTH_M, grid.pitch_m);
+            let scene = uniform_plane(z, w_s + 4.0 * z * tan);
+            let views = lightfield::views(&design, CameraLayout::Offset, None)
+                .map_err(|e| config("hogels_across", e.to_string()))?;
+            let lf = lightfield::render(&scene, views);
+            let h = fast::light_field_fast(
+                &lf,
+                &grid,
+                WAVELENGTH_M,
+                PhaseModel::Zero,
+                KernelOptions::default(),
+                fast::simd(),
+            );
+            let eye_relief_m = width_eye_relief_m(&grid);
+            let setup = Setup {
+                slm: grid,
+                eye_relief_m: Some(eye_relief_m),
+                oversample: self.oversample,
+            };
+            let eye = Eye {
+                pupil_diameter_m: self.pupil_diameter_m,
+                pupil_centre_m: (0.0, 0.0),
+                focus_depth_m: z,
+            };
+            let view = reconstruct::reconstruct(&h, &setup, &eye)?;
+            let r = region(&view.image, &view.geometry, w_s / 4.0);
+            // The grid: the frustum's width at camera distance z + d_cz over P_w1 samples.
+            let period = layout.hogel_size_m.x * (z + d_cz) / (d_cz * p_w1 as f64);
+            // The image's band: the intensity of a field band-limited to ±1/2Δp per axis reaches
+            // ±1/Δp; from 3/L up, above the window's leakage of the mean and hogel-scale shading.
+            let length = w_s / 2.0;
+            let lo = 3.0 / length;
+            let hi = (1.0 / grid.pitch_m).min(0.5 / view.geometry.pitch_m);
+            // The grid's reciprocal lattice (m/s, n/s), folded by the SLM's sampling (k/Δp): the
+            // hologram is sampled at Δp, so an order beyond ±1/2Δp appears at its alias.
+            let f_s = 1.0 / period;
+            let f_p = 1.0 / grid.pitch_m;
+            let mut lattice: Vec<(f64, f64)> = Vec::new();
+            for m in -2i32..=2 {
+                for k in -1i32..=1 {
+                    let fx = (m as f64 * f_s + k as f64 * f_p).abs();
+                    for n in -2i32..=2 {
+                        for l in -1i32..=1 {
+                            let fy = (n as f64 * f_s + l as f64 * f_p).abs();
+                            let f = fx.hypot(fy);
+                            let known = lattice.iter().any(|&(a, b)| {
+                                (a - fx).abs() < 1e-6 * f_s && (b - fy).abs() < 1e-6 * f_s
+                            });
+                            if f >= lo && fx <= hi && fy <= hi && !known {
+                                lattice.push((fx, fy));
+                            }
                         }
                     }
                 }
             }
-        }
-        let lattice_modulation: Vec<((f64, f64), f64)> = lattice
-            .iter()
-            .map(|&(fx, fy)| ((fx, fy), r.modulation(fx, fy).max(r.modulation(fx, -fy))))
-            .collect();
-        let grid_modulation = lattice_modulation.iter().map(|l| l.1).fold(0.0, f64::max);
-        let coarsest = lattice_modulation
-            .iter()
-            .filter(|l| l.1 >= VISIBLE_MODULATION)
-            .map(|l| 1.0 / l.0.0.hypot(l.0.1))
-            .fold(None, |acc: Option<f64>, p| {
-                Some(acc.map_or(p, |a| a.max(p)))
+            let lattice_modulation: Vec<((f64, f64), f64)> = lattice
+                .iter()
+                .map(|&(fx, fy)| ((fx, fy), r.modulation(fx, fy).max(r.modulation(fx, -fy))))
+                .collect();
+            let grid_modulation = lattice_modulation.iter().map(|l| l.1).fold(0.0, f64::max);
+            let coarsest = lattice_modulation
+                .iter()
+                .filter(|l| l.1 >= VISIBLE_MODULATION)
+                .map(|l| 1.0 / l.0.0.hypot(l.0.1))
+                .fold(None, |acc: Option<f64>, p| {
+                    Some(acc.map_or(p, |a| a.max(p)))
+                });
+            let ((peak_fx, peak_fy), peak_modulation) = r.peak(lo, hi);
+            let offset = lattice
+                .iter()
+                .map(|&(fx, fy)| (fx - peak_fx).hypot(fy - peak_fy))
+                .fold(f64::INFINITY, f64::min);
+            rows.push(Fig15Row {
+                sampling_ppd: ppd,
+                elemental_px: p_w1,
+                window_px: layout.window_px.x,
+                angular_sample_arcmin: layout.cone_rad.x / p_w1 as f64 / ARCMIN,
+                plane_depth_mm: z / 1e-3,
+                camera_distance_mm: d_cz / 1e-3,
+                eye_relief_mm: eye_relief_m / 1e-3,
+                measured_side_mm: length / 1e-3,
+                predicted_period_um: period / 1e-6,
+                within_slm_band: period >= 2.0 * grid.pitch_m,
+                contrast: r.contrast,
+                grid_modulation,
+                peak_fx_per_mm: peak_fx * 1e-3,
+                peak_fy_per_mm: peak_fy * 1e-3,
+                peak_modulation,
+                peak_offset_from_grid_per_mm: offset * 1e-3,
+                coarsest_visible_period_um: coarsest.map(|p| p / 1e-6),
+                coarsest_visible_from_camera_arcmin: coarsest.map(|p| p / (z + d_cz) / ARCMIN),
+                coarsest_visible_from_eye_arcmin: coarsest.map(|p| p / (z + eye_relief_m) / ARCMIN),
             });
-        let ((peak_fx, peak_fy), peak_modulation) = r.peak(lo, hi);
-        let offset = lattice
-            .iter()
-            .map(|&(fx, fy)| (fx - peak_fx).hypot(fy - peak_fy))
-            .fold(f64::INFINITY, f64::min);
-        rows.push(Fig15Row {
-            sampling_ppd: ppd,
-            elemental_px: p_w1,
-            window_px: layout.window_px.x,
-            angular_sample_arcmin: layout.cone_rad.x / p_w1 as f64 / ARCMIN,
-            plane_depth_mm: z / 1e-3,
-            camera_distance_mm: d_cz / 1e-3,
-            eye_relief_mm: eye_relief_m / 1e-3,
-            measured_side_mm: length / 1e-3,
-            predicted_period_um: period / 1e-6,
-            within_slm_band: period >= 2.0 * grid.pitch_m,
-            contrast: r.contrast,
-            grid_modulation,
-            peak_fx_per_mm: peak_fx * 1e-3,
-            peak_fy_per_mm: peak_fy * 1e-3,
-            peak_modulation,
-            peak_offset_from_grid_per_mm: offset * 1e-3,
-            coarsest_visible_period_um: coarsest.map(|p| p / 1e-6),
-            coarsest_visible_from_camera_arcmin: coarsest.map(|p| p / (z + d_cz) / ARCMIN),
-            coarsest_visible_from_eye_arcmin: coarsest.map(|p| p / (z + eye_relief_m) / ARCMIN),
-        });
+            progress(&format!("{ppd} px/deg"));
+        }
+        Ok(rows)
     }
-    Ok(rows)
+
+    /// The grid's contrast and modulation, and its coarsest visible period against acuity,
+    /// over the angular sampling.
+    fn chart(&self, rows: &[Fig15Row]) -> Figure {
+        let by = |f: fn(&Fig15Row) -> f64| -> Vec<(f64, f64)> {
+            rows.iter().map(|r| (r.sampling_ppd, f(r))).collect()
+        };
+        let by_option = |f: fn(&Fig15Row) -> Option<f64>| -> Vec<(f64, f64)> {
+            rows.iter()
+                .map(|r| (r.sampling_ppd, f(r).unwrap_or(f64::NAN)))
+                .collect()
+        };
+        let threshold = || {
+            vec![vline(
+                format!("paper's threshold {PAPER_THRESHOLD_PPD:.0} px/deg"),
+                PAPER_THRESHOLD_PPD,
+            )]
+        };
+        let ppd = span(rows.iter().map(|r| r.sampling_ppd));
+        let acuity = ACUITY_PERIOD_RAD.to_degrees() * 60.0;
+        let n = self.hogel_px * self.hogels_across;
+        let (z_mm, d_cz, d_e) = rows.first().map_or((0.0, 0.0, 0.0), |r| {
+            (r.plane_depth_mm, r.camera_distance_mm, r.eye_relief_mm)
+        });
+        let grid = Lines {
+            curves: vec![
+                solid("contrast std/mean", by(|r| r.contrast)),
+                solid(
+                    "largest modulation at the predicted grid frequencies",
+                    by(|r| r.grid_modulation),
+                ),
+                level(
+                    format!("visible: modulation {:.0} %", VISIBLE_MODULATION * 100.0),
+                    VISIBLE_MODULATION,
+                    ppd,
+                ),
+            ],
+            vlines: threshold(),
+            markers: rows
+                .iter()
+                .map(|r| {
+                    let band = if r.within_slm_band { "" } else { " < 2Δp" };
+                    let label = format!("s = {:.0} um{band}", r.predicted_period_um);
+                    marker(label, (r.sampling_ppd, r.contrast))
+                })
+                .collect(),
+            ..lines(
+                "the grid in the reconstruction (central half of the SLM's area)",
+                "angular sampling (px/deg)",
+                "contrast std/mean; modulation 2|F|/F(0)",
+            )
+        };
+        let period = Lines {
+            log_y: true,
+            curves: vec![
+                solid(
+                    "seen from the camera (the coarsest any eye at d_e ≥ d_cz sees)",
+                    by_option(|r| r.coarsest_visible_from_camera_arcmin),
+                ),
+                solid(
+                    "seen from the simulated eye",
+                    by_option(|r| r.coarsest_visible_from_eye_arcmin),
+                ),
+                dashed(
+                    "the camera's sample Δθ = φ/P_w1 (eqs. 29, 30)",
+                    by(|r| r.angular_sample_arcmin),
+                ),
+                level(
+                    format!("20/20 acuity: {acuity:.0} arcmin period (30 cycles/deg)"),
+                    acuity,
+                    ppd,
+                ),
+            ],
+            vlines: threshold(),
+            markers: rows
+                .iter()
+                .filter(|r| !r.within_slm_band)
+                .filter_map(|r| {
+                    r.coarsest_visible_from_camera_arcmin
+                        .map(|y| marker("s < 2Δp: the alias 1/Δp − 1/s", (r.sampling_ppd, y)))
+                })
+                .collect(),
+            ..lines(
+                "coarsest visible period of the grid (modulation ≥ 3 %)",
+                "angular sampling (px/deg)",
+                "period (arcmin)",
+            )
+        };
+        Figure {
+            title: format!(
+                "Fig. 15: the elemental images' sampling grid on a uniform zero-phase plane at {z_mm:.0} mm \
+                 ({n}×{n} px of {:.0} um in {1}×{1} hogels of {2} px, 532 nm, plane wave, d_cz {d_cz:.1} mm, \
+                 eye at {d_e:.0} mm, {3:.0} mm pupil)",
+                self.pitch_m / 1e-6,
+                self.hogels_across,
+                self.hogel_px,
+                self.pupil_diameter_m / 1e-3
+            ),
+            panels: vec![Panel::Lines(grid), Panel::Lines(period)],
+            panel_width: 760,
+            height: 580,
+        }
+    }
 }

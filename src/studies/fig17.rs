@@ -22,13 +22,16 @@
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, check_pitch, config, width_eye_relief_m};
+use super::chart::{dashed, lines, marker, series, solid};
+use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
+use super::{check_depths, check_pitch, check_positive};
 use crate::cgh::{self, KernelOptions, PhaseModel, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
-use crate::display::{Design, DesignSpec, optics};
-use crate::lightfield::{self, CameraLayout};
+use crate::display::{Design, Grid, optics};
+use crate::lightfield::{self, CameraLayout, LightField};
 use crate::metrics::{self, PixelRect};
-use crate::reconstruct::{self, Eye, Setup};
+use crate::plot::{Figure, Lines, Panel};
+use crate::reconstruct::{self, Eye, Setup, View};
 use crate::scene::PointSource;
 
 /// Fig. 17's configuration.
@@ -96,9 +99,7 @@ impl Fig17Config {
                 ),
             ));
         }
-        if self.depths_m.is_empty() || self.depths_m.iter().any(|d| !(d.is_finite() && *d > 0.0)) {
-            return Err(config("depths_m", "needs finite, positive depths"));
-        }
+        check_depths("depths_m", &self.depths_m)?;
         let half = self.pixels_x as f64 * self.pitch_m / 2.0;
         if !(self.point_x_m.is_finite() && self.point_x_m.abs() < half) {
             return Err(config(
@@ -106,15 +107,8 @@ impl Fig17Config {
                 format!("must lie over the SLM, within ±{} m", half),
             ));
         }
-        if !(self.angular_sampling_ppd.is_finite() && self.angular_sampling_ppd > 0.0) {
-            return Err(config(
-                "angular_sampling_ppd",
-                "must be finite and positive",
-            ));
-        }
-        if !(self.pupil_diameter_m.is_finite() && self.pupil_diameter_m > 0.0) {
-            return Err(config("pupil_diameter_m", "must be finite and positive"));
-        }
+        check_positive("angular_sampling_ppd", self.angular_sampling_ppd)?;
+        check_positive("pupil_diameter_m", self.pupil_diameter_m)?;
         if self.oversample == 0 {
             return Err(config("oversample", "use 1 or more"));
         }
@@ -125,28 +119,22 @@ impl Fig17Config {
     }
 
     fn design(&self, hogel_px: u32) -> Result<Design, StudyError> {
-        let (lo, hi) = self
-            .depths_m
-            .iter()
-            .fold((f64::MAX, 0.0f64), |(lo, hi), &d| (lo.min(d), hi.max(d)));
-        Design::from_spec(&DesignSpec {
-            pitch_um: Some(self.pitch_m / 1e-6),
-            resolution: Some(format!("{}x{}", self.pixels_x, self.pixels_y)),
-            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
-            illumination: Some("plane".into()),
-            hogels: Some(format!(
-                "{}x{}",
-                self.pixels_x / hogel_px,
-                self.pixels_y / hogel_px
-            )),
-            depth_range_mm: Some(vec![0.5 * lo / 1e-3, 2.0 * hi / 1e-3]),
-            angular_sampling_ppd: Some(self.angular_sampling_ppd),
-            ..DesignSpec::default()
-        })
-        .map_err(|e| StudyError::Config {
-            field: e.field,
-            reason: e.reason,
-        })
+        let (lo, hi) = span(self.depths_m.iter().copied());
+        PlaneWaveCrop {
+            name: None,
+            pitch_m: self.pitch_m,
+            pixels: Grid {
+                x: self.pixels_x,
+                y: self.pixels_y,
+            },
+            hogels: Grid {
+                x: self.pixels_x / hogel_px,
+                y: self.pixels_y / hogel_px,
+            },
+            depth_range_m: (0.5 * lo, 2.0 * hi),
+            angular_sampling_ppd: self.angular_sampling_ppd,
+        }
+        .design()
     }
 }
 
@@ -177,12 +165,86 @@ pub struct Fig17Row {
     pub spacing_formula_m: f64,
 }
 
-/// Fig. 17: for each hogel size and depth, the point's hologram without the window and the
-/// angle test and with them, reconstructed and measured for aliased copies.
-pub fn fig17(cfg: &Fig17Config) -> Result<Vec<Fig17Row>, StudyError> {
-    cfg.check()?;
+/// The SLM pixels whose sum includes the point `q` by the kernel's rules (window and angle
+/// test as `options` say), and how many of them lie outside their own diffraction cone.
+fn pixels_summing(
+    lf: &LightField,
+    grid: &SlmGrid,
+    q: &Point3<f64>,
+    cos_max: f64,
+    options: KernelOptions,
+) -> (usize, usize) {
+    let walk = Walk::new(lf, options);
+    let per = lf.view_px();
+    let (mut summing, mut outside) = (0usize, 0usize);
+    for (v, &(hi, hj)) in lf.views.hogels.iter().enumerate() {
+        let Some(k) = (0..per).find(|&k| lf.hit(v, k)) else {
+            continue;
+        };
+        let (x, y) = ((k as u32) % walk.ew, (k as u32) / walk.ew);
+        for lj in 0..walk.hh {
+            for li in 0..walk.hw {
+                let (sx, sy) = walk.window_start(li, lj);
+                if !((sx..sx + walk.ww).contains(&x) && (sy..sy + walk.wh).contains(&y)) {
+                    continue;
+                }
+                let p = grid.pixel_center(hi * walk.hw + li, hj * walk.hh + lj);
+                let d = q - p;
+                let inside = d.dot(&grid.central_ray(&p)) >= cos_max * d.norm();
+                if options.angle_test && !inside {
+                    continue;
+                }
+                summing += 1;
+                outside += (!inside) as usize;
+            }
+        }
+    }
+    (summing, outside)
+}
+
+/// The fraction of the image's energy outside ±`spacing`/2 of the point `q`, and the sorted
+/// x positions (m) of the peaks of at least `threshold` of the brightest along its row.
+fn copies(
+    view: &View,
+    q: &Point3<f64>,
+    spacing: f64,
+    threshold: f64,
+) -> Result<(f64, Vec<f64>), StudyError> {
+    let image = &view.image;
+    let g = view.geometry;
+    let (px, py) = g.pixel_of(q.x, q.y);
+    let half = spacing / 2.0 / g.pitch_m;
+    let clamp = |a: f64, n: usize| a.max(0.0).min(n as f64) as usize;
+    let (x0, x1) = (
+        clamp(px - half, image.width()),
+        clamp(px + half, image.width()),
+    );
+    let (y0, y1) = (
+        clamp(py - half, image.height()),
+        clamp(py + half, image.height()),
+    );
+    let copy_energy = metrics::energy_outside_rect(
+        image,
+        PixelRect {
+            x: x0,
+            y: y0,
+            width: x1 - x0,
+            height: y1 - y0,
+        },
+    )?;
+    let mut xs: Vec<f64> = metrics::find_peaks(image, threshold)?
+        .iter()
+        .filter(|p| (p.y_px - py).abs() < 2.0)
+        .map(|p| g.x_m(p.x_px))
+        .collect();
+    xs.sort_by(f64::total_cmp);
+    Ok((copy_energy, xs))
+}
+
+/// The kernels compared: without the window and the angle test, and the paper's.
+fn methods() -> [(&'static str, KernelOptions); 2] {
     let paper = KernelOptions::default();
-    let methods = [
+    [
         (
             "no-window/no-angle-test",
             KernelOptions {
@@ -192,117 +254,202 @@ pub fn fig17(cfg: &Fig17Config) -> Result<Vec<Fig17Row>, StudyError> {
             },
         ),
         ("light-field", paper),
-    ];
-    let mut rows = Vec::new();
-    for &hogel_px in &cfg.hogel_px {
-        let design = cfg.design(hogel_px)?;
-        let grid = SlmGrid::of(&design);
-        let l = layout_wavelength(&design);
-        let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
-        let tan_max = optics::tan_max_deflection(l, grid.pitch_m);
-        let setup = Setup {
-            slm: grid,
-            eye_relief_m: Some(width_eye_relief_m(&grid)),
-            oversample: cfg.oversample,
-        };
-        for &z0 in &cfg.depths_m {
-            let q = Point3::new(cfg.point_x_m, 0.0, -z0);
-            let views = lightfield::views(&design, CameraLayout::Offset, None)
-                .map_err(|e| config("hogel_px", e.to_string()))?;
-            let lf = lightfield::render_primitives(
-                &[],
-                &[PointSource {
-                    position: q,
-                    colour: [1.0; 3],
-                }],
-                views,
-            );
-            let spacing = z0 * WAVELENGTH_M / grid.pitch_m;
-            for (name, options) in methods {
-                let walk = Walk::new(&lf, options);
-                // Which SLM pixels sum the point, by the kernel's rules.
-                let per = lf.view_px();
-                let (mut summing, mut outside) = (0usize, 0usize);
-                for (v, &(hi, hj)) in lf.views.hogels.iter().enumerate() {
-                    let Some(k) = (0..per).find(|&k| lf.hit(v, k)) else {
-                        continue;
+    ]
+}
+
+/// A short name of a method for the legend.
+fn short(method: &str) -> &'static str {
+    if method == "light-field" {
+        "window + angle test"
+    } else {
+        "no window, no angle test"
+    }
+}
+
+impl Study for Fig17Config {
+    type Row = Fig17Row;
+    const NAME: &'static str = "fig17";
+
+    /// For each hogel size and depth, the point's hologram without the window and the angle
+    /// test and with them, reconstructed and measured for aliased copies; a note after each
+    /// hogel size and depth.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<Fig17Row>, StudyError> {
+        self.check()?;
+        let mut rows = Vec::new();
+        for &hogel_px in &self.hogel_px {
+            let design = self.design(hogel_px)?;
+            let grid = SlmGrid::of(&design);
+            let l = layout_wavelength(&design);
+            let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
+            let tan_max = optics::tan_max_deflection(l, grid.pitch_m);
+            let setup = Setup {
+                slm: grid,
+                eye_relief_m: Some(width_eye_relief_m(&grid)),
+                oversample: self.oversample,
+            };
+            for &z0 in &self.depths_m {
+                let q = Point3::new(self.point_x_m, 0.0, -z0);
+                let views = lightfield::views(&design, CameraLayout::Offset, None)
+                    .map_err(|e| config("hogel_px", e.to_string()))?;
+                let lf = lightfield::render_primitives(
+                    &[],
+                    &[PointSource {
+                        position: q,
+                        colour: [1.0; 3],
+                    }],
+                    views,
+                );
+                let spacing = z0 * WAVELENGTH_M / grid.pitch_m;
+                for (name, options) in methods() {
+                    let (summing, outside) = pixels_summing(&lf, &grid, &q, cos_max, options);
+                    let h = cgh::light_field(&lf, &grid, WAVELENGTH_M, PhaseModel::Zero, options);
+                    let eye = Eye {
+                        pupil_diameter_m: self.pupil_diameter_m,
+                        pupil_centre_m: (0.0, 0.0),
+                        focus_depth_m: z0,
                     };
-                    let (x, y) = ((k as u32) % walk.ew, (k as u32) / walk.ew);
-                    for lj in 0..walk.hh {
-                        for li in 0..walk.hw {
-                            let (sx, sy) = walk.window_start(li, lj);
-                            if !((sx..sx + walk.ww).contains(&x) && (sy..sy + walk.wh).contains(&y))
-                            {
-                                continue;
-                            }
-                            let p = grid.pixel_center(hi * walk.hw + li, hj * walk.hh + lj);
-                            let d = q - p;
-                            let inside = d.dot(&grid.central_ray(&p)) >= cos_max * d.norm();
-                            if options.angle_test && !inside {
-                                continue;
-                            }
-                            summing += 1;
-                            outside += (!inside) as usize;
-                        }
-                    }
+                    let view = reconstruct::reconstruct(&h, &setup, &eye)?;
+                    let (copy_energy, xs) = copies(&view, &q, spacing, self.peak_threshold)?;
+                    rows.push(Fig17Row {
+                        method: name.into(),
+                        hogel_px,
+                        hogel_um: hogel_px as f64 * grid.pitch_m / 1e-6,
+                        depth_m: z0,
+                        cone_radius_um: z0 * tan_max / 1e-6,
+                        pixels_summing: summing,
+                        outside_cone_fraction: if summing > 0 {
+                            outside as f64 / summing as f64
+                        } else {
+                            0.0
+                        },
+                        copy_energy_fraction: copy_energy,
+                        copies_on_row: xs
+                            .iter()
+                            .filter(|&&x| (x - q.x).abs() > spacing / 2.0)
+                            .count(),
+                        measured_spacing_m: metrics::mean_spacing(&xs),
+                        spacing_formula_m: spacing,
+                    });
                 }
-                let h = cgh::light_field(&lf, &grid, WAVELENGTH_M, PhaseModel::Zero, options);
-                let eye = Eye {
-                    pupil_diameter_m: cfg.pupil_diameter_m,
-                    pupil_centre_m: (0.0, 0.0),
-                    focus_depth_m: z0,
-                };
-                let view = reconstruct::reconstruct(&h, &setup, &eye)?;
-                let image = &view.image;
-                let g = view.geometry;
-                let (px, py) = g.pixel_of(q.x, q.y);
-                let half = spacing / 2.0 / g.pitch_m;
-                let clamp = |a: f64, n: usize| a.max(0.0).min(n as f64) as usize;
-                let (x0, x1) = (
-                    clamp(px - half, image.width()),
-                    clamp(px + half, image.width()),
+                progress(&format!("{hogel_px}-px hogels, point at {z0} m"));
+            }
+        }
+        Ok(rows)
+    }
+
+    /// The copies' energy over the hogel width and over the sum's reach outside the cone,
+    /// and their spacing over depth against sec. 7.4.
+    fn chart(&self, rows: &[Fig17Row]) -> Figure {
+        const NO_WINDOW: &str = "no-window/no-angle-test";
+        let mut energy = Vec::new();
+        for &z0 in &self.depths_m {
+            for (method, _) in methods() {
+                let label = format!("{}, z0 = {:.0} mm", short(method), z0 / 1e-3);
+                let points = series(
+                    rows,
+                    |r| r.method == method && r.depth_m == z0,
+                    |r| (r.hogel_um, r.copy_energy_fraction),
                 );
-                let (y0, y1) = (
-                    clamp(py - half, image.height()),
-                    clamp(py + half, image.height()),
-                );
-                let copy_energy = metrics::energy_outside_rect(
-                    image,
-                    PixelRect {
-                        x: x0,
-                        y: y0,
-                        width: x1 - x0,
-                        height: y1 - y0,
-                    },
-                )?;
-                let mut xs: Vec<f64> = metrics::find_peaks(image, cfg.peak_threshold)?
-                    .iter()
-                    .filter(|p| (p.y_px - py).abs() < 2.0)
-                    .map(|p| g.x_m(p.x_px))
-                    .collect();
-                xs.sort_by(f64::total_cmp);
-                rows.push(Fig17Row {
-                    method: name.into(),
-                    hogel_px,
-                    hogel_um: hogel_px as f64 * grid.pitch_m / 1e-6,
-                    depth_m: z0,
-                    cone_radius_um: z0 * tan_max / 1e-6,
-                    pixels_summing: summing,
-                    outside_cone_fraction: if summing > 0 {
-                        outside as f64 / summing as f64
-                    } else {
-                        0.0
-                    },
-                    copy_energy_fraction: copy_energy,
-                    copies_on_row: xs
-                        .iter()
-                        .filter(|&&x| (x - q.x).abs() > spacing / 2.0)
-                        .count(),
-                    measured_spacing_m: metrics::mean_spacing(&xs),
-                    spacing_formula_m: spacing,
+                energy.push(if method == "light-field" {
+                    dashed(label, points)
+                } else {
+                    solid(label, points)
                 });
             }
         }
+        // The same energies against how much of the sum lies outside the cone: the hogel
+        // grid's alignment with the cone makes the reach in pixels uneven, this measures it.
+        let mut reach = Vec::new();
+        for &z0 in &self.depths_m {
+            let mut points = series(
+                rows,
+                |r| r.method == NO_WINDOW && r.depth_m == z0,
+                |r| (r.outside_cone_fraction, r.copy_energy_fraction),
+            );
+            points.sort_by(|a, b| a.0.total_cmp(&b.0));
+            reach.push(solid(
+                format!("no window, no angle test, z0 = {:.0} mm", z0 / 1e-3),
+                points,
+            ));
+        }
+        // The paper's kernel sums nothing outside the cone: all its rows sit at x = 0.
+        let worst = rows
+            .iter()
+            .filter(|r| r.method == "light-field")
+            .map(|r| r.copy_energy_fraction)
+            .fold(0.0, f64::max);
+        let clean = vec![marker(
+            format!("window + angle test, every row: ≤ {worst:.3}"),
+            (0.0, worst),
+        )];
+        // Spacing over depth at the largest hogel, where the copies are strongest.
+        let largest = self.hogel_px.iter().copied().max().unwrap_or(0);
+        let at_largest: Vec<&Fig17Row> = rows
+            .iter()
+            .filter(|r| r.method == NO_WINDOW && r.hogel_px == largest)
+            .collect();
+        let spacing = vec![
+            solid(
+                format!("measured, no window/no angle test, {largest}-px hogels"),
+                at_largest
+                    .iter()
+                    .filter_map(|r| r.measured_spacing_m.map(|s| (r.depth_m / 1e-3, s / 1e-3)))
+                    .collect(),
+            ),
+            dashed(
+                "sec. 7.4: Δs = z0·λ/Δp",
+                at_largest
+                    .iter()
+                    .map(|r| (r.depth_m / 1e-3, r.spacing_formula_m / 1e-3))
+                    .collect(),
+            ),
+        ];
+        let counts = at_largest
+            .iter()
+            .map(|r| {
+                let y = r.measured_spacing_m.unwrap_or(r.spacing_formula_m) / 1e-3;
+                marker(format!("{} copies", r.copies_on_row), (r.depth_m / 1e-3, y))
+            })
+            .collect();
+        Figure {
+            title: format!(
+                "Fig. 17: sampling outside the diffraction cone, {}×{} at {} um, plane wave, 532 nm, point at x = {} mm",
+                self.pixels_x,
+                self.pixels_y,
+                self.pitch_m / 1e-6,
+                self.point_x_m / 1e-3
+            ),
+            panels: vec![
+                Panel::Lines(Lines {
+                    log_x: true,
+                    curves: energy,
+                    ..lines(
+                        "energy in aliased copies (outside ±Δs/2 of the point)",
+                        "hogel width = light field's reach beyond the cone (um)",
+                        "fraction of the image's energy",
+                    )
+                }),
+                Panel::Lines(Lines {
+                    curves: reach,
+                    markers: clean,
+                    ..lines(
+                        "copy energy against the sum's reach outside the cone",
+                        "fraction of the pixels summing the point that lie outside its cone",
+                        "fraction of the image's energy",
+                    )
+                }),
+                Panel::Lines(Lines {
+                    curves: spacing,
+                    markers: counts,
+                    ..lines(
+                        "spacing of the copies along the point's row",
+                        "point depth z0 (mm)",
+                        "spacing (mm)",
+                    )
+                }),
+            ],
+            panel_width: 620,
+            height: 560,
+        }
     }
-    Ok(rows)
 }

@@ -46,10 +46,13 @@ use nalgebra::{Matrix4, Point3};
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, check_pitch, config};
+use super::chart::{dashed, level, lines, marker, runs, solid, vline};
+use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, square_slm, whole};
+use super::{check_depths, check_field_error, check_pitch, check_tile_px};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
 use crate::display::{Grid, optics};
 use crate::lightfield::{CameraLayout, HogelRect, LightField, View, Views};
+use crate::plot::{Figure, Lines, Panel};
 
 /// The Fresnel study's configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -83,30 +86,15 @@ impl Default for FresnelConfig {
 impl FresnelConfig {
     fn check(&self) -> Result<(), StudyError> {
         check_pitch(self.pitch_m)?;
-        if !(2..=256).contains(&self.tile_px) {
-            return Err(config(
-                "tile_px",
-                format!("is {}; use 2 to 256 pixels", self.tile_px),
-            ));
-        }
-        if self.depths_m.is_empty() || self.depths_m.iter().any(|d| !d.is_finite() || *d <= 0.0) {
-            return Err(config("depths_m", "needs finite, positive depths"));
-        }
+        check_tile_px(self.tile_px)?;
+        check_depths("depths_m", &self.depths_m)?;
         if self.angles < 2 {
             return Err(config(
                 "angles",
                 format!("is {}; use at least 2", self.angles),
             ));
         }
-        if !(self.tolerance.is_finite() && self.tolerance > 0.0 && self.tolerance < 2.0) {
-            return Err(config(
-                "tolerance",
-                format!(
-                    "is {}; a relative field error lies in (0, 2)",
-                    self.tolerance
-                ),
-            ));
-        }
+        check_field_error("tolerance", self.tolerance)?;
         for &z in &self.depths_m {
             if angle_limit_rad(self, z).is_none() {
                 return Err(config(
@@ -119,17 +107,6 @@ impl FresnelConfig {
             }
         }
         Ok(())
-    }
-
-    fn slm(&self) -> SlmGrid {
-        SlmGrid {
-            pitch_m: self.pitch_m,
-            pixels: Grid {
-                x: self.tile_px,
-                y: self.tile_px,
-            },
-            focal_length_m: None,
-        }
     }
 }
 
@@ -224,96 +201,152 @@ pub(super) fn relative_rms(a: &[Complex64], b: &[Complex64]) -> f64 {
     (err / norm).sqrt()
 }
 
-/// The first angle at which `error` rises through `tolerance`, interpolated linearly in
-/// log(error) between the samples either side; the first angle if it starts above; `None` if
-/// it never exceeds it.
-fn crossing(points: &[(f64, f64)], tolerance: f64) -> Option<f64> {
-    if let Some(&(a, e)) = points.first()
-        && e > tolerance
-    {
-        return Some(a);
-    }
-    points.windows(2).find_map(|w| {
-        let ((a0, e0), (a1, e1)) = (w[0], w[1]);
-        (e0 <= tolerance && e1 > tolerance).then(|| {
-            let l = |e: f64| e.max(1e-300).ln();
-            a0 + (a1 - a0) * (l(tolerance) - l(e0)) / (l(e1) - l(e0))
-        })
-    })
-}
+impl Study for FresnelConfig {
+    type Row = FresnelRow;
+    const NAME: &'static str = "fresnel";
 
-/// The study: per depth, the angles from the axis to the tile's cone limit; per angle, the
-/// exact and the Fresnel kernel's relative RMS field error against eq. 1, the closed form,
-/// and per depth the crossing angles.
-pub fn fresnel(cfg: &FresnelConfig) -> Result<Vec<FresnelRow>, StudyError> {
-    cfg.check()?;
-    let slm = cfg.slm();
-    let rect = HogelRect {
-        x0: 0,
-        y0: 0,
-        width: cfg.tile_px,
-        height: cfg.tile_px,
-    };
-    let k = std::f64::consts::TAU / WAVELENGTH_M;
-    let cone = optics::max_deflection_half_angle(WAVELENGTH_M, cfg.pitch_m);
-    let options = |distance| KernelOptions {
-        window: false,
-        angle_test: true,
-        distance,
-        precision: Precision::F64,
-    };
-    let mut rows = Vec::new();
-    for &z in &cfg.depths_m {
-        let limit = angle_limit_rad(cfg, z).expect("checked");
-        let start = rows.len();
-        for a in 0..cfg.angles {
-            let theta = limit * a as f64 / (cfg.angles - 1) as f64;
-            let q = Point3::new(z * theta.tan(), 0.0, -z);
-            let lf = points_light_field(&slm, &[q]);
-            let kernel = |distance| -> Hologram {
-                cgh::light_field(&lf, &slm, WAVELENGTH_M, PhaseModel::Zero, options(distance))
-            };
-            // Eq. 1 itself, pixel by pixel, in f64.
-            let truth: Vec<Complex64> = (0..cfg.tile_px)
-                .flat_map(|j| (0..cfg.tile_px).map(move |i| (i, j)))
-                .map(|(i, j)| {
-                    // Written apart from the kernel's `norm()`, so that its error shows
-                    // as f64 rounding rather than as zero.
-                    let d = q - slm.pixel_center(i, j);
-                    let r = d.x.hypot(d.y).hypot(d.z);
-                    Complex64::from_polar(1.0 / r, k * r)
-                })
-                .collect();
-            let exact = kernel(Distance::Exact);
-            let fresnel = kernel(Distance::Fresnel);
-            debug_assert_eq!((exact.width, exact.height), (rect.width, rect.height));
-            let fresnel_error = relative_rms(&fresnel.field, &truth);
-            let delta = k * z * theta.tan().powi(4) / 8.0;
-            rows.push(FresnelRow {
-                depth_m: z,
-                angle_deg: theta.to_degrees(),
-                offset_um: z * theta.tan() / 1e-6,
-                exact_error: relative_rms(&exact.field, &truth),
-                fresnel_error,
-                fresnel_snr_db: -20.0 * fresnel_error.max(1e-300).log10(),
-                closed_form_error: 2.0 * (delta / 2.0).sin().abs(),
-                tolerance: cfg.tolerance,
-                fresnel_crossing_deg: None,
-                exact_crossing_deg: None,
-                closed_form_crossing_deg: closed_form_crossing_rad(z, cfg.tolerance).to_degrees(),
-                cone_half_angle_deg: cone.to_degrees(),
-            });
-        }
-        let of = &mut rows[start..];
-        let series = |f: fn(&FresnelRow) -> f64| -> Vec<(f64, f64)> {
-            of.iter().map(|r| (r.angle_deg, f(r))).collect()
+    /// Per depth, the angles from the axis to the tile's cone limit; per angle, the exact
+    /// and the Fresnel kernel's relative RMS field error against eq. 1, the closed form, and
+    /// per depth the crossing angles; a note after each depth.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<FresnelRow>, StudyError> {
+        self.check()?;
+        let slm = square_slm(self.pitch_m, self.tile_px);
+        let rect = whole(&slm);
+        let k = std::f64::consts::TAU / WAVELENGTH_M;
+        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.pitch_m);
+        let options = |distance| KernelOptions {
+            window: false,
+            angle_test: true,
+            distance,
+            precision: Precision::F64,
         };
-        let fresnel_crossing = crossing(&series(|r| r.fresnel_error), cfg.tolerance);
-        let exact_crossing = crossing(&series(|r| r.exact_error), cfg.tolerance);
-        for r in of.iter_mut() {
-            r.fresnel_crossing_deg = fresnel_crossing;
-            r.exact_crossing_deg = exact_crossing;
+        let mut rows = Vec::new();
+        for &z in &self.depths_m {
+            let limit = angle_limit_rad(self, z).expect("checked");
+            let start = rows.len();
+            for a in 0..self.angles {
+                let theta = limit * a as f64 / (self.angles - 1) as f64;
+                let q = Point3::new(z * theta.tan(), 0.0, -z);
+                let lf = points_light_field(&slm, &[q]);
+                let kernel = |distance| -> Hologram {
+                    cgh::light_field(&lf, &slm, WAVELENGTH_M, PhaseModel::Zero, options(distance))
+                };
+                // Eq. 1 itself, pixel by pixel, in f64.
+                let truth: Vec<Complex64> = (0..self.tile_px)
+                    .flat_map(|j| (0..self.tile_px).map(move |i| (i, j)))
+                    .map(|(i, j)| {
+                        // Written apart from the kernel's `norm()`, so that its error shows
+                        // as f64 rounding rather than as zero.
+                        let d = q - slm.pixel_center(i, j);
+                        let r = d.x.hypot(d.y).hypot(d.z);
+                        Complex64::from_polar(1.0 / r, k * r)
+                    })
+                    .collect();
+                let exact = kernel(Distance::Exact);
+                let fresnel = kernel(Distance::Fresnel);
+                debug_assert_eq!((exact.width, exact.height), (rect.width, rect.height));
+                let fresnel_error = relative_rms(&fresnel.field, &truth);
+                let delta = k * z * theta.tan().powi(4) / 8.0;
+                rows.push(FresnelRow {
+                    depth_m: z,
+                    angle_deg: theta.to_degrees(),
+                    offset_um: z * theta.tan() / 1e-6,
+                    exact_error: relative_rms(&exact.field, &truth),
+                    fresnel_error,
+                    fresnel_snr_db: -20.0 * fresnel_error.max(1e-300).log10(),
+                    closed_form_error: 2.0 * (delta / 2.0).sin().abs(),
+                    tolerance: self.tolerance,
+                    fresnel_crossing_deg: None,
+                    exact_crossing_deg: None,
+                    closed_form_crossing_deg: closed_form_crossing_rad(z, self.tolerance)
+                        .to_degrees(),
+                    cone_half_angle_deg: cone.to_degrees(),
+                });
+            }
+            let of = &mut rows[start..];
+            let series = |f: fn(&FresnelRow) -> f64| -> Vec<(f64, f64)> {
+                of.iter().map(|r| (r.angle_deg, f(r))).collect()
+            };
+            let fresnel_crossing =
+                crossing(&series(|r| r.fresnel_error), self.tolerance, Scale::Linear);
+            let exact_crossing =
+                crossing(&series(|r| r.exact_error), self.tolerance, Scale::Linear);
+            for r in of.iter_mut() {
+                r.fresnel_crossing_deg = fresnel_crossing;
+                r.exact_crossing_deg = exact_crossing;
+            }
+            progress(&format!("points at {z} m"));
+        }
+        Ok(rows)
+    }
+
+    /// Per depth, the measured Fresnel error, its closed form and the exact kernel's over
+    /// the angle (log y), the crossings marked, the tolerance across.
+    fn chart(&self, rows: &[FresnelRow]) -> Figure {
+        let (mut curves, mut vlines, mut markers) = (Vec::new(), Vec::new(), Vec::new());
+        let x_max = rows.iter().map(|r| r.angle_deg).fold(0.0, f64::max);
+        for z in runs(rows, |r| r.depth_m) {
+            let of: Vec<&FresnelRow> = rows.iter().filter(|r| r.depth_m == z).collect();
+            let mm = z * 1e3;
+            let series = |f: fn(&FresnelRow) -> f64| -> Vec<(f64, f64)> {
+                // A log axis shows positive errors only (the closed form is 0 on the axis).
+                of.iter()
+                    .map(|r| (r.angle_deg, f(r)))
+                    .filter(|&(_, e)| e > 0.0)
+                    .collect()
+            };
+            curves.push(solid(
+                format!("Fresnel, z = {mm:.0} mm, measured"),
+                series(|r| r.fresnel_error),
+            ));
+            curves.push(dashed(
+                format!("Fresnel, z = {mm:.0} mm, closed form 2|sin(kz·tan⁴θ/16)|"),
+                series(|r| r.closed_form_error),
+            ));
+            curves.push(solid(
+                format!("exact (paper), z = {mm:.0} mm"),
+                series(|r| r.exact_error),
+            ));
+            let theta_star = of[0].closed_form_crossing_deg;
+            vlines.push(vline(
+                format!("closed form θ* {mm:.0} mm: {theta_star:.2}°"),
+                theta_star,
+            ));
+            if let Some(a) = of[0].fresnel_crossing_deg {
+                markers.push(marker(
+                    format!("measured {mm:.0} mm: {a:.2}°"),
+                    (a, self.tolerance),
+                ));
+            }
+        }
+        curves.push(level(
+            format!(
+                "tolerance {:.4} (30 dB field signal-to-error)",
+                self.tolerance
+            ),
+            self.tolerance,
+            (0.0, x_max),
+        ));
+        let cone = rows.first().map_or(0.0, |r| r.cone_half_angle_deg);
+        Figure {
+            title: format!(
+                "Fresnel vs exact distance: one point, {0}×{0} tile of {1} um pixels (cone ±{cone:.1}°), 532 nm",
+                self.tile_px,
+                self.pitch_m / 1e-6
+            ),
+            panels: vec![Panel::Lines(Lines {
+                log_y: true,
+                curves,
+                vlines,
+                markers,
+                ..lines(
+                    "relative RMS field error of the tile against eq. 1 (markers: measured crossing)",
+                    "off-axis angle θ of the point (deg)",
+                    "relative RMS field error",
+                )
+            })],
+            panel_width: 1100,
+            height: 700,
         }
     }
-    Ok(rows)
 }

@@ -48,11 +48,14 @@ use std::collections::hash_map::Entry;
 use nalgebra::{Point3, Vector3, Vector4};
 use serde::Serialize;
 
-use super::{StudyError, WAVELENGTH_M, config};
+use super::chart::{dashed, lines, solid};
+use super::{PlaneWaveCrop, Study, StudyError, check_depth_range, check_pitch, check_positive};
+use super::{config, span};
 use crate::cgh::{KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::{hogel_layout, layout_wavelength};
-use crate::display::{Design, DesignSpec, optics};
+use crate::display::{Design, Grid, optics};
 use crate::lightfield::{self, CameraLayout, HogelRect, LightField, View};
+use crate::plot::{Figure, Lines, Panel};
 use crate::scene::{Scene, SceneParams, Triangle, occluders};
 
 /// The occlusion study's configuration.
@@ -134,12 +137,7 @@ pub struct OcclusionRow {
 
 impl OcclusionConfig {
     fn check(&self) -> Result<(), StudyError> {
-        if !(self.pitch_m.is_finite() && self.pitch_m > WAVELENGTH_M / 2.0) {
-            return Err(config(
-                "pitch_m",
-                "must be finite and above half the wavelength",
-            ));
-        }
+        check_pitch(self.pitch_m)?;
         if self.slm_px == 0 || self.slm_px > 4096 {
             return Err(config("slm_px", "must be between 1 and 4096"));
         }
@@ -156,16 +154,8 @@ impl OcclusionConfig {
                 format!("{h} does not divide the {} px SLM", self.slm_px),
             ));
         }
-        let (d1, d2) = self.depth_range_m;
-        if !(d1.is_finite() && d2.is_finite() && 0.0 < d1 && d1 < d2) {
-            return Err(config(
-                "depth_range_m",
-                "needs 0 < d1 < d2, finite (metres)",
-            ));
-        }
-        if !(self.sampling_ppd.is_finite() && self.sampling_ppd > 0.0) {
-            return Err(config("sampling_ppd", "must be finite and positive"));
-        }
+        check_depth_range("depth_range_m", self.depth_range_m)?;
+        check_positive("sampling_ppd", self.sampling_ppd)?;
         if self.pixels == 0 {
             return Err(config("pixels", "must be at least 1"));
         }
@@ -173,23 +163,19 @@ impl OcclusionConfig {
     }
 
     fn design(&self, hogel_px: u32) -> Result<Design, StudyError> {
-        let n = self.slm_px;
-        let hogels = n / hogel_px;
-        Design::from_spec(&DesignSpec {
+        let (n, hogels) = (self.slm_px, self.slm_px / hogel_px);
+        PlaneWaveCrop {
             name: Some(format!("occlusion {hogel_px} px hogels")),
-            pitch_um: Some(self.pitch_m / 1e-6),
-            resolution: Some(format!("{n}x{n}")),
-            wavelength_nm: Some(vec![WAVELENGTH_M / 1e-9]),
-            illumination: Some("plane".into()),
-            hogels: Some(format!("{hogels}x{hogels}")),
-            depth_range_mm: Some(vec![
-                self.depth_range_m.0 / 1e-3,
-                self.depth_range_m.1 / 1e-3,
-            ]),
-            angular_sampling_ppd: Some(self.sampling_ppd),
-            ..DesignSpec::default()
-        })
-        .map_err(|e| config(e.field, e.reason))
+            pitch_m: self.pitch_m,
+            pixels: Grid { x: n, y: n },
+            hogels: Grid {
+                x: hogels,
+                y: hogels,
+            },
+            depth_range_m: self.depth_range_m,
+            angular_sampling_ppd: self.sampling_ppd,
+        }
+        .design()
     }
 
     /// The compared SLM pixels: a 2-D golden-ratio (Kronecker) sequence over the SLM, so that
@@ -351,86 +337,168 @@ fn compare_pixel(
     }
 }
 
-/// The study: one row per hogel size.
-pub fn occlusion(cfg: &OcclusionConfig) -> Result<Vec<OcclusionRow>, StudyError> {
-    cfg.check()?;
-    let samples = cfg.sample_pixels();
-    let render_error = |e: lightfield::RenderError| config("slm_px", e.to_string());
-    let mut rows = Vec::new();
-    for &hp in &cfg.hogel_px {
-        let design = cfg.design(hp)?;
-        let grid = SlmGrid::of(&design);
-        let l = layout_wavelength(&design);
-        let layout = hogel_layout(&design, l);
-        let scene: Scene = occluders(&SceneParams::for_design(&design));
-        let triangles = scene.triangles();
-        let depths = triangles
-            .iter()
-            .flat_map(|t| t.positions.iter().map(|p| -p.z))
-            .fold((f64::MAX, f64::MIN), |(lo, hi), d| (lo.min(d), hi.max(d)));
-        let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
-        let mut hogels: HashMap<(u32, u32), LightField> = HashMap::new();
-        let mut tally = Tally::default();
-        for &(i, j) in &samples {
-            let (hi, hj) = (i / hp, j / hp);
-            let hogel = match hogels.entry((hi, hj)) {
-                Entry::Occupied(e) => e.into_mut(),
-                Entry::Vacant(e) => {
-                    let rect = HogelRect {
-                        x0: hi,
-                        y0: hj,
-                        width: 1,
-                        height: 1,
-                    };
-                    let views = lightfield::views(&design, CameraLayout::Offset, Some(rect))
-                        .map_err(render_error)?;
-                    e.insert(lightfield::render(&scene, views))
-                }
-            };
-            let own_rect = HogelRect {
-                x0: i,
-                y0: j,
-                width: 1,
-                height: 1,
-            };
-            let own = lightfield::render(
-                &scene,
-                lightfield::views(&design, CameraLayout::PixelHogels, Some(own_rect))
-                    .map_err(render_error)?,
+impl Study for OcclusionConfig {
+    type Row = OcclusionRow;
+    const NAME: &'static str = "occlusion";
+
+    /// One row per hogel size; a note after each.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<OcclusionRow>, StudyError> {
+        self.check()?;
+        let samples = self.sample_pixels();
+        let render_error = |e: lightfield::RenderError| config("slm_px", e.to_string());
+        let mut rows = Vec::new();
+        for &hp in &self.hogel_px {
+            let design = self.design(hp)?;
+            let grid = SlmGrid::of(&design);
+            let l = layout_wavelength(&design);
+            let layout = hogel_layout(&design, l);
+            let scene: Scene = occluders(&SceneParams::for_design(&design));
+            let triangles = scene.triangles();
+            let depths = span(
+                triangles
+                    .iter()
+                    .flat_map(|t| t.positions.iter().map(|p| -p.z)),
             );
-            let px = Pixel {
-                at: (i, j),
-                local: (i % hp, j % hp),
-                own: &own,
-                hogel,
-            };
-            compare_pixel(&grid, &px, &triangles, cos_max, &mut tally);
+            let cos_max = optics::max_deflection_half_angle(l, grid.pitch_m).cos();
+            let mut hogels: HashMap<(u32, u32), LightField> = HashMap::new();
+            let mut tally = Tally::default();
+            for &(i, j) in &samples {
+                let (hi, hj) = (i / hp, j / hp);
+                let hogel = match hogels.entry((hi, hj)) {
+                    Entry::Occupied(e) => e.into_mut(),
+                    Entry::Vacant(e) => {
+                        let rect = HogelRect {
+                            x0: hi,
+                            y0: hj,
+                            width: 1,
+                            height: 1,
+                        };
+                        let views = lightfield::views(&design, CameraLayout::Offset, Some(rect))
+                            .map_err(render_error)?;
+                        e.insert(lightfield::render(&scene, views))
+                    }
+                };
+                let own_rect = HogelRect {
+                    x0: i,
+                    y0: j,
+                    width: 1,
+                    height: 1,
+                };
+                let own = lightfield::render(
+                    &scene,
+                    lightfield::views(&design, CameraLayout::PixelHogels, Some(own_rect))
+                        .map_err(render_error)?,
+                );
+                let px = Pixel {
+                    at: (i, j),
+                    local: (i % hp, j % hp),
+                    own: &own,
+                    hogel,
+                };
+                compare_pixel(&grid, &px, &triangles, cos_max, &mut tally);
+            }
+            let n = tally.cone.max(1) as f64;
+            let errors = tally.holes as f64 + tally.leaks;
+            let w = layout.error_free_fraction;
+            let scene_w = optics::error_free_fraction(depths.0, depths.1, layout.camera_distance_m);
+            rows.push(OcclusionRow {
+                hogel_px: hp,
+                hogel_mm: layout.hogel_size_m.x / 1e-3,
+                camera_distance_mm: layout.camera_distance_m / 1e-3,
+                elemental_px: layout.elemental_px.x,
+                window_px: layout.window_px.x,
+                pixels_compared: samples.len() as u32,
+                cone_directions: tally.cone,
+                surface_directions: tally.surface,
+                hole_fraction: tally.holes as f64 / n,
+                leak_fraction: tally.leaks / n,
+                occlusion_error: errors / n,
+                occlusion_error_of_surface: errors / tally.surface.max(1) as f64,
+                window_miss_fraction: tally.misses as f64 / n,
+                scene_near_mm: depths.0 / 1e-3,
+                scene_far_mm: depths.1 / 1e-3,
+                eq16_scene_ambiguous_1d: 1.0 - scene_w,
+                eq16_error_free: w,
+                eq16_ambiguous_1d: 1.0 - w,
+                eq16_ambiguous_2d: 1.0 - w * w,
+            });
+            progress(&format!("{hp}-px hogels"));
         }
-        let n = tally.cone.max(1) as f64;
-        let errors = tally.holes as f64 + tally.leaks;
-        let w = layout.error_free_fraction;
-        let scene_w = optics::error_free_fraction(depths.0, depths.1, layout.camera_distance_m);
-        rows.push(OcclusionRow {
-            hogel_px: hp,
-            hogel_mm: layout.hogel_size_m.x / 1e-3,
-            camera_distance_mm: layout.camera_distance_m / 1e-3,
-            elemental_px: layout.elemental_px.x,
-            window_px: layout.window_px.x,
-            pixels_compared: samples.len() as u32,
-            cone_directions: tally.cone,
-            surface_directions: tally.surface,
-            hole_fraction: tally.holes as f64 / n,
-            leak_fraction: tally.leaks / n,
-            occlusion_error: errors / n,
-            occlusion_error_of_surface: errors / tally.surface.max(1) as f64,
-            window_miss_fraction: tally.misses as f64 / n,
-            scene_near_mm: depths.0 / 1e-3,
-            scene_far_mm: depths.1 / 1e-3,
-            eq16_scene_ambiguous_1d: 1.0 - scene_w,
-            eq16_error_free: w,
-            eq16_ambiguous_1d: 1.0 - w,
-            eq16_ambiguous_2d: 1.0 - w * w,
-        });
+        Ok(rows)
     }
-    Ok(rows)
+
+    /// The measured error (holes, leaks) against eq. 16 over the hogel width, log-log.
+    fn chart(&self, rows: &[OcclusionRow]) -> Figure {
+        // Log axes: a zero (the one-pixel hogel's exact zero) is left out of the line.
+        let by = |f: &dyn Fn(&OcclusionRow) -> f64| -> Vec<(f64, f64)> {
+            rows.iter()
+                .map(|r| {
+                    let v = f(r);
+                    (r.hogel_mm, if v > 0.0 { v } else { f64::NAN })
+                })
+                .collect()
+        };
+        // Holes and leaks are shares of the cone; as shares of the surface, like the error.
+        let of_surface = |fraction: fn(&OcclusionRow) -> f64| {
+            by(&|r| fraction(r) * r.cone_directions as f64 / r.surface_directions.max(1) as f64)
+        };
+        let n = self.slm_px;
+        let (near, far) = rows
+            .first()
+            .map_or((0.0, 0.0), |r| (r.scene_near_mm, r.scene_far_mm));
+        let zero = rows
+            .iter()
+            .filter(|r| r.occlusion_error == 0.0)
+            .map(|r| format!("{} px", r.hogel_px))
+            .collect::<Vec<_>>()
+            .join(", ");
+        let title = format!(
+            "share of each pixel's surface directions where the visible surface differs \
+             (exactly 0 for {zero} hogels, not drawn on the log axis)"
+        );
+        Figure {
+            title: format!(
+                "Occlusion error against hogel size, occluders scene at {near:.1} and {far:.0} mm ({n}×{n} px of \
+                 {:.0} um, 532 nm, plane wave, depth range {:.0}–{:.0} mm, {:.0} px/deg, {} pixels compared)",
+                self.pitch_m / 1e-6,
+                self.depth_range_m.0 / 1e-3,
+                self.depth_range_m.1 / 1e-3,
+                self.sampling_ppd,
+                self.pixels
+            ),
+            panels: vec![Panel::Lines(Lines {
+                log_x: true,
+                log_y: true,
+                curves: vec![
+                    solid(
+                        "measured occlusion error (holes + leaks)",
+                        by(&|r| r.occlusion_error_of_surface),
+                    ),
+                    solid(
+                        "holes: seen by the pixel, hidden from the hogel camera",
+                        of_surface(|r| r.hole_fraction),
+                    ),
+                    solid(
+                        "leaks: given to the pixel, hidden from it",
+                        of_surface(|r| r.leak_fraction),
+                    ),
+                    dashed(
+                        "eq. 16, scene's depths: 1 − w3/w2 (bound on the band's width)",
+                        by(&|r| r.eq16_scene_ambiguous_1d),
+                    ),
+                    dashed(
+                        "eq. 16, design's range: 1 − w3/w2",
+                        by(&|r| r.eq16_ambiguous_1d),
+                    ),
+                    dashed(
+                        "eq. 16, design's range, 2-D: 1 − (w3/w2)²",
+                        by(&|r| r.eq16_ambiguous_2d),
+                    ),
+                ],
+                ..lines(title, "hogel width w_h (mm)", "fraction")
+            })],
+            panel_width: 1100,
+            height: 680,
+        }
+    }
 }

@@ -47,11 +47,13 @@ use nalgebra::Point3;
 use num_complex::Complex64;
 use serde::Serialize;
 
+use super::chart::{dashed, level, lines, marker, solid, vline};
 use super::fresnel::points_light_field;
-use super::{StudyError, WAVELENGTH_M, check_pitch, config};
-use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
-use crate::display::{Grid, optics};
-use crate::lightfield::HogelRect;
+use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, square_slm, whole};
+use super::{check_field_error, check_pitch, check_tile_px};
+use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, fast};
+use crate::display::optics;
+use crate::plot::{Curve, Figure, Lines, Marker, Panel};
 
 /// u = 2⁻²⁴: half an ulp of f32 at 1, the bound on its relative rounding.
 pub const F32_UNIT_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
@@ -92,12 +94,7 @@ impl Default for PrecisionConfig {
 impl PrecisionConfig {
     fn check(&self) -> Result<(), StudyError> {
         check_pitch(self.pitch_m)?;
-        if !(2..=256).contains(&self.tile_px) {
-            return Err(config(
-                "tile_px",
-                format!("is {}; use 2 to 256 pixels", self.tile_px),
-            ));
-        }
+        check_tile_px(self.tile_px)?;
         let extent = self.tile_px as f64 * self.pitch_m;
         if self.distances_m.is_empty()
             || self
@@ -115,29 +112,8 @@ impl PrecisionConfig {
         {
             return Err(config("cone_fractions", "needs fractions in [0, 1]"));
         }
-        for (field, t) in [
-            ("fail_tolerance", self.fail_tolerance),
-            ("careful_tolerance", self.careful_tolerance),
-        ] {
-            if !(t.is_finite() && t > 0.0 && t < 2.0) {
-                return Err(config(
-                    field,
-                    format!("is {t}; a relative field error lies in (0, 2)"),
-                ));
-            }
-        }
-        Ok(())
-    }
-
-    fn slm(&self) -> SlmGrid {
-        SlmGrid {
-            pitch_m: self.pitch_m,
-            pixels: Grid {
-                x: self.tile_px,
-                y: self.tile_px,
-            },
-            focal_length_m: None,
-        }
+        check_field_error("fail_tolerance", self.fail_tolerance)?;
+        check_field_error("careful_tolerance", self.careful_tolerance)
     }
 }
 
@@ -206,141 +182,240 @@ pub struct PrecisionRow {
     pub careful_crossing_m: Option<f64>,
 }
 
-/// The study: per angle and distance, each f32 path's field and phase error against the f64
-/// direct sum, with the closed form.
-pub fn precision(cfg: &PrecisionConfig) -> Result<Vec<PrecisionRow>, StudyError> {
-    cfg.check()?;
-    let slm = cfg.slm();
-    let rect = HogelRect {
-        x0: 0,
-        y0: 0,
-        width: cfg.tile_px,
-        height: cfg.tile_px,
-    };
-    let cone = optics::max_deflection_half_angle(WAVELENGTH_M, cfg.pitch_m);
-    let options = |precision| KernelOptions {
-        window: false,
-        angle_test: false,
-        distance: Distance::Exact,
-        precision,
-    };
-    let pixels: Vec<Point3<f64>> = (0..cfg.tile_px)
-        .flat_map(|j| (0..cfg.tile_px).map(move |i| (i, j)))
-        .map(|(i, j)| slm.pixel_center(i, j))
-        .collect();
-    // The slow kernel's reference pixel: its hogel's centre pixel.
-    let centre = slm.pixel_center(cfg.tile_px / 2, cfg.tile_px / 2);
-    let mut rows = Vec::new();
-    for &fraction in &cfg.cone_fractions {
-        let theta = fraction * cone;
-        for &r in &cfg.distances_m {
-            let q = Point3::new(r * theta.sin(), 0.0, -r * theta.cos());
-            let unit = cgh::Emitter {
-                position: q,
-                amplitude: 1.0,
-                phase: 0.0,
-            };
-            let reference = cgh::direct(&[unit], &slm, rect, WAVELENGTH_M, false);
-            let lf = points_light_field(&slm, &[q]);
-            for path in Path::ALL {
-                let h: Hologram = match path {
-                    Path::Naive => cgh::light_field(
-                        &lf,
-                        &slm,
-                        WAVELENGTH_M,
-                        PhaseModel::Zero,
-                        options(Precision::F32Naive),
-                    ),
-                    Path::SlowF32 => cgh::light_field(
-                        &lf,
-                        &slm,
-                        WAVELENGTH_M,
-                        PhaseModel::Zero,
-                        options(Precision::F32),
-                    ),
-                    Path::FastF32 => fast::light_field_fast(
-                        &lf,
-                        &slm,
-                        WAVELENGTH_M,
-                        PhaseModel::Zero,
-                        options(Precision::F32),
-                        fast::simd(),
-                    ),
-                };
-                let turns = match path {
-                    Path::Naive => {
-                        pixels.iter().map(|p| (q - p).norm()).fold(0.0, f64::max) / WAVELENGTH_M
-                    }
-                    Path::SlowF32 => {
-                        let r_c = (q - centre).norm();
-                        1.0 + pixels
-                            .iter()
-                            .map(|p| ((q - p).norm() - r_c).abs())
-                            .fold(0.0, f64::max)
-                            / WAVELENGTH_M
-                    }
-                    Path::FastF32 => {
-                        let dz = (q.z - centre.z).abs();
-                        1.0 + pixels
-                            .iter()
-                            .map(|p| (q.x - p.x).powi(2) + (q.y - p.y).powi(2))
-                            .fold(0.0, f64::max)
-                            / (2.0 * WAVELENGTH_M * dz)
-                    }
-                };
-                let (field, phase) = errors(&h.field, &reference.field);
-                let closed = F32_UNIT_ROUNDOFF * turns;
-                rows.push(PrecisionRow {
-                    path: path.name().into(),
-                    distance_m: r,
-                    cone_fraction: fraction,
-                    angle_deg: theta.to_degrees(),
-                    max_field_error: field,
-                    max_phase_error_turns: phase,
-                    f32_turns: turns,
-                    closed_form_phase_turns: closed,
-                    closed_form_field_error: (std::f64::consts::TAU * closed).min(2.0),
-                    fail_tolerance: cfg.fail_tolerance,
-                    careful_tolerance: cfg.careful_tolerance,
-                    naive_crossing_m: naive_crossing_m(cfg.fail_tolerance),
-                    fail_crossing_m: None,
-                    careful_crossing_m: None,
-                });
-            }
-        }
-        for path in Path::ALL {
-            let of = |r: &&mut PrecisionRow| r.cone_fraction == fraction && r.path == path.name();
-            let series: Vec<(f64, f64)> = rows
-                .iter_mut()
-                .filter(of)
-                .map(|r| (r.distance_m, r.max_field_error))
-                .collect();
-            let fail = crossing(&series, cfg.fail_tolerance);
-            let careful = crossing(&series, cfg.careful_tolerance);
-            for r in rows.iter_mut().filter(of) {
-                r.fail_crossing_m = fail;
-                r.careful_crossing_m = careful;
-            }
-        }
+/// A distance for a label: mm below 1 m.
+fn distance(m: f64) -> String {
+    if m < 1.0 {
+        format!("{:.1} mm", m * 1e3)
+    } else {
+        format!("{m:.2} m")
     }
-    Ok(rows)
 }
 
-/// The first x at which y rises through `tolerance`, interpolated linearly in log x and
-/// log y between the samples either side (the samples in increasing x); the first x if it
-/// starts above; `None` if it never exceeds it.
-fn crossing(points: &[(f64, f64)], tolerance: f64) -> Option<f64> {
-    if let Some(&(x, y)) = points.first()
-        && y > tolerance
-    {
-        return Some(x);
+impl Study for PrecisionConfig {
+    type Row = PrecisionRow;
+    const NAME: &'static str = "precision";
+
+    /// Per angle and distance, each f32 path's field and phase error against the f64 direct
+    /// sum, with the closed form; a note after each distance.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<PrecisionRow>, StudyError> {
+        self.check()?;
+        let slm = square_slm(self.pitch_m, self.tile_px);
+        let rect = whole(&slm);
+        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.pitch_m);
+        let options = |precision| KernelOptions {
+            window: false,
+            angle_test: false,
+            distance: Distance::Exact,
+            precision,
+        };
+        let pixels: Vec<Point3<f64>> = (0..self.tile_px)
+            .flat_map(|j| (0..self.tile_px).map(move |i| (i, j)))
+            .map(|(i, j)| slm.pixel_center(i, j))
+            .collect();
+        // The slow kernel's reference pixel: its hogel's centre pixel.
+        let centre = slm.pixel_center(self.tile_px / 2, self.tile_px / 2);
+        let mut rows = Vec::new();
+        for &fraction in &self.cone_fractions {
+            let theta = fraction * cone;
+            for &r in &self.distances_m {
+                let q = Point3::new(r * theta.sin(), 0.0, -r * theta.cos());
+                let unit = cgh::Emitter {
+                    position: q,
+                    amplitude: 1.0,
+                    phase: 0.0,
+                };
+                let reference = cgh::direct(&[unit], &slm, rect, WAVELENGTH_M, false);
+                let lf = points_light_field(&slm, &[q]);
+                for path in Path::ALL {
+                    let h: Hologram = match path {
+                        Path::Naive => cgh::light_field(
+                            &lf,
+                            &slm,
+                            WAVELENGTH_M,
+                            PhaseModel::Zero,
+                            options(Precision::F32Naive),
+                        ),
+                        Path::SlowF32 => cgh::light_field(
+                            &lf,
+                            &slm,
+                            WAVELENGTH_M,
+                            PhaseModel::Zero,
+                            options(Precision::F32),
+                        ),
+                        Path::FastF32 => fast::light_field_fast(
+                            &lf,
+                            &slm,
+                            WAVELENGTH_M,
+                            PhaseModel::Zero,
+                            options(Precision::F32),
+                            fast::simd(),
+                        ),
+                    };
+                    let turns = match path {
+                        Path::Naive => {
+                            pixels.iter().map(|p| (q - p).norm()).fold(0.0, f64::max) / WAVELENGTH_M
+                        }
+                        Path::SlowF32 => {
+                            let r_c = (q - centre).norm();
+                            1.0 + pixels
+                                .iter()
+                                .map(|p| ((q - p).norm() - r_c).abs())
+                                .fold(0.0, f64::max)
+                                / WAVELENGTH_M
+                        }
+                        Path::FastF32 => {
+                            let dz = (q.z - centre.z).abs();
+                            1.0 + pixels
+                                .iter()
+                                .map(|p| (q.x - p.x).powi(2) + (q.y - p.y).powi(2))
+                                .fold(0.0, f64::max)
+                                / (2.0 * WAVELENGTH_M * dz)
+                        }
+                    };
+                    let (field, phase) = errors(&h.field, &reference.field);
+                    let closed = F32_UNIT_ROUNDOFF * turns;
+                    rows.push(PrecisionRow {
+                        path: path.name().into(),
+                        distance_m: r,
+                        cone_fraction: fraction,
+                        angle_deg: theta.to_degrees(),
+                        max_field_error: field,
+                        max_phase_error_turns: phase,
+                        f32_turns: turns,
+                        closed_form_phase_turns: closed,
+                        closed_form_field_error: (std::f64::consts::TAU * closed).min(2.0),
+                        fail_tolerance: self.fail_tolerance,
+                        careful_tolerance: self.careful_tolerance,
+                        naive_crossing_m: naive_crossing_m(self.fail_tolerance),
+                        fail_crossing_m: None,
+                        careful_crossing_m: None,
+                    });
+                }
+                progress(&format!("point at {r} m, {fraction} of the cone"));
+            }
+            for path in Path::ALL {
+                let of =
+                    |r: &&mut PrecisionRow| r.cone_fraction == fraction && r.path == path.name();
+                let series: Vec<(f64, f64)> = rows
+                    .iter_mut()
+                    .filter(of)
+                    .map(|r| (r.distance_m, r.max_field_error))
+                    .collect();
+                let fail = crossing(&series, self.fail_tolerance, Scale::Log);
+                let careful = crossing(&series, self.careful_tolerance, Scale::Log);
+                for r in rows.iter_mut().filter(of) {
+                    r.fail_crossing_m = fail;
+                    r.careful_crossing_m = careful;
+                }
+            }
+        }
+        Ok(rows)
     }
-    let l = |v: f64| v.max(1e-300).ln();
-    points.windows(2).find_map(|w| {
-        let ((x0, y0), (x1, y1)) = (w[0], w[1]);
-        (y0 <= tolerance && y1 > tolerance)
-            .then(|| (l(x0) + (l(x1) - l(x0)) * (l(tolerance) - l(y0)) / (l(y1) - l(y0))).exp())
-    })
+
+    /// One panel per angle: each path's measured field error and closed form over distance
+    /// (log-log), its crossings marked, the two tolerances across.
+    fn chart(&self, rows: &[PrecisionRow]) -> Figure {
+        let distances = span(rows.iter().map(|r| r.distance_m));
+        let crossing = naive_crossing_m(self.fail_tolerance);
+        let panels = self
+            .cone_fractions
+            .iter()
+            .map(|&fraction| {
+                let of: Vec<&PrecisionRow> = rows
+                    .iter()
+                    .filter(|r| r.cone_fraction == fraction)
+                    .collect();
+                let angle = of.first().map_or(0.0, |r| r.angle_deg);
+                let (mut curves, mut markers) = (Vec::new(), Vec::new());
+                for path in Path::ALL {
+                    let (curve, crossings) = self.path_chart(&of, path, distances.0);
+                    curves.extend(curve);
+                    markers.extend(crossings);
+                }
+                for (name, t) in [
+                    ("failure", self.fail_tolerance),
+                    ("careful", self.careful_tolerance),
+                ] {
+                    curves.push(level(format!("{name} tolerance {t:.0e}"), t, distances));
+                }
+                let title = if fraction == 0.0 {
+                    "point on the axis".into()
+                } else {
+                    format!("point {angle:.2}° off axis ({fraction} of the cone)")
+                };
+                Panel::Lines(Lines {
+                    log_x: true,
+                    log_y: true,
+                    curves,
+                    vlines: vec![vline(
+                        format!("naive closed form r* = {}", distance(crossing)),
+                        crossing,
+                    )],
+                    markers,
+                    ..lines(
+                        title,
+                        "distance of the point from the tile (m)",
+                        "max |E − E64| / rms |E64|",
+                    )
+                })
+            })
+            .collect();
+        Figure {
+            title: format!(
+                "f32 vs f64 phase over distance: one point, {0}×{0} tile of {1} um pixels, 532 nm; u = 2⁻²⁴, T = turns held in f32",
+                self.tile_px,
+                self.pitch_m / 1e-6
+            ),
+            panels,
+            panel_width: 760,
+            height: 640,
+        }
+    }
+}
+
+impl PrecisionConfig {
+    /// One path's curves (measured and closed form) over the rows `of` of one angle, and
+    /// markers at its crossings of the two tolerances past the first distance `first_m`.
+    fn path_chart(
+        &self,
+        of: &[&PrecisionRow],
+        path: Path,
+        first_m: f64,
+    ) -> ([Curve; 2], Vec<Marker>) {
+        let by: Vec<&&PrecisionRow> = of.iter().filter(|r| r.path == path.name()).collect();
+        let first = by.first();
+        let crossings = [
+            (first.and_then(|r| r.fail_crossing_m), self.fail_tolerance),
+            (
+                first.and_then(|r| r.careful_crossing_m),
+                self.careful_tolerance,
+            ),
+        ];
+        // A crossing at the first distance means "above from the start": no marker.
+        let markers = crossings
+            .into_iter()
+            .filter_map(|(x, t)| {
+                let x = x.filter(|&x| x > first_m)?;
+                let label = format!("{} > {t:.0e} from {}", path.name(), distance(x));
+                Some(marker(label, (x, t)))
+            })
+            .collect();
+        let curves = [
+            solid(
+                format!("{}, measured", path.name()),
+                by.iter()
+                    .map(|r| (r.distance_m, r.max_field_error))
+                    .collect(),
+            ),
+            dashed(
+                format!("{}, closed form 2π·u·T", path.name()),
+                by.iter()
+                    .map(|r| (r.distance_m, r.closed_form_field_error))
+                    .collect(),
+            ),
+        ];
+        (curves, markers)
+    }
 }
 
 /// max |a − b| / rms |b|, and max |arg(a·b*)| / 2π.

@@ -1,0 +1,96 @@
+//! Fig. 18 (sec. 7.2): phase quantization. The scene's hologram ([`SceneConfig`]) encoded with 1
+//! to 8 phase bits, each reconstructed at the scene's depths and scored against the
+//! unquantized phase-only and the complex hologram's reconstructions.
+
+use serde::Serialize;
+
+use super::chart::{dashed, lines, solid};
+use super::scene::{SceneConfig, score};
+use super::{Study, StudyError};
+use crate::cgh::encode::{Encoding, encode};
+use crate::plot::{Figure, Panel};
+
+/// Fig. 18's configuration: the scene it encodes.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Fig18Config {
+    /// The scene and design.
+    pub scene: SceneConfig,
+}
+
+/// One row of Fig. 18.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BitsRow {
+    /// Phase bits per pixel.
+    pub bits: u8,
+    /// PSNR against the unquantized phase-only hologram's reconstruction (dB).
+    pub psnr_vs_phase_only_db: f64,
+    /// SSIM against the unquantized phase-only hologram's reconstruction.
+    pub ssim_vs_phase_only: f64,
+    /// PSNR against the complex hologram's reconstruction (dB).
+    pub psnr_vs_complex_db: f64,
+    /// SSIM against the complex hologram's reconstruction.
+    pub ssim_vs_complex: f64,
+}
+
+impl Study for Fig18Config {
+    type Row = BitsRow;
+    const NAME: &'static str = "fig18";
+
+    /// One row per bit depth, 1 to 8; a note after each.
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<BitsRow>, StudyError> {
+        let cfg = &self.scene;
+        let h = cfg.hologram()?;
+        let complex = cfg.focal_stack(&h)?;
+        let phase_only = cfg.focal_stack(&encode(&h, Encoding::PhaseOnly))?;
+        let mut rows = Vec::new();
+        for bits in 1..=8u8 {
+            let stack = cfg.focal_stack(&encode(&h, Encoding::Quantized { bits }))?;
+            let (psnr_vs_phase_only_db, ssim_vs_phase_only) = score(&stack, &phase_only)?;
+            let (psnr_vs_complex_db, ssim_vs_complex) = score(&stack, &complex)?;
+            rows.push(BitsRow {
+                bits,
+                psnr_vs_phase_only_db,
+                ssim_vs_phase_only,
+                psnr_vs_complex_db,
+                ssim_vs_complex,
+            });
+            progress(&format!("{bits} phase bits"));
+        }
+        Ok(rows)
+    }
+
+    /// PSNR and SSIM over the bits, against the phase-only and the complex reconstructions.
+    fn chart(&self, rows: &[BitsRow]) -> Figure {
+        let bits = |f: fn(&BitsRow) -> f64| -> Vec<(f64, f64)> {
+            rows.iter().map(|r| (f64::from(r.bits), f(r))).collect()
+        };
+        let panel = |title: &str, y_label: &str, vs: [fn(&BitsRow) -> f64; 2]| {
+            Panel::Lines(crate::plot::Lines {
+                curves: vec![
+                    solid("vs unquantized phase-only", bits(vs[0])),
+                    dashed("vs complex", bits(vs[1])),
+                ],
+                ..lines(title, "phase bits", y_label)
+            })
+        };
+        Figure {
+            title:
+                "Fig. 18: phase quantization (256×256, 8 um, 20×20 points at 12/20/28 mm, 532 nm)"
+                    .into(),
+            panels: vec![
+                panel(
+                    "PSNR of the focal stack",
+                    "PSNR (dB)",
+                    [|r| r.psnr_vs_phase_only_db, |r| r.psnr_vs_complex_db],
+                ),
+                panel(
+                    "SSIM of the focal stack",
+                    "SSIM",
+                    [|r| r.ssim_vs_phase_only, |r| r.ssim_vs_complex],
+                ),
+            ],
+            panel_width: 640,
+            height: 520,
+        }
+    }
+}
