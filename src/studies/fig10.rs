@@ -73,8 +73,7 @@ impl Study for Fig10Config {
     /// One row per encoding; a note after each.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<EncodingRow>, StudyError> {
         let cfg = &self.scene;
-        let h = cfg.hologram()?;
-        let complex = cfg.focal_stack(&h)?;
+        let (h, complex) = cfg.reference()?;
         let mut cases = vec![
             ("complex".to_string(), 1, encode(&h, Encoding::Complex)),
             ("phase-only".to_string(), 0, encode(&h, Encoding::PhaseOnly)),

@@ -8,7 +8,7 @@ use super::chart::{dashed, lines, solid};
 use super::scene::{SceneConfig, score};
 use super::{Study, StudyError};
 use crate::cgh::encode::{Encoding, encode};
-use crate::plot::{Figure, Panel};
+use crate::plot::{Figure, Lines, Panel};
 
 /// Fig. 18's configuration: the scene it encodes.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -39,8 +39,7 @@ impl Study for Fig18Config {
     /// One row per bit depth, 1 to 8; a note after each.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<BitsRow>, StudyError> {
         let cfg = &self.scene;
-        let h = cfg.hologram()?;
-        let complex = cfg.focal_stack(&h)?;
+        let (h, complex) = cfg.reference()?;
         let phase_only = cfg.focal_stack(&encode(&h, Encoding::PhaseOnly))?;
         let mut rows = Vec::new();
         for bits in 1..=8u8 {
@@ -65,7 +64,7 @@ impl Study for Fig18Config {
             rows.iter().map(|r| (f64::from(r.bits), f(r))).collect()
         };
         let panel = |title: &str, y_label: &str, vs: [fn(&BitsRow) -> f64; 2]| {
-            Panel::Lines(crate::plot::Lines {
+            Panel::Lines(Lines {
                 curves: vec![
                     solid("vs unquantized phase-only", bits(vs[0])),
                     dashed("vs complex", bits(vs[1])),

@@ -51,8 +51,9 @@ use super::chart::{dashed, level, lines, marker, solid, vline};
 use super::fresnel::points_light_field;
 use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, square_slm, whole};
 use super::{check_field_error, check_pitch, check_tile_px};
-use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, fast};
+use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
 use crate::display::optics;
+use crate::lightfield::LightField;
 use crate::plot::{Curve, Figure, Lines, Marker, Panel};
 
 /// u = 2⁻²⁴: half an ulp of f32 at 1, the bound on its relative rounding.
@@ -145,6 +146,32 @@ impl Path {
             Path::FastF32 => "fast kernel f32",
         }
     }
+
+    /// The path's hologram of the light field `lf` on `slm` (no window, no cone test).
+    fn hologram(self, lf: &LightField, slm: &SlmGrid) -> Hologram {
+        let options = KernelOptions {
+            window: false,
+            angle_test: false,
+            distance: Distance::Exact,
+            precision: match self {
+                Path::Naive => Precision::F32Naive,
+                Path::SlowF32 | Path::FastF32 => Precision::F32,
+            },
+        };
+        match self {
+            Path::FastF32 => fast::light_field_fast(
+                lf,
+                slm,
+                WAVELENGTH_M,
+                PhaseModel::Zero,
+                options,
+                fast::simd(),
+            ),
+            Path::Naive | Path::SlowF32 => {
+                cgh::light_field(lf, slm, WAVELENGTH_M, PhaseModel::Zero, options)
+            }
+        }
+    }
 }
 
 /// One (distance, angle, path) of the study.
@@ -202,12 +229,6 @@ impl Study for PrecisionConfig {
         let slm = square_slm(self.pitch_m, self.tile_px);
         let rect = whole(&slm);
         let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.pitch_m);
-        let options = |precision| KernelOptions {
-            window: false,
-            angle_test: false,
-            distance: Distance::Exact,
-            precision,
-        };
         let pixels: Vec<Point3<f64>> = (0..self.tile_px)
             .flat_map(|j| (0..self.tile_px).map(move |i| (i, j)))
             .map(|(i, j)| slm.pixel_center(i, j))
@@ -227,30 +248,7 @@ impl Study for PrecisionConfig {
                 let reference = cgh::direct(&[unit], &slm, rect, WAVELENGTH_M, false);
                 let lf = points_light_field(&slm, &[q]);
                 for path in Path::ALL {
-                    let h: Hologram = match path {
-                        Path::Naive => cgh::light_field(
-                            &lf,
-                            &slm,
-                            WAVELENGTH_M,
-                            PhaseModel::Zero,
-                            options(Precision::F32Naive),
-                        ),
-                        Path::SlowF32 => cgh::light_field(
-                            &lf,
-                            &slm,
-                            WAVELENGTH_M,
-                            PhaseModel::Zero,
-                            options(Precision::F32),
-                        ),
-                        Path::FastF32 => fast::light_field_fast(
-                            &lf,
-                            &slm,
-                            WAVELENGTH_M,
-                            PhaseModel::Zero,
-                            options(Precision::F32),
-                            fast::simd(),
-                        ),
-                    };
+                    let h = path.hologram(&lf, &slm);
                     let turns = match path {
                         Path::Naive => {
                             pixels.iter().map(|p| (q - p).norm()).fold(0.0, f64::max) / WAVELENGTH_M

@@ -5,7 +5,7 @@ use nalgebra::Point3;
 
 use super::{StudyError, WAVELENGTH_M, check_depths, check_pitch, config};
 use super::{square_slm, whole, width_eye_relief_m};
-use crate::cgh::{self, Emitter, Hologram, SlmGrid};
+use crate::cgh::{self, Emitter, Hologram, SlmGrid, splitmix};
 use crate::metrics::{self, CompareOptions, FocalStack};
 use crate::reconstruct::{self, Eye, Setup};
 
@@ -64,12 +64,9 @@ impl SceneConfig {
     fn emitters(&self) -> Vec<Emitter> {
         let mut state = self.seed;
         let mut next = || {
-            // SplitMix64.
+            let z = splitmix(state);
             state = state.wrapping_add(0x9E37_79B9_7F4A_7C15);
-            let mut z = state;
-            z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-            z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-            ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+            (z >> 11) as f64 / (1u64 << 53) as f64
         };
         let side = self.pixels as f64 * self.pitch_m * 0.7;
         let n = self.points_per_side;
@@ -105,6 +102,13 @@ impl SceneConfig {
             WAVELENGTH_M,
             true,
         ))
+    }
+
+    /// The complex hologram and its focal stack: the reference Figs. 18 and 10 score against.
+    pub fn reference(&self) -> Result<(Hologram, FocalStack), StudyError> {
+        let h = self.hologram()?;
+        let stack = self.focal_stack(&h)?;
+        Ok((h, stack))
     }
 
     /// The focal stack of `h` at the scene's depths, seen from the eq. 3 eye relief.
