@@ -338,23 +338,13 @@ fn ssim_setup(
     peak: PeakValue,
 ) -> Result<(f64, usize, usize), MetricsError> {
     same_size(test, reference)?;
-    if reference.width < SSIM_WINDOW {
-        return Err(MetricsError::new(
-            "width",
-            format!(
-                "is {} px; SSIM's window needs at least {SSIM_WINDOW}",
-                reference.width
-            ),
-        ));
-    }
-    if reference.height < SSIM_WINDOW {
-        return Err(MetricsError::new(
-            "height",
-            format!(
-                "is {} px; SSIM's window needs at least {SSIM_WINDOW}",
-                reference.height
-            ),
-        ));
+    for (field, px) in [("width", reference.width), ("height", reference.height)] {
+        if px < SSIM_WINDOW {
+            return Err(MetricsError::new(
+                field,
+                format!("is {px} px; SSIM's window needs at least {SSIM_WINDOW}"),
+            ));
+        }
     }
     let l = peak.resolve(reference.max())?;
     Ok((

@@ -8,6 +8,9 @@ use std::time::Instant;
 use anyhow::Context;
 use clap::Args;
 use holodesign::catalogue;
+use holodesign::cgh::fast::{self, Simd};
+use holodesign::cgh::{self, Hologram, KernelOptions, PhaseModel, SlmGrid};
+use holodesign::lightfield::LightField;
 use holodesign::display::{Design, evaluate};
 use holodesign::sweep::{Plan, SweepSpec, run};
 use rayon::prelude::*;
@@ -150,7 +153,8 @@ struct Figure {
     per_second: f64,
 }
 
-fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
+/// Seconds of `repeats` (at least one) timed runs of `f`, fastest first.
+pub(super) fn sorted_seconds(repeats: usize, mut f: impl FnMut()) -> Vec<f64> {
     let mut times: Vec<f64> = (0..repeats.max(1))
         .map(|_| {
             let t = Instant::now();
@@ -159,7 +163,20 @@ fn median_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
         })
         .collect();
     times.sort_by(f64::total_cmp);
+    times
+}
+
+fn median_seconds(repeats: usize, f: impl FnMut()) -> f64 {
+    let times = sorted_seconds(repeats, f);
     times[times.len() / 2]
+}
+
+/// A pool of one thread, for single-thread figures beside the global pool's.
+pub(super) fn one_thread_pool() -> anyhow::Result<rayon::ThreadPool> {
+    rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .context("a one-thread pool")
 }
 
 pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
@@ -223,10 +240,7 @@ fn model_figures(repeats: usize) -> anyhow::Result<Vec<Figure>> {
         .filter_map(|s| Design::from_spec(&s).ok())
         .collect();
     let all = rayon::current_num_threads();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .context("a one-thread pool")?;
+    let one = one_thread_pool()?;
     let mut figures = Vec::new();
     let mut measure = |what: &str, threads: usize, items: usize, f: &mut dyn FnMut()| {
         let median_s = median_seconds(repeats, f);
@@ -307,168 +321,247 @@ struct KernelFigure {
     ns_per_pair: f64,
 }
 
-fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
-    use holodesign::cgh::{self, KernelOptions, PhaseModel, fast};
-    let tiles: u64 = 4;
-    let cases: Vec<_> = (0..tiles)
-        .map(cgh::workload::peer)
-        .collect::<Result<_, _>>()
-        .map_err(|e| anyhow::anyhow!("bench: {e}"))?;
-    let pairs: u64 = tiles * 16 * 16 * 160 * 160;
-    let options = KernelOptions {
-        window: false,
-        ..KernelOptions::default()
-    };
-    let phases = PhaseModel::Random { seed: 1 };
-    let simd = fast::simd();
-    let all = rayon::current_num_threads();
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .context("a one-thread pool")?;
-    let mut figures = Vec::new();
-    let mut push = |kernel: String, threads: usize, seconds: f64| {
-        figures.push(KernelFigure {
-            kernel,
-            threads,
-            pairs,
-            seconds,
-            pairs_per_s: pairs as f64 / seconds,
-            ns_per_pair: seconds * 1e9 / pairs as f64,
-        });
-    };
-    let run_fast = || {
-        for (lf, grid) in &cases {
-            std::hint::black_box(fast::light_field_fast(
-                lf, grid, 515e-9, phases, options, simd,
-            ));
-        }
-    };
-    push(
-        format!("fast f32 ({simd:?})"),
-        all,
-        median_seconds(repeats, run_fast),
-    );
-    push(
-        format!("fast f32 ({simd:?})"),
-        1,
-        median_seconds(repeats, || one.install(run_fast)),
-    );
-    push(
-        "fast f32 (Baseline)".to_string(),
-        all,
-        median_seconds(repeats, || {
-            for (lf, grid) in &cases {
-                std::hint::black_box(fast::light_field_fast(
-                    lf,
-                    grid,
-                    515e-9,
-                    phases,
-                    options,
-                    fast::Simd::Baseline,
-                ));
-            }
-        }),
-    );
-    push(
-        "slow f64 (scalar twin)".into(),
-        all,
-        median_seconds(1, || {
-            for (lf, grid) in &cases {
-                std::hint::black_box(cgh::light_field(lf, grid, 515e-9, phases, options));
-            }
-        }),
-    );
-    // The fast kernel's field error against the f64 twin on the same job: the largest
-    // |E − E_f64| over the pixels of a tile over that tile's rms |E_f64|, worst tile.
-    let rel_error_vs_f64 = cases
-        .iter()
-        .map(|(lf, grid)| {
-            let exact = cgh::light_field(lf, grid, 515e-9, phases, options);
-            let fast = fast::light_field_fast(lf, grid, 515e-9, phases, options, simd);
-            let rms = (exact.field.iter().map(|z| z.norm_sqr()).sum::<f64>()
-                / exact.field.len() as f64)
-                .sqrt();
-            let worst = fast
-                .field
-                .iter()
-                .zip(&exact.field)
-                .map(|(a, b)| (a - b).norm())
-                .fold(0.0, f64::max);
-            worst / rms
+/// Tiles of the NumPy peer's workload in one job.
+const KERNEL_TILES: u64 = 4;
+
+/// The peer's wavelength (515 nm).
+const KERNEL_WAVELENGTH_M: f64 = 515e-9;
+
+/// The paper's full case: 1920×1080, RGB, 16×9 hogels with 160×160 elemental images.
+const PAPER_CASE_PAIRS: f64 = 1920.0 * 1080.0 * 3.0 * 160.0 * 160.0;
+
+/// The NumPy peer's workload (`cgh::workload::peer`), [`KERNEL_TILES`] tiles of 16×16 px each
+/// summing 160×160 points, without the window, as every kernel computes it.
+struct KernelJob {
+    cases: Vec<(LightField, SlmGrid)>,
+    phases: PhaseModel,
+    options: KernelOptions,
+}
+
+impl KernelJob {
+    /// Point-pixel pairs in the job.
+    const PAIRS: u64 = KERNEL_TILES * 16 * 16 * 160 * 160;
+
+    fn peer() -> anyhow::Result<KernelJob> {
+        let cases = (0..KERNEL_TILES)
+            .map(cgh::workload::peer)
+            .collect::<Result<_, _>>()
+            .map_err(|e| anyhow::anyhow!("bench: {e}"))?;
+        Ok(KernelJob {
+            cases,
+            phases: PhaseModel::Random { seed: 1 },
+            options: KernelOptions {
+                window: false,
+                ..KernelOptions::default()
+            },
         })
-        .fold(0.0, f64::max);
-    // The NumPy peer, on this machine in this run, when Python and NumPy are there.
-    let peer =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/numpy_pointsum.py");
-    let peer_line = std::process::Command::new("python3")
-        .arg(&peer)
-        .args([
-            "--side",
-            "160",
-            "--tiles",
-            &tiles.to_string(),
-            "--dtype",
-            "float32",
-        ])
+    }
+
+    fn fast(&self, lf: &LightField, grid: &SlmGrid, simd: Simd) -> Hologram {
+        fast::light_field_fast(
+            lf,
+            grid,
+            KERNEL_WAVELENGTH_M,
+            self.phases,
+            self.options,
+            simd,
+        )
+    }
+
+    fn slow(&self, lf: &LightField, grid: &SlmGrid) -> Hologram {
+        cgh::light_field(lf, grid, KERNEL_WAVELENGTH_M, self.phases, self.options)
+    }
+
+    fn run_fast(&self, simd: Simd) {
+        for (lf, grid) in &self.cases {
+            std::hint::black_box(self.fast(lf, grid, simd));
+        }
+    }
+
+    fn run_slow(&self) {
+        for (lf, grid) in &self.cases {
+            std::hint::black_box(self.slow(lf, grid));
+        }
+    }
+
+    /// The fast kernel's field error against the f64 twin on the same job: the largest
+    /// |E − E_f64| over the pixels of a tile over that tile's rms |E_f64|, worst tile.
+    fn rel_error_vs_f64(&self, simd: Simd) -> f64 {
+        self.cases
+            .iter()
+            .map(|(lf, grid)| {
+                let exact = self.slow(lf, grid);
+                let fast = self.fast(lf, grid, simd);
+                let rms = (exact.field.iter().map(|z| z.norm_sqr()).sum::<f64>()
+                    / exact.field.len() as f64)
+                    .sqrt();
+                let worst = fast
+                    .field
+                    .iter()
+                    .zip(&exact.field)
+                    .map(|(a, b)| (a - b).norm())
+                    .fold(0.0, f64::max);
+                worst / rms
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// The kernels timed on the job: the fast one on the widest SIMD on all threads (first: the
+/// figure reported) and on one, on no SIMD, and the slow f64 twin once.
+fn kernel_figures(
+    job: &KernelJob,
+    simd: Simd,
+    repeats: usize,
+) -> anyhow::Result<Vec<KernelFigure>> {
+    let all = rayon::current_num_threads();
+    let one = one_thread_pool()?;
+    let pairs = KernelJob::PAIRS;
+    let figure = |kernel: String, threads: usize, seconds: f64| KernelFigure {
+        kernel,
+        threads,
+        pairs,
+        seconds,
+        pairs_per_s: pairs as f64 / seconds,
+        ns_per_pair: seconds * 1e9 / pairs as f64,
+    };
+    Ok(vec![
+        figure(
+            format!("fast f32 ({simd:?})"),
+            all,
+            median_seconds(repeats, || job.run_fast(simd)),
+        ),
+        figure(
+            format!("fast f32 ({simd:?})"),
+            1,
+            median_seconds(repeats, || one.install(|| job.run_fast(simd))),
+        ),
+        figure(
+            "fast f32 (Baseline)".to_string(),
+            all,
+            median_seconds(repeats, || job.run_fast(Simd::Baseline)),
+        ),
+        figure(
+            "slow f64 (scalar twin)".into(),
+            all,
+            median_seconds(1, || job.run_slow()),
+        ),
+    ])
+}
+
+/// What `bench kernel` measured.
+struct KernelReport {
+    figures: Vec<KernelFigure>,
+    rel_error_vs_f64: f64,
+    /// The NumPy peer's printed line and pairs per second, when it ran.
+    peer: Option<(String, f64)>,
+}
+
+impl KernelReport {
+    /// The fast kernel's rate on all threads.
+    fn best(&self) -> f64 {
+        self.figures[0].pairs_per_s
+    }
+
+    fn json(&self) -> serde_json::Value {
+        let best = self.best();
+        let peer_rate = self.peer.as_ref().map(|p| p.1);
+        serde_json::json!({
+            "kernel": self.figures[0].kernel,
+            "pairs": KernelJob::PAIRS,
+            "pairs_per_s": best,
+            "ns_per_pair": self.figures[0].ns_per_pair,
+            "threads": rayon::current_num_threads(),
+            "rel_error_vs_f64": self.rel_error_vs_f64,
+            "speedup_vs_numpy_peer": peer_rate.map(|r| best / r),
+            "kernels": self.figures,
+            "numpy_peer_pairs_per_s": peer_rate,
+            "paper_case_pairs": PAPER_CASE_PAIRS,
+            "paper_case_seconds_extrapolated": PAPER_CASE_PAIRS / best,
+        })
+    }
+
+    fn print(&self) {
+        let (pairs, best) = (KernelJob::PAIRS, self.best());
+        println!(
+            "holodesign bench kernel: the NumPy peer's workload, {KERNEL_TILES} tiles of 16x16 px x 160x160 points ({pairs} pairs)"
+        );
+        for f in &self.figures {
+            println!(
+                "  {:<26} {} thread{}  {:>8.4} s  {:.3e} pairs/s  {:.2} ns/pair",
+                f.kernel,
+                f.threads,
+                if f.threads == 1 { " " } else { "s" },
+                f.seconds,
+                f.pairs_per_s,
+                f.ns_per_pair
+            );
+        }
+        println!(
+            "  field error of the fast kernel against f64: {:.2e} (max |E - E_f64| / rms |E_f64|)",
+            self.rel_error_vs_f64
+        );
+        match &self.peer {
+            Some((line, rate)) => println!(
+                "  NumPy peer (float32, same run): {line}; fast kernel / peer = x{:.1}",
+                best / rate
+            ),
+            None => {
+                println!("  NumPy peer: not run (python3 with numpy not found; `pip install numpy`)")
+            }
+        }
+        println!(
+            "  the paper's case (1920x1080, RGB, 160x160 windows, {PAPER_CASE_PAIRS:.3e} pairs) extrapolated: {:.1} s per frame here; the paper: 0.25 s on a Titan X, about an hour for the CPU baseline of Zhang et al.",
+            PAPER_CASE_PAIRS / best
+        );
+    }
+}
+
+fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
+    let job = KernelJob::peer()?;
+    let simd = fast::simd();
+    let figures = kernel_figures(&job, simd, repeats)?;
+    let report = KernelReport {
+        figures,
+        rel_error_vs_f64: job.rel_error_vs_f64(simd),
+        // On this machine in this run, when Python and NumPy are there.
+        peer: numpy_peer(
+            "numpy_pointsum.py",
+            &[
+                "--side",
+                "160",
+                "--tiles",
+                &KERNEL_TILES.to_string(),
+                "--dtype",
+                "float32",
+            ],
+            "pairs_per_s=",
+        ),
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&report.json())?);
+    } else {
+        report.print();
+    }
+    Ok(Outcome::Success)
+}
+
+/// A NumPy peer in `shared/peers/` run with `args`: its printed line and the number after
+/// `key` in it; `None` when python3 with NumPy is not there or the line has no such number.
+pub(super) fn numpy_peer(script: &str, args: &[&str], key: &str) -> Option<(String, f64)> {
+    let script = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("../shared/peers")
+        .join(script);
+    let out = std::process::Command::new("python3")
+        .arg(&script)
+        .args(args)
         .output()
         .ok()
-        .filter(|o| o.status.success())
-        .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string());
-    let peer_rate = peer_line.as_deref().and_then(|l| {
-        l.split_whitespace()
-            .find_map(|w| w.strip_prefix("pairs_per_s="))
-            .and_then(|v| v.parse::<f64>().ok())
-    });
-    // The paper's full case: 1920×1080, RGB, 16×9 hogels with 160×160 elemental images.
-    let paper_pairs = 1920.0 * 1080.0 * 3.0 * 160.0 * 160.0;
-    let best = figures[0].pairs_per_s;
-    if json {
-        println!(
-            "{}",
-            serde_json::to_string_pretty(&serde_json::json!({
-                "kernel": figures[0].kernel,
-                "pairs": pairs,
-                "pairs_per_s": best,
-                "ns_per_pair": figures[0].ns_per_pair,
-                "threads": all,
-                "rel_error_vs_f64": rel_error_vs_f64,
-                "speedup_vs_numpy_peer": peer_rate.map(|r| best / r),
-                "kernels": figures,
-                "numpy_peer_pairs_per_s": peer_rate,
-                "paper_case_pairs": paper_pairs,
-                "paper_case_seconds_extrapolated": paper_pairs / best,
-            }))?
-        );
-        return Ok(Outcome::Success);
-    }
-    println!(
-        "holodesign bench kernel: the NumPy peer's workload, {tiles} tiles of 16x16 px x 160x160 points ({pairs} pairs)"
-    );
-    for f in &figures {
-        println!(
-            "  {:<26} {} thread{}  {:>8.4} s  {:.3e} pairs/s  {:.2} ns/pair",
-            f.kernel,
-            f.threads,
-            if f.threads == 1 { " " } else { "s" },
-            f.seconds,
-            f.pairs_per_s,
-            f.ns_per_pair
-        );
-    }
-    println!(
-        "  field error of the fast kernel against f64: {rel_error_vs_f64:.2e} (max |E - E_f64| / rms |E_f64|)"
-    );
-    match (peer_rate, peer_line) {
-        (Some(rate), Some(line)) => println!(
-            "  NumPy peer (float32, same run): {line}; fast kernel / peer = x{:.1}",
-            best / rate
-        ),
-        _ => println!("  NumPy peer: not run (python3 with numpy not found; `pip install numpy`)"),
-    }
-    println!(
-        "  the paper's case (1920x1080, RGB, 160x160 windows, {paper_pairs:.3e} pairs) extrapolated: {:.1} s per frame here; the paper: 0.25 s on a Titan X, about an hour for the CPU baseline of Zhang et al.",
-        paper_pairs / best
-    );
-    Ok(Outcome::Success)
+        .filter(|o| o.status.success())?;
+    let line = String::from_utf8_lossy(&out.stdout).trim().to_string();
+    let value = line
+        .split_whitespace()
+        .find_map(|w| w.strip_prefix(key))
+        .and_then(|v| v.parse::<f64>().ok())?;
+    Some((line, value))
 }

@@ -6,12 +6,12 @@
 
 use std::time::Instant;
 
-use anyhow::Context;
 use holodesign::propagation::{self, AngularSpectrum, Grid, Padding, Propagation};
 use num_complex::Complex64;
 use serde::Serialize;
 
 use super::Outcome;
+use super::bench::{numpy_peer, one_thread_pool, sorted_seconds};
 
 const N: usize = 2048;
 const PITCH_UM: f64 = 8.0;
@@ -48,14 +48,7 @@ struct Report {
 /// Best and median of `repeats` timed runs of `f`, after one untimed run.
 fn timings(repeats: usize, mut f: impl FnMut()) -> (f64, f64) {
     f();
-    let mut times: Vec<f64> = (0..repeats.max(1))
-        .map(|_| {
-            let t = Instant::now();
-            f();
-            t.elapsed().as_secs_f64()
-        })
-        .collect();
-    times.sort_by(f64::total_cmp);
+    let times = sorted_seconds(repeats, f);
     (times[0], times[times.len() / 2])
 }
 
@@ -70,24 +63,6 @@ fn simd() -> &'static str {
         }
     }
     "scalar"
-}
-
-/// The peer's printed line and its `seconds=`.
-fn numpy_peer() -> Option<(String, f64)> {
-    let script =
-        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/peers/numpy_asm.py");
-    let out = std::process::Command::new("python3")
-        .arg(&script)
-        .args(["--n", &N.to_string()])
-        .output()
-        .ok()
-        .filter(|o| o.status.success())?;
-    let line = String::from_utf8_lossy(&out.stdout).trim().to_string();
-    let seconds = line
-        .split_whitespace()
-        .find_map(|w| w.strip_prefix("seconds="))
-        .and_then(|v| v.parse::<f64>().ok())?;
-    Some((line, seconds))
 }
 
 pub fn run(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
@@ -121,16 +96,14 @@ pub fn run(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
         plan.propagate_with_scratch(&mut field, &mut scratch)
             .expect("the field fits the plan");
     });
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .context("a one-thread pool")?;
+    let one = one_thread_pool()?;
     let mut single = plan.scratch_single_thread();
     let (single_thread_seconds, _) = timings(repeats.min(3), || {
         one.install(|| plan.propagate_with_scratch(&mut field, &mut single))
             .expect("the field fits the plan");
     });
-    let peer = numpy_peer();
+    // The peer's printed line and its `seconds=`.
+    let peer = numpy_peer("numpy_asm.py", &["--n", &N.to_string()], "seconds=");
     let report = Report {
         what: "propagation",
         method: method.to_string(),

@@ -70,11 +70,276 @@ fn zone(v: Option<f64>, status: Option<ZoneStatus>) -> String {
     }
 }
 
-type Cell = fn(&WavelengthMetrics) -> String;
+/// One metric row of the table: a label, a unit and how to print the metric at one wavelength.
+struct Row {
+    label: &'static str,
+    unit: &'static str,
+    cell: fn(&WavelengthMetrics) -> String,
+}
+
+/// The first row, for every design.
+const DEFLECTION_ROWS: &[Row] = &[Row {
+    label: "Max deflection, full angle (eq. 2)",
+    unit: "deg",
+    cell: |m| num(m.max_deflection_deg, 3),
+}];
+
+/// Under a plane wave.
+const PLANE_ROWS: &[Row] = &[
+    Row {
+        label: "FoV, horizontal (eq. 4)",
+        unit: "deg",
+        cell: |m| num(m.fov_deg, 3),
+    },
+    Row {
+        label: "Min eye relief, diagonal (eq. 3)",
+        unit: "mm",
+        cell: |m| num(m.eye_relief_min_mm, 1),
+    },
+    Row {
+        label: "Min eye relief, width (eq. 3)",
+        unit: "mm",
+        cell: |m| opt(m.eye_relief_min_width_mm, 1),
+    },
+    Row {
+        label: "Min eye relief, height (eq. 3)",
+        unit: "mm",
+        cell: |m| opt(m.eye_relief_min_height_mm, 1),
+    },
+    Row {
+        label: "Eye relief for the eye box (eq. 5)",
+        unit: "mm",
+        cell: |m| opt(m.eye_relief_for_eye_box_mm, 1),
+    },
+    Row {
+        label: "Eye box at the eye relief (eq. 5)",
+        unit: "mm",
+        cell: |m| opt(m.eye_box_mm, 2),
+    },
+    Row {
+        label: "Depth of field (eq. 22)",
+        unit: "mm",
+        cell: |m| opt(m.dof_mm, 1),
+    },
+];
+
+/// Under a converging wave.
+const SPHERICAL_ROWS: &[Row] = &[
+    Row {
+        label: "FoV at the focus, horizontal (eq. 9)",
+        unit: "deg",
+        cell: |m| num(m.fov_deg, 2),
+    },
+    Row {
+        label: "FoV at the focus, vertical",
+        unit: "deg",
+        cell: |m| num(m.fov_vert_deg, 2),
+    },
+    Row {
+        label: "FoV at the focus, diagonal",
+        unit: "deg",
+        cell: |m| num(m.fov_diag_deg, 2),
+    },
+    Row {
+        label: "Eye box at the focus (eq. 9)",
+        unit: "mm",
+        cell: |m| opt(m.eye_box_mm, 2),
+    },
+    Row {
+        label: "f-number d_F / w_s",
+        unit: "",
+        cell: |m| opt(m.f_number, 3),
+    },
+    Row {
+        label: "Viewing zone, near side (eq. 8)",
+        unit: "mm",
+        cell: |m| zone(m.viewing_zone_near_mm, m.viewing_zone_near_status),
+    },
+    Row {
+        label: "Viewing zone, far side (eq. 8)",
+        unit: "mm",
+        cell: |m| zone(m.viewing_zone_far_mm, m.viewing_zone_far_status),
+    },
+    Row {
+        label: "Eye relief bound, pitch (eq. 38)",
+        unit: "mm",
+        cell: |m| opt(m.eye_relief_pitch_mm, 1),
+    },
+    Row {
+        label: "Eye relief bound, lens at d_F (eq. 39)",
+        unit: "mm",
+        cell: |m| opt(m.eye_relief_lens_mm, 1),
+    },
+    Row {
+        label: "Pitch-bound SLM width (eq. 31)",
+        unit: "mm",
+        cell: |m| {
+            m.pitch_bound_width_mm
+                .map_or("unbounded".into(), |v| num(v, 1))
+        },
+    },
+    Row {
+        label: "Regime",
+        unit: "",
+        cell: |m| match m.regime {
+            Some(Regime::Pitch) => "pitch".into(),
+            Some(Regime::Lens) => "lens".into(),
+            None => "-".into(),
+        },
+    },
+    Row {
+        label: "Fig. 16: shortest focal length",
+        unit: "mm",
+        cell: |m| opt(m.focal_length_min_mm, 1),
+    },
+    Row {
+        label: "Fig. 16: min eye relief",
+        unit: "mm",
+        cell: |m| num(m.eye_relief_min_mm, 1),
+    },
+    Row {
+        label: "Fig. 16: max FoV",
+        unit: "deg",
+        cell: |m| opt(m.fov_max_deg, 2),
+    },
+    Row {
+        label: "Depth of field (eqs. 22, 27)",
+        unit: "mm",
+        cell: |m| {
+            if m.dof_unlimited {
+                "unlimited".into()
+            } else {
+                opt(m.dof_mm, 1)
+            }
+        },
+    },
+    Row {
+        label: "Angular resolution, max (eq. 40)",
+        unit: "arcmin",
+        cell: |m| opt(m.angular_resolution_arcmin, 3),
+    },
+];
+
+/// With a point given.
+const POINT_ROWS: &[Row] = &[
+    Row {
+        label: "Point resolution (eqs. 25-28, 36)",
+        unit: "um",
+        cell: |m| {
+            m.point_resolution_um
+                .map_or("not reproduced".into(), |v| num(v, 2))
+        },
+    },
+    Row {
+        label: "  case",
+        unit: "",
+        cell: |m| {
+            m.point_resolution_case.map_or("-".into(), |c| {
+                serde_json::to_value(c)
+                    .ok()
+                    .and_then(|v| v.as_str().map(String::from))
+                    .unwrap_or_default()
+            })
+        },
+    },
+];
+
+/// With a point given, under a converging wave.
+const SPHERICAL_POINT_ROWS: &[Row] = &[
+    Row {
+        label: "  plane-wave equivalent depth (App. C)",
+        unit: "mm",
+        cell: |m| opt(m.point_plane_equivalent_depth_mm, 2),
+    },
+    Row {
+        label: "  angular resolution (eq. 40)",
+        unit: "arcmin",
+        cell: |m| opt(m.point_angular_resolution_arcmin, 3),
+    },
+];
+
+/// The light-field layout and its cost, for every design.
+const LAYOUT_ROWS: &[Row] = &[
+    Row {
+        label: "Camera offset d_cz (eqs. 10, 12)",
+        unit: "mm",
+        cell: |m| num(m.camera_offset_z_mm, 3),
+    },
+    Row {
+        label: "Hogel viewing cone x, y (eq. 29)",
+        unit: "deg",
+        cell: |m| format!("{:.2}, {:.2}", m.hogel_cone_deg, m.hogel_cone_y_deg),
+    },
+    Row {
+        label: "Elemental image P_w1 (eq. 30)",
+        unit: "px",
+        cell: |m| format!("{}x{}", m.elemental_px, m.elemental_px_y),
+    },
+    Row {
+        label: "  most worth rendering (eq. 30)",
+        unit: "px",
+        cell: |m| num(m.elemental_px_max, 0),
+    },
+    Row {
+        label: "Sliding window w2/w1 (eqs. 11, 15)",
+        unit: "",
+        cell: |m| num(m.window_fraction, 3),
+    },
+    Row {
+        label: "Sliding window P_w2",
+        unit: "px",
+        cell: |m| format!("{}x{}", m.window_px, m.window_px_y),
+    },
+    Row {
+        label: "Error-free fraction w3/w2 (eq. 16)",
+        unit: "",
+        cell: |m| num(m.error_free_fraction, 4),
+    },
+    Row {
+        label: "  as a 2-D area, (w3/w2)^2",
+        unit: "",
+        cell: |m| num(m.error_free_fraction_2d, 4),
+    },
+    Row {
+        label: "Rendered views",
+        unit: "",
+        cell: |m| m.rendered_views.to_string(),
+    },
+    Row {
+        label: "Light-field pixels",
+        unit: "",
+        cell: |m| sci(m.light_field_px),
+    },
+    Row {
+        label: "Point-pixel pairs per hologram",
+        unit: "",
+        cell: |m| sci(m.pairs_per_hologram),
+    },
+];
 
 /// The readable table: a header on the design, then one row per metric and one column per
 /// wavelength, then the unmet requirements.
 pub fn table(r: &Report) -> String {
+    let mut out = header(r);
+    out.push('\n');
+    out.push_str(&metric_table(r, &rows(r)));
+    out.push_str(&summary(r));
+    if let Some(layout) = &r.hogel_layout {
+        out.push_str(&layout_table(layout));
+    }
+    if r.unmet.is_empty() {
+        let _ = writeln!(out, "  All requirements met.");
+    } else {
+        let _ = writeln!(out, "  Unmet requirements:");
+        for u in &r.unmet {
+            let _ = writeln!(out, "    - {}", u.message);
+        }
+    }
+    out
+}
+
+/// The design in a few lines: SLM (and its virtual image), illumination, requirements, hogels.
+fn header(r: &Report) -> String {
     let mut out = String::new();
     let e = &r.effective_slm;
     let _ = writeln!(out, "holodesign model: {}", r.design);
@@ -100,30 +365,7 @@ pub fn table(r: &Report) -> String {
             e.height_mm
         );
     }
-    let illumination = match (r.is_plane(), r.focal_length_source) {
-        (true, _) => "plane wave".to_string(),
-        (false, source) => format!(
-            "converging at d_F = {:.1} mm from the {}SLM ({})",
-            r.first.focal_length_mm.unwrap_or_default(),
-            if e.behind_eyepiece_mm.is_some() {
-                "virtual "
-            } else {
-                ""
-            },
-            match source {
-                Some("eyepiece") => format!(
-                    "eyepiece focus, {:.1} mm past the eyepiece",
-                    e.eyepiece_eye_relief_mm.unwrap_or_default()
-                ),
-                Some("shortest-for-eye-box") => format!(
-                    "the shortest that gives the eye box at every wavelength; {} nm binds",
-                    opt(r.binding.focal_length_nm, 0)
-                ),
-                _ => "given".to_string(),
-            }
-        ),
-    };
-    let _ = writeln!(out, "  Illumination   {illumination}");
+    let _ = writeln!(out, "  Illumination   {}", illumination(r));
     let _ = writeln!(
         out,
         "  Requires       eye box >= {} mm, f/# >= {}; scene {}-{} mm from the SLM; {} px/deg",
@@ -143,154 +385,65 @@ pub fn table(r: &Report) -> String {
         r.hogel_size_mm[0],
         r.hogel_size_mm[1]
     );
-    out.push('\n');
+    out
+}
 
-    let plane = r.is_plane();
-    let mut rows: Vec<(&str, &str, Cell)> =
-        vec![("Max deflection, full angle (eq. 2)", "deg", |m| {
-            num(m.max_deflection_deg, 3)
-        })];
-    if plane {
-        rows.extend([
-            (
-                "FoV, horizontal (eq. 4)",
-                "deg",
-                (|m| num(m.fov_deg, 3)) as Cell,
-            ),
-            ("Min eye relief, diagonal (eq. 3)", "mm", |m| {
-                num(m.eye_relief_min_mm, 1)
-            }),
-            ("Min eye relief, width (eq. 3)", "mm", |m| {
-                opt(m.eye_relief_min_width_mm, 1)
-            }),
-            ("Min eye relief, height (eq. 3)", "mm", |m| {
-                opt(m.eye_relief_min_height_mm, 1)
-            }),
-            ("Eye relief for the eye box (eq. 5)", "mm", |m| {
-                opt(m.eye_relief_for_eye_box_mm, 1)
-            }),
-            ("Eye box at the eye relief (eq. 5)", "mm", |m| {
-                opt(m.eye_box_mm, 2)
-            }),
-            ("Depth of field (eq. 22)", "mm", |m| opt(m.dof_mm, 1)),
-        ]);
-    } else {
-        rows.extend([
-            (
-                "FoV at the focus, horizontal (eq. 9)",
-                "deg",
-                (|m| num(m.fov_deg, 2)) as Cell,
-            ),
-            ("FoV at the focus, vertical", "deg", |m| {
-                num(m.fov_vert_deg, 2)
-            }),
-            ("FoV at the focus, diagonal", "deg", |m| {
-                num(m.fov_diag_deg, 2)
-            }),
-            ("Eye box at the focus (eq. 9)", "mm", |m| {
-                opt(m.eye_box_mm, 2)
-            }),
-            ("f-number d_F / w_s", "", |m| opt(m.f_number, 3)),
-            ("Viewing zone, near side (eq. 8)", "mm", |m| {
-                zone(m.viewing_zone_near_mm, m.viewing_zone_near_status)
-            }),
-            ("Viewing zone, far side (eq. 8)", "mm", |m| {
-                zone(m.viewing_zone_far_mm, m.viewing_zone_far_status)
-            }),
-            ("Eye relief bound, pitch (eq. 38)", "mm", |m| {
-                opt(m.eye_relief_pitch_mm, 1)
-            }),
-            ("Eye relief bound, lens at d_F (eq. 39)", "mm", |m| {
-                opt(m.eye_relief_lens_mm, 1)
-            }),
-            ("Pitch-bound SLM width (eq. 31)", "mm", |m| {
-                m.pitch_bound_width_mm
-                    .map_or("unbounded".into(), |v| num(v, 1))
-            }),
-            ("Regime", "", |m| match m.regime {
-                Some(Regime::Pitch) => "pitch".into(),
-                Some(Regime::Lens) => "lens".into(),
-                None => "-".into(),
-            }),
-            ("Fig. 16: shortest focal length", "mm", |m| {
-                opt(m.focal_length_min_mm, 1)
-            }),
-            ("Fig. 16: min eye relief", "mm", |m| {
-                num(m.eye_relief_min_mm, 1)
-            }),
-            ("Fig. 16: max FoV", "deg", |m| opt(m.fov_max_deg, 2)),
-            ("Depth of field (eqs. 22, 27)", "mm", |m| {
-                if m.dof_unlimited {
-                    "unlimited".into()
-                } else {
-                    opt(m.dof_mm, 1)
-                }
-            }),
-            ("Angular resolution, max (eq. 40)", "arcmin", |m| {
-                opt(m.angular_resolution_arcmin, 3)
-            }),
-        ]);
+/// The illumination in words: a plane wave, or where the converging wave focuses and why there.
+fn illumination(r: &Report) -> String {
+    if r.is_plane() {
+        return "plane wave".to_string();
     }
+    let e = &r.effective_slm;
+    format!(
+        "converging at d_F = {:.1} mm from the {}SLM ({})",
+        r.first.focal_length_mm.unwrap_or_default(),
+        if e.behind_eyepiece_mm.is_some() {
+            "virtual "
+        } else {
+            ""
+        },
+        match r.focal_length_source {
+            Some("eyepiece") => format!(
+                "eyepiece focus, {:.1} mm past the eyepiece",
+                e.eyepiece_eye_relief_mm.unwrap_or_default()
+            ),
+            Some("shortest-for-eye-box") => format!(
+                "the shortest that gives the eye box at every wavelength; {} nm binds",
+                opt(r.binding.focal_length_nm, 0)
+            ),
+            _ => "given".to_string(),
+        }
+    )
+}
+
+/// The metric rows that apply to this design, in the order printed.
+fn rows(r: &Report) -> Vec<&'static Row> {
+    let plane = r.is_plane();
+    let mut groups = vec![
+        DEFLECTION_ROWS,
+        if plane { PLANE_ROWS } else { SPHERICAL_ROWS },
+    ];
     if r.point_depth_mm.is_some() {
-        rows.push(("Point resolution (eqs. 25-28, 36)", "um", |m| {
-            m.point_resolution_um
-                .map_or("not reproduced".into(), |v| num(v, 2))
-        }));
-        rows.push(("  case", "", |m| {
-            m.point_resolution_case.map_or("-".into(), |c| {
-                serde_json::to_value(c)
-                    .ok()
-                    .and_then(|v| v.as_str().map(String::from))
-                    .unwrap_or_default()
-            })
-        }));
+        groups.push(POINT_ROWS);
         if !plane {
-            rows.push(("  plane-wave equivalent depth (App. C)", "mm", |m| {
-                opt(m.point_plane_equivalent_depth_mm, 2)
-            }));
-            rows.push(("  angular resolution (eq. 40)", "arcmin", |m| {
-                opt(m.point_angular_resolution_arcmin, 3)
-            }));
+            groups.push(SPHERICAL_POINT_ROWS);
         }
     }
-    rows.extend([
-        (
-            "Camera offset d_cz (eqs. 10, 12)",
-            "mm",
-            (|m| num(m.camera_offset_z_mm, 3)) as Cell,
-        ),
-        ("Hogel viewing cone x, y (eq. 29)", "deg", |m| {
-            format!("{:.2}, {:.2}", m.hogel_cone_deg, m.hogel_cone_y_deg)
-        }),
-        ("Elemental image P_w1 (eq. 30)", "px", |m| {
-            format!("{}x{}", m.elemental_px, m.elemental_px_y)
-        }),
-        ("  most worth rendering (eq. 30)", "px", |m| {
-            num(m.elemental_px_max, 0)
-        }),
-        ("Sliding window w2/w1 (eqs. 11, 15)", "", |m| {
-            num(m.window_fraction, 3)
-        }),
-        ("Sliding window P_w2", "px", |m| {
-            format!("{}x{}", m.window_px, m.window_px_y)
-        }),
-        ("Error-free fraction w3/w2 (eq. 16)", "", |m| {
-            num(m.error_free_fraction, 4)
-        }),
-        ("  as a 2-D area, (w3/w2)^2", "", |m| {
-            num(m.error_free_fraction_2d, 4)
-        }),
-        ("Rendered views", "", |m| m.rendered_views.to_string()),
-        ("Light-field pixels", "", |m| sci(m.light_field_px)),
-        ("Point-pixel pairs per hologram", "", |m| {
-            sci(m.pairs_per_hologram)
-        }),
-    ]);
+    groups.push(LAYOUT_ROWS);
+    groups.into_iter().flatten().collect()
+}
 
-    let label_width = rows.iter().map(|r| r.0.chars().count()).max().unwrap_or(0);
+/// One line per row and one column per wavelength, labels and cells padded to the widest.
+fn metric_table(r: &Report, rows: &[&Row]) -> String {
+    let mut out = String::new();
+    let label_width = rows
+        .iter()
+        .map(|row| row.label.chars().count())
+        .max()
+        .unwrap_or(0);
     let cells: Vec<Vec<String>> = rows
         .iter()
-        .map(|(_, _, f)| r.per_wavelength.iter().map(f).collect())
+        .map(|row| r.per_wavelength.iter().map(row.cell).collect())
         .collect();
     let col = cells
         .iter()
@@ -304,13 +457,19 @@ pub fn table(r: &Report) -> String {
         let _ = write!(out, "  {:>col$}", format!("{} nm", num(m.wavelength_nm, 0)));
     }
     out.push('\n');
-    for ((label, unit, _), row) in rows.iter().zip(&cells) {
-        let _ = write!(out, "  {label:label_width$}  {unit:6}");
-        for c in row {
+    for (row, cells) in rows.iter().zip(&cells) {
+        let _ = write!(out, "  {:label_width$}  {:6}", row.label, row.unit);
+        for c in cells {
             let _ = write!(out, "  {c:>col$}");
         }
         out.push('\n');
     }
+    out
+}
+
+/// The frame's cost, the error-free definition and the binding wavelengths.
+fn summary(r: &Report) -> String {
+    let mut out = String::new();
     let _ = writeln!(
         out,
         "\n  Pairs per frame (all wavelengths): {}",
@@ -328,17 +487,6 @@ pub fn table(r: &Report) -> String {
     binds.push(format!("min eye relief {:.0} nm", b.eye_relief_min_nm));
     binds.push(format!("light-field layout {:.0} nm", b.layout_nm));
     let _ = writeln!(out, "  Binding wavelengths: {}.", binds.join(", "));
-    if let Some(layout) = &r.hogel_layout {
-        out.push_str(&layout_table(layout));
-    }
-    if r.unmet.is_empty() {
-        let _ = writeln!(out, "  All requirements met.");
-    } else {
-        let _ = writeln!(out, "  Unmet requirements:");
-        for u in &r.unmet {
-            let _ = writeln!(out, "    - {}", u.message);
-        }
-    }
     out
 }
 

@@ -269,203 +269,29 @@ const UM: f64 = 1e-6;
 const NM: f64 = 1e-9;
 
 impl Design {
-    /// Validate a spec, fill the plain defaults, convert to SI.
+    /// Validate a spec, fill the plain defaults, convert to SI. Fields are checked in a fixed
+    /// order (SLM, wavelengths, requirements, eyepiece, illumination, hogels, depth range, eye
+    /// relief, point, sampling), so that a spec with several faults always reports the same one.
     pub fn from_spec(spec: &DesignSpec) -> Result<Design, InputError> {
         let name = spec.name.clone().unwrap_or_else(|| "custom".into());
-        let pitch_um = spec.pitch_um.ok_or_else(|| {
-            InputError::new(
-                "pitch_um",
-                format!("is required (the SLM pixel pitch, um); {FROM_SCRATCH}"),
-            )
-        })?;
-        let pitch_m = positive("pitch_um", pitch_um, "um")? * UM;
-        let panel = parse_grid(
-            "resolution",
-            spec.resolution.as_deref().ok_or_else(|| {
-                InputError::new(
-                    "resolution",
-                    format!("is required (WxH pixels); {FROM_SCRATCH}"),
-                )
-            })?,
-        )?;
-        let tiles = parse_grid("tiles", spec.tiles.as_deref().unwrap_or("1x1"))?;
-
-        let wavelengths_nm = spec.wavelength_nm.clone().unwrap_or_else(|| vec![532.0]);
-        if wavelengths_nm.is_empty() {
-            return Err(InputError::new(
-                "wavelength_nm",
-                "needs at least one wavelength",
-            ));
-        }
-        let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
-        for &nm in &wavelengths_nm {
-            let m = positive("wavelength_nm", nm, "nm")? * NM;
-            if pitch_m <= m / 2.0 {
-                return Err(InputError::new(
-                    "pitch_um",
-                    format!(
-                        "{pitch_um} um is not above half the wavelength ({:.4} um at {nm} nm): \
-                         no diffraction angle exists (eq. 2 needs λ/2Δp < 1)",
-                        m / 2.0 / UM
-                    ),
-                ));
-            }
-            wavelengths_m.push(m);
-        }
-
+        let slm = Slm::from_spec(spec)?;
+        let wavelengths_m = wavelengths_m(spec, &slm)?;
         let eye_box_m = positive("eye_box_mm", spec.eye_box_mm.unwrap_or(10.0), "mm")? * MM;
         let f_number_min = positive("f_number_min", spec.f_number_min.unwrap_or(1.0), "")?;
-
-        let eyepiece = match spec.eyepiece {
-            None => None,
-            Some(e) => {
-                let focal_length_m =
-                    positive("eyepiece", e.focal_length_mm, "mm (focal length)")? * MM;
-                let distance_m = non_negative("eyepiece", e.distance_mm, "mm (distance)")? * MM;
-                if distance_m >= focal_length_m {
-                    return Err(InputError::new(
-                        "eyepiece",
-                        format!(
-                            "the SLM is {} mm from a {} mm eyepiece: it must sit inside the focal \
-                             length for the eyepiece to form a magnified virtual SLM",
-                            e.distance_mm, e.focal_length_mm
-                        ),
-                    ));
-                }
-                Some(Eyepiece {
-                    focal_length_m,
-                    distance_m,
-                })
-            }
-        };
-
-        let illumination_name = spec.illumination.as_deref().unwrap_or("plane");
-        let (illumination, focal_length_source) = match illumination_name {
-            "plane" => {
-                if spec.focal_length_mm.is_some() {
-                    return Err(InputError::new(
-                        "focal_length_mm",
-                        "applies only to spherical illumination (set illumination = spherical)",
-                    ));
-                }
-                (Illumination::Plane, None)
-            }
-            "spherical" => match spec.focal_length_mm {
-                Some(f) => {
-                    let focal_length_m = positive("focal_length_mm", f, "mm")? * MM;
-                    (
-                        Illumination::Spherical { focal_length_m },
-                        Some(FocalLengthSource::Given),
-                    )
-                }
-                None => {
-                    if eyepiece.is_some() {
-                        return Err(InputError::new(
-                            "focal_length_mm",
-                            "is required for spherical illumination through an eyepiece",
-                        ));
-                    }
-                    // The shortest λ has the narrowest cone and so needs the longest d_F.
-                    let (focal_length_m, wavelength_m) = wavelengths_m
-                        .iter()
-                        .map(|&l| (optics::cone_crossing_distance(eye_box_m, l, pitch_m), l))
-                        .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
-                    (
-                        Illumination::Spherical { focal_length_m },
-                        Some(FocalLengthSource::ShortestForEyeBox { wavelength_m }),
-                    )
-                }
-            },
-            other => {
-                return Err(InputError::new(
-                    "illumination",
-                    format!("'{other}' is not one of: plane, spherical"),
-                ));
-            }
-        };
-
-        let pixels = total_pixels(panel, tiles)?;
-        let hogels = match spec.hogels.as_deref() {
-            Some(text) => {
-                let h = parse_grid("hogels", text)?;
-                if !pixels.x.is_multiple_of(h.x) || !pixels.y.is_multiple_of(h.y) {
-                    return Err(InputError::new(
-                        "hogels",
-                        format!(
-                            "{}x{} does not divide the {}x{} SLM into whole hogels",
-                            h.x, h.y, pixels.x, pixels.y
-                        ),
-                    ));
-                }
-                h
-            }
-            None => default_hogels(pixels, pitch_m),
-        };
-
-        let range = spec
-            .depth_range_mm
-            .clone()
-            .unwrap_or_else(|| vec![10.0, 1000.0]);
-        let [d1, d2] = range[..] else {
-            return Err(InputError::new(
-                "depth_range_mm",
-                format!("needs two values D1,D2, got {}", range.len()),
-            ));
-        };
-        positive("depth_range_mm", d1, "mm (near)")?;
-        positive("depth_range_mm", d2, "mm (far)")?;
-        if d1 >= d2 {
-            return Err(InputError::new(
-                "depth_range_mm",
-                format!("near {d1} mm must be less than far {d2} mm"),
-            ));
-        }
-
-        let eye_relief_m = match spec.eye_relief_mm {
-            None => None,
-            Some(v) => {
-                if !matches!(illumination, Illumination::Plane) || eyepiece.is_some() {
-                    return Err(InputError::new(
-                        "eye_relief_mm",
-                        "applies only to plane illumination without an eyepiece \
-                         (a converging wave puts the eye at its focus)",
-                    ));
-                }
-                Some(positive("eye_relief_mm", v, "mm")? * MM)
-            }
-        };
-        let point = match (spec.point_depth_mm, spec.point_x_mm) {
-            (None, None) => None,
-            (None, Some(_)) => {
-                return Err(InputError::new(
-                    "point_x_mm",
-                    "needs point_depth_mm as well",
-                ));
-            }
-            (Some(z), x) => Some(ScenePoint {
-                depth_m: positive("point_depth_mm", z, "mm")? * MM,
-                x_m: finite("point_x_mm", x.unwrap_or(0.0))? * MM,
-            }),
-        };
-        let ppd = positive(
-            "angular_sampling_ppd",
-            spec.angular_sampling_ppd.unwrap_or(30.0),
-            "px/deg",
-        )?;
-        if ppd > MAX_PPD {
-            return Err(InputError::new(
-                "angular_sampling_ppd",
-                format!(
-                    "{ppd} px/deg is beyond {MAX_PPD} (one pixel per arcsecond); the eye resolves about 60"
-                ),
-            ));
-        }
+        let eyepiece = spec.eyepiece.map(eyepiece).transpose()?;
+        let (illumination, focal_length_source) =
+            illumination(spec, &slm, &wavelengths_m, eye_box_m, eyepiece)?;
+        let hogels = hogels(spec, &slm)?;
+        let [depth_near_m, depth_far_m] = depth_range_m(spec)?;
+        let eye_relief_m = eye_relief_m(spec, illumination, eyepiece)?;
+        let point = point(spec)?;
+        let angular_sampling_per_rad = angular_sampling_per_rad(spec)?;
 
         let design = Design {
             name,
-            pitch_m,
-            panel,
-            tiles,
+            pitch_m: slm.pitch_m,
+            panel: slm.panel,
+            tiles: slm.tiles,
             wavelengths_m,
             illumination,
             focal_length_source,
@@ -473,11 +299,11 @@ impl Design {
             eye_box_m,
             f_number_min,
             hogels,
-            depth_near_m: d1 * MM,
-            depth_far_m: d2 * MM,
+            depth_near_m,
+            depth_far_m,
             eye_relief_m,
             point,
-            angular_sampling_per_rad: ppd * 180.0 / std::f64::consts::PI,
+            angular_sampling_per_rad,
         };
         design.effective()?;
         Ok(design)
@@ -534,6 +360,245 @@ impl Design {
             eyepiece_to_focus_m: Some(b),
         })
     }
+}
+
+/// The physical SLM as validated: pitch, panel resolution and tiling.
+struct Slm {
+    /// Pitch as written, micrometres (quoted back in messages).
+    pitch_um: f64,
+    pitch_m: f64,
+    panel: Grid,
+    tiles: Grid,
+}
+
+impl Slm {
+    /// Pitch and resolution are required (no default); one panel unless tiled.
+    fn from_spec(spec: &DesignSpec) -> Result<Slm, InputError> {
+        let pitch_um = spec.pitch_um.ok_or_else(|| {
+            InputError::new(
+                "pitch_um",
+                format!("is required (the SLM pixel pitch, um); {FROM_SCRATCH}"),
+            )
+        })?;
+        let pitch_m = positive("pitch_um", pitch_um, "um")? * UM;
+        let panel = parse_grid(
+            "resolution",
+            spec.resolution.as_deref().ok_or_else(|| {
+                InputError::new(
+                    "resolution",
+                    format!("is required (WxH pixels); {FROM_SCRATCH}"),
+                )
+            })?,
+        )?;
+        let tiles = parse_grid("tiles", spec.tiles.as_deref().unwrap_or("1x1"))?;
+        Ok(Slm {
+            pitch_um,
+            pitch_m,
+            panel,
+            tiles,
+        })
+    }
+}
+
+/// The wavelengths in metres (default 532 nm), each one the pitch can diffract (eq. 2).
+fn wavelengths_m(spec: &DesignSpec, slm: &Slm) -> Result<Vec<f64>, InputError> {
+    let wavelengths_nm = spec.wavelength_nm.clone().unwrap_or_else(|| vec![532.0]);
+    if wavelengths_nm.is_empty() {
+        return Err(InputError::new(
+            "wavelength_nm",
+            "needs at least one wavelength",
+        ));
+    }
+    let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
+    for &nm in &wavelengths_nm {
+        let m = positive("wavelength_nm", nm, "nm")? * NM;
+        if slm.pitch_m <= m / 2.0 {
+            return Err(InputError::new(
+                "pitch_um",
+                format!(
+                    "{} um is not above half the wavelength ({:.4} um at {nm} nm): \
+                     no diffraction angle exists (eq. 2 needs λ/2Δp < 1)",
+                    slm.pitch_um,
+                    m / 2.0 / UM
+                ),
+            ));
+        }
+        wavelengths_m.push(m);
+    }
+    Ok(wavelengths_m)
+}
+
+/// The eyepiece in metres; the SLM must sit inside its focal length.
+fn eyepiece(e: EyepieceSpec) -> Result<Eyepiece, InputError> {
+    let focal_length_m = positive("eyepiece", e.focal_length_mm, "mm (focal length)")? * MM;
+    let distance_m = non_negative("eyepiece", e.distance_mm, "mm (distance)")? * MM;
+    if distance_m >= focal_length_m {
+        return Err(InputError::new(
+            "eyepiece",
+            format!(
+                "the SLM is {} mm from a {} mm eyepiece: it must sit inside the focal \
+                 length for the eyepiece to form a magnified virtual SLM",
+                e.distance_mm, e.focal_length_mm
+            ),
+        ));
+    }
+    Ok(Eyepiece {
+        focal_length_m,
+        distance_m,
+    })
+}
+
+/// The illumination (default plane) and, for a converging wave, where its focal length came
+/// from: given, or without an eyepiece the shortest that meets the eye box at every wavelength.
+fn illumination(
+    spec: &DesignSpec,
+    slm: &Slm,
+    wavelengths_m: &[f64],
+    eye_box_m: f64,
+    eyepiece: Option<Eyepiece>,
+) -> Result<(Illumination, Option<FocalLengthSource>), InputError> {
+    match spec.illumination.as_deref().unwrap_or("plane") {
+        "plane" => {
+            if spec.focal_length_mm.is_some() {
+                return Err(InputError::new(
+                    "focal_length_mm",
+                    "applies only to spherical illumination (set illumination = spherical)",
+                ));
+            }
+            Ok((Illumination::Plane, None))
+        }
+        "spherical" => match spec.focal_length_mm {
+            Some(f) => {
+                let focal_length_m = positive("focal_length_mm", f, "mm")? * MM;
+                Ok((
+                    Illumination::Spherical { focal_length_m },
+                    Some(FocalLengthSource::Given),
+                ))
+            }
+            None => {
+                if eyepiece.is_some() {
+                    return Err(InputError::new(
+                        "focal_length_mm",
+                        "is required for spherical illumination through an eyepiece",
+                    ));
+                }
+                // The shortest λ has the narrowest cone and so needs the longest d_F.
+                let (focal_length_m, wavelength_m) = wavelengths_m
+                    .iter()
+                    .map(|&l| {
+                        (
+                            optics::cone_crossing_distance(eye_box_m, l, slm.pitch_m),
+                            l,
+                        )
+                    })
+                    .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+                Ok((
+                    Illumination::Spherical { focal_length_m },
+                    Some(FocalLengthSource::ShortestForEyeBox { wavelength_m }),
+                ))
+            }
+        },
+        other => Err(InputError::new(
+            "illumination",
+            format!("'{other}' is not one of: plane, spherical"),
+        )),
+    }
+}
+
+/// The hogel grid as written, if it divides the whole SLM into whole hogels, or the default
+/// grid of hogels nearest 1 mm.
+fn hogels(spec: &DesignSpec, slm: &Slm) -> Result<Grid, InputError> {
+    let pixels = total_pixels(slm.panel, slm.tiles)?;
+    let Some(text) = spec.hogels.as_deref() else {
+        return Ok(default_hogels(pixels, slm.pitch_m));
+    };
+    let h = parse_grid("hogels", text)?;
+    if !pixels.x.is_multiple_of(h.x) || !pixels.y.is_multiple_of(h.y) {
+        return Err(InputError::new(
+            "hogels",
+            format!(
+                "{}x{} does not divide the {}x{} SLM into whole hogels",
+                h.x, h.y, pixels.x, pixels.y
+            ),
+        ));
+    }
+    Ok(h)
+}
+
+/// The scene depth range [near, far] from the SLM in metres (default 10–1000 mm).
+fn depth_range_m(spec: &DesignSpec) -> Result<[f64; 2], InputError> {
+    let range = spec
+        .depth_range_mm
+        .clone()
+        .unwrap_or_else(|| vec![10.0, 1000.0]);
+    let [d1, d2] = range[..] else {
+        return Err(InputError::new(
+            "depth_range_mm",
+            format!("needs two values D1,D2, got {}", range.len()),
+        ));
+    };
+    positive("depth_range_mm", d1, "mm (near)")?;
+    positive("depth_range_mm", d2, "mm (far)")?;
+    if d1 >= d2 {
+        return Err(InputError::new(
+            "depth_range_mm",
+            format!("near {d1} mm must be less than far {d2} mm"),
+        ));
+    }
+    Ok([d1 * MM, d2 * MM])
+}
+
+/// The eye relief of eq. 5 in metres, which only a plane wave without an eyepiece has.
+fn eye_relief_m(
+    spec: &DesignSpec,
+    illumination: Illumination,
+    eyepiece: Option<Eyepiece>,
+) -> Result<Option<f64>, InputError> {
+    let Some(v) = spec.eye_relief_mm else {
+        return Ok(None);
+    };
+    if !matches!(illumination, Illumination::Plane) || eyepiece.is_some() {
+        return Err(InputError::new(
+            "eye_relief_mm",
+            "applies only to plane illumination without an eyepiece \
+             (a converging wave puts the eye at its focus)",
+        ));
+    }
+    Ok(Some(positive("eye_relief_mm", v, "mm")? * MM))
+}
+
+/// The point whose resolution is reported: a depth, and a lateral offset (default 0).
+fn point(spec: &DesignSpec) -> Result<Option<ScenePoint>, InputError> {
+    match (spec.point_depth_mm, spec.point_x_mm) {
+        (None, None) => Ok(None),
+        (None, Some(_)) => Err(InputError::new(
+            "point_x_mm",
+            "needs point_depth_mm as well",
+        )),
+        (Some(z), x) => Ok(Some(ScenePoint {
+            depth_m: positive("point_depth_mm", z, "mm")? * MM,
+            x_m: finite("point_x_mm", x.unwrap_or(0.0))? * MM,
+        })),
+    }
+}
+
+/// The target elemental-image sampling in pixels per radian (default 30 px/deg, at most
+/// [`MAX_PPD`]).
+fn angular_sampling_per_rad(spec: &DesignSpec) -> Result<f64, InputError> {
+    let ppd = positive(
+        "angular_sampling_ppd",
+        spec.angular_sampling_ppd.unwrap_or(30.0),
+        "px/deg",
+    )?;
+    if ppd > MAX_PPD {
+        return Err(InputError::new(
+            "angular_sampling_ppd",
+            format!(
+                "{ppd} px/deg is beyond {MAX_PPD} (one pixel per arcsecond); the eye resolves about 60"
+            ),
+        ));
+    }
+    Ok(ppd * 180.0 / std::f64::consts::PI)
 }
 
 /// The hogel grid whose hogels are nearest 1 mm on the physical SLM (sec. 7.6: "w_h ≈ 1 mm ...

@@ -396,50 +396,32 @@ mod tests {
     #[test]
     fn behind_degenerate_and_inverted_triangles() {
         let n = 32;
+        let draw = |[a, b, c]: [[f64; 3]; 3], buf: &mut Buffers| {
+            draw_triangle(&tri(a, b, c, [1.0; 3]), 0, &view(n), &mut buf.target());
+        };
         let mut buf = Buffers::new((n * n) as usize);
-        draw_triangle(
-            &tri([0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0], [1.0; 3]),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "wholly behind the camera");
-        draw_triangle(
-            &tri(
-                [0.0, 0.0, -2.0],
-                [1.0, 0.0, -2.0],
-                [2.0, 0.0, -2.0],
-                [1.0; 3],
+        for (corners, what) in [
+            (
+                [[0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0]],
+                "wholly behind the camera",
             ),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "collinear");
-        draw_triangle(
-            &tri(
-                [1.0, 1.0, -2.0],
-                [1.0, 1.0, -2.0],
-                [1.0, 1.0, -2.0],
-                [1.0; 3],
+            (
+                [[0.0, 0.0, -2.0], [1.0, 0.0, -2.0], [2.0, 0.0, -2.0]],
+                "collinear",
             ),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "a point");
+            (
+                [[1.0, 1.0, -2.0], [1.0, 1.0, -2.0], [1.0, 1.0, -2.0]],
+                "a point",
+            ),
+        ] {
+            draw(corners, &mut buf);
+            assert_eq!(buf.covered(), 0, "{what}");
+        }
         // Crossing the camera plane: only the part beyond the near plane (z ≤ −1) is drawn,
         // and every stored position respects it.
-        draw_triangle(
-            &tri(
-                [-0.5, -0.5, 2.0],
-                [0.5, -0.5, 2.0],
-                [0.0, 0.5, -6.0],
-                [1.0; 3],
-            ),
-            0,
-            &view(n),
-            &mut buf.target(),
+        draw(
+            [[-0.5, -0.5, 2.0], [0.5, -0.5, 2.0], [0.0, 0.5, -6.0]],
+            &mut buf,
         );
         let covered = buf.covered();
         assert!(covered > 0);
@@ -452,16 +434,9 @@ mod tests {
         );
         // The same triangle wound the other way covers the same pixels.
         let mut other = Buffers::new((n * n) as usize);
-        draw_triangle(
-            &tri(
-                [0.5, -0.5, 2.0],
-                [-0.5, -0.5, 2.0],
-                [0.0, 0.5, -6.0],
-                [1.0; 3],
-            ),
-            0,
-            &view(n),
-            &mut other.target(),
+        draw(
+            [[0.5, -0.5, 2.0], [-0.5, -0.5, 2.0], [0.0, 0.5, -6.0]],
+            &mut other,
         );
         for (a, b) in other.depth.iter().zip(&buf.depth) {
             assert_eq!(a.is_finite(), b.is_finite());

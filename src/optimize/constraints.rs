@@ -2,7 +2,7 @@
 //! active; and the error that says no design satisfies them.
 
 use crate::display::metrics::{Regime, ZoneStatus};
-use crate::display::{Design, Report, optics};
+use crate::display::{Design, EffectiveSlm, Report, optics};
 
 use super::{Focal, Problem};
 
@@ -159,24 +159,35 @@ pub(crate) fn fmt(v: f64) -> String {
 /// Relative tolerance for "satisfied" (rounding in unit conversions) and "active".
 const REL_TOL: f64 = 1e-9;
 
-struct Push<'a> {
-    out: &'a mut Vec<ConstraintStatus>,
+/// A constraint as measured, before its slack and verdict are worked out.
+struct Check {
+    key: &'static str,
+    requirement: String,
+    value: f64,
+    bound: f64,
+    limit: Limit,
+    unit: &'static str,
+    /// Slack that still counts as active, besides the relative tolerance (a pixel for a width
+    /// that moves in whole pixels).
+    active_tol: f64,
+    /// The model's verdict, where it gives one; otherwise the slack decides.
+    verdict: Option<bool>,
+    note: Option<String>,
 }
 
-impl Push<'_> {
-    #[allow(clippy::too_many_arguments)]
-    fn add(
-        &mut self,
-        key: &'static str,
-        requirement: String,
-        value: f64,
-        bound: f64,
-        limit: Limit,
-        unit: &'static str,
-        active_tol: f64,
-        verdict: Option<bool>,
-        note: Option<String>,
-    ) {
+impl Check {
+    fn status(self) -> ConstraintStatus {
+        let Check {
+            key,
+            requirement,
+            value,
+            bound,
+            limit,
+            unit,
+            active_tol,
+            verdict,
+            note,
+        } = self;
         let slack = match limit {
             Limit::AtLeast => value - bound,
             Limit::AtMost => bound - value,
@@ -188,7 +199,7 @@ impl Push<'_> {
         };
         let tol = REL_TOL * scale;
         let satisfied = verdict.unwrap_or(slack >= -tol);
-        self.out.push(ConstraintStatus {
+        ConstraintStatus {
             key,
             requirement,
             value,
@@ -199,7 +210,7 @@ impl Push<'_> {
             satisfied,
             active: satisfied && slack <= tol.max(active_tol),
             note,
-        });
+        }
     }
 }
 
@@ -209,8 +220,6 @@ pub(crate) fn statuses(
     design: &Design,
     report: &Report,
 ) -> Vec<ConstraintStatus> {
-    let mut out = Vec::new();
-    let mut push = Push { out: &mut out };
     let eff = design
         .effective()
         .expect("a validated design has an effective SLM");
@@ -220,222 +229,240 @@ pub(crate) fn statuses(
     } else {
         0.0
     };
-    let required = report.eye_box_required_mm;
+    let mut checks = Vec::new();
+    checks.extend(eye_box(report));
+    checks.extend(f_number(report));
+    if let Some(d_f) = eff.focal_length_m {
+        checks.extend(viewing_zone(design, &eff, d_f, report));
+    }
+    if problem.pitch_bound {
+        checks.push(pitch_bound(&eff, report, width_tol));
+    }
+    checks.extend(
+        ranges(problem, design, report, width_tol)
+            .into_iter()
+            .flat_map(Bounded::checks),
+    );
+    checks.into_iter().map(Check::status).collect()
+}
 
-    // Eye box at every wavelength: the smallest.
-    if let Some((eye_box, nm)) = report
+/// Whether the model lists `requirement` among the unmet ones.
+fn unmet(report: &Report, requirement: &str) -> bool {
+    report.unmet.iter().any(|u| u.requirement == requirement)
+}
+
+/// Eye box at every wavelength: the smallest.
+fn eye_box(report: &Report) -> Option<Check> {
+    let required = report.eye_box_required_mm;
+    let (eye_box, nm) = report
         .per_wavelength
         .iter()
         .filter_map(|m| m.eye_box_mm.map(|e| (e, m.wavelength_nm)))
-        .min_by(|a, b| a.0.total_cmp(&b.0))
-    {
-        push.add(
-            "eye_box",
-            format!("eye box >= {} mm at every wavelength", fmt(required)),
-            eye_box,
-            required,
-            Limit::AtLeast,
-            "mm",
-            0.0,
-            Some(!report.unmet.iter().any(|u| u.requirement == "eye_box")),
-            Some(format!("smallest at {nm} nm")),
-        );
+        .min_by(|a, b| a.0.total_cmp(&b.0))?;
+    Some(Check {
+        key: "eye_box",
+        requirement: format!("eye box >= {} mm at every wavelength", fmt(required)),
+        value: eye_box,
+        bound: required,
+        limit: Limit::AtLeast,
+        unit: "mm",
+        active_tol: 0.0,
+        verdict: Some(!unmet(report, "eye_box")),
+        note: Some(format!("smallest at {nm} nm")),
+    })
+}
+
+/// The f-number limit of the optics.
+fn f_number(report: &Report) -> Option<Check> {
+    Some(Check {
+        key: "f_number",
+        requirement: format!("f/# >= {}", fmt(report.f_number_min)),
+        value: report.first.f_number?,
+        bound: report.f_number_min,
+        limit: Limit::AtLeast,
+        unit: "",
+        active_tol: 0.0,
+        verdict: Some(!unmet(report, "f_number")),
+        note: None,
+    })
+}
+
+/// Under a wave converging at `d_f` (metres): the viewing zone's near side exists at every
+/// wavelength, and then the eye, at the focus, is inside the zone.
+fn viewing_zone(design: &Design, eff: &EffectiveSlm, d_f: f64, report: &Report) -> Vec<Check> {
+    // Eq. 8: the near side exists while sin(atan(w_s/2d_F)) + λ/2Δp ≤ 1.
+    let w = eff.width_m();
+    let sin_in = (w / (2.0 * d_f)).atan().sin();
+    let (arg, nm) = design
+        .wavelengths_m
+        .iter()
+        .map(|&l| (sin_in + optics::sin_max_deflection(l, eff.pitch_m), l * 1e9))
+        .fold((f64::MIN, 0.0), |a, b| if b.0 > a.0 { b } else { a });
+    let undefined = report.per_wavelength.iter().any(|m| {
+        m.viewing_zone_near_status == Some(ZoneStatus::Undefined)
+            || m.viewing_zone_far_status == Some(ZoneStatus::Undefined)
+    });
+    let mut checks = vec![Check {
+        key: "viewing_zone_near",
+        requirement: "viewing zone's near side exists (eq. 8 asin argument <= 1)".into(),
+        value: arg,
+        bound: 1.0,
+        limit: Limit::AtMost,
+        unit: "",
+        active_tol: 0.0,
+        verdict: Some(!undefined),
+        note: Some(format!("largest at {:.0} nm", nm)),
+    }];
+    if !undefined {
+        checks.push(eye_in_viewing_zone(d_f * 1e3, report));
     }
-    if let Some(f_number) = report.first.f_number {
-        push.add(
-            "f_number",
-            format!("f/# >= {}", fmt(report.f_number_min)),
-            f_number,
-            report.f_number_min,
-            Limit::AtLeast,
-            "",
-            0.0,
-            Some(!report.unmet.iter().any(|u| u.requirement == "f_number")),
-            None,
-        );
-    }
-    if let Some(d_f) = eff.focal_length_m {
-        // Eq. 8: the near side exists while sin(atan(w_s/2d_F)) + λ/2Δp ≤ 1.
-        let w = eff.width_m();
-        let sin_in = (w / (2.0 * d_f)).atan().sin();
-        let (arg, nm) = design
-            .wavelengths_m
-            .iter()
-            .map(|&l| (sin_in + optics::sin_max_deflection(l, eff.pitch_m), l * 1e9))
-            .fold((f64::MIN, 0.0), |a, b| if b.0 > a.0 { b } else { a });
-        let undefined = report.per_wavelength.iter().any(|m| {
-            m.viewing_zone_near_status == Some(ZoneStatus::Undefined)
-                || m.viewing_zone_far_status == Some(ZoneStatus::Undefined)
-        });
-        push.add(
-            "viewing_zone_near",
-            "viewing zone's near side exists (eq. 8 asin argument <= 1)".into(),
-            arg,
-            1.0,
-            Limit::AtMost,
-            "",
-            0.0,
-            Some(!undefined),
-            Some(format!("largest at {:.0} nm", nm)),
-        );
-        if !undefined {
-            let eye = d_f * 1e3;
-            let mut slack = f64::INFINITY;
-            let mut inside = true;
-            for m in &report.per_wavelength {
-                let near = m.viewing_zone_near_mm.unwrap_or(0.0);
-                slack = slack.min(eye - near);
-                inside &= near <= eye;
-                if let Some(far) = m.viewing_zone_far_mm {
-                    slack = slack.min(far - eye);
-                    inside &= eye <= far;
-                }
-            }
-            push.add(
-                "eye_in_viewing_zone",
-                "eye (at the focus) inside the viewing zone (eq. 8)".into(),
-                slack,
-                0.0,
-                Limit::AtLeast,
-                "mm",
-                0.0,
-                Some(inside),
-                Some("distance to the nearer side".into()),
-            );
+    checks
+}
+
+/// The eye at `eye_mm` from the SLM lies between the near and far sides at every wavelength;
+/// the value is the distance to the nearer side.
+fn eye_in_viewing_zone(eye_mm: f64, report: &Report) -> Check {
+    let mut slack = f64::INFINITY;
+    let mut inside = true;
+    for m in &report.per_wavelength {
+        let near = m.viewing_zone_near_mm.unwrap_or(0.0);
+        slack = slack.min(eye_mm - near);
+        inside &= near <= eye_mm;
+        if let Some(far) = m.viewing_zone_far_mm {
+            slack = slack.min(far - eye_mm);
+            inside &= eye_mm <= far;
         }
     }
-    if problem.pitch_bound {
-        let w = eff.width_m() * 1e3;
-        let (bound, nm) = report
-            .per_wavelength
-            .iter()
-            .map(|m| {
-                (
-                    m.pitch_bound_width_mm.unwrap_or(f64::INFINITY),
-                    m.wavelength_nm,
-                )
-            })
-            .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
-        let pitch = report
-            .per_wavelength
-            .iter()
-            .all(|m| m.regime == Some(Regime::Pitch));
-        push.add(
-            "pitch_bound",
-            "pitch-bound: w_s <= w̄_s (eq. 31) at every wavelength".into(),
-            w,
-            bound,
-            Limit::AtMost,
-            "mm",
-            width_tol,
-            Some(pitch),
-            bound
-                .is_finite()
-                .then(|| format!("w̄_s smallest at {nm} nm")),
-        );
+    Check {
+        key: "eye_in_viewing_zone",
+        requirement: "eye (at the focus) inside the viewing zone (eq. 8)".into(),
+        value: slack,
+        bound: 0.0,
+        limit: Limit::AtLeast,
+        unit: "mm",
+        active_tol: 0.0,
+        verdict: Some(inside),
+        note: Some("distance to the nearer side".into()),
     }
+}
+
+/// w_s ≤ w̄_s (eq. 31) at every wavelength, against the smallest w̄_s.
+fn pitch_bound(eff: &EffectiveSlm, report: &Report, width_tol: f64) -> Check {
+    let w = eff.width_m() * 1e3;
+    let (bound, nm) = report
+        .per_wavelength
+        .iter()
+        .map(|m| {
+            (
+                m.pitch_bound_width_mm.unwrap_or(f64::INFINITY),
+                m.wavelength_nm,
+            )
+        })
+        .fold((f64::INFINITY, 0.0), |a, b| if b.0 < a.0 { b } else { a });
+    let pitch = report
+        .per_wavelength
+        .iter()
+        .all(|m| m.regime == Some(Regime::Pitch));
+    Check {
+        key: "pitch_bound",
+        requirement: "pitch-bound: w_s <= w̄_s (eq. 31) at every wavelength".into(),
+        value: w,
+        bound,
+        limit: Limit::AtMost,
+        unit: "mm",
+        active_tol: width_tol,
+        verdict: Some(pitch),
+        note: bound
+            .is_finite()
+            .then(|| format!("w̄_s smallest at {nm} nm")),
+    }
+}
+
+/// A quantity the problem keeps within a range as written: a constraint at each end.
+struct Bounded {
+    /// Keys of the lower and upper constraint.
+    keys: [&'static str; 2],
+    /// The quantity in words.
+    what: &'static str,
+    value: f64,
+    /// Lower and upper end, in `unit`.
+    ends: [f64; 2],
+    unit: &'static str,
+    active_tol: f64,
+}
+
+impl Bounded {
+    fn checks(self) -> [Check; 2] {
+        let unit = if self.unit.is_empty() {
+            String::new()
+        } else {
+            format!(" {}", self.unit)
+        };
+        let [lo, hi] = self.ends;
+        let check = |key, sign, bound, limit| Check {
+            key,
+            requirement: format!("{} {sign} {bound}{unit}", self.what),
+            value: self.value,
+            bound,
+            limit,
+            unit: self.unit,
+            active_tol: self.active_tol,
+            verdict: None,
+            note: None,
+        };
+        [
+            check(self.keys[0], ">=", lo, Limit::AtLeast),
+            check(self.keys[1], "<=", hi, Limit::AtMost),
+        ]
+    }
+}
+
+/// The ranges the problem searches or filters: focal length, pitch, SLM width, hogels along x.
+fn ranges(problem: &Problem, design: &Design, report: &Report, width_tol: f64) -> Vec<Bounded> {
+    let mut ranges = Vec::new();
     if let Focal::Range(r) = problem.focal
         && let Some(f) = report.first.focal_length_mm
     {
-        push.add(
-            "focal_length_min",
-            format!("focal length >= {} mm", r.lo_user),
-            f,
-            r.lo_user,
-            Limit::AtLeast,
-            "mm",
-            0.0,
-            None,
-            None,
-        );
-        push.add(
-            "focal_length_max",
-            format!("focal length <= {} mm", r.hi_user),
-            f,
-            r.hi_user,
-            Limit::AtMost,
-            "mm",
-            0.0,
-            None,
-            None,
-        );
+        ranges.push(Bounded {
+            keys: ["focal_length_min", "focal_length_max"],
+            what: "focal length",
+            value: f,
+            ends: [r.lo_user, r.hi_user],
+            unit: "mm",
+            active_tol: 0.0,
+        });
     }
     if let Some(r) = problem.pitch_range {
-        let p = design.pitch_m * 1e6;
-        push.add(
-            "pitch_min",
-            format!("pitch >= {} um", r.lo_user),
-            p,
-            r.lo_user,
-            Limit::AtLeast,
-            "um",
-            0.0,
-            None,
-            None,
-        );
-        push.add(
-            "pitch_max",
-            format!("pitch <= {} um", r.hi_user),
-            p,
-            r.hi_user,
-            Limit::AtMost,
-            "um",
-            0.0,
-            None,
-            None,
-        );
+        ranges.push(Bounded {
+            keys: ["pitch_min", "pitch_max"],
+            what: "pitch",
+            value: design.pitch_m * 1e6,
+            ends: [r.lo_user, r.hi_user],
+            unit: "um",
+            active_tol: 0.0,
+        });
     }
     if let Some(r) = problem.width_range {
-        let w = (design.panel.x as f64 * design.tiles.x as f64) * design.pitch_m * 1e3;
-        push.add(
-            "width_min",
-            format!("SLM width >= {} mm", r.lo_user),
-            w,
-            r.lo_user,
-            Limit::AtLeast,
-            "mm",
-            width_tol,
-            None,
-            None,
-        );
-        push.add(
-            "width_max",
-            format!("SLM width <= {} mm", r.hi_user),
-            w,
-            r.hi_user,
-            Limit::AtMost,
-            "mm",
-            width_tol,
-            None,
-            None,
-        );
+        ranges.push(Bounded {
+            keys: ["width_min", "width_max"],
+            what: "SLM width",
+            value: (design.panel.x as f64 * design.tiles.x as f64) * design.pitch_m * 1e3,
+            ends: [r.lo_user, r.hi_user],
+            unit: "mm",
+            active_tol: width_tol,
+        });
     }
     if let Some([lo, hi]) = problem.hogels_range {
-        let h = design.hogels.x as f64;
-        push.add(
-            "hogels_min",
-            format!("hogels along x >= {lo}"),
-            h,
-            lo as f64,
-            Limit::AtLeast,
-            "",
-            0.0,
-            None,
-            None,
-        );
-        push.add(
-            "hogels_max",
-            format!("hogels along x <= {hi}"),
-            h,
-            hi as f64,
-            Limit::AtMost,
-            "",
-            0.0,
-            None,
-            None,
-        );
+        ranges.push(Bounded {
+            keys: ["hogels_min", "hogels_max"],
+            what: "hogels along x",
+            value: design.hogels.x as f64,
+            ends: [lo as f64, hi as f64],
+            unit: "",
+            active_tol: 0.0,
+        });
     }
-    out
+    ranges
 }
 
 #[cfg(test)]

@@ -8,9 +8,9 @@
 use plotters::prelude::*;
 
 use super::axis::{Axis, short_number};
-use super::contour::contour;
+use super::contour::{Polyline, contour};
 use super::draw::{
-    self, Area, DrawError, Frame, INK, Label, Legend, MISSING, Pen, Placer, Swatch, backend,
+    self, Area, DrawError, Frame, INK, Label, Legend, MISSING, Pen, Placer, PxBox, Swatch, backend,
 };
 use super::font::{self, Sizes};
 use super::layout::{Layout, tick_label_y, titled, vertical_text};
@@ -178,26 +178,20 @@ impl Scale {
     }
 }
 
-/// Draws a checked heatmap on `area`.
-pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotError> {
-    let be = backend(&h.title);
-    let body = titled(area, &h.title, sizes.title, sizes).map_err(&be)?;
+/// `s` back from the axis' own scale (`log`: log10).
+fn unscale(s: f64, log: bool) -> f64 {
+    if log { 10f64.powf(s) } else { s }
+}
 
-    let xe = edges(&h.x, h.log_x);
-    let ye = edges(&h.y, h.log_y);
-    let unscale = |s: f64, log: bool| if log { 10f64.powf(s) } else { s };
-    let x_axis = Axis::new(
-        unscale(xe[0], h.log_x),
-        unscale(xe[xe.len() - 1], h.log_x),
-        h.log_x,
-    );
-    let y_axis = Axis::new(
-        unscale(ye[0], h.log_y),
-        unscale(ye[ye.len() - 1], h.log_y),
-        h.log_y,
-    );
+/// The axis spanning the outer cell edges `e` (in the axis' own scale).
+fn edge_axis(e: &[f64], log: bool) -> Axis {
+    Axis::new(unscale(e[0], log), unscale(e[e.len() - 1], log), log)
+}
+
+/// The colour scale over z's finite range, widened when every value is the same.
+fn z_scale(h: &Heatmap) -> Scale {
     let (z_lo, z_hi) = z_range(h).unwrap_or((0.0, 1.0));
-    let (z_lo, z_hi) = if z_hi > z_lo {
+    let (lo, hi) = if z_hi > z_lo {
         (z_lo, z_hi)
     } else if h.log_z {
         (z_lo / 1.1, z_hi * 1.1)
@@ -205,31 +199,68 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
         let half = (z_lo.abs() * 0.05).max(0.5);
         (z_lo - half, z_hi + half)
     };
-    let scale = Scale {
-        lo: z_lo,
-        hi: z_hi,
+    Scale {
+        lo,
+        hi,
         log: h.log_z,
-    };
-    let z_axis = Axis::new(z_lo, z_hi, h.log_z);
+    }
+}
 
-    // The colour bar's strip: gap, bar, ticks and labels, the rotated z label.
+/// The colour bar's strip right of the plot: gap, bar, ticks and labels, the rotated z label.
+struct ColourBar {
+    z_axis: Axis,
+    /// Labelled ticks wanted along the bar.
+    ticks: usize,
+    /// Space between the plot and the bar, pixels.
+    gap: i32,
+    /// Width of the bar, pixels.
+    bar_w: i32,
+    /// Width of the whole strip, pixels.
+    strip: i32,
+}
+
+impl ColourBar {
+    /// The strip for a body of `body` pixels whose plot has axes `x_axis`, `y_axis`.
+    fn fit(x_axis: &Axis, y_axis: &Axis, z_axis: Axis, body: (u32, u32), sizes: &Sizes) -> Self {
+        let probe = Layout::new(x_axis, y_axis, body, sizes);
+        let plot_h = body.1 as i32 - probe.top - probe.x_area;
+        let ticks = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
+        let z_labels_w = z_axis
+            .major_ticks(ticks)
+            .iter()
+            .map(|&v| font::width(&z_axis.label(v), sizes.tick))
+            .max()
+            .unwrap_or(0);
+        let gap = sizes.px(12.0);
+        let bar_w = sizes.px(22.0);
+        let z_tick_area = probe.tick + probe.gap + z_labels_w + sizes.px(8.0);
+        // The label, then a margin that keeps it off a panel to the right.
+        let z_desc = font::ink_height(sizes.label) + sizes.px(8.0) + sizes.px(14.0);
+        ColourBar {
+            z_axis,
+            ticks,
+            gap,
+            bar_w,
+            strip: gap + bar_w + z_tick_area + z_desc,
+        }
+    }
+}
+
+/// Draws a checked heatmap on `area`.
+pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotError> {
+    let be = backend(&h.title);
+    let body = titled(area, &h.title, sizes.title, sizes).map_err(&be)?;
+
+    let xe = edges(&h.x, h.log_x);
+    let ye = edges(&h.y, h.log_y);
+    let x_axis = edge_axis(&xe, h.log_x);
+    let y_axis = edge_axis(&ye, h.log_y);
+    let scale = z_scale(h);
+    let z_axis = Axis::new(scale.lo, scale.hi, h.log_z);
+
     let (w, body_h) = body.dim_in_pixel();
-    let probe = Layout::new(&x_axis, &y_axis, (w, body_h), sizes);
-    let plot_h = body_h as i32 - probe.top - probe.x_area;
-    let nz = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
-    let z_labels_w = z_axis
-        .major_ticks(nz)
-        .iter()
-        .map(|&v| font::width(&z_axis.label(v), sizes.tick))
-        .max()
-        .unwrap_or(0);
-    let bar_gap = sizes.px(12.0);
-    let bar_w = sizes.px(22.0);
-    let z_tick_area = probe.tick + probe.gap + z_labels_w + sizes.px(8.0);
-    // The label, then a margin that keeps it off a panel to the right.
-    let z_desc = font::ink_height(sizes.label) + sizes.px(8.0) + sizes.px(14.0);
-    let strip = bar_gap + bar_w + z_tick_area + z_desc;
-    let (main, bar) = body.split_horizontally(w as i32 - strip);
+    let colour_bar = ColourBar::fit(&x_axis, &y_axis, z_axis, (w, body_h), sizes);
+    let (main, bar) = body.split_horizontally(w as i32 - colour_bar.strip);
 
     let layout = Layout::new(&x_axis, &y_axis, main.dim_in_pixel(), sizes);
     let mut chart = layout.build(&main, x_axis, y_axis).map_err(&be)?;
@@ -242,15 +273,54 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
             &mut chart, &main, &frame, &h.x_label, &h.y_label, false, sizes,
         )
         .map_err(&be)?;
+    draw_overlays(&plot, h, &frame, &scale, sizes).map_err(&be)?;
+    draw_colour_bar(&bar, h, &layout, &scale, &colour_bar, sizes).map_err(&be)
+}
 
-    // Overlays, placed before they are drawn: legend, markers, then contour labels.
+/// Curves, contour lines and their labels, markers and the legend over the cells. All are
+/// placed before any is drawn, in order of precedence: legend, markers, then contour labels.
+fn draw_overlays(
+    plot: &Area,
+    h: &Heatmap,
+    frame: &Frame,
+    scale: &Scale,
+    sizes: &Sizes,
+) -> Result<(), DrawError> {
     let curve_runs: Vec<_> = h
         .curves
         .iter()
         .map(|c| frame.curve_runs(&c.points))
         .collect();
-    let pens: Vec<Pen> = h
-        .curves
+    let pens = curve_pens(h, sizes);
+    let legend = legend(h, &pens, sizes);
+    let mut placer = Placer::new(frame.bounds());
+    let legend_box = (!legend.is_empty())
+        .then(|| place_legend(&legend, h, frame, &curve_runs, &mut placer, sizes));
+    let markers = draw::place_markers(&h.markers, frame, sizes, &mut placer);
+    let contour_labels = draw_contours(plot, h, frame, scale, &mut placer, sizes)?;
+
+    for (runs, pen) in curve_runs.iter().zip(&pens) {
+        draw::draw_runs(plot, runs, *pen, sizes)?;
+    }
+    for (label, b, level) in &contour_labels {
+        label.draw(
+            plot,
+            *b,
+            scale.contrast(*level),
+            scale.color(*level).to_rgba(),
+            None,
+        )?;
+    }
+    draw::draw_markers(plot, &markers, sizes)?;
+    if let Some(b) = legend_box {
+        legend.draw(plot, b, sizes)?;
+    }
+    Ok(())
+}
+
+/// One bright, haloed pen per curve, in turn from [`OVERLAY`].
+fn curve_pens(h: &Heatmap, sizes: &Sizes) -> Vec<Pen> {
+    h.curves
         .iter()
         .enumerate()
         .map(|(k, c)| Pen {
@@ -259,9 +329,13 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
             dashed: c.dashed,
             halo: true,
         })
-        .collect();
+        .collect()
+}
+
+/// The labelled curves, and the missing-value swatch when a cell has no value.
+fn legend(h: &Heatmap, pens: &[Pen], sizes: &Sizes) -> Legend {
     let mut legend = Legend::new(sizes);
-    for (c, pen) in h.curves.iter().zip(&pens) {
+    for (c, pen) in h.curves.iter().zip(pens) {
         if !c.label.is_empty() {
             legend.push(Swatch::Line(*pen), &c.label);
         }
@@ -269,40 +343,46 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
     if h.z.iter().flatten().any(|v| !v.is_some_and(f64::is_finite)) {
         legend.push(Swatch::Fill(MISSING), "no value");
     }
-    let mut placer = Placer::new(frame.bounds());
-    let legend_box = if legend.is_empty() {
-        None
-    } else {
-        let mut obstacles: Vec<(f64, f64)> = curve_runs
-            .iter()
-            .flat_map(|r| draw::samples(r, 4.0))
-            .collect();
-        for m in &h.markers {
-            let p = frame.px((m.x, m.y));
-            obstacles.extend(std::iter::repeat_n(p, 40));
-        }
-        let b = legend.place(&frame, &obstacles, sizes.px(8.0));
-        placer.reserve(b.grown(2));
-        Some(b)
-    };
-    let markers = draw::place_markers(&h.markers, &frame, sizes, &mut placer);
+    legend
+}
 
+/// The legend's box, away from the curves and (weighted heavily) the markers, reserved.
+fn place_legend(
+    legend: &Legend,
+    h: &Heatmap,
+    frame: &Frame,
+    curve_runs: &[Vec<Vec<(f64, f64)>>],
+    placer: &mut Placer,
+    sizes: &Sizes,
+) -> PxBox {
+    let mut obstacles: Vec<(f64, f64)> = curve_runs
+        .iter()
+        .flat_map(|r| draw::samples(r, 4.0))
+        .collect();
+    for m in &h.markers {
+        let p = frame.px((m.x, m.y));
+        obstacles.extend(std::iter::repeat_n(p, 40));
+    }
+    let b = legend.place(frame, &obstacles, sizes.px(8.0));
+    placer.reserve(b.grown(2));
+    b
+}
+
+/// Strokes the contour lines, level by level, and places up to two labels on each level's
+/// longest lines; returns the labels, their boxes and levels, to be drawn over the curves.
+fn draw_contours(
+    plot: &Area,
+    h: &Heatmap,
+    frame: &Frame,
+    scale: &Scale,
+    placer: &mut Placer,
+    sizes: &Sizes,
+) -> Result<Vec<(Label, PxBox, f64)>, DrawError> {
     let xs: Vec<f64> = h.x.iter().map(|&x| frame.px_x(x)).collect();
     let ys: Vec<f64> = h.y.iter().map(|&y| frame.px_y(y)).collect();
     let line_w = sizes.px(1.2) as u32;
-    let mut contour_labels = Vec::new();
-    // On a log colour scale the field is contoured in log10, where it varies smoothly.
-    let field: Vec<Vec<Option<f64>>> = if h.log_z {
-        h.z.iter()
-            .map(|row| {
-                row.iter()
-                    .map(|v| v.filter(|z| *z > 0.0).map(f64::log10))
-                    .collect()
-            })
-            .collect()
-    } else {
-        h.z.clone()
-    };
+    let field = contour_field(h);
+    let mut labels = Vec::new();
     for &level in &h.contours {
         if h.log_z && level <= 0.0 {
             continue;
@@ -314,49 +394,52 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
             if l.closed {
                 pts.push(pts[0]);
             }
-            draw::stroke(&plot, &pts, color, line_w).map_err(&be)?;
+            draw::stroke(plot, &pts, color, line_w)?;
         }
         let label = Label::new(&short_number(level), sizes.note * 0.95);
-        let mut by_length: Vec<_> = lines.iter().map(|l| (l.length(), l)).collect();
-        by_length.sort_by(|a, b| b.0.total_cmp(&a.0));
-        let mut placed = 0;
-        for (length, l) in by_length {
-            if placed == 2 || length < 3.0 * f64::from(label.w()) {
+        for b in place_contour_labels(&lines, &label, placer) {
+            labels.push((label.clone(), b, level));
+        }
+    }
+    Ok(labels)
+}
+
+/// The field as contoured: on a log colour scale in log10, where it varies smoothly.
+fn contour_field(h: &Heatmap) -> Vec<Vec<Option<f64>>> {
+    if h.log_z {
+        h.z.iter()
+            .map(|row| {
+                row.iter()
+                    .map(|v| v.filter(|z| *z > 0.0).map(f64::log10))
+                    .collect()
+            })
+            .collect()
+    } else {
+        h.z.clone()
+    }
+}
+
+/// Boxes for `label` on at most two of `lines`, longest first, each at the first free spot
+/// of a few along the line; lines shorter than three labels get none.
+fn place_contour_labels(lines: &[Polyline], label: &Label, placer: &mut Placer) -> Vec<PxBox> {
+    let mut by_length: Vec<_> = lines.iter().map(|l| (l.length(), l)).collect();
+    by_length.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut boxes = Vec::new();
+    for (length, l) in by_length {
+        if boxes.len() == 2 || length < 3.0 * f64::from(label.w()) {
+            break;
+        }
+        for fraction in [0.5, 0.35, 0.65, 0.2, 0.8] {
+            let Some((p, _)) = l.point_at(fraction) else {
+                continue;
+            };
+            if let Some(b) = placer.place_free(&[label.centred(p)]) {
+                boxes.push(b);
                 break;
-            }
-            for fraction in [0.5, 0.35, 0.65, 0.2, 0.8] {
-                let Some((p, _)) = l.point_at(fraction) else {
-                    continue;
-                };
-                if let Some(b) = placer.place_free(&[label.centred(p)]) {
-                    contour_labels.push((label.clone(), b, level));
-                    placed += 1;
-                    break;
-                }
             }
         }
     }
-
-    for (runs, pen) in curve_runs.iter().zip(&pens) {
-        draw::draw_runs(&plot, runs, *pen, sizes).map_err(&be)?;
-    }
-    for (label, b, level) in &contour_labels {
-        label
-            .draw(
-                &plot,
-                *b,
-                scale.contrast(*level),
-                scale.color(*level).to_rgba(),
-                None,
-            )
-            .map_err(&be)?;
-    }
-    draw::draw_markers(&plot, &markers, sizes).map_err(&be)?;
-    if let Some(b) = legend_box {
-        legend.draw(&plot, b, sizes).map_err(&be)?;
-    }
-
-    draw_colour_bar(&bar, h, &layout, &scale, z_axis, nz, bar_gap, bar_w, sizes).map_err(&be)
+    boxes
 }
 
 /// Fills one rectangle per grid value.
@@ -368,7 +451,6 @@ fn draw_cells(
     ye: &[f64],
     scale: &Scale,
 ) -> Result<(), DrawError> {
-    let unscale = |s: f64, log: bool| if log { 10f64.powf(s) } else { s };
     let mut x_px: Vec<i32> = xe
         .iter()
         .map(|&e| frame.px_x(unscale(e, h.log_x)).round() as i32)
@@ -402,18 +484,21 @@ fn draw_cells(
 }
 
 /// The colour bar at the right of the heatmap, aligned with its plotting area.
-#[allow(clippy::too_many_arguments)]
 fn draw_colour_bar(
     bar: &Area,
     h: &Heatmap,
     layout: &Layout,
     scale: &Scale,
-    z_axis: Axis,
-    nz: usize,
-    gap: i32,
-    bar_w: i32,
+    colour_bar: &ColourBar,
     sizes: &Sizes,
 ) -> Result<(), DrawError> {
+    let &ColourBar {
+        z_axis,
+        ticks: nz,
+        gap,
+        bar_w,
+        ..
+    } = colour_bar;
     let (w, _) = bar.dim_in_pixel();
     let right = w as i32 - gap - bar_w;
     let mut chart = ChartBuilder::on(bar)
