@@ -10,8 +10,8 @@ use clap::Args;
 use holodesign::catalogue;
 use holodesign::cgh::fast::{self, Simd};
 use holodesign::cgh::{self, Hologram, KernelOptions, PhaseModel, SlmGrid};
-use holodesign::lightfield::LightField;
 use holodesign::display::{Design, evaluate};
+use holodesign::lightfield::LightField;
 use holodesign::sweep::{Plan, SweepSpec, run};
 use rayon::prelude::*;
 use serde::Serialize;
@@ -507,7 +507,9 @@ impl KernelReport {
                 best / rate
             ),
             None => {
-                println!("  NumPy peer: not run (python3 with numpy not found; `pip install numpy`)")
+                println!(
+                    "  NumPy peer: not run (python3 with numpy not found; `pip install numpy`)"
+                )
             }
         }
         println!(

@@ -485,12 +485,7 @@ fn illumination(
                 // The shortest λ has the narrowest cone and so needs the longest d_F.
                 let (focal_length_m, wavelength_m) = wavelengths_m
                     .iter()
-                    .map(|&l| {
-                        (
-                            optics::cone_crossing_distance(eye_box_m, l, slm.pitch_m),
-                            l,
-                        )
-                    })
+                    .map(|&l| (optics::cone_crossing_distance(eye_box_m, l, slm.pitch_m), l))
                     .fold((0.0, 0.0), |a, b| if b.0 > a.0 { b } else { a });
                 Ok((
                     Illumination::Spherical { focal_length_m },

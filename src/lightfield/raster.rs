@@ -107,30 +107,14 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     let v = if area > 0.0 { v } else { [v[0], v[2], v[1]] };
     let area = area.abs();
     let (w, h) = (view.width as f64, view.height as f64);
-    let min_x = v
-        .iter()
-        .map(|p| p.x)
-        .fold(f64::INFINITY, f64::min)
-        .floor()
-        .max(0.0);
-    let max_x = v
-        .iter()
-        .map(|p| p.x)
-        .fold(f64::NEG_INFINITY, f64::max)
-        .ceil()
-        .min(w);
-    let min_y = v
-        .iter()
-        .map(|p| p.y)
-        .fold(f64::INFINITY, f64::min)
-        .floor()
-        .max(0.0);
-    let max_y = v
-        .iter()
-        .map(|p| p.y)
-        .fold(f64::NEG_INFINITY, f64::max)
-        .ceil()
-        .min(h);
+    // The whole pixels the bounding box touches along one axis, within [0, limit].
+    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: f64| {
+        let lo = v.iter().map(coord).fold(f64::INFINITY, f64::min);
+        let hi = v.iter().map(coord).fold(f64::NEG_INFINITY, f64::max);
+        (lo.floor().max(0.0), hi.ceil().min(limit))
+    };
+    let (min_x, max_x) = pixel_span(|p| p.x, w);
+    let (min_y, max_y) = pixel_span(|p| p.y, h);
     if min_x >= max_x || min_y >= max_y {
         return;
     }
