@@ -107,30 +107,14 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     let v = if area > 0.0 { v } else { [v[0], v[2], v[1]] };
     let area = area.abs();
     let (w, h) = (view.width as f64, view.height as f64);
-    let min_x = v
-        .iter()
-        .map(|p| p.x)
-        .fold(f64::INFINITY, f64::min)
-        .floor()
-        .max(0.0);
-    let max_x = v
-        .iter()
-        .map(|p| p.x)
-        .fold(f64::NEG_INFINITY, f64::max)
-        .ceil()
-        .min(w);
-    let min_y = v
-        .iter()
-        .map(|p| p.y)
-        .fold(f64::INFINITY, f64::min)
-        .floor()
-        .max(0.0);
-    let max_y = v
-        .iter()
-        .map(|p| p.y)
-        .fold(f64::NEG_INFINITY, f64::max)
-        .ceil()
-        .min(h);
+    // The whole pixels the bounding box touches along one axis, within [0, limit].
+    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: f64| {
+        let lo = v.iter().map(coord).fold(f64::INFINITY, f64::min);
+        let hi = v.iter().map(coord).fold(f64::NEG_INFINITY, f64::max);
+        (lo.floor().max(0.0), hi.ceil().min(limit))
+    };
+    let (min_x, max_x) = pixel_span(|p| p.x, w);
+    let (min_y, max_y) = pixel_span(|p| p.y, h);
     if min_x >= max_x || min_y >= max_y {
         return;
     }
@@ -396,50 +380,32 @@ mod tests {
     #[test]
     fn behind_degenerate_and_inverted_triangles() {
         let n = 32;
+        let draw = |[a, b, c]: [[f64; 3]; 3], buf: &mut Buffers| {
+            draw_triangle(&tri(a, b, c, [1.0; 3]), 0, &view(n), &mut buf.target());
+        };
         let mut buf = Buffers::new((n * n) as usize);
-        draw_triangle(
-            &tri([0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0], [1.0; 3]),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "wholly behind the camera");
-        draw_triangle(
-            &tri(
-                [0.0, 0.0, -2.0],
-                [1.0, 0.0, -2.0],
-                [2.0, 0.0, -2.0],
-                [1.0; 3],
+        for (corners, what) in [
+            (
+                [[0.0, 0.0, 3.0], [1.0, 0.0, 4.0], [0.0, 1.0, 5.0]],
+                "wholly behind the camera",
             ),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "collinear");
-        draw_triangle(
-            &tri(
-                [1.0, 1.0, -2.0],
-                [1.0, 1.0, -2.0],
-                [1.0, 1.0, -2.0],
-                [1.0; 3],
+            (
+                [[0.0, 0.0, -2.0], [1.0, 0.0, -2.0], [2.0, 0.0, -2.0]],
+                "collinear",
             ),
-            0,
-            &view(n),
-            &mut buf.target(),
-        );
-        assert_eq!(buf.covered(), 0, "a point");
+            (
+                [[1.0, 1.0, -2.0], [1.0, 1.0, -2.0], [1.0, 1.0, -2.0]],
+                "a point",
+            ),
+        ] {
+            draw(corners, &mut buf);
+            assert_eq!(buf.covered(), 0, "{what}");
+        }
         // Crossing the camera plane: only the part beyond the near plane (z ≤ −1) is drawn,
         // and every stored position respects it.
-        draw_triangle(
-            &tri(
-                [-0.5, -0.5, 2.0],
-                [0.5, -0.5, 2.0],
-                [0.0, 0.5, -6.0],
-                [1.0; 3],
-            ),
-            0,
-            &view(n),
-            &mut buf.target(),
+        draw(
+            [[-0.5, -0.5, 2.0], [0.5, -0.5, 2.0], [0.0, 0.5, -6.0]],
+            &mut buf,
         );
         let covered = buf.covered();
         assert!(covered > 0);
@@ -452,16 +418,9 @@ mod tests {
         );
         // The same triangle wound the other way covers the same pixels.
         let mut other = Buffers::new((n * n) as usize);
-        draw_triangle(
-            &tri(
-                [0.5, -0.5, 2.0],
-                [-0.5, -0.5, 2.0],
-                [0.0, 0.5, -6.0],
-                [1.0; 3],
-            ),
-            0,
-            &view(n),
-            &mut other.target(),
+        draw(
+            [[0.5, -0.5, 2.0], [-0.5, -0.5, 2.0], [0.0, 0.5, -6.0]],
+            &mut other,
         );
         for (a, b) in other.depth.iter().zip(&buf.depth) {
             assert_eq!(a.is_finite(), b.is_finite());
