@@ -13,6 +13,7 @@ use holodesign::export;
 use holodesign::metrics::format_db;
 use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::render_png;
+use holodesign::studies::Study;
 use holodesign::studies::hogel::{HogelRow, HogelStudy, recommend};
 
 use super::Outcome;

@@ -64,7 +64,7 @@ enum Command {
     /// the SLM; recommend the cheapest that meets the tolerance.
     #[command(allow_negative_numbers = true)]
     Hogel(hogel::HogelArgs),
-    /// Run one of the paper's studies (fig14, fig18, fig10; failures: fig11, fig17, fresnel, precision, fig15, occlusion) into
+    /// Run one of the paper's studies (fig14, fig18, fig10; failures: fig11, fig17, fresnel, precision, fig15, occlusion; hogel) into
     /// results/<name>/: data.csv and chart.png.
     Study(study::StudyArgs),
     /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.

@@ -1,5 +1,7 @@
 //! `holodesign study NAME`: run one of the paper's reconstruction studies (fig14, fig18,
-//! fig10) or one of the failure studies (fig11, fig17, fresnel, precision, fig15, occlusion) and write `<DIR>/<NAME>/data.csv` and `<DIR>/<NAME>/chart.png`.
+//! fig10), one of the failure studies (fig11, fig17, fresnel, precision, fig15, occlusion) or
+//! the hogel-size study with its defaults, and write `<DIR>/<NAME>/data.csv` and
+//! `<DIR>/<NAME>/chart.png`: a dispatcher over [`holodesign::studies::Study`].
 
 use std::path::{Path, PathBuf};
 
@@ -10,6 +12,7 @@ use holodesign::studies::fig11::Fig11Config;
 use holodesign::studies::fig15::Fig15Config;
 use holodesign::studies::fig17::Fig17Config;
 use holodesign::studies::fresnel::FresnelConfig;
+use holodesign::studies::hogel::HogelStudy;
 use holodesign::studies::occlusion::OcclusionConfig;
 use holodesign::studies::precision::PrecisionConfig;
 use holodesign::studies::{Fig10Config, Fig14Config, Fig18Config, Study};
@@ -47,6 +50,10 @@ enum Name {
     /// Hogel size against occlusion error on the occluders scene (eq. 16).
     #[value(name = OcclusionConfig::NAME)]
     Occlusion,
+    /// Hogel size on the prototype and the bunny: predicted (eq. 16, the cost model) and
+    /// measured (validation), as `explore` runs it.
+    #[value(name = HogelStudy::NAME)]
+    Hogel,
 }
 
 /// Arguments of `study`.
@@ -73,6 +80,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
         Name::Precision => write::<PrecisionConfig>(out),
         Name::Fig15 => write::<Fig15Config>(out),
         Name::Occlusion => write::<OcclusionConfig>(out),
+        Name::Hogel => write::<HogelStudy>(out),
     }?;
     Ok(Outcome::Success)
 }

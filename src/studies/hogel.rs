@@ -6,7 +6,7 @@
 
 use serde::Serialize;
 
-use super::StudyError;
+use super::{Study, StudyError};
 use crate::cgh::Method;
 use crate::display::{Design, DesignSpec, evaluate};
 use crate::plot::{Curve, Figure, Lines, Marker, Panel};
@@ -143,14 +143,19 @@ impl HogelStudy {
         }
         Ok((rows, measured))
     }
+}
+
+impl Study for HogelStudy {
+    type Row = HogelRow;
+    const NAME: &'static str = "hogel";
 
     /// Predict and measure every grid.
-    pub fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<HogelRow>, StudyError> {
+    fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<HogelRow>, StudyError> {
         Ok(self.measure(progress)?.0)
     }
 
     /// The chart: measured error, predicted error-free fraction, and cost, over hogel size.
-    pub fn chart(&self, rows: &[HogelRow]) -> Figure {
+    fn chart(&self, rows: &[HogelRow]) -> Figure {
         let design_name =
             Design::from_spec(&self.spec).map_or_else(|_| "design".into(), |d| d.name);
         let over_size = |value: fn(&HogelRow) -> f64| -> Vec<(f64, f64)> {
