@@ -8,6 +8,7 @@ pub mod catalogue;
 pub mod cgh;
 pub mod display;
 pub mod export;
+pub mod format;
 pub mod lightfield;
 pub mod metrics;
 pub mod optimize;

@@ -12,7 +12,7 @@
 //!   test changes.
 //! - **Infinity.** Identical images have infinite PSNR: the functions return `f64::INFINITY`.
 //!   JSON has no infinity, so the serialized comparison writes it as the string `"inf"` (and
-//!   reads it back); print it with [`format_db`], or cap it with [`capped_db`] where a finite
+//!   reads it back); print it with [`crate::format::db`], or cap it with [`capped_db`] where a finite
 //!   number is needed (a chart axis).
 //! - **Gain.** Reconstructions differ from their reference by an arbitrary global intensity
 //!   scale (laser power, normalisation of the propagation). [`least_squares_gain`] is the g that
@@ -246,21 +246,12 @@ pub fn psnr_from_mse(mse: f64, peak: f64) -> f64 {
 }
 
 /// PSNR in dB of `test` against `reference`: 10·log10(peak² / MSE), the peak by `peak` (by
-/// default the reference's maximum). Identical images give `f64::INFINITY`; see [`format_db`].
+/// default the reference's maximum). Identical images give `f64::INFINITY`; see [`crate::format::db`].
 /// No gain is applied: pass [`scale_to_reference`]'s output to remove a global scale.
 pub fn psnr(test: &Image, reference: &Image, peak: PeakValue) -> Result<f64, MetricsError> {
     let m = mse(test, reference)?;
     let p = peak.resolve(reference.max())?;
     Ok(psnr_from_mse(m, p))
-}
-
-/// A dB figure for printing: `"inf"` for +∞ (identical images), otherwise two decimals.
-pub fn format_db(db: f64) -> String {
-    if db == f64::INFINITY {
-        "inf".to_string()
-    } else {
-        format!("{db:.2}")
-    }
 }
 
 /// A dB figure capped at `cap_db`, for consumers that need a finite number (chart axes).
@@ -1144,8 +1135,8 @@ mod tests {
 
     #[test]
     fn format_and_cap() {
-        assert_eq!(format_db(f64::INFINITY), "inf");
-        assert_eq!(format_db(31.256), "31.26");
+        assert_eq!(crate::format::db(f64::INFINITY), "inf");
+        assert_eq!(crate::format::db(31.256), "31.26");
         assert_eq!(capped_db(f64::INFINITY, 100.0), 100.0);
     }
 

@@ -86,7 +86,7 @@ use crate::cgh::{Hologram, SlmGrid};
 use crate::display::{Illumination, optics};
 use crate::metrics::{FocalSlice, FocalStack, Image, MetricsError};
 use crate::propagation::{
-    self, AngularSpectrum, Fresnel, Grid, Method, Padding, Propagation, PropagationError, Pupil,
+    self, AngularSpectrum, Fresnel, Grid, Padding, Propagation, PropagationError, Propagator, Pupil,
 };
 
 /// The eye's pupil diameter used when none is given: 4 mm (a photopic pupil).
@@ -219,9 +219,9 @@ pub struct View {
     /// Where the image's pixels are.
     pub geometry: ImageGeometry,
     /// The method that carried the field from the SLM to the pupil plane.
-    pub to_pupil: Method,
+    pub to_pupil: Propagator,
     /// The method that carried it from the pupil to the focus plane.
-    pub to_focus: Method,
+    pub to_focus: Propagator,
     /// Whether the pupil reached past the pupil-plane window and was clipped to it.
     pub pupil_clipped: bool,
 }
@@ -495,7 +495,7 @@ pub struct PupilField {
     /// Distance from the SLM to the pupil plane: d_e or d_F.
     pupil_distance_m: f64,
     illumination: Illumination,
-    to_pupil: Method,
+    to_pupil: Propagator,
     clipped: bool,
     oversample: usize,
 }
@@ -543,7 +543,7 @@ impl PupilField {
                         .propagate(&window.field)?,
                     ..window
                 };
-                (plane, Method::AngularSpectrum, d)
+                (plane, Propagator::AngularSpectrum, d)
             }
             Illumination::Spherical { focal_length_m: f } => {
                 // Sample the pupil field's curvature exp(iπ|u|²/(λd_F)) below Nyquist at every
@@ -595,7 +595,7 @@ impl PupilField {
                     origin: window.origin,
                     field: fresnel.transform(&window.field)?,
                 };
-                (plane, Method::Fresnel, f)
+                (plane, Propagator::Fresnel, f)
             }
         };
 
@@ -637,7 +637,7 @@ impl PupilField {
     }
 
     /// The method that carried the field from the SLM to the pupil plane.
-    pub fn to_pupil(&self) -> Method {
+    pub fn to_pupil(&self) -> Propagator {
         self.to_pupil
     }
 
@@ -672,7 +672,7 @@ impl PupilField {
     }
 
     /// The method the sampling rule picks to focus at `focus_depth_m` (step 3).
-    pub fn focus_method(&self, focus_depth_m: f64) -> Result<Method, ReconstructError> {
+    pub fn focus_method(&self, focus_depth_m: f64) -> Result<Propagator, ReconstructError> {
         Ok(propagation::choose_method(
             &self.focus_step(focus_depth_m)?,
         )?)
@@ -704,7 +704,7 @@ impl PupilField {
         let m = self.image_px();
         let centre = ((np / 2) as isize, (np / 2) as isize);
         let (intensity, pitch_m, origin) = match method {
-            Method::AngularSpectrum => {
+            Propagator::AngularSpectrum => {
                 // Padded ×2: the image there spans at most D + λz/Δu ≤ 2·N_p·Δu.
                 let big = self.support.window(centre, 2 * np, 2 * np);
                 let step = Propagation {
@@ -718,7 +718,7 @@ impl PupilField {
                     big.origin,
                 )
             }
-            Method::Fresnel => {
+            Propagator::Fresnel => {
                 let padded = self.support.window(centre, m, m);
                 let step = Propagation {
                     grid: padded.grid,

@@ -6,8 +6,8 @@
 use holodesign::metrics::{
     CompareOptions, FocalSlice, FocalStack, Gain, Image, PeakValue, PixelRect,
     compare_focal_stacks, energy_outside_mask, energy_outside_rect, find_peaks, find_peaks_1d,
-    format_db, least_squares_gain, lobe_width_1d, mean_spacing, mse, psnr, scale_to_reference,
-    spot_size, ssim, ssim_direct,
+    least_squares_gain, lobe_width_1d, mean_spacing, mse, psnr, scale_to_reference, spot_size,
+    ssim, ssim_direct,
 };
 use proptest::prelude::*;
 
@@ -84,7 +84,7 @@ fn identical_images_have_infinite_psnr() {
     let r = pattern(20, 20);
     let p = psnr(&r, &r, PeakValue::ReferenceMax).unwrap();
     assert_eq!(p, f64::INFINITY);
-    assert_eq!(format_db(p), "inf");
+    assert_eq!(holodesign::format::db(p), "inf");
 }
 
 #[test]

@@ -6,11 +6,10 @@
 use std::path::Path;
 
 use assert_cmd::Command;
+use holodesign::catalogue::Slm;
 use holodesign::display::metrics::{Regime, ZoneStatus};
 use holodesign::display::{Design, DesignSpec, evaluate};
-use holodesign::optimize::{
-    Objective, Problem, ProblemSpec, SlmSpec, Solution, pareto_front, solve,
-};
+use holodesign::optimize::{Objective, Problem, ProblemSpec, Solution, pareto_front, solve};
 use serde_json::Value;
 
 // ---------------------------------------------------------------------------------------------
@@ -92,7 +91,7 @@ fn active(s: &Solution) -> Vec<&'static str> {
 
 /// The design file of a solution, read back and evaluated as `model --design` does.
 fn reevaluate(s: &Solution) -> holodesign::display::Report {
-    let spec = DesignSpec::from_toml(&s.design_toml()).expect("the design file parses");
+    let spec = DesignSpec::from_toml(&s.best.toml()).expect("the design file parses");
     evaluate(&Design::from_spec(&spec).expect("the design file validates"))
 }
 
@@ -294,10 +293,11 @@ fn catalogue_choice_matches_the_formula() {
     let spec = ProblemSpec {
         catalogue: catalogue
             .iter()
-            .map(|&(name, pitch_um, x)| SlmSpec {
+            .map(|&(name, pitch_um, x)| Slm {
                 name: name.into(),
                 pitch_um,
                 resolution: format!("{x}x2000"),
+                ..Slm::default()
             })
             .collect(),
         ..problem(base(8.0, "1920x1080", 10.0), Objective::Fov, [1.0, 1000.0])

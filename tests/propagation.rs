@@ -7,8 +7,8 @@
 use std::f64::consts::PI;
 
 use holodesign::propagation::{
-    self, AngularSpectrum, Fresnel, Grid, Method, Padding, Propagation, PropagationError, Pupil,
-    ThinLens, direct, energy,
+    self, AngularSpectrum, Fresnel, Grid, Padding, Propagation, PropagationError, Propagator,
+    Pupil, ThinLens, direct, energy,
 };
 use num_complex::Complex64;
 use proptest::prelude::*;
@@ -578,21 +578,21 @@ fn the_method_chooser_follows_the_sampling_rule() {
     let zc = propagation::critical_distance_m(&slm, 532.0 * NM);
     assert!((zc - 2048.0 * 64e-12 / 532e-9).abs() < 1e-15, "{zc}");
     let choose = |g: Grid, z: f64| propagation::choose_method(&setup(g, 532.0 * NM, z)).unwrap();
-    assert_eq!(choose(slm, 50.0 * MM), Method::AngularSpectrum);
-    assert_eq!(choose(slm, -50.0 * MM), Method::AngularSpectrum);
-    assert_eq!(choose(slm, zc), Method::AngularSpectrum);
-    assert_eq!(choose(slm, 0.0), Method::AngularSpectrum);
-    assert_eq!(choose(slm, zc * 1.001), Method::Fresnel);
-    assert_eq!(choose(slm, -0.5), Method::Fresnel);
+    assert_eq!(choose(slm, 50.0 * MM), Propagator::AngularSpectrum);
+    assert_eq!(choose(slm, -50.0 * MM), Propagator::AngularSpectrum);
+    assert_eq!(choose(slm, zc), Propagator::AngularSpectrum);
+    assert_eq!(choose(slm, 0.0), Propagator::AngularSpectrum);
+    assert_eq!(choose(slm, zc * 1.001), Propagator::Fresnel);
+    assert_eq!(choose(slm, -0.5), Propagator::Fresnel);
     // The longer side counts: 2048×1024 has the same z_c as 2048×2048.
     let wide = Grid { ny: 1024, ..slm };
-    assert_eq!(choose(wide, zc * 0.999), Method::AngularSpectrum);
-    assert_eq!(choose(wide, zc * 1.001), Method::Fresnel);
+    assert_eq!(choose(wide, zc * 0.999), Propagator::AngularSpectrum);
+    assert_eq!(choose(wide, zc * 1.001), Propagator::Fresnel);
     assert_eq!(
-        Method::AngularSpectrum.to_string(),
+        Propagator::AngularSpectrum.to_string(),
         "band-limited angular spectrum"
     );
-    assert_eq!(Method::Fresnel.to_string(), "single-FFT Fresnel");
+    assert_eq!(Propagator::Fresnel.to_string(), "single-FFT Fresnel");
 
     let small = Grid {
         nx: 64,
@@ -602,10 +602,10 @@ fn the_method_chooser_follows_the_sampling_rule() {
     let u = gaussian(&small, 60.0 * UM, 0.0, 0.0);
     let zc = propagation::critical_distance_m(&small, 532.0 * NM);
     let near = propagation::propagate(&setup(small, 532.0 * NM, 0.5 * zc), &u).unwrap();
-    assert_eq!(near.method, Method::AngularSpectrum);
+    assert_eq!(near.method, Propagator::AngularSpectrum);
     assert_eq!(near.grid, small);
     let far = propagation::propagate(&setup(small, 532.0 * NM, 3.0 * zc), &u).unwrap();
-    assert_eq!(far.method, Method::Fresnel);
+    assert_eq!(far.method, Propagator::Fresnel);
     assert!((far.grid.pitch_m - 3.0 * small.pitch_m).abs() < 1e-15);
     assert_eq!(far.field.len(), 64 * 64);
 }

@@ -30,7 +30,7 @@ use holodesign::cgh::{self, Emitter, Hologram, SlmGrid};
 use holodesign::display::Grid;
 use holodesign::lightfield::HogelRect;
 use holodesign::metrics::{self, CompareOptions};
-use holodesign::propagation::Method;
+use holodesign::propagation::Propagator;
 use holodesign::reconstruct::{
     self, Eye, PupilField, ReconstructError, Setup, View, ViewStack, rgb_composite, view_stack,
 };
@@ -370,7 +370,7 @@ fn a_point_under_a_converging_wave_reconstructs_in_focus_at_its_depth() {
     let focused = &stack.views[1];
     assert_eq!(
         (focused.to_pupil, focused.to_focus),
-        (Method::Fresnel, Method::Fresnel)
+        (Propagator::Fresnel, Propagator::Fresnel)
     );
     let (dx, dy) = spot(focused);
     let expected = AIRY * LAMBDA * (d_f + z0) / d;

@@ -7,7 +7,7 @@ use std::fs;
 use std::path::Path;
 
 use assert_cmd::Command;
-use holodesign::sweep::charts::pareto_front;
+use holodesign::optimize::non_dominated;
 
 const SPEC: &str = r#"
 title = "tiny speed against accuracy"
@@ -116,23 +116,21 @@ fn an_unknown_validate_key_is_refused() {
 
 #[test]
 fn the_pareto_front_keeps_the_undominated_points() {
-    // (time, PSNR): lower time and higher PSNR are better.
+    // (time, PSNR) as costs: the time, and the PSNR negated (higher is better).
     let points = [
-        (1.0, 10.0),      // 0: fastest: on the front
-        (2.0, 9.0),       // 1: slower and worse than 0
-        (3.0, 20.0),      // 2: on the front
-        (3.0, 15.0),      // 3: as slow as 2, worse
-        (10.0, 30.0),     // 4: on the front
-        (20.0, 30.0),     // 5: slower than 4, as good
-        (f64::NAN, 50.0), // 6: not a point
-        (5.0, 25.0),      // 7: on the front
-        (100.0, 31.0),    // 8: slowest, best: on the front
+        [1.0, -10.0],           // 0: fastest: on the front
+        [2.0, -9.0],            // 1: slower and worse than 0
+        [3.0, -20.0],           // 2: on the front
+        [3.0, -15.0],           // 3: as slow as 2, worse
+        [10.0, -30.0],          // 4: on the front
+        [20.0, -30.0],          // 5: slower than 4, as good
+        [f64::NAN, -50.0],      // 6: not a point
+        [5.0, -25.0],           // 7: on the front
+        [100.0, -31.0],         // 8: slowest, best: on the front
+        [f64::INFINITY, -60.0], // 9: not a point either
     ];
-    assert_eq!(pareto_front(&points, true, true), vec![0, 2, 7, 4, 8]);
-    // Higher x and lower y better: the mirror image.
-    let mirrored: Vec<(f64, f64)> = points.iter().map(|&(x, y)| (-x, -y)).collect();
-    assert_eq!(pareto_front(&mirrored, false, false), vec![0, 2, 7, 4, 8]);
-    assert!(pareto_front(&[], true, true).is_empty());
+    assert_eq!(non_dominated(&points), vec![0, 2, 7, 4, 8]);
+    assert!(non_dominated(&[]).is_empty());
     // Exact ties keep the first.
-    assert_eq!(pareto_front(&[(1.0, 1.0), (1.0, 1.0)], true, true), vec![0]);
+    assert_eq!(non_dominated(&[[1.0, 1.0], [1.0, 1.0]]), vec![0]);
 }

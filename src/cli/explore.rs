@@ -10,15 +10,15 @@ use std::path::PathBuf;
 use clap::Args;
 use holodesign::display::{Design, DesignSpec, evaluate};
 use holodesign::export::{self, Provenance};
-use holodesign::metrics::format_db;
+use holodesign::format::db as format_db;
 use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::{Curve, Figure, Lines, Marker, Panel, render_png};
 use holodesign::validate::{self, Method, Plan, Site};
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::{progress_bar, write_atomic, write_csv};
 use super::render::load_scene;
-use super::validate::{bar, print_report};
+use super::validate::print_report;
 
 /// Arguments of `explore`.
 #[derive(Debug, Args)]
@@ -145,7 +145,11 @@ pub fn hogel_study(
         reference_px: Some(study.reference_px),
         ..Plan::default()
     };
-    let progress = bar((grids.len() * plan.sites.len() * 2) as u64, study.quiet);
+    let progress = progress_bar(
+        (grids.len() * plan.sites.len() * 2) as u64,
+        "steps",
+        study.quiet,
+    );
     let mut rows = Vec::new();
     let mut records = Vec::new();
     for &(hx, hy) in grids {
@@ -183,11 +187,7 @@ pub fn hogel_study(
         grids.len(),
         plan.sites.len()
     );
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for r in &rows {
-        csv.serialize(r)?;
-    }
-    write_atomic(&out.join("hogels.csv"), &csv.into_inner()?)?;
+    write_csv(&out.join("hogels.csv"), &rows)?;
     let chart = Figure {
         title: format!(
             "{}: hogel size, predicted and measured ({})",

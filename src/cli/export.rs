@@ -6,7 +6,7 @@ use clap::Args;
 use holodesign::export::{self, Provenance};
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::write_atomic;
 use super::validate::{ValidateArgs, Validated, print_report, validated};
 
 /// Arguments of `export`.
@@ -43,7 +43,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
         eprintln!(
             "holodesign export: not written: '{}' reached {} dB against the {} dB tolerance; export refuses a design that did not pass",
             m.label,
-            holodesign::metrics::format_db(m.worst_psnr_db),
+            holodesign::format::db(m.worst_psnr_db),
             report.tolerance_psnr_db
         );
         return Ok(Outcome::CheckFailed);

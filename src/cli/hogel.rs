@@ -13,7 +13,7 @@ use holodesign::display::design::divisors;
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::explore::{Study, hogel_study};
-use super::files::write_atomic;
+use super::output::write_atomic;
 
 /// Arguments of `hogel`.
 #[derive(Debug, Args)]

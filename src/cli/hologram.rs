@@ -14,7 +14,7 @@ use holodesign::lightfield::{self, CameraLayout};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
+use super::output::{write_atomic, write_png};
 use super::render::{load_scene, parse_tile};
 
 /// Arguments of `hologram`.
@@ -207,19 +207,11 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
                 .rem_euclid(std::f64::consts::TAU);
             image::Luma([(a / std::f64::consts::TAU * 255.0).round() as u8])
         });
-        let png = |img: image::GrayImage| -> anyhow::Result<Vec<u8>> {
-            let mut bytes = Vec::new();
-            img.write_to(
-                &mut std::io::Cursor::new(&mut bytes),
-                image::ImageFormat::Png,
-            )?;
-            Ok(bytes)
-        };
-        write_atomic(
+        write_png(
             &args.output.join(format!("amplitude_{nm}nm.png")),
-            &png(amplitude)?,
+            amplitude,
         )?;
-        write_atomic(&args.output.join(format!("phase_{nm}nm.png")), &png(phase)?)?;
+        write_png(&args.output.join(format!("phase_{nm}nm.png")), phase)?;
         println!(
             "  {nm} nm: {}x{} px hologram (from pixel {}, {}) in {seconds:.3} s -> {}",
             h.width,

@@ -8,6 +8,7 @@ use holodesign::display::metrics::{
     ERROR_FREE_DEFINITION, LayoutReport, Regime, ZoneStatus, layout_report,
 };
 use holodesign::display::{Report, WavelengthMetrics, evaluate};
+use holodesign::format::fixed;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -53,12 +54,8 @@ pub fn run(args: ModelArgs) -> anyhow::Result<Outcome> {
     })
 }
 
-fn num(v: f64, decimals: usize) -> String {
-    format!("{v:.decimals$}")
-}
-
 fn opt(v: Option<f64>, decimals: usize) -> String {
-    v.map_or_else(|| "-".into(), |v| num(v, decimals))
+    v.map_or_else(|| "-".into(), |v| fixed(v, decimals))
 }
 
 fn zone(v: Option<f64>, status: Option<ZoneStatus>) -> String {
@@ -81,7 +78,7 @@ pub fn table(r: &Report) -> String {
     let _ = writeln!(
         out,
         "  SLM            {} um pitch, {}x{} px ({}x{} panel{}), {:.2} x {:.2} mm",
-        num(r.pitch_um, 2),
+        fixed(r.pitch_um, 2),
         r.resolution[0],
         r.resolution[1],
         r.tiles[0],
@@ -95,7 +92,7 @@ pub fn table(r: &Report) -> String {
             out,
             "  Seen as        virtual SLM {behind:.1} mm behind the eyepiece, x{:.2}: {} um pitch, {:.2} x {:.2} mm",
             e.magnification,
-            num(e.pitch_um, 2),
+            fixed(e.pitch_um, 2),
             e.width_mm,
             e.height_mm
         );
@@ -127,10 +124,10 @@ pub fn table(r: &Report) -> String {
     let _ = writeln!(
         out,
         "  Requires       eye box >= {} mm, f/# >= {}; scene {}-{} mm from the SLM; {} px/deg",
-        num(r.eye_box_required_mm, 2),
+        fixed(r.eye_box_required_mm, 2),
         r.f_number_min,
-        num(r.depth_range_mm[0], 1),
-        num(r.depth_range_mm[1], 1),
+        fixed(r.depth_range_mm[0], 1),
+        fixed(r.depth_range_mm[1], 1),
         r.angular_sampling_ppd
     );
     let _ = writeln!(
@@ -148,17 +145,17 @@ pub fn table(r: &Report) -> String {
     let plane = r.is_plane();
     let mut rows: Vec<(&str, &str, Cell)> =
         vec![("Max deflection, full angle (eq. 2)", "deg", |m| {
-            num(m.max_deflection_deg, 3)
+            fixed(m.max_deflection_deg, 3)
         })];
     if plane {
         rows.extend([
             (
                 "FoV, horizontal (eq. 4)",
                 "deg",
-                (|m| num(m.fov_deg, 3)) as Cell,
+                (|m| fixed(m.fov_deg, 3)) as Cell,
             ),
             ("Min eye relief, diagonal (eq. 3)", "mm", |m| {
-                num(m.eye_relief_min_mm, 1)
+                fixed(m.eye_relief_min_mm, 1)
             }),
             ("Min eye relief, width (eq. 3)", "mm", |m| {
                 opt(m.eye_relief_min_width_mm, 1)
@@ -179,13 +176,13 @@ pub fn table(r: &Report) -> String {
             (
                 "FoV at the focus, horizontal (eq. 9)",
                 "deg",
-                (|m| num(m.fov_deg, 2)) as Cell,
+                (|m| fixed(m.fov_deg, 2)) as Cell,
             ),
             ("FoV at the focus, vertical", "deg", |m| {
-                num(m.fov_vert_deg, 2)
+                fixed(m.fov_vert_deg, 2)
             }),
             ("FoV at the focus, diagonal", "deg", |m| {
-                num(m.fov_diag_deg, 2)
+                fixed(m.fov_diag_deg, 2)
             }),
             ("Eye box at the focus (eq. 9)", "mm", |m| {
                 opt(m.eye_box_mm, 2)
@@ -205,7 +202,7 @@ pub fn table(r: &Report) -> String {
             }),
             ("Pitch-bound SLM width (eq. 31)", "mm", |m| {
                 m.pitch_bound_width_mm
-                    .map_or("unbounded".into(), |v| num(v, 1))
+                    .map_or("unbounded".into(), |v| fixed(v, 1))
             }),
             ("Regime", "", |m| match m.regime {
                 Some(Regime::Pitch) => "pitch".into(),
@@ -216,7 +213,7 @@ pub fn table(r: &Report) -> String {
                 opt(m.focal_length_min_mm, 1)
             }),
             ("Fig. 16: min eye relief", "mm", |m| {
-                num(m.eye_relief_min_mm, 1)
+                fixed(m.eye_relief_min_mm, 1)
             }),
             ("Fig. 16: max FoV", "deg", |m| opt(m.fov_max_deg, 2)),
             ("Depth of field (eqs. 22, 27)", "mm", |m| {
@@ -234,7 +231,7 @@ pub fn table(r: &Report) -> String {
     if r.point_depth_mm.is_some() {
         rows.push(("Point resolution (eqs. 25-28, 36)", "um", |m| {
             m.point_resolution_um
-                .map_or("not reproduced".into(), |v| num(v, 2))
+                .map_or("not reproduced".into(), |v| fixed(v, 2))
         }));
         rows.push(("  case", "", |m| {
             m.point_resolution_case.map_or("-".into(), |c| {
@@ -257,7 +254,7 @@ pub fn table(r: &Report) -> String {
         (
             "Camera offset d_cz (eqs. 10, 12)",
             "mm",
-            (|m| num(m.camera_offset_z_mm, 3)) as Cell,
+            (|m| fixed(m.camera_offset_z_mm, 3)) as Cell,
         ),
         ("Hogel viewing cone x, y (eq. 29)", "deg", |m| {
             format!("{:.2}, {:.2}", m.hogel_cone_deg, m.hogel_cone_y_deg)
@@ -266,19 +263,19 @@ pub fn table(r: &Report) -> String {
             format!("{}x{}", m.elemental_px, m.elemental_px_y)
         }),
         ("  most worth rendering (eq. 30)", "px", |m| {
-            num(m.elemental_px_max, 0)
+            fixed(m.elemental_px_max, 0)
         }),
         ("Sliding window w2/w1 (eqs. 11, 15)", "", |m| {
-            num(m.window_fraction, 3)
+            fixed(m.window_fraction, 3)
         }),
         ("Sliding window P_w2", "px", |m| {
             format!("{}x{}", m.window_px, m.window_px_y)
         }),
         ("Error-free fraction w3/w2 (eq. 16)", "", |m| {
-            num(m.error_free_fraction, 4)
+            fixed(m.error_free_fraction, 4)
         }),
         ("  as a 2-D area, (w3/w2)^2", "", |m| {
-            num(m.error_free_fraction_2d, 4)
+            fixed(m.error_free_fraction_2d, 4)
         }),
         ("Rendered views", "", |m| m.rendered_views.to_string()),
         ("Light-field pixels", "", |m| sci(m.light_field_px)),
@@ -301,7 +298,11 @@ pub fn table(r: &Report) -> String {
         .max(9);
     let _ = write!(out, "  {:label_width$}  {:6}", "", "");
     for m in &r.per_wavelength {
-        let _ = write!(out, "  {:>col$}", format!("{} nm", num(m.wavelength_nm, 0)));
+        let _ = write!(
+            out,
+            "  {:>col$}",
+            format!("{} nm", fixed(m.wavelength_nm, 0))
+        );
     }
     out.push('\n');
     for ((label, unit, _), row) in rows.iter().zip(&cells) {

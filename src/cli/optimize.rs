@@ -7,14 +7,16 @@ use std::path::PathBuf;
 
 use anyhow::{Context, bail};
 use clap::Args;
+use holodesign::catalogue::{self, Slm};
+use holodesign::format;
 use holodesign::optimize::{
-    ConstraintStatus, Limit, Objective, ParetoError, Problem, ProblemSpec, Sense, SlmSpec,
-    Solution, pareto_front, parse_catalogue, solve,
+    ConstraintStatus, Focal, Limit, Objective, ParetoError, Problem, ProblemSpec, Sense, SlmSpace,
+    Solution, pareto_front, solve,
 };
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
+use super::output::write_atomic;
 
 /// Arguments of `optimize`.
 #[derive(Debug, Args)]
@@ -74,40 +76,33 @@ pub struct OptimizeArgs {
 }
 
 pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
-    let as_spec = |s: &holodesign::catalogue::Slm| SlmSpec {
-        name: s.name.clone(),
-        pitch_um: s.pitch_um,
-        resolution: s.resolution.clone(),
-    };
-    let builtin = holodesign::catalogue::builtin();
-    let mut catalogue = Vec::new();
+    let builtin = catalogue::builtin();
+    let mut slms = Vec::new();
     if args.catalogue {
-        catalogue.extend(builtin.iter().map(as_spec));
+        slms.extend(builtin.iter().cloned());
     }
     if let Some(path) = &args.slm_file {
         let text = std::fs::read_to_string(path)
             .with_context(|| format!("slm_file: reading {}", path.display()))?;
-        // The full catalogue format (catalogue/slms.toml), or just name, pitch and resolution.
-        match holodesign::catalogue::parse(&text) {
-            Ok(list) => catalogue.extend(list.iter().map(as_spec)),
-            Err(_) => catalogue.extend(
-                parse_catalogue(&text)
-                    .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
-            ),
-        }
+        // The catalogue format (catalogue/slms.toml), of which name, pitch and resolution
+        // are enough.
+        slms.extend(
+            catalogue::parse(&text)
+                .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
+        );
     }
     for text in &args.slm {
         if text.contains(',') {
-            catalogue.push(SlmSpec::from_flag(text)?);
+            slms.push(Slm::from_flag(text)?);
         } else {
-            let s = holodesign::catalogue::find(&builtin, text).ok_or_else(|| {
+            let s = catalogue::find(&builtin, text).ok_or_else(|| {
                 let names: Vec<&str> = builtin.iter().map(|s| s.name.as_str()).collect();
                 anyhow::anyhow!(
                     "slm: '{text}' is not in the built-in catalogue ({}); give NAME,PITCH_UM,WxH",
                     names.join(", ")
                 )
             })?;
-            catalogue.push(as_spec(s));
+            slms.push(s.clone());
         }
     }
     let spec = ProblemSpec {
@@ -117,7 +112,7 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
         pitch_um_range: args.pitch_um_range.clone(),
         width_mm_range: args.width_mm_range.clone(),
         hogels_range: args.hogels_range.clone(),
-        catalogue,
+        catalogue: slms,
         pitch_bound: args.pitch_bound,
     };
     let problem = Problem::from_spec(&spec)?;
@@ -145,9 +140,9 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
             return Ok(Outcome::CheckFailed);
         }
     };
-    print!("{}", summary(&solution));
+    print!("{}", summary(&problem, &solution));
     if let Some(path) = &args.output {
-        write_atomic(path, solution.design_toml().as_bytes())?;
+        write_atomic(path, design_file(&solution).as_bytes())?;
         println!(
             "  Wrote {} (holodesign model --design {} evaluates it).",
             path.display(),
@@ -267,37 +262,132 @@ fn goal(objective: Objective) -> String {
     format!("{verb} {}", objective.key())
 }
 
-/// Six significant digits, no exponent for everyday sizes.
-fn num(v: f64) -> String {
-    if !v.is_finite() {
-        return "unbounded".into();
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-3..1e7).contains(&a) {
-        let decimals = (5 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{v:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
+fn with_unit(v: f64, unit: &str) -> String {
+    if unit.is_empty() {
+        format::summary(v)
     } else {
-        format!("{v:.5e}")
+        format!("{} {unit}", format::summary(v))
     }
 }
 
-fn with_unit(v: f64, unit: &str) -> String {
-    if unit.is_empty() {
-        num(v)
-    } else {
-        format!("{} {unit}", num(v))
+/// The best design's file, with a comment header saying where it came from.
+fn design_file(s: &Solution) -> String {
+    let active: Vec<&str> = s.active().map(|c| c.key).collect();
+    format!(
+        "# Written by holodesign optimize: {} = {}\n\
+         # Active constraints: {}\n\
+         # Evaluate with: holodesign model --design THIS_FILE\n{}",
+        goal(s.objective),
+        s.best.value,
+        if active.is_empty() {
+            "none".to_string()
+        } else {
+            active.join(", ")
+        },
+        s.best.toml()
+    )
+}
+
+/// How each variable of `p` is searched, one line each, then the evaluations spent.
+fn search_lines(p: &Problem, s: &Solution) -> Vec<String> {
+    let mut out = Vec::new();
+    match p.focal() {
+        Focal::Range(r) => out.push(format!(
+            "focal length {}-{} mm: Brent (argmin BrentOpt) on each SLM's feasible interval, \
+             whose lower end is the largest of the closed-form bounds (eye box, eqs. 9/38; \
+             f/#; viewing zone, eq. 8); the ends are evaluated exactly",
+            r.lo_user, r.hi_user
+        )),
+        Focal::Fixed(f) => out.push(format!(
+            "focal length: fixed by the base design at {} mm",
+            format::message(f * 1e3)
+        )),
+        Focal::Automatic => out.push(
+            "focal length: the model's automatic choice, the shortest for the eye box".into(),
+        ),
+        Focal::ModelOnly => {}
     }
+    let (pitch_range, width_range) = (p.pitch_range(), p.width_range());
+    match p.slm_space() {
+        SlmSpace::Base => {
+            let slm = p.base_slm();
+            let (pixels, tiles) = (slm.pixels(), slm.tiles);
+            out.push(format!(
+                "SLM: the base design's ({} um, {}x{} px{})",
+                slm.pitch_um,
+                pixels.x,
+                pixels.y,
+                if (tiles.x, tiles.y) == (1, 1) {
+                    String::new()
+                } else {
+                    format!(", {}x{} tiles", tiles.x, tiles.y)
+                }
+            ))
+        }
+        SlmSpace::Catalogue(list) => out.push(format!(
+            "SLM: {} from the catalogue, enumerated{}",
+            list.len(),
+            if pitch_range.is_some() || width_range.is_some() {
+                " (the pitch and width ranges filter it)"
+            } else {
+                ""
+            }
+        )),
+        SlmSpace::Continuous => {
+            let pitch = pitch_range.map(|r| format!("pitch {}-{} um", r.lo_user, r.hi_user));
+            let width = width_range.map(|r| format!("width {}-{} mm", r.lo_user, r.hi_user));
+            let (what, how) = match (&pitch, &width) {
+                (Some(a), Some(b)) => (
+                    format!("{a} and {b}"),
+                    "Nelder-Mead (argmin NelderMead) on the unit square mapped by sin², \
+                     started from the best points of a 9x9 grid with its corners",
+                ),
+                (Some(a), None) => (
+                    format!("{a} (resolution kept)"),
+                    "Brent (argmin BrentOpt) after a scan that includes the ends",
+                ),
+                (None, Some(b)) => (
+                    b.clone(),
+                    "Brent (argmin BrentOpt) after a scan that includes the ends",
+                ),
+                (None, None) => unreachable!("a continuous space has a range"),
+            };
+            let region = if p.closed_form() {
+                "over the feasible region from the closed-form bounds (widths up to W(pitch))"
+            } else {
+                "over the ranges, the model rejecting infeasible points"
+            };
+            out.push(format!("SLM {what}: {how}, {region}"));
+            if width_range.is_some() {
+                out.push(
+                    "the width is rounded to whole pixels (down and up) and each is re-solved \
+                     with the model; the height keeps the base aspect ratio"
+                        .into(),
+                );
+            }
+        }
+    }
+    match p.hogels_range() {
+        Some([a, b]) => out.push(format!(
+            "hogels: every count along x in {a}-{b} that divides the SLM{}",
+            if p.objective().depends_on_hogels() {
+                ", enumerated"
+            } else {
+                " (the objective does not depend on them: the one nearest 1 mm)"
+            }
+        )),
+        None => out.push(
+            "hogels: the base design's grid where it divides the SLM, else the model's \
+             default (nearest 1 mm)"
+                .into(),
+        ),
+    }
+    out.push(format!("{} model evaluations", s.evaluations));
+    out
 }
 
 /// The printed result: how it searched, the best design, the constraints.
-fn summary(s: &Solution) -> String {
+fn summary(p: &Problem, s: &Solution) -> String {
     let mut out = String::new();
     let o = s.objective;
     let b = &s.best;
@@ -305,7 +395,7 @@ fn summary(s: &Solution) -> String {
     let d = &b.design;
     let _ = writeln!(out, "holodesign optimize: {}", goal(o));
     let _ = writeln!(out, "  Search");
-    for line in &s.search {
+    for line in search_lines(p, s) {
         let _ = writeln!(out, "    - {line}");
     }
     let unit = if o.unit().is_empty() {
@@ -322,7 +412,7 @@ fn summary(s: &Solution) -> String {
             .as_deref()
             .map(|n| format!("{n}: "))
             .unwrap_or_default(),
-        num(r.pitch_um),
+        format::summary(r.pitch_um),
         r.resolution[0],
         r.resolution[1],
         if r.tiles == [1, 1] {
@@ -330,17 +420,17 @@ fn summary(s: &Solution) -> String {
         } else {
             format!(" ({}x{} panels)", r.tiles[0], r.tiles[1])
         },
-        num(e.width_mm / e.magnification),
-        num(e.height_mm / e.magnification)
+        format::summary(e.width_mm / e.magnification),
+        format::summary(e.height_mm / e.magnification)
     );
     match r.first.focal_length_mm {
         Some(f) => {
             let _ = writeln!(
                 out,
                 "    Focus       d_F = {} mm, f/# {}, FoV {} deg at the focus",
-                num(f),
-                r.first.f_number.map(num).unwrap_or_default(),
-                num(r.first.fov_deg)
+                format::summary(f),
+                r.first.f_number.map(format::summary).unwrap_or_default(),
+                format::summary(r.first.fov_deg)
             );
         }
         None => {
@@ -356,15 +446,18 @@ fn summary(s: &Solution) -> String {
         r.hogel_px[0],
         r.hogel_px[1],
         r.pairs_per_frame,
-        Objective::ErrorFree.value(r).map(num).unwrap_or_default()
+        Objective::ErrorFree
+            .value(r)
+            .map(format::summary)
+            .unwrap_or_default()
     );
     if let Some(c) = &s.continuous {
         let _ = writeln!(
             out,
             "  Continuous optimum (before whole pixels): pitch {} um, width {} mm, d_F {} mm, {} = {}",
-            num(c.pitch_m * 1e6),
-            num(c.width_m * 1e3),
-            num(c.focal_length_m * 1e3),
+            format::summary(c.pitch_m * 1e6),
+            format::summary(c.width_m * 1e3),
+            format::summary(c.focal_length_m * 1e3),
             o.key(),
             with_unit(c.value, o.unit())
         );

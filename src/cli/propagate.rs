@@ -7,10 +7,10 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use holodesign::cgh::npy::{self, NpyType};
-use holodesign::propagation::{self, AngularSpectrum, Grid, Method, Padding, Propagation};
+use holodesign::propagation::{self, AngularSpectrum, Grid, Padding, Propagation, Propagator};
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::write_atomic;
 
 /// Arguments of `propagate`.
 #[derive(Debug, Args)]
@@ -124,16 +124,16 @@ pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
         args.pitch_um,
         args.distance_mm,
         args.wavelength_nm,
-        Method::AngularSpectrum,
+        Propagator::AngularSpectrum,
         fx * 1e-3,
         fy * 1e-3,
         args.output.display()
     );
-    if propagation::choose_method(&setup)? == Method::Fresnel {
+    if propagation::choose_method(&setup)? == Propagator::Fresnel {
         println!(
             "note: |z| is beyond N·Δx²/λ = {:.3} mm, where the band limit discards part of the spectrum; the sampling rule picks the {} transform there",
             setup.critical_distance_m() * 1e3,
-            Method::Fresnel
+            Propagator::Fresnel
         );
     }
     Ok(Outcome::Success)

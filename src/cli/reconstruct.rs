@@ -3,7 +3,6 @@
 //! propagation methods used. The holograms come from `.npy` files (one per wavelength) or are
 //! computed from a scene the way `holodesign hologram` computes them.
 
-use std::io::Cursor;
 use std::path::PathBuf;
 
 use anyhow::{Context, bail};
@@ -13,17 +12,17 @@ use holodesign::cgh::npy;
 use holodesign::cgh::{self, Distance, Hologram, KernelOptions, Precision, SlmGrid};
 use holodesign::display::{Design, Illumination};
 use holodesign::lightfield::{self, CameraLayout};
-use holodesign::propagation::Method;
+use holodesign::propagation::Propagator;
 use holodesign::reconstruct::{
-    self, Eye, ReconstructError, RgbImage, Setup, ToneMap, ViewStack, gray8, rgb_composite,
+    self, Eye, ReconstructError, Setup, ToneMap, ViewStack, gray8, rgb_composite,
 };
 use holodesign::scene::channel_for;
 use serde_json::json;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
 use super::hologram::{parse_encoding, parse_phases, parse_precision};
+use super::output::{write_atomic, write_png};
 use super::render::load_scene;
 
 /// Arguments of `reconstruct`.
@@ -264,32 +263,14 @@ fn compute_holograms(
         .collect())
 }
 
-fn png_gray(width: usize, height: usize, bytes: Vec<u8>) -> anyhow::Result<Vec<u8>> {
-    let img = image::GrayImage::from_raw(width as u32, height as u32, bytes)
-        .context("a grey image of the right size")?;
-    let mut out = Vec::new();
-    img.write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
-        .context("encoding PNG")?;
-    Ok(out)
-}
-
 /// The display gamma of the PNGs: 8-bit = 255·(I/white)^(1/GAMMA).
 const GAMMA: f64 = 2.2;
 
-fn png_rgb(rgb: &RgbImage) -> anyhow::Result<Vec<u8>> {
-    let img = image::RgbImage::from_raw(rgb.width as u32, rgb.height as u32, rgb.rgb8(GAMMA))
-        .context("an RGB image of the right size")?;
-    let mut out = Vec::new();
-    img.write_to(&mut Cursor::new(&mut out), image::ImageFormat::Png)
-        .context("encoding PNG")?;
-    Ok(out)
-}
-
 /// A method's name in `index.json`.
-fn method_key(m: Method) -> &'static str {
+fn method_key(m: Propagator) -> &'static str {
     match m {
-        Method::AngularSpectrum => "angular-spectrum",
-        Method::Fresnel => "fresnel",
+        Propagator::AngularSpectrum => "angular-spectrum",
+        Propagator::Fresnel => "fresnel",
     }
 }
 
@@ -403,20 +384,13 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
                 nm(s.wavelength_m)
             );
             let (w, h) = (v.image.width(), v.image.height());
-            write_atomic(
-                &out.join(&file),
-                &png_gray(
-                    w,
-                    h,
-                    gray8(
-                        &v.image,
-                        ToneMap {
-                            white,
-                            gamma: GAMMA,
-                        },
-                    ),
-                )?,
-            )?;
+            let tone = ToneMap {
+                white,
+                gamma: GAMMA,
+            };
+            let gray = image::GrayImage::from_raw(w as u32, h as u32, gray8(&v.image, tone))
+                .context("a grey image of the right size")?;
+            write_png(&out.join(&file), gray)?;
             println!(
                 "  {} nm focused at {depth_mm} mm: {} then {}, {w}x{h} px at {:.3} um -> {}",
                 nm(s.wavelength_m),
@@ -444,7 +418,9 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
     for (c, d) in composites.iter().zip(&n.focus_depths_m) {
         let depth_mm = d * 1e3;
         let file = format!("focus_{}mm_rgb.png", depth_name(depth_mm));
-        write_atomic(&out.join(&file), &png_rgb(c)?)?;
+        let rgb8 = image::RgbImage::from_raw(c.width as u32, c.height as u32, c.rgb8(GAMMA))
+            .context("an RGB image of the right size")?;
+        write_png(&out.join(&file), rgb8)?;
         rgb.push(json!({
             "file": file,
             "focus_mm": depth_mm,

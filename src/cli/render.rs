@@ -1,7 +1,6 @@
 //! `holodesign render`: render a scene's holographic light field for a design and write it as
 //! colour and depth mosaics of the elemental images (PNG, like the paper's Fig. 4).
 
-use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -13,7 +12,7 @@ use holodesign::scene::{self, Scene, SceneParams};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
+use super::output::write_png;
 
 /// Arguments of `render`.
 #[derive(Debug, Args)]
@@ -81,15 +80,6 @@ pub fn parse_tile(values: Option<&[u32]>) -> anyhow::Result<Option<HogelRect>> {
     }
 }
 
-fn png(image: impl Into<image::DynamicImage>) -> anyhow::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    image
-        .into()
-        .write_to(&mut Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .context("encoding PNG")?;
-    Ok(bytes)
-}
-
 pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
     let design = args.design.design()?;
     let layout = CameraLayout::from_name(&args.cameras).with_context(|| {
@@ -131,8 +121,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         .with_context(|| format!("creating {}", args.output.display()))?;
     let colour = args.output.join("colour.png");
     let depth = args.output.join("depth.png");
-    write_atomic(&colour, &png(mosaic::colour(&lf))?)?;
-    write_atomic(&depth, &png(mosaic::depth(&lf, near, far))?)?;
+    write_png(&colour, mosaic::colour(&lf))?;
+    write_png(&depth, mosaic::depth(&lf, near, far))?;
     let v = &lf.views;
     let hit = lf.depth.iter().filter(|d| d.is_finite()).count();
     println!(

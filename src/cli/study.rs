@@ -1,17 +1,16 @@
 //! `holodesign study NAME`: run one of the paper's reconstruction studies (fig14, fig18,
 //! fig10) or one of the failure studies (fig11, fig17, fresnel, precision, fig15, occlusion) and write `<DIR>/<NAME>/data.csv` and `<DIR>/<NAME>/chart.png`.
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 
 use anyhow::Context;
 use clap::{Args, ValueEnum};
 use holodesign::metrics::capped_db;
 use holodesign::plot::{Curve, Figure, Lines, Marker, Panel, render_png};
 use holodesign::studies::{self, EncodingRow, Fig14Config, SceneConfig, SpotRow};
-use serde::Serialize;
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::{write_atomic, write_csv};
 
 /// The studies.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -70,17 +69,17 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
     let chart = match args.name {
         Name::Fig14 => {
             let rows = studies::fig14(&Fig14Config::default())?;
-            write_csv(&out, &rows)?;
+            write_csv(&out.join("data.csv"), &rows)?;
             fig14_chart(&rows)
         }
         Name::Fig18 => {
             let rows = studies::fig18(&SceneConfig::default())?;
-            write_csv(&out, &rows)?;
+            write_csv(&out.join("data.csv"), &rows)?;
             fig18_chart(&rows)
         }
         Name::Fig10 => {
             let rows = studies::fig10(&SceneConfig::default())?;
-            write_csv(&out, &rows)?;
+            write_csv(&out.join("data.csv"), &rows)?;
             fig10_chart(&rows)
         }
         Name::Fig11 => super::study_fig11::run(&out)?,
@@ -97,14 +96,6 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
         out.join("chart.png").display()
     );
     Ok(Outcome::Success)
-}
-
-pub(super) fn write_csv<T: Serialize>(out: &Path, rows: &[T]) -> anyhow::Result<()> {
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for row in rows {
-        csv.serialize(row)?;
-    }
-    write_atomic(&out.join("data.csv"), &csv.into_inner()?)
 }
 
 fn fig14_chart(rows: &[SpotRow]) -> Figure {

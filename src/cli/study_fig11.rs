@@ -11,7 +11,7 @@ use holodesign::studies::fig11::{Fig11Config, Fig11Row, fig11};
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = Fig11Config::default();
     let rows = fig11(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&rows, &cfg))
 }
 

@@ -15,7 +15,7 @@ const PAPER_THRESHOLD_PPD: f64 = 30.0;
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = Fig15Config::default();
     let rows = fig15(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&cfg, &rows))
 }
 

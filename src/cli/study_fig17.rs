@@ -11,7 +11,7 @@ use holodesign::studies::fig17::{Fig17Config, Fig17Row, fig17};
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = Fig17Config::default();
     let rows = fig17(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&rows, &cfg))
 }
 

@@ -10,7 +10,7 @@ use holodesign::studies::fresnel::{self, FresnelConfig, FresnelRow};
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = FresnelConfig::default();
     let rows = fresnel::fresnel(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&cfg, &rows))
 }
 

@@ -10,7 +10,7 @@ use holodesign::studies::occlusion::{OcclusionConfig, OcclusionRow, occlusion};
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = OcclusionConfig::default();
     let rows = occlusion(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&cfg, &rows))
 }
 

@@ -10,7 +10,7 @@ use holodesign::studies::precision::{self, Path as F32Path, PrecisionConfig, Pre
 pub fn run(out: &Path) -> anyhow::Result<Figure> {
     let cfg = PrecisionConfig::default();
     let rows = precision::precision(&cfg)?;
-    super::study::write_csv(out, &rows)?;
+    super::output::write_csv(&out.join("data.csv"), &rows)?;
     Ok(chart(&cfg, &rows))
 }
 

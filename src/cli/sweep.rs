@@ -16,7 +16,7 @@
 
 use std::collections::BTreeMap;
 use std::fs::{self, File, OpenOptions};
-use std::io::{IsTerminal, Write};
+use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 use std::time::Instant;
@@ -26,11 +26,11 @@ use clap::Args;
 use holodesign::catalogue;
 use holodesign::sweep::table::{self, Row};
 use holodesign::sweep::{Plan, SweepSpec, charts, run};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use indicatif::ProgressBar;
 use rayon::prelude::*;
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::{progress_bar, write_atomic};
 
 /// Arguments of `sweep`.
 #[derive(Debug, Args)]
@@ -348,19 +348,7 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
         .open(&partial)
         .with_context(|| format!("opening {}", partial.display()))?;
 
-    let bar = if args.quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(mine_rows as u64), ProgressDrawTarget::hidden())
-    } else {
-        ProgressBar::new(mine_rows as u64)
-    };
-    bar.set_style(
-        ProgressStyle::with_template(&format!(
-            "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {}, {{elapsed}} elapsed, eta {{eta}} {{msg}}",
-            unit(&loaded)
-        ))
-        .expect("a valid template")
-        .progress_chars("=> "),
-    );
+    let bar = progress_bar(mine_rows as u64, unit(&loaded), args.quiet);
     bar.set_prefix(loaded.name.clone());
     bar.set_position((mine_rows - todo.len() * plan.rows_per_job()) as u64);
     let computed = compute(&loaded, &todo, &mut file, &bar)?;

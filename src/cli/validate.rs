@@ -2,17 +2,15 @@
 //! against the reference kernel on tiles of the SLM; print the record (or JSON) and exit 1 when
 //! a method misses the tolerance.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
-use holodesign::metrics::format_db;
+use holodesign::format::db as format_db;
 use holodesign::validate::{self, Method, Plan, Report};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
+use super::output::{progress_bar, write_atomic};
 use super::render::load_scene;
 
 /// Arguments of `validate`.
@@ -105,19 +103,6 @@ fn plan(args: &ValidateArgs) -> anyhow::Result<Plan> {
         reference_px: args.reference_px,
         ..Plan::default()
     })
-}
-
-/// A progress bar over `steps` steps, hidden when quiet or not on a terminal.
-pub fn bar(steps: u64, quiet: bool) -> ProgressBar {
-    let bar = if quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
-    } else {
-        ProgressBar::new(steps)
-    };
-    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} ({elapsed})") {
-        bar.set_style(style);
-    }
-    bar
 }
 
 /// Print a validation record as a table.
@@ -219,8 +204,9 @@ pub fn validated(args: &ValidateArgs) -> anyhow::Result<Validated> {
     let design = holodesign::display::Design::from_spec(&spec)?;
     let plan = plan(args)?;
     let scene = load_scene(&args.scene, args.fit, &design)?;
-    let bar = bar(
+    let bar = progress_bar(
         (plan.sites.len() * (1 + plan.methods.len())) as u64,
+        "steps",
         args.quiet,
     );
     let report = validate::validate(&design, &scene, &plan, |step| {

@@ -4,8 +4,9 @@
 //! Lengths in metres.
 
 use crate::display::optics;
+use crate::format;
 
-use super::constraints::{Violation, fmt};
+use super::constraints::Violation;
 use super::{Focal, Problem, Span};
 
 /// Tolerance on comparing a bound with a limit: the bounds and the limits are computed along
@@ -55,7 +56,10 @@ impl Problem {
             Focal::Range(r) => Some((r.hi, format!("the focal-length bound {} mm", r.hi_user))),
             Focal::Fixed(f) => Some((
                 f,
-                format!("the base design's focal length {} mm", fmt(f * 1e3)),
+                format!(
+                    "the base design's focal length {} mm",
+                    format::message(f * 1e3)
+                ),
             )),
             Focal::Automatic => Some((
                 self.eye_box_focal(pitch).0,
@@ -93,13 +97,13 @@ impl Problem {
                 constraint: "eye_box",
                 requirement: format!(
                     "eye box >= {} mm at every wavelength",
-                    fmt(d.eye_box_m * 1e3)
+                    format::message(d.eye_box_m * 1e3)
                 ),
                 detail: format!(
                     "at {:.0} nm, pitch {} um needs d_F >= {} mm (eqs. 9, 38), beyond {limit_text}",
                     eye_box_l * 1e9,
-                    fmt(pitch_um),
-                    fmt(eye_box * 1e3)
+                    format::message(pitch_um),
+                    format::message(eye_box * 1e3)
                 ),
                 excess: eye_box / limit - 1.0,
             });
@@ -107,11 +111,11 @@ impl Problem {
         if over(f_number) {
             misses.push(Violation {
                 constraint: "f_number",
-                requirement: format!("f/# >= {}", fmt(d.f_number_min)),
+                requirement: format!("f/# >= {}", format::message(d.f_number_min)),
                 detail: format!(
                     "a {} mm wide SLM needs d_F >= {} mm, beyond {limit_text}",
-                    fmt(width * 1e3),
-                    fmt(f_number * 1e3)
+                    format::message(width * 1e3),
+                    format::message(f_number * 1e3)
                 ),
                 excess: f_number / limit - 1.0,
             });
@@ -124,9 +128,9 @@ impl Problem {
                     "at {:.0} nm the near side for a {} mm wide SLM of {} um pitch exists only \
                      for d_F >= {} mm, beyond {limit_text}",
                     zone_l * 1e9,
-                    fmt(width * 1e3),
-                    fmt(pitch_um),
-                    fmt(zone * 1e3)
+                    format::message(width * 1e3),
+                    format::message(pitch_um),
+                    format::message(zone * 1e3)
                 ),
                 excess: zone / limit - 1.0,
             });
@@ -140,10 +144,10 @@ impl Problem {
                 requirement: "a pitch-bound design (w_s <= w̄_s, eq. 31)".into(),
                 detail: format!(
                     "a {} mm wide SLM exceeds w̄_s = {} mm at {:.0} nm for a {} um pitch",
-                    fmt(width * 1e3),
-                    fmt(w_bar * 1e3),
+                    format::message(width * 1e3),
+                    format::message(w_bar * 1e3),
                     l * 1e9,
-                    fmt(pitch_um)
+                    format::message(pitch_um)
                 ),
                 excess: width / w_bar - 1.0,
             });

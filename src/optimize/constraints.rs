@@ -3,6 +3,7 @@
 
 use crate::display::metrics::{Regime, ZoneStatus};
 use crate::display::{Design, Report, optics};
+use crate::format;
 
 use super::{Focal, Problem};
 
@@ -118,8 +119,8 @@ impl Violation {
             detail: format!(
                 "{} is {}{unit}, short by {}{unit}{}",
                 s.key,
-                fmt(s.value),
-                fmt(-s.slack),
+                format::message(s.value),
+                format::message(-s.slack),
                 s.note
                     .as_deref()
                     .map(|n| format!(" ({n})"))
@@ -127,32 +128,6 @@ impl Violation {
             ),
             excess: -s.slack / scale,
         }
-    }
-}
-
-/// A number for messages: four significant digits, trailing zeros dropped, no exponent for
-/// everyday sizes.
-pub(crate) fn fmt(v: f64) -> String {
-    if !v.is_finite() {
-        return if v > 0.0 {
-            "unbounded".into()
-        } else {
-            "-".into()
-        };
-    }
-    let a = v.abs();
-    if a == 0.0 {
-        "0".into()
-    } else if (1e-3..1e6).contains(&a) {
-        let decimals = (3 - a.log10().floor() as i32).max(0) as usize;
-        let s = format!("{v:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
-    } else {
-        format!("{v:.3e}")
     }
 }
 
@@ -231,7 +206,10 @@ pub(crate) fn statuses(
     {
         push.add(
             "eye_box",
-            format!("eye box >= {} mm at every wavelength", fmt(required)),
+            format!(
+                "eye box >= {} mm at every wavelength",
+                format::message(required)
+            ),
             eye_box,
             required,
             Limit::AtLeast,
@@ -244,7 +222,7 @@ pub(crate) fn statuses(
     if let Some(f_number) = report.first.f_number {
         push.add(
             "f_number",
-            format!("f/# >= {}", fmt(report.f_number_min)),
+            format!("f/# >= {}", format::message(report.f_number_min)),
             f_number,
             report.f_number_min,
             Limit::AtLeast,
@@ -436,19 +414,4 @@ pub(crate) fn statuses(
         );
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn numbers_print_with_four_significant_digits() {
-        assert_eq!(fmt(751.4567), "751.5");
-        assert_eq!(fmt(0.0123456), "0.01235");
-        assert_eq!(fmt(20.0), "20");
-        assert_eq!(fmt(1234.0), "1234");
-        assert_eq!(fmt(1.5e9), "1.500e9");
-        assert_eq!(fmt(f64::INFINITY), "unbounded");
-    }
 }

@@ -65,17 +65,16 @@
 //! the first point evaluated: the shortest feasible focal length, the hogel size nearest 1 mm.
 
 mod bounds;
-mod catalogue;
 mod constraints;
 mod pareto;
 mod search;
 
+use crate::catalogue;
 use crate::display::design::{Grid, divisors, parse_grid};
 use crate::display::{Design, DesignSpec, Illumination, InputError, Report};
 
-pub use catalogue::{SlmSpec, parse_catalogue};
 pub use constraints::{ConstraintStatus, Infeasible, Limit, Violation};
-pub use pareto::{ParetoError, ParetoFront, ParetoPoint, pareto_front};
+pub use pareto::{ParetoError, ParetoFront, ParetoPoint, non_dominated, pareto_front};
 pub use search::{Candidate, ContinuousOptimum, Solution, solve};
 
 /// What to optimize.
@@ -240,7 +239,7 @@ pub struct ProblemSpec {
     /// Enumerate hogel counts along x in [min, max] that divide the SLM.
     pub hogels_range: Option<Vec<u32>>,
     /// Off-the-shelf SLMs to choose from (empty: none).
-    pub catalogue: Vec<SlmSpec>,
+    pub catalogue: Vec<catalogue::Slm>,
     /// Require the design to stay pitch-bound (w_s ≤ w̄_s, eq. 31) at every wavelength.
     pub pitch_bound: bool,
 }
@@ -261,7 +260,8 @@ impl ProblemSpec {
     }
 }
 
-/// One SLM: a panel, tiled as the base design is.
+/// One SLM as the search sees it, validated: a panel, tiled as the base design is (from a
+/// [`catalogue::Slm`] entry, the base design, or a searched pitch and width).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Slm {
     /// Catalogue name (`None` for the base design's SLM or a searched one).
@@ -275,6 +275,34 @@ pub struct Slm {
 }
 
 impl Slm {
+    /// A catalogue entry, checked against the design's wavelengths; the panel is tiled as
+    /// `tiles`.
+    pub fn from_entry(
+        entry: &catalogue::Slm,
+        tiles: Grid,
+        longest_wavelength_m: f64,
+    ) -> Result<Slm, InputError> {
+        let panel = entry.check()?;
+        let p = entry.pitch_um;
+        if p * 1e-6 <= longest_wavelength_m / 2.0 {
+            return Err(InputError::new(
+                "slm",
+                format!(
+                    "{}: pitch {p} um is not above half the longest wavelength ({:.4} um): no \
+                     diffraction angle exists (eq. 2)",
+                    entry.name,
+                    longest_wavelength_m / 2.0 * 1e6
+                ),
+            ));
+        }
+        Ok(Slm {
+            name: Some(entry.name.clone()),
+            pitch_um: p,
+            panel,
+            tiles,
+        })
+    }
+
     /// Pitch, metres (converted as [`Design::from_spec`] does).
     pub fn pitch_m(&self) -> f64 {
         self.pitch_um * 1e-6
@@ -522,7 +550,7 @@ impl Problem {
         let space = if !spec.catalogue.is_empty() {
             let mut list = Vec::with_capacity(spec.catalogue.len());
             for s in &spec.catalogue {
-                list.push(s.to_slm(base_design.tiles, longest)?);
+                list.push(Slm::from_entry(s, base_design.tiles, longest)?);
             }
             SlmSpace::Catalogue(list)
         } else if pitch_range.is_some() || width_range.is_some() {
@@ -592,8 +620,28 @@ impl Problem {
         &self.space
     }
 
+    /// The base design's SLM.
+    pub fn base_slm(&self) -> &Slm {
+        &self.base_slm
+    }
+
+    /// The searched pitch range, if any.
+    pub fn pitch_range(&self) -> Option<Span> {
+        self.pitch_range
+    }
+
+    /// The searched width range, if any.
+    pub fn width_range(&self) -> Option<Span> {
+        self.width_range
+    }
+
+    /// The range of hogel counts along x, if any.
+    pub fn hogels_range(&self) -> Option<[u32; 2]> {
+        self.hogels_range
+    }
+
     /// Whether the closed-form bounds apply (a converging wave, no eyepiece).
-    pub(crate) fn closed_form(&self) -> bool {
+    pub fn closed_form(&self) -> bool {
         !matches!(self.focal, Focal::ModelOnly)
     }
 

@@ -10,7 +10,7 @@ use crate::display::InputError;
 
 use super::constraints::Infeasible;
 use super::search::{Candidate, Searcher, geo};
-use super::{Focal, Objective, Problem, Sense, Slm, SlmSpace, solve};
+use super::{Focal, Objective, Problem, Slm, SlmSpace, solve};
 
 /// One design on the front.
 #[derive(Debug, Clone, PartialEq)]
@@ -219,29 +219,48 @@ pub fn pareto_front(
     let sampled = points.len();
     Ok(ParetoFront {
         axes,
-        points: non_dominated(points, axes),
+        points: front_of(points, axes),
         sampled,
     })
 }
 
-/// Keep the points no other beats on both objectives (ties on both: the first).
-fn non_dominated(mut points: Vec<ParetoPoint>, axes: [Objective; 2]) -> Vec<ParetoPoint> {
-    let cost = |p: &ParetoPoint, k: usize| match axes[k].sense() {
-        Sense::Maximize => -p.values[k],
-        Sense::Minimize => p.values[k],
-    };
-    points.sort_by(|a, b| {
-        cost(a, 0)
-            .total_cmp(&cost(b, 0))
-            .then(cost(a, 1).total_cmp(&cost(b, 1)))
+/// The points no other beats on both objectives, best first by `axes[0]`.
+fn front_of(points: Vec<ParetoPoint>, axes: [Objective; 2]) -> Vec<ParetoPoint> {
+    let costs: Vec<[f64; 2]> = points
+        .iter()
+        .map(|p| [axes[0].cost(p.values[0]), axes[1].cost(p.values[1])])
+        .collect();
+    let mut points: Vec<Option<ParetoPoint>> = points.into_iter().map(Some).collect();
+    non_dominated(&costs)
+        .into_iter()
+        .map(|i| {
+            points[i]
+                .take()
+                .expect("non_dominated names each point once")
+        })
+        .collect()
+}
+
+/// The Pareto filter: the indices of the points that no other point dominates (as low on
+/// both costs and lower on one; map a maximized value to its negative), sorted by the first
+/// cost, then the second. A point with a non-finite cost is never on the front; of points
+/// that tie on both costs, the first is kept.
+pub fn non_dominated(costs: &[[f64; 2]]) -> Vec<usize> {
+    let mut order: Vec<usize> = (0..costs.len())
+        .filter(|&i| costs[i].iter().all(|c| c.is_finite()))
+        .collect();
+    // A stable sort: ties keep their order, so the first of them comes first.
+    order.sort_by(|&a, &b| {
+        costs[a][0]
+            .total_cmp(&costs[b][0])
+            .then(costs[a][1].total_cmp(&costs[b][1]))
     });
-    let mut front: Vec<ParetoPoint> = Vec::new();
+    let mut front = Vec::new();
     let mut best_second = f64::INFINITY;
-    for p in points {
-        let c = cost(&p, 1);
-        if c < best_second {
-            best_second = c;
-            front.push(p);
+    for i in order {
+        if costs[i][1] < best_second {
+            best_second = costs[i][1];
+            front.push(i);
         }
     }
     front

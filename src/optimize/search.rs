@@ -4,7 +4,6 @@
 
 use std::cell::{Cell, RefCell};
 use std::collections::HashMap;
-use std::fmt::Write as _;
 
 use argmin::core::{CostFunction, Error as ArgminError, Executor, State};
 use argmin::solver::brent::BrentOpt;
@@ -12,8 +11,9 @@ use argmin::solver::neldermead::NelderMead;
 
 use crate::display::design::Grid;
 use crate::display::{Design, DesignSpec, Report, evaluate, optics};
+use crate::format;
 
-use super::constraints::{ConstraintStatus, Infeasible, Violation, fmt, statuses};
+use super::constraints::{ConstraintStatus, Infeasible, Violation, statuses};
 use super::{Focal, Objective, Problem, Sense, Slm, SlmSpace, Span};
 
 /// Cost of a point that violates a constraint (the solvers minimize).
@@ -76,8 +76,6 @@ pub struct Solution {
     pub best: Candidate,
     /// The relaxed optimum, when the width or pitch was searched with a closed-form objective.
     pub continuous: Option<ContinuousOptimum>,
-    /// How each variable was searched, one line each.
-    pub search: Vec<String>,
     /// Model evaluations spent.
     pub evaluations: u64,
 }
@@ -87,40 +85,11 @@ impl Solution {
     pub fn active(&self) -> impl Iterator<Item = &ConstraintStatus> {
         self.best.constraints.iter().filter(|c| c.active)
     }
-
-    /// The design file of the best design, with a comment header saying where it came from.
-    pub fn design_toml(&self) -> String {
-        let mut out = String::new();
-        let verb = match self.objective.sense() {
-            Sense::Maximize => "maximize",
-            Sense::Minimize => "minimize",
-        };
-        let _ = writeln!(
-            out,
-            "# Written by holodesign optimize: {verb} {} = {}",
-            self.objective.key(),
-            self.best.value
-        );
-        let active: Vec<&str> = self.active().map(|c| c.key).collect();
-        let _ = writeln!(
-            out,
-            "# Active constraints: {}",
-            if active.is_empty() {
-                "none".to_string()
-            } else {
-                active.join(", ")
-            }
-        );
-        let _ = writeln!(out, "# Evaluate with: holodesign model --design THIS_FILE");
-        out.push_str(&self.best.toml());
-        out
-    }
 }
 
 /// Solve a problem: the best design found, or the constraint(s) no design satisfies.
 pub fn solve(problem: &Problem) -> Result<Solution, Infeasible> {
     let searcher = Searcher::new(problem);
-    let mut search = searcher.describe();
     let (best, continuous) = match problem.slm_space() {
         SlmSpace::Base => {
             let best = searcher
@@ -134,12 +103,10 @@ pub fn solve(problem: &Problem) -> Result<Solution, Infeasible> {
         SlmSpace::Catalogue(list) => (searcher.solve_catalogue(list)?, None),
         SlmSpace::Continuous => searcher.solve_continuous()?,
     };
-    search.push(format!("{} model evaluations", searcher.evaluations.get()));
     Ok(Solution {
         objective: problem.objective(),
         best,
         continuous,
-        search,
         evaluations: searcher.evaluations.get(),
     })
 }
@@ -170,99 +137,6 @@ impl<'a> Searcher<'a> {
             evaluations: Cell::new(0),
             cache: RefCell::new(HashMap::new()),
         }
-    }
-
-    /// How the variables are searched, one line each.
-    fn describe(&self) -> Vec<String> {
-        let p = self.problem;
-        let mut out = Vec::new();
-        match p.focal {
-            Focal::Range(r) => out.push(format!(
-                "focal length {}-{} mm: Brent (argmin BrentOpt) on each SLM's feasible interval, \
-                 whose lower end is the largest of the closed-form bounds (eye box, eqs. 9/38; \
-                 f/#; viewing zone, eq. 8); the ends are evaluated exactly",
-                r.lo_user, r.hi_user
-            )),
-            Focal::Fixed(f) => out.push(format!(
-                "focal length: fixed by the base design at {} mm",
-                fmt(f * 1e3)
-            )),
-            Focal::Automatic => out.push(
-                "focal length: the model's automatic choice, the shortest for the eye box".into(),
-            ),
-            Focal::ModelOnly => {}
-        }
-        match &p.space {
-            SlmSpace::Base => out.push(format!(
-                "SLM: the base design's ({} um, {}x{} px{})",
-                p.base_slm.pitch_um,
-                p.base_slm.pixels().x,
-                p.base_slm.pixels().y,
-                tiles_text(p.base_slm.tiles)
-            )),
-            SlmSpace::Catalogue(list) => out.push(format!(
-                "SLM: {} from the catalogue, enumerated{}",
-                list.len(),
-                if p.pitch_range.is_some() || p.width_range.is_some() {
-                    " (the pitch and width ranges filter it)"
-                } else {
-                    ""
-                }
-            )),
-            SlmSpace::Continuous => {
-                let pitch = p
-                    .pitch_range
-                    .map(|r| format!("pitch {}-{} um", r.lo_user, r.hi_user));
-                let width = p
-                    .width_range
-                    .map(|r| format!("width {}-{} mm", r.lo_user, r.hi_user));
-                let (what, how) = match (&pitch, &width) {
-                    (Some(a), Some(b)) => (
-                        format!("{a} and {b}"),
-                        "Nelder-Mead (argmin NelderMead) on the unit square mapped by sin², \
-                         started from the best points of a 9x9 grid with its corners",
-                    ),
-                    (Some(a), None) => (
-                        format!("{a} (resolution kept)"),
-                        "Brent (argmin BrentOpt) after a scan that includes the ends",
-                    ),
-                    (None, Some(b)) => (
-                        b.clone(),
-                        "Brent (argmin BrentOpt) after a scan that includes the ends",
-                    ),
-                    (None, None) => unreachable!("a continuous space has a range"),
-                };
-                let region = if p.closed_form() {
-                    "over the feasible region from the closed-form bounds (widths up to W(pitch))"
-                } else {
-                    "over the ranges, the model rejecting infeasible points"
-                };
-                out.push(format!("SLM {what}: {how}, {region}"));
-                if p.width_range.is_some() {
-                    out.push(
-                        "the width is rounded to whole pixels (down and up) and each is re-solved \
-                         with the model; the height keeps the base aspect ratio"
-                            .into(),
-                    );
-                }
-            }
-        }
-        match p.hogels_range {
-            Some([a, b]) => out.push(format!(
-                "hogels: every count along x in {a}-{b} that divides the SLM{}",
-                if p.objective.depends_on_hogels() {
-                    ", enumerated"
-                } else {
-                    " (the objective does not depend on them: the one nearest 1 mm)"
-                }
-            )),
-            None => out.push(
-                "hogels: the base design's grid where it divides the SLM, else the model's \
-                 default (nearest 1 mm)"
-                    .into(),
-            ),
-        }
-        out
     }
 
     /// Evaluate one design with the model and check every constraint.
@@ -455,7 +329,7 @@ impl<'a> Searcher<'a> {
                 return Some(Violation {
                     constraint: "width_range",
                     requirement: format!("an SLM width within {}-{} mm", r.lo_user, r.hi_user),
-                    detail: format!("{name}: {} mm", fmt(w * 1e3)),
+                    detail: format!("{name}: {} mm", format::message(w * 1e3)),
                     excess: 1.0,
                 });
             }
@@ -850,7 +724,7 @@ fn describe_slm(slm: &Slm) -> String {
             .as_deref()
             .map(|n| format!("{n}: "))
             .unwrap_or_default(),
-        fmt(slm.pitch_um),
+        format::message(slm.pitch_um),
         slm.panel.x,
         slm.panel.y,
         tiles_text(slm.tiles)

@@ -10,6 +10,8 @@ use std::ops::Range;
 
 use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, ValueFormatter};
 
+use crate::format::trim_zeros;
+
 /// A value range on a linear or a base-10 logarithmic scale.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Axis {
@@ -179,10 +181,10 @@ pub(crate) fn short_number(v: f64) -> String {
     if v.abs() >= 1e5 || v.abs() < 1e-3 {
         let text = format!("{v:.3e}");
         let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        return format!("{}e{exponent}", trim_decimals(mantissa));
+        return format!("{}e{exponent}", trim_zeros(mantissa));
     }
     let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    trim_decimals(&format!("{v:.decimals$}"))
+    trim_zeros(&format!("{v:.decimals$}"))
 }
 
 fn to_scale(v: f64, log: bool) -> f64 {
@@ -242,12 +244,12 @@ fn linear_label(v: f64, step: f64, magnitude: f64) -> String {
     if !(1e-3..1e5).contains(&magnitude) {
         let text = format!("{v:.3e}");
         let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        return format!("{}e{exponent}", trim_decimals(mantissa));
+        return format!("{}e{exponent}", trim_zeros(mantissa));
     }
     // One decimal more than the spacing needs, then trimmed: 0.25 keeps two, 0.2 one.
     let (_, e) = split_step(step);
     let decimals = ((-e).max(0) + 1) as usize;
-    trim_decimals(&format!("{v:.decimals$}"))
+    trim_zeros(&format!("{v:.decimals$}"))
 }
 
 fn log_label(m: f64, e: i32) -> String {
@@ -258,15 +260,6 @@ fn log_label(m: f64, e: i32) -> String {
     } else {
         format!("{m}e{e}")
     }
-}
-
-fn trim_decimals(s: &str) -> String {
-    let s = if s.contains('.') {
-        s.trim_end_matches('0').trim_end_matches('.')
-    } else {
-        s
-    };
-    if s == "-0" { "0".into() } else { s.into() }
 }
 
 impl Ranged for Axis {

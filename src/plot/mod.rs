@@ -39,18 +39,20 @@ pub fn render_png(figure: &Figure) -> Result<Vec<u8>, PlotError> {
     })?;
     let mut buffer = vec![0u8; width as usize * height as usize * 3];
     draw_figure(figure, &mut buffer, (width, height))?;
-    let mut png = Vec::new();
-    image::ImageEncoder::write_image(
-        image::codecs::png::PngEncoder::new(&mut png),
-        &buffer,
-        width,
-        height,
-        image::ExtendedColorType::Rgb8,
-    )
-    .map_err(|e| PlotError::Backend {
+    let image = image::RgbImage::from_raw(width, height, buffer)
+        .expect("the buffer holds width x height RGB pixels");
+    encode_png(&image.into()).map_err(|e| PlotError::Backend {
         chart: figure.title.clone(),
         reason: format!("PNG encoding failed: {e}"),
-    })?;
+    })
+}
+
+/// An image as PNG bytes (the `image` crate's encoder at its default compression and
+/// filter). The one PNG encoder: charts, mosaics, holograms and reconstructions all go
+/// through it, so that the same pixels always give the same bytes.
+pub fn encode_png(image: &image::DynamicImage) -> Result<Vec<u8>, image::ImageError> {
+    let mut png = Vec::new();
+    image.write_with_encoder(image::codecs::png::PngEncoder::new(&mut png))?;
     Ok(png)
 }
 

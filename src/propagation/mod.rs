@@ -143,20 +143,20 @@ pub enum Padding {
     None,
 }
 
-/// A propagation method.
+/// A propagator: how a field is carried from one plane to another.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Method {
+pub enum Propagator {
     /// Band-limited angular spectrum (Matsushima and Shimobaba 2009): output on the input grid.
     AngularSpectrum,
     /// Single-FFT Fresnel transform: output pitch λ|z|/(N·Δx).
     Fresnel,
 }
 
-impl fmt::Display for Method {
+impl fmt::Display for Propagator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {
-            Method::AngularSpectrum => "band-limited angular spectrum",
-            Method::Fresnel => "single-FFT Fresnel",
+            Propagator::AngularSpectrum => "band-limited angular spectrum",
+            Propagator::Fresnel => "single-FFT Fresnel",
         })
     }
 }
@@ -176,12 +176,12 @@ pub fn critical_distance_m(grid: &Grid, wavelength_m: f64) -> f64 {
 
 /// The valid method for this propagation by the sampling rule of [`critical_distance_m`]:
 /// the angular spectrum for |z| ≤ N·Δx²/λ, the Fresnel transform beyond.
-pub fn choose_method(setup: &Propagation) -> Result<Method, PropagationError> {
+pub fn choose_method(setup: &Propagation) -> Result<Propagator, PropagationError> {
     setup.validate()?;
     Ok(if setup.distance_m.abs() <= setup.critical_distance_m() {
-        Method::AngularSpectrum
+        Propagator::AngularSpectrum
     } else {
-        Method::Fresnel
+        Propagator::Fresnel
     })
 }
 
@@ -189,7 +189,7 @@ pub fn choose_method(setup: &Propagation) -> Result<Method, PropagationError> {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Propagated {
     /// The method [`choose_method`] picked.
-    pub method: Method,
+    pub method: Propagator,
     /// The output grid: the input grid for the angular spectrum, N × N with pitch
     /// λ|z|/(N·Δx) for the Fresnel transform.
     pub grid: Grid,
@@ -204,12 +204,12 @@ pub fn propagate(setup: &Propagation, field: &[Complex64]) -> Result<Propagated,
     let method = choose_method(setup)?;
     setup.grid.check_field(field)?;
     Ok(match method {
-        Method::AngularSpectrum => Propagated {
+        Propagator::AngularSpectrum => Propagated {
             method,
             grid: setup.grid,
             field: AngularSpectrum::new(setup, Padding::Double)?.propagate(field)?,
         },
-        Method::Fresnel => {
+        Propagator::Fresnel => {
             let fresnel = Fresnel::new(setup)?;
             Propagated {
                 method,

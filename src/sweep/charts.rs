@@ -5,6 +5,8 @@ use std::collections::BTreeMap;
 
 use super::spec::{FigureSpec, PanelSpec, Plan};
 use super::table::Row;
+use crate::format;
+use crate::optimize::non_dominated;
 use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel, Scatter, Series};
 
 /// The columns of a table, by name.
@@ -222,35 +224,6 @@ pub fn figure(plan: &Plan, spec: &FigureSpec, rows: &[Row]) -> Figure {
     }
 }
 
-/// The Pareto front of `points` (x, y): the indices of the points that no other point
-/// dominates (as good on both axes and better on one), sorted by x from best to worst.
-/// `lower_x` and `higher_y` say which way each axis is better (for time against PSNR: both
-/// true). Non-finite points are never on the front; of points that tie exactly, the first
-/// is kept.
-pub fn pareto_front(points: &[(f64, f64)], lower_x: bool, higher_y: bool) -> Vec<usize> {
-    // Map both axes to "smaller is better".
-    let key = |&(x, y): &(f64, f64)| (if lower_x { x } else { -x }, if higher_y { -y } else { y });
-    let mut order: Vec<usize> = (0..points.len())
-        .filter(|&i| points[i].0.is_finite() && points[i].1.is_finite())
-        .collect();
-    order.sort_by(|&a, &b| {
-        let (ka, kb) = (key(&points[a]), key(&points[b]));
-        ka.0.total_cmp(&kb.0)
-            .then(ka.1.total_cmp(&kb.1))
-            .then(a.cmp(&b))
-    });
-    let mut front = Vec::new();
-    let mut best_y = f64::INFINITY;
-    for i in order {
-        let (_, y) = key(&points[i]);
-        if y < best_y {
-            front.push(i);
-            best_y = y;
-        }
-    }
-    front
-}
-
 /// One candidate of a scatter panel: its rows merged over `worst_over`.
 struct Candidate<'a> {
     row: &'a Row,
@@ -376,7 +349,12 @@ fn scatter(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Scatter {
     let mut markers = Vec::new();
     if panel.pareto {
         let points: Vec<(f64, f64)> = all.iter().map(|c| (c.x, c.y)).collect();
-        let front = pareto_front(&points, lower_x, higher_y);
+        // Both axes as costs, smaller better.
+        let costs: Vec<[f64; 2]> = points
+            .iter()
+            .map(|&(x, y)| [if lower_x { x } else { -x }, if higher_y { -y } else { y }])
+            .collect();
+        let front = non_dominated(&costs);
         // A staircase: each member is the best y until the next member's x.
         let mut stairs = Vec::new();
         for (k, &i) in front.iter().enumerate() {
@@ -417,15 +395,7 @@ fn scatter(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Scatter {
 /// name ends in (`frame_s`: s, `worst_psnr_db`: dB).
 fn fmt_point((x, x_col): (f64, &str), (y, y_col): (f64, &str)) -> String {
     let one = |v: f64, col: &str| {
-        // Three significant digits, no exponent above 0.001.
-        let text = if v == 0.0 {
-            "0".to_string()
-        } else if (0.001..1e6).contains(&v.abs()) {
-            let decimals = (2 - v.abs().log10().floor() as i32).max(0) as usize;
-            format!("{v:.decimals$}")
-        } else {
-            format!("{v:.2e}")
-        };
+        let text = format::label(v);
         let unit = match col.rsplit_once('_').map(|(_, u)| u) {
             Some("s") => " s",
             Some("db") => " dB",

@@ -3,9 +3,10 @@
 
 use serde_json::Value;
 
-use super::spec::{Plan, format_number};
+use super::spec::Plan;
 use super::table::Row;
 use crate::display::{Design, evaluate};
+use crate::format;
 
 /// Follow a dotted report path (`effective_slm.width_mm`, `per_wavelength.2.eye_box_mm`).
 pub fn lookup<'a>(value: &'a Value, path: &str) -> Option<&'a Value> {
@@ -21,7 +22,7 @@ fn cell(value: Option<&Value>) -> Result<String, String> {
         None => Err("no such key".into()),
         Some(Value::Null) => Ok(String::new()),
         Some(Value::Bool(b)) => Ok(b.to_string()),
-        Some(Value::Number(n)) => Ok(n.as_f64().map(format_number).unwrap_or_default()),
+        Some(Value::Number(n)) => Ok(n.as_f64().map(format::shortest).unwrap_or_default()),
         Some(Value::String(s)) => Ok(s.clone()),
         Some(other) => Ok(other.to_string()),
     }
@@ -50,7 +51,7 @@ pub fn compute(plan: &Plan, index: usize) -> Row {
                 .unmet
                 .iter()
                 .map(|u| match u.wavelength_nm {
-                    Some(l) => format!("{}@{}nm", u.requirement, format_number(l)),
+                    Some(l) => format!("{}@{}nm", u.requirement, format::shortest(l)),
                     None => u.requirement.to_string(),
                 })
                 .collect::<Vec<_>>()
@@ -150,13 +151,13 @@ fn validated(
         .iter()
         .map(|m| {
             let sum = |f: fn(&crate::validate::Times) -> f64| {
-                format_number(m.tiles.iter().map(|t| f(&t.times)).sum::<f64>())
+                format::shortest(m.tiles.iter().map(|t| f(&t.times)).sum::<f64>())
             };
             vec![
-                format_number(m.worst_psnr_db),
-                format_number(m.worst_ssim),
-                format_number(m.frame_s),
-                format_number(m.pairs_per_s),
+                format::shortest(m.worst_psnr_db),
+                format::shortest(m.worst_ssim),
+                format::shortest(m.frame_s),
+                format::shortest(m.pairs_per_s),
                 m.passed.to_string(),
                 sum(|t| t.render_s),
                 sum(|t| t.cgh_s),

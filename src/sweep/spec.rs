@@ -9,6 +9,7 @@ use serde::{Deserialize, Serialize};
 use crate::catalogue::{self, Slm};
 use crate::display::DesignSpec;
 use crate::display::design::{divisors, gcd, parse_grid};
+use crate::format;
 
 /// A sweep spec as written.
 #[derive(Debug, Clone, PartialEq, Deserialize, Serialize)]
@@ -243,24 +244,11 @@ impl AxisValue {
     /// As written in a CSV cell.
     pub fn cell(&self) -> String {
         match self {
-            AxisValue::Number(v) => format_number(*v),
-            AxisValue::Pair(a, b) => format!("{}-{}", format_number(*a), format_number(*b)),
+            AxisValue::Number(v) => format::shortest(*v),
+            AxisValue::Pair(a, b) => format!("{}-{}", format::shortest(*a), format::shortest(*b)),
             AxisValue::Text(t) => t.clone(),
         }
     }
-}
-
-/// Numbers in CSV cells: rounded to 10 significant digits (far beyond what the model's inputs
-/// justify), then the shortest text that reads back as that value. Deterministic, so the same
-/// point always gives the same bytes.
-pub fn format_number(v: f64) -> String {
-    if !v.is_finite() || v == 0.0 {
-        return format!("{v}");
-    }
-    let rounded: f64 = format!("{v:.9e}")
-        .parse()
-        .expect("a formatted float parses");
-    format!("{rounded}")
 }
 
 /// A spec with every axis expanded into its values.

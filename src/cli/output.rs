@@ -1,0 +1,66 @@
+//! What the commands write: files, atomically (a temporary file, then a rename), PNGs through
+//! the library's one encoder, CSV tables from serializable rows, and the progress bar on
+//! stderr.
+
+use std::fs::{self, File};
+use std::io::{IsTerminal, Write};
+use std::path::Path;
+
+use anyhow::Context;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use serde::Serialize;
+
+/// Write `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let file_name = path.file_name().context("a file name")?.to_string_lossy();
+    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    let result = (|| -> std::io::Result<()> {
+        let mut f = File::create(&tmp)?;
+        f.write_all(bytes)?;
+        f.sync_all()?;
+        fs::rename(&tmp, path)
+    })();
+    if result.is_err() {
+        let _ = fs::remove_file(&tmp);
+    }
+    result.with_context(|| format!("writing {}", path.display()))
+}
+
+/// Write `image` to `path` as a PNG ([`holodesign::plot::encode_png`]), atomically.
+pub fn write_png(path: &Path, image: impl Into<image::DynamicImage>) -> anyhow::Result<()> {
+    let png = holodesign::plot::encode_png(&image.into())
+        .with_context(|| format!("encoding {} as PNG", path.display()))?;
+    write_atomic(path, &png)
+}
+
+/// Write `rows` to `path` as CSV (a header from the field names, then one line per row),
+/// atomically.
+pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> anyhow::Result<()> {
+    let mut csv = csv::Writer::from_writer(Vec::new());
+    for row in rows {
+        csv.serialize(row)?;
+    }
+    write_atomic(path, &csv.into_inner()?)
+}
+
+/// A progress bar over `steps` steps, each one of `unit` ("rows", "steps"), on stderr;
+/// hidden when `quiet` or when stderr is not a terminal. Its prefix (empty unless set) names
+/// the run, its message the step under way.
+pub fn progress_bar(steps: u64, unit: &str, quiet: bool) -> ProgressBar {
+    let bar = if quiet || !std::io::stderr().is_terminal() {
+        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
+    } else {
+        ProgressBar::new(steps)
+    };
+    let template = format!(
+        "{{prefix}} [{{bar:40}}] {{pos}}/{{len}} {unit}, {{elapsed}} elapsed, eta {{eta}} {{msg}}"
+    );
+    if let Ok(style) = ProgressStyle::with_template(&template) {
+        bar.set_style(style.progress_chars("=> "));
+    }
+    bar
+}
