@@ -54,8 +54,8 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
         &report,
         &plan.methods[0],
         &Provenance {
-            scene: v.scene.clone(),
-            fit: v.fit,
+            scene: v.scene.name.clone(),
+            fit: v.scene.fit,
             tile_hogels: v.tile_hogels,
             pupil_mm: v.pupil_mm,
             seed: v.seed,

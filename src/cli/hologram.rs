@@ -15,19 +15,15 @@ use holodesign::lightfield::{self, CameraLayout};
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::output::{write_atomic, write_png};
-use super::render::{load_scene, parse_tile};
+use super::render::{SceneArgs, parse_tile};
 
 /// Arguments of `hologram`.
 #[derive(Debug, Args)]
 pub struct HologramArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    fit: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Kernel: light-field (the paper's, offset cameras), reference (one camera per pixel,
     /// exact), center-camera (Zhang et al. 2015), single-hogel (Maimone et al. 2017), layer
     /// (the single view sliced into --layers depth planes, each propagated by the angular
@@ -145,7 +141,7 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
         },
         precision,
     };
-    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let scene = args.scene.load(&design)?;
     let grid = SlmGrid::of(&design);
     let start = Instant::now();
     let mut views = lightfield::views(&design, layout, rect)?;

@@ -19,12 +19,8 @@ use super::output::write_png;
 pub struct RenderArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    fit: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Camera layout: offset (the paper's), center-camera (Zhang et al. 2015), single-hogel
     /// (Maimone et al. 2017), pixel-hogels (one per SLM pixel, for the reference kernel).
     #[arg(long, default_value = "offset", value_name = "LAYOUT")]
@@ -35,6 +31,29 @@ pub struct RenderArgs {
     /// Output folder for colour.png and depth.png.
     #[arg(short, long, default_value = "render", value_name = "DIR")]
     output: PathBuf,
+}
+
+/// `--scene` and `--fit`: the scene to use.
+#[derive(Debug, Clone, Args)]
+pub struct SceneArgs {
+    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
+    #[arg(
+        long = "scene",
+        id = "scene",
+        default_value = "bunny",
+        value_name = "NAME|FILE"
+    )]
+    pub name: String,
+    /// Scale and place the scene to fill the design's viewing volume.
+    #[arg(long)]
+    pub fit: bool,
+}
+
+impl SceneArgs {
+    /// The scene, for a design.
+    pub fn load(&self, design: &Design) -> anyhow::Result<Scene> {
+        load_scene(&self.name, self.fit, design)
+    }
 }
 
 /// The scene a `--scene` value names, for a design.
@@ -90,7 +109,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         )
     })?;
     let rect = parse_tile(args.tile.as_deref())?;
-    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let scene = args.scene.load(&design)?;
     let triangles = scene.triangles();
     // Say so when the depth range cuts the scene: the near and far planes clip it.
     let (near, far) = (design.depth_near_m, design.depth_far_m);

@@ -11,7 +11,7 @@ use holodesign::validate::{self, Method, Plan, Report};
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::output::{progress_bar, write_atomic};
-use super::render::load_scene;
+use super::render::SceneArgs;
 
 /// Arguments of `validate`.
 #[derive(Debug, Args)]
@@ -22,12 +22,8 @@ pub struct ValidateArgs {
     pub config: Option<PathBuf>,
     #[command(flatten)]
     pub design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    pub scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    pub fit: bool,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     /// Methods to validate, comma-separated: a kernel (light-field, center-camera,
     /// single-hogel, layer) with `/`-separated settings (f32, f64, fresnel, no-window,
     /// no-angle-test, phase-only, quantized:BITS, double-phase, a number of layers).
@@ -203,7 +199,7 @@ pub fn validated(args: &ValidateArgs) -> anyhow::Result<Validated> {
     let spec = args.design.spec()?;
     let design = holodesign::display::Design::from_spec(&spec)?;
     let plan = plan(args)?;
-    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let scene = args.scene.load(&design)?;
     let bar = progress_bar(
         (plan.sites.len() * (1 + plan.methods.len())) as u64,
         "steps",
@@ -244,8 +240,10 @@ fn from_config(path: &std::path::Path, quiet: bool) -> anyhow::Result<ValidateAr
             design: Some(dir),
             ..DesignArgs::default()
         },
-        scene: v.scene.clone(),
-        fit: v.fit,
+        scene: SceneArgs {
+            name: v.scene.clone(),
+            fit: v.fit,
+        },
         methods: vec![config.kernel.method.clone()],
         tolerance_db: v.tolerance_psnr_db,
         tile_hogels: v.tile_hogels,

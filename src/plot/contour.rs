@@ -158,20 +158,15 @@ pub(crate) fn contour(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64
             .get(&e)
             .and_then(|ks| ks.iter().copied().find(|&m| m != k))
     };
-    for start in 0..segs.len() {
-        if used[start] {
-            continue;
-        }
-        used[start] = true;
-        // Walk forward from the segment's second edge, then backward from its first.
-        let mut forward = vec![segs[start].points[0], segs[start].points[1]];
-        let mut closed = false;
-        let mut edge = segs[start].edges[1];
+    // From segment `start` across `edge`, segment to segment until the line ends, meets a
+    // segment already used, or comes back to `start`: the far point of each segment crossed
+    // (each marked used), and whether it came back (a closed line).
+    let walk = |used: &mut [bool], start: usize, mut edge: Edge| -> (Vec<(f64, f64)>, bool) {
+        let mut points = Vec::new();
         let mut current = start;
         while let Some(next) = other(current, edge) {
             if next == start {
-                closed = true;
-                break;
+                return (points, true);
             }
             if used[next] {
                 break;
@@ -183,10 +178,21 @@ pub(crate) fn contour(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64
             } else {
                 (s.edges[0], s.points[0])
             };
-            forward.push(far_point);
+            points.push(far_point);
             edge = far_edge;
             current = next;
         }
+        (points, false)
+    };
+    for start in 0..segs.len() {
+        if used[start] {
+            continue;
+        }
+        used[start] = true;
+        // Walk forward from the segment's second edge, then backward from its first.
+        let mut forward = vec![segs[start].points[0], segs[start].points[1]];
+        let (ahead, closed) = walk(&mut used, start, segs[start].edges[1]);
+        forward.extend(ahead);
         if closed {
             forward.pop();
             lines.push(Polyline {
@@ -195,24 +201,8 @@ pub(crate) fn contour(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64
             });
             continue;
         }
-        let mut backward = Vec::new();
-        let mut edge = segs[start].edges[0];
-        let mut current = start;
-        while let Some(next) = other(current, edge) {
-            if used[next] {
-                break;
-            }
-            used[next] = true;
-            let s = segs[next];
-            let (far_edge, far_point) = if s.edges[0] == edge {
-                (s.edges[1], s.points[1])
-            } else {
-                (s.edges[0], s.points[0])
-            };
-            backward.push(far_point);
-            edge = far_edge;
-            current = next;
-        }
+        // Backward, coming back to `start` just ends the walk (it is used).
+        let (mut backward, _) = walk(&mut used, start, segs[start].edges[0]);
         backward.reverse();
         backward.extend(forward);
         lines.push(Polyline {
