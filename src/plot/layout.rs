@@ -5,8 +5,9 @@
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::prelude::*;
 
+use super::PlotError;
 use super::axis::Axis;
-use super::draw::{Area, DrawError, Frame, INK};
+use super::draw::{Area, DrawError, Frame, INK, backend};
 use super::font::{self, Direction, Sizes};
 
 /// A chart on the bitmap with [`Axis`] coordinates.
@@ -43,6 +44,97 @@ pub(crate) fn titled<'b>(
     )?;
     let strip = top + font::ink_height(size) + sizes.px(4.0);
     Ok(area.split_vertically(strip).1)
+}
+
+/// The data extent of a panel: x and y, least and greatest.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct Extent {
+    /// Least x.
+    pub x0: f64,
+    /// Greatest x.
+    pub x1: f64,
+    /// Least y.
+    pub y0: f64,
+    /// Greatest y.
+    pub y1: f64,
+}
+
+impl Extent {
+    /// The extent of `points`, taken in order; `None` if there are none.
+    pub fn of(points: impl IntoIterator<Item = (f64, f64)>) -> Option<Extent> {
+        let mut points = points.into_iter().peekable();
+        points.peek()?;
+        let mut e = Extent {
+            x0: f64::MAX,
+            x1: f64::MIN,
+            y0: f64::MAX,
+            y1: f64::MIN,
+        };
+        points.for_each(|p| e.take(p));
+        Some(e)
+    }
+
+    /// Widen to take in the point `(x, y)`.
+    pub fn take(&mut self, (x, y): (f64, f64)) {
+        self.take_x(x);
+        self.y0 = self.y0.min(y);
+        self.y1 = self.y1.max(y);
+    }
+
+    /// Widen to take in `x` (a vertical line).
+    pub fn take_x(&mut self, x: f64) {
+        self.x0 = self.x0.min(x);
+        self.x1 = self.x1.max(x);
+    }
+}
+
+/// A panel with axes, as [`open_panel`] draws it: its title, axis labels and scales, and the
+/// margins left around the data (fractions of the extent along each axis).
+pub(crate) struct Axes<'a> {
+    /// Panel title (may be empty).
+    pub title: &'a str,
+    /// Axis label along x.
+    pub x_label: &'a str,
+    /// Axis label along y.
+    pub y_label: &'a str,
+    /// Logarithmic x.
+    pub log_x: bool,
+    /// Logarithmic y.
+    pub log_y: bool,
+    /// Margin along x.
+    pub pad_x: f64,
+    /// Margin along y.
+    pub pad_y: f64,
+}
+
+/// Draws a panel's title, then its axes (lines, ticks, grid and labels) around `extent` on
+/// `area`; returns the plotting area inside the axes and its frame, for the data.
+pub(crate) fn open_panel<'b>(
+    area: &Area<'b>,
+    axes: &Axes,
+    extent: Extent,
+    sizes: &Sizes,
+) -> Result<(Area<'b>, Frame), PlotError> {
+    let be = backend(axes.title);
+    let body = titled(area, axes.title, sizes.title, sizes).map_err(&be)?;
+    let x_axis = Axis::padded(extent.x0, extent.x1, axes.log_x, axes.pad_x);
+    let y_axis = Axis::padded(extent.y0, extent.y1, axes.log_y, axes.pad_y);
+    let layout = Layout::new(&x_axis, &y_axis, body.dim_in_pixel(), sizes);
+    let mut chart = layout.build(&body, x_axis, y_axis).map_err(&be)?;
+    let plot = chart.plotting_area().strip_coord_spec();
+    let frame = Frame::on(x_axis, y_axis, &plot, &body);
+    layout
+        .draw_axes(
+            &mut chart,
+            &body,
+            &frame,
+            axes.x_label,
+            axes.y_label,
+            true,
+            sizes,
+        )
+        .map_err(&be)?;
+    Ok((plot, frame))
 }
 
 /// Label-area sizes, margins and tick counts for a chart on an area.

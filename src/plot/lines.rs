@@ -5,10 +5,9 @@
 
 use plotters::prelude::*;
 
-use super::axis::Axis;
-use super::draw::{self, Area, Frame, INK, Label, Legend, Pen, Placer, PxBox, Swatch, backend};
+use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, Swatch, backend};
 use super::font::Sizes;
-use super::layout::{Layout, titled};
+use super::layout::{Axes, Extent, open_panel};
 use super::{Lines, PlotError};
 
 /// Curve colours: Tableau 10, then black and goldenrod; distinguishable up to twelve.
@@ -50,54 +49,39 @@ pub(crate) fn check(l: &Lines) -> Result<(), String> {
     Ok(())
 }
 
-/// The data extent: (x min, x max, y min, y max) over finite curve points and markers,
-/// x also over the vertical lines; `None` without a finite curve point.
-fn ranges(l: &Lines) -> Option<(f64, f64, f64, f64)> {
-    let mut points = l
-        .curves
-        .iter()
-        .flat_map(|c| c.points.iter().copied())
-        .filter(|(x, y)| x.is_finite() && y.is_finite())
-        .peekable();
-    points.peek()?;
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    let mut take = |(x, y): (f64, f64)| {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    };
-    points.for_each(&mut take);
-    l.markers.iter().for_each(|m| take((m.x, m.y)));
-    for v in &l.vlines {
-        x0 = x0.min(v.x);
-        x1 = x1.max(v.x);
-    }
-    Some((x0, x1, y0, y1))
+/// The data extent over finite curve points and markers, x also over the vertical lines;
+/// `None` without a finite curve point.
+fn ranges(l: &Lines) -> Option<Extent> {
+    let mut e = Extent::of(
+        l.curves
+            .iter()
+            .flat_map(|c| c.points.iter().copied())
+            .filter(|(x, y)| x.is_finite() && y.is_finite()),
+    )?;
+    l.markers.iter().for_each(|m| e.take((m.x, m.y)));
+    l.vlines.iter().for_each(|v| e.take_x(v.x));
+    Some(e)
 }
 
 /// Draws a checked line chart on `area`.
 pub(crate) fn draw(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), PlotError> {
     let be = backend(&l.title);
-    let body = titled(area, &l.title, sizes.title, sizes).map_err(&be)?;
-    let Some((x0, x1, y0, y1)) = ranges(l) else {
+    let Some(extent) = ranges(l) else {
         return Err(PlotError::Data {
             chart: l.title.clone(),
             reason: "no curve has a point with finite x and y".into(),
         });
     };
-    let x_axis = Axis::padded(x0, x1, l.log_x, 0.03);
-    let y_axis = Axis::padded(y0, y1, l.log_y, 0.05);
-
-    let layout = Layout::new(&x_axis, &y_axis, body.dim_in_pixel(), sizes);
-    let mut chart = layout.build(&body, x_axis, y_axis).map_err(&be)?;
-    let plot = chart.plotting_area().strip_coord_spec();
-    let frame = Frame::on(x_axis, y_axis, &plot, &body);
-    layout
-        .draw_axes(
-            &mut chart, &body, &frame, &l.x_label, &l.y_label, true, sizes,
-        )
-        .map_err(&be)?;
+    let axes = Axes {
+        title: &l.title,
+        x_label: &l.x_label,
+        y_label: &l.y_label,
+        log_x: l.log_x,
+        log_y: l.log_y,
+        pad_x: 0.03,
+        pad_y: 0.05,
+    };
+    let (plot, frame) = open_panel(area, &axes, extent, sizes)?;
 
     let runs: Vec<_> = l
         .curves

@@ -7,12 +7,9 @@
 
 use plotters::prelude::*;
 
-use super::axis::Axis;
-use super::draw::{
-    self, Area, Frame, INK, Label, Legend, Pen, Placer, PxBox, Shape, Swatch, backend,
-};
+use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, Shape, Swatch, backend};
 use super::font::Sizes;
-use super::layout::{Layout, titled};
+use super::layout::{Axes, Extent, open_panel};
 use super::lines::PALETTE;
 use super::{PlotError, Scatter};
 
@@ -55,57 +52,47 @@ pub(crate) fn check(s: &Scatter) -> Result<(), String> {
     Ok(())
 }
 
-/// The data extent (x min, x max, y min, y max); `None` without a finite series point.
-fn ranges(s: &Scatter) -> Option<(f64, f64, f64, f64)> {
-    let mut points = s
-        .series
-        .iter()
-        .flat_map(|c| c.points.iter().copied())
-        .filter(finite)
-        .peekable();
-    points.peek()?;
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::MAX, f64::MIN, f64::MAX, f64::MIN);
-    let mut take = |(x, y): (f64, f64)| {
-        x0 = x0.min(x);
-        x1 = x1.max(x);
-        y0 = y0.min(y);
-        y1 = y1.max(y);
-    };
-    points.for_each(&mut take);
+/// The data extent over finite series points, curve points and markers; `None` without a
+/// finite series point.
+fn ranges(s: &Scatter) -> Option<Extent> {
+    let mut e = Extent::of(
+        s.series
+            .iter()
+            .flat_map(|c| c.points.iter().copied())
+            .filter(finite),
+    )?;
     s.curves
         .iter()
         .flat_map(|c| c.points.iter().copied())
         .filter(finite)
-        .for_each(&mut take);
+        .for_each(|p| e.take(p));
     s.markers
         .iter()
         .chain(&s.highlights)
-        .for_each(|m| take((m.x, m.y)));
-    Some((x0, x1, y0, y1))
+        .for_each(|m| e.take((m.x, m.y)));
+    Some(e)
 }
 
 /// Draws a checked scatter panel on `area`.
 pub(crate) fn draw(area: &Area, s: &Scatter, sizes: &Sizes) -> Result<(), PlotError> {
     let be = backend(&s.title);
-    let body = titled(area, &s.title, sizes.title, sizes).map_err(&be)?;
-    let Some((x0, x1, y0, y1)) = ranges(s) else {
+    let Some(extent) = ranges(s) else {
         return Err(PlotError::Data {
             chart: s.title.clone(),
             reason: "no series has a point with finite x and y".into(),
         });
     };
     // Room around the points for their labels.
-    let x_axis = Axis::padded(x0, x1, s.log_x, 0.06);
-    let y_axis = Axis::padded(y0, y1, s.log_y, 0.08);
-    let layout = Layout::new(&x_axis, &y_axis, body.dim_in_pixel(), sizes);
-    let mut chart = layout.build(&body, x_axis, y_axis).map_err(&be)?;
-    let plot = chart.plotting_area().strip_coord_spec();
-    let frame = Frame::on(x_axis, y_axis, &plot, &body);
-    layout
-        .draw_axes(
-            &mut chart, &body, &frame, &s.x_label, &s.y_label, true, sizes,
-        )
-        .map_err(&be)?;
+    let axes = Axes {
+        title: &s.title,
+        x_label: &s.x_label,
+        y_label: &s.y_label,
+        log_x: s.log_x,
+        log_y: s.log_y,
+        pad_x: 0.06,
+        pad_y: 0.08,
+    };
+    let (plot, frame) = open_panel(area, &axes, extent, sizes)?;
 
     let r = draw::marker_radius(sizes);
     let style = |k: usize| {
