@@ -138,7 +138,8 @@ mod tests {
         assert_eq!(trim_zeros("2.000"), "2");
         assert_eq!(trim_zeros("-0.0"), "0");
         assert_eq!(trim_zeros("100"), "100");
-        assert_eq!(fixed(3.14159, 2), "3.14");
+        assert_eq!(fixed(1.23456, 2), "1.23");
+        assert_eq!(fixed(20.0, 1), "20.0");
         assert_eq!(db(f64::INFINITY), "inf");
         assert_eq!(db(31.256), "31.26");
     }
