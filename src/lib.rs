@@ -49,3 +49,6 @@ pub mod plot;
 
 /// The validated renderer configuration.
 pub mod export;
+
+/// Numbers as text: significant digits, dB, the one formatter every table and chart uses.
+pub mod format;

@@ -10,16 +10,16 @@ use std::path::PathBuf;
 use clap::Args;
 use holodesign::display::{Design, DesignSpec, evaluate};
 use holodesign::export;
-use holodesign::metrics::format_db;
+use holodesign::format::db as format_db;
 use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::render_png;
 use holodesign::studies::Study;
 use holodesign::studies::hogel::{HogelRow, HogelStudy, recommend};
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::{progress_bar, write_atomic, write_csv};
 use super::render::load_scene;
-use super::validate::{bar, print_report};
+use super::validate::print_report;
 
 /// Arguments of `explore`.
 #[derive(Debug, Args)]
@@ -133,7 +133,11 @@ pub fn hogel_study(
     summary: &mut String,
 ) -> anyhow::Result<Outcome> {
     let plan = study.plan();
-    let progress = bar((study.grids.len() * plan.sites.len() * 2) as u64, quiet);
+    let progress = progress_bar(
+        (study.grids.len() * plan.sites.len() * 2) as u64,
+        "steps",
+        quiet,
+    );
     let (rows, measured) = study.measure(&mut |step| {
         progress.set_message(step.to_string());
         progress.inc(1);
@@ -144,11 +148,7 @@ pub fn hogel_study(
         study.grids.len(),
         plan.sites.len()
     );
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for r in &rows {
-        csv.serialize(r)?;
-    }
-    write_atomic(&out.join("hogels.csv"), &csv.into_inner()?)?;
+    write_csv(&out.join("hogels.csv"), &rows)?;
     write_atomic(&out.join("hogels.png"), &render_png(&study.chart(&rows))?)?;
     hogel_table(study, &rows, summary)?;
     // 4. The recommendation: the cheapest candidate that passes, by the cost model's pairs

@@ -12,21 +12,17 @@ use holodesign::pipeline;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
 use super::method_args::{MethodArgs, parse_phases};
-use super::render::{load_scene, parse_tile};
+use super::output::{write_atomic, write_png};
+use super::render::{SceneArgs, parse_tile};
 
 /// Arguments of `hologram`.
 #[derive(Debug, Args)]
 pub struct HologramArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    fit: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
     #[command(flatten)]
     method: MethodArgs,
     /// Initial phases: random (seeded by --seed), smooth (a seeded slowly varying phase over
@@ -54,7 +50,7 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     let phases = parse_phases(&args.phases, args.seed)?;
     let pixels = parse_tile(args.tile.as_deref())?
         .map(|hogels| pipeline::hogels_to_pixels(&design, Kernel::LightField, hogels));
-    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let scene = args.scene.load(&design)?;
     let rendered = pipeline::render(&design, &scene, &method, pixels)?;
     let lf = &rendered.light_field;
     std::fs::create_dir_all(&args.output)
@@ -94,19 +90,11 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
                 .rem_euclid(std::f64::consts::TAU);
             image::Luma([(a / std::f64::consts::TAU * 255.0).round() as u8])
         });
-        let png = |img: image::GrayImage| -> anyhow::Result<Vec<u8>> {
-            let mut bytes = Vec::new();
-            img.write_to(
-                &mut std::io::Cursor::new(&mut bytes),
-                image::ImageFormat::Png,
-            )?;
-            Ok(bytes)
-        };
-        write_atomic(
+        write_png(
             &args.output.join(format!("amplitude_{nm}nm.png")),
-            &png(amplitude)?,
+            amplitude,
         )?;
-        write_atomic(&args.output.join(format!("phase_{nm}nm.png")), &png(phase)?)?;
+        write_png(&args.output.join(format!("phase_{nm}nm.png")), phase)?;
         println!(
             "  {nm} nm: {}x{} px hologram (from pixel {}, {}) in {seconds:.3} s (the mean over wavelengths) -> {}",
             h.width,

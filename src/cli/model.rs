@@ -8,6 +8,7 @@ use holodesign::display::metrics::{
     ERROR_FREE_DEFINITION, LayoutReport, Regime, ZoneStatus, layout_report,
 };
 use holodesign::display::{Report, WavelengthMetrics, evaluate};
+use holodesign::format::fixed;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -53,12 +54,8 @@ pub fn run(args: ModelArgs) -> anyhow::Result<Outcome> {
     })
 }
 
-fn num(v: f64, decimals: usize) -> String {
-    format!("{v:.decimals$}")
-}
-
 fn opt(v: Option<f64>, decimals: usize) -> String {
-    v.map_or_else(|| "-".into(), |v| num(v, decimals))
+    v.map_or_else(|| "-".into(), |v| fixed(v, decimals))
 }
 
 fn zone(v: Option<f64>, status: Option<ZoneStatus>) -> String {
@@ -81,7 +78,7 @@ struct Row {
 const DEFLECTION_ROWS: &[Row] = &[Row {
     label: "Max deflection, full angle (eq. 2)",
     unit: "deg",
-    cell: |m| num(m.max_deflection_deg, 3),
+    cell: |m| fixed(m.max_deflection_deg, 3),
 }];
 
 /// Under a plane wave.
@@ -89,12 +86,12 @@ const PLANE_ROWS: &[Row] = &[
     Row {
         label: "FoV, horizontal (eq. 4)",
         unit: "deg",
-        cell: |m| num(m.fov_deg, 3),
+        cell: |m| fixed(m.fov_deg, 3),
     },
     Row {
         label: "Min eye relief, diagonal (eq. 3)",
         unit: "mm",
-        cell: |m| num(m.eye_relief_min_mm, 1),
+        cell: |m| fixed(m.eye_relief_min_mm, 1),
     },
     Row {
         label: "Min eye relief, width (eq. 3)",
@@ -128,17 +125,17 @@ const SPHERICAL_ROWS: &[Row] = &[
     Row {
         label: "FoV at the focus, horizontal (eq. 9)",
         unit: "deg",
-        cell: |m| num(m.fov_deg, 2),
+        cell: |m| fixed(m.fov_deg, 2),
     },
     Row {
         label: "FoV at the focus, vertical",
         unit: "deg",
-        cell: |m| num(m.fov_vert_deg, 2),
+        cell: |m| fixed(m.fov_vert_deg, 2),
     },
     Row {
         label: "FoV at the focus, diagonal",
         unit: "deg",
-        cell: |m| num(m.fov_diag_deg, 2),
+        cell: |m| fixed(m.fov_diag_deg, 2),
     },
     Row {
         label: "Eye box at the focus (eq. 9)",
@@ -175,7 +172,7 @@ const SPHERICAL_ROWS: &[Row] = &[
         unit: "mm",
         cell: |m| {
             m.pitch_bound_width_mm
-                .map_or("unbounded".into(), |v| num(v, 1))
+                .map_or("unbounded".into(), |v| fixed(v, 1))
         },
     },
     Row {
@@ -195,7 +192,7 @@ const SPHERICAL_ROWS: &[Row] = &[
     Row {
         label: "Fig. 16: min eye relief",
         unit: "mm",
-        cell: |m| num(m.eye_relief_min_mm, 1),
+        cell: |m| fixed(m.eye_relief_min_mm, 1),
     },
     Row {
         label: "Fig. 16: max FoV",
@@ -227,7 +224,7 @@ const POINT_ROWS: &[Row] = &[
         unit: "um",
         cell: |m| {
             m.point_resolution_um
-                .map_or("not reproduced".into(), |v| num(v, 2))
+                .map_or("not reproduced".into(), |v| fixed(v, 2))
         },
     },
     Row {
@@ -263,7 +260,7 @@ const LAYOUT_ROWS: &[Row] = &[
     Row {
         label: "Camera offset d_cz (eqs. 10, 12)",
         unit: "mm",
-        cell: |m| num(m.camera_offset_z_mm, 3),
+        cell: |m| fixed(m.camera_offset_z_mm, 3),
     },
     Row {
         label: "Hogel viewing cone x, y (eq. 29)",
@@ -278,12 +275,12 @@ const LAYOUT_ROWS: &[Row] = &[
     Row {
         label: "  most worth rendering (eq. 30)",
         unit: "px",
-        cell: |m| num(m.elemental_px_max, 0),
+        cell: |m| fixed(m.elemental_px_max, 0),
     },
     Row {
         label: "Sliding window w2/w1 (eqs. 11, 15)",
         unit: "",
-        cell: |m| num(m.window_fraction, 3),
+        cell: |m| fixed(m.window_fraction, 3),
     },
     Row {
         label: "Sliding window P_w2",
@@ -293,12 +290,12 @@ const LAYOUT_ROWS: &[Row] = &[
     Row {
         label: "Error-free fraction w3/w2 (eq. 16)",
         unit: "",
-        cell: |m| num(m.error_free_fraction, 4),
+        cell: |m| fixed(m.error_free_fraction, 4),
     },
     Row {
         label: "  as a 2-D area, (w3/w2)^2",
         unit: "",
-        cell: |m| num(m.error_free_fraction_2d, 4),
+        cell: |m| fixed(m.error_free_fraction_2d, 4),
     },
     Row {
         label: "Rendered views",
@@ -346,7 +343,7 @@ fn header(r: &Report) -> String {
     let _ = writeln!(
         out,
         "  SLM            {} um pitch, {}x{} px ({}x{} panel{}), {:.2} x {:.2} mm",
-        num(r.pitch_um, 2),
+        fixed(r.pitch_um, 2),
         r.resolution[0],
         r.resolution[1],
         r.tiles[0],
@@ -360,7 +357,7 @@ fn header(r: &Report) -> String {
             out,
             "  Seen as        virtual SLM {behind:.1} mm behind the eyepiece, x{:.2}: {} um pitch, {:.2} x {:.2} mm",
             e.magnification,
-            num(e.pitch_um, 2),
+            fixed(e.pitch_um, 2),
             e.width_mm,
             e.height_mm
         );
@@ -369,10 +366,10 @@ fn header(r: &Report) -> String {
     let _ = writeln!(
         out,
         "  Requires       eye box >= {} mm, f/# >= {}; scene {}-{} mm from the SLM; {} px/deg",
-        num(r.eye_box_required_mm, 2),
+        fixed(r.eye_box_required_mm, 2),
         r.f_number_min,
-        num(r.depth_range_mm[0], 1),
-        num(r.depth_range_mm[1], 1),
+        fixed(r.depth_range_mm[0], 1),
+        fixed(r.depth_range_mm[1], 1),
         r.angular_sampling_ppd
     );
     let _ = writeln!(
@@ -454,7 +451,11 @@ fn metric_table(r: &Report, rows: &[&Row]) -> String {
         .max(9);
     let _ = write!(out, "  {:label_width$}  {:6}", "", "");
     for m in &r.per_wavelength {
-        let _ = write!(out, "  {:>col$}", format!("{} nm", num(m.wavelength_nm, 0)));
+        let _ = write!(
+            out,
+            "  {:>col$}",
+            format!("{} nm", fixed(m.wavelength_nm, 0))
+        );
     }
     out.push('\n');
     for (row, cells) in rows.iter().zip(&cells) {

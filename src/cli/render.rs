@@ -1,7 +1,6 @@
 //! `holodesign render`: render a scene's holographic light field for a design and write it as
 //! colour and depth mosaics of the elemental images (PNG, like the paper's Fig. 4).
 
-use std::io::Cursor;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -13,19 +12,15 @@ use holodesign::scene::{self, Scene, SceneParams};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
+use super::output::write_png;
 
 /// Arguments of `render`.
 #[derive(Debug, Args)]
 pub struct RenderArgs {
     #[command(flatten)]
     design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    fit: bool,
+    #[command(flatten)]
+    scene: SceneArgs,
     /// Camera layout: offset (the paper's), center-camera (Zhang et al. 2015), single-hogel
     /// (Maimone et al. 2017), pixel-hogels (one per SLM pixel, for the reference kernel).
     #[arg(long, default_value = "offset", value_name = "LAYOUT")]
@@ -36,6 +31,29 @@ pub struct RenderArgs {
     /// Output folder for colour.png and depth.png.
     #[arg(short, long, default_value = "render", value_name = "DIR")]
     output: PathBuf,
+}
+
+/// `--scene` and `--fit`: the scene to use.
+#[derive(Debug, Clone, Args)]
+pub struct SceneArgs {
+    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
+    #[arg(
+        long = "scene",
+        id = "scene",
+        default_value = "bunny",
+        value_name = "NAME|FILE"
+    )]
+    pub name: String,
+    /// Scale and place the scene to fill the design's viewing volume.
+    #[arg(long)]
+    pub fit: bool,
+}
+
+impl SceneArgs {
+    /// The scene, for a design.
+    pub fn load(&self, design: &Design) -> anyhow::Result<Scene> {
+        load_scene(&self.name, self.fit, design)
+    }
 }
 
 /// The scene a `--scene` value names, for a design.
@@ -81,15 +99,6 @@ pub fn parse_tile(values: Option<&[u32]>) -> anyhow::Result<Option<HogelRect>> {
     }
 }
 
-fn png(image: impl Into<image::DynamicImage>) -> anyhow::Result<Vec<u8>> {
-    let mut bytes = Vec::new();
-    image
-        .into()
-        .write_to(&mut Cursor::new(&mut bytes), image::ImageFormat::Png)
-        .context("encoding PNG")?;
-    Ok(bytes)
-}
-
 pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
     let design = args.design.design()?;
     let layout = CameraLayout::from_name(&args.cameras).with_context(|| {
@@ -100,7 +109,7 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         )
     })?;
     let rect = parse_tile(args.tile.as_deref())?;
-    let scene = load_scene(&args.scene, args.fit, &design)?;
+    let scene = args.scene.load(&design)?;
     let triangles = scene.triangles();
     // Say so when the depth range cuts the scene: the near and far planes clip it.
     let (near, far) = (design.depth_near_m, design.depth_far_m);
@@ -131,8 +140,8 @@ pub fn run(args: RenderArgs) -> anyhow::Result<Outcome> {
         .with_context(|| format!("creating {}", args.output.display()))?;
     let colour = args.output.join("colour.png");
     let depth = args.output.join("depth.png");
-    write_atomic(&colour, &png(mosaic::colour(&lf))?)?;
-    write_atomic(&depth, &png(mosaic::depth(&lf, near, far))?)?;
+    write_png(&colour, mosaic::colour(&lf))?;
+    write_png(&depth, mosaic::depth(&lf, near, far))?;
     let v = &lf.views;
     let hit = lf.depth.iter().filter(|d| d.is_finite()).count();
     println!(

@@ -18,7 +18,7 @@ use holodesign::studies::precision::PrecisionConfig;
 use holodesign::studies::{Fig10Config, Fig14Config, Fig18Config, Study};
 
 use super::Outcome;
-use super::files::write_atomic;
+use super::output::{write_atomic, write_csv};
 
 /// The studies.
 #[derive(Debug, Clone, Copy, ValueEnum)]
@@ -91,11 +91,7 @@ fn write<S: Study>(out: &Path) -> anyhow::Result<()> {
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let study = S::default();
     let rows = study.run(&mut |_| {})?;
-    let mut csv = csv::Writer::from_writer(Vec::new());
-    for row in &rows {
-        csv.serialize(row)?;
-    }
-    write_atomic(&out.join("data.csv"), &csv.into_inner()?)?;
+    write_csv(&out.join("data.csv"), &rows)?;
     write_atomic(&out.join("chart.png"), &render_png(&study.chart(&rows))?)?;
     println!(
         "wrote {} and {}",

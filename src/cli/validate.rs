@@ -2,20 +2,18 @@
 //! against the reference kernel on tiles of the SLM; print the record (or JSON) and exit 1 when
 //! a method misses the tolerance.
 
-use std::io::IsTerminal;
 use std::path::PathBuf;
 
 use clap::Args;
 use holodesign::export::RendererConfig;
-use holodesign::metrics::format_db;
+use holodesign::format::db as format_db;
 use holodesign::validate::{self, Plan, Report, Request};
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
-use super::files::write_atomic;
 use super::method_args::MethodArgs;
-use super::render::load_scene;
+use super::output::{progress_bar, write_atomic};
+use super::render::{SceneArgs, load_scene};
 
 /// Arguments of `validate`.
 #[derive(Debug, Args)]
@@ -26,12 +24,8 @@ pub struct ValidateArgs {
     pub config: Option<PathBuf>,
     #[command(flatten)]
     pub design: DesignArgs,
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file.
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    pub scene: String,
-    /// Scale and place the scene to fill the design's viewing volume.
-    #[arg(long)]
-    pub fit: bool,
+    #[command(flatten)]
+    pub scene: SceneArgs,
     #[command(flatten)]
     pub method: MethodArgs,
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
@@ -102,23 +96,10 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
     };
     Ok(Request {
         spec: args.design.spec()?,
-        scene: args.scene.clone(),
-        fit: args.fit,
+        scene: args.scene.name.clone(),
+        fit: args.scene.fit,
         plan,
     })
-}
-
-/// A progress bar over `steps` steps, hidden when quiet or not on a terminal.
-pub fn bar(steps: u64, quiet: bool) -> ProgressBar {
-    let bar = if quiet || !std::io::stderr().is_terminal() {
-        ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden())
-    } else {
-        ProgressBar::new(steps)
-    };
-    if let Ok(style) = ProgressStyle::with_template("{bar:30} {pos}/{len} {msg} ({elapsed})") {
-        bar.set_style(style);
-    }
-    bar
 }
 
 /// Print a validation record as a table.
@@ -217,7 +198,11 @@ pub fn validated(request: Request, quiet: bool) -> anyhow::Result<Validated> {
     let design = holodesign::display::Design::from_spec(&request.spec)?;
     let scene = load_scene(&request.scene, request.fit, &design)?;
     let plan = &request.plan;
-    let bar = bar((plan.sites.len() * (1 + plan.methods.len())) as u64, quiet);
+    let bar = progress_bar(
+        (plan.sites.len() * (1 + plan.methods.len())) as u64,
+        "steps",
+        quiet,
+    );
     let report = validate::validate(&design, &scene, plan, |step| {
         bar.set_message(step.to_string());
         bar.inc(1);
