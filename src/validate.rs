@@ -1,5 +1,5 @@
 //! Validation of a candidate design: its scene is rendered, turned into holograms by the
-//! methods under test and by the reference kernel, reconstructed through the same eye at focus
+//! methods under test (each through [`crate::pipeline`]) and by the reference kernel, reconstructed through the same eye at focus
 //! depths that span the scene, and the candidates' focal stacks are measured against the
 //! reference's (PSNR and SSIM per depth), with the time of each stage.
 //!
