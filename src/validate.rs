@@ -1,7 +1,9 @@
 //! Validation of a candidate design: its scene is rendered, turned into holograms by the
-//! methods under test (each through [`crate::pipeline`]) and by the reference kernel, reconstructed through the same eye at focus
-//! depths that span the scene, and the candidates' focal stacks are measured against the
-//! reference's (PSNR and SSIM per depth), with the time of each stage.
+//! methods under test (each through [`crate::pipeline`]) and by the reference kernel,
+//! reconstructed through the same eye at focus depths that span the scene, and the
+//! candidates' focal stacks are measured against the reference's (PSNR and SSIM per depth),
+//! with the time of each stage. [`validate`] reads as the steps: sites, then per tile the
+//! reference, then each method through the pipeline, reconstructed and compared.
 //!
 //! **Tiles.** A 4K hologram is not computed to validate a design: the methods run on tiles of
 //! hogels at four sites of the SLM: its centre, the middle of its right edge, the middle of its
