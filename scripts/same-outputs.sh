@@ -38,7 +38,7 @@ run_all() {
   local bin=$1 out=$2
   rm -rf "$out"
   mkdir -p "$out/validate"
-  "$bin" explore -q -o "$out/explore" > "$out/explore.txt"
+  "$bin" explore -q -o "$out/explore" > "$out.stdout.txt"  # printed timings: not compared
   for study in fig14 fig18 fig10 fig11 fig17 fresnel precision fig15 occlusion; do
     "$bin" study "$study" -o "$out/studies" > /dev/null
   done
@@ -64,8 +64,13 @@ if [ ! -f "$work/old/.done" ]; then
   run_all "$old" "$work/old"
   touch "$work/old/.done"
 fi
-echo "new: $new -> $work/new"
-run_all "$new" "$work/new"
+# The new binary's too, so that the comparison alone can be run again; remove DIR/new to
+# compare another build.
+if [ ! -f "$work/new/.done" ]; then
+  echo "new: $new -> $work/new"
+  run_all "$new" "$work/new"
+  touch "$work/new/.done"
+fi
 
 python3 - "$work/old" "$work/new" <<'PY'
 import csv, io, json, re, sys
@@ -91,18 +96,32 @@ def blank_csv(text):
     return [[("" if i in cols else c) for i, c in enumerate(r)] for r in rows]
 
 def blank_text(text):
-    # Seconds and rates printed in prose and tables.
+    # Seconds and rates printed in prose; in markdown tables, the columns of seconds.
+    out, timed = [], []
+    for line in text.split("\n"):
+        if line.startswith("|"):
+            cells = line.split("|")
+            if not timed and not set(line) <= set("|-: "):
+                timed = [i for i, c in enumerate(cells) if re.search(r"(^|\W)s(/|\W|$)|seconds", c.strip())]
+            line = "|".join("<t>" if i in timed and not set(c) <= set("-: ") else c for i, c in enumerate(cells))
+        else:
+            timed = []
+        out.append(line)
+    text = "\n".join(out)
+    # Each build writes into its own folder, which the text names.
+    text = re.sub(r"[^\s`'\"]*/(old|new)/", "<out>/", text)
     text = re.sub(r"[-+0-9.e]+\s*(s|ms|min)\b", "<t>", text)
     return re.sub(r"[0-9.]+e[+-]?[0-9]+ pairs/s", "<rate>", text)
 
 old, new = Path(sys.argv[1]), Path(sys.argv[2])
 files = sorted(p.relative_to(old) for p in old.rglob("*") if p.is_file() and p.name != ".done")
-new_files = sorted(p.relative_to(new) for p in new.rglob("*") if p.is_file())
+new_files = sorted(p.relative_to(new) for p in new.rglob("*") if p.is_file() and p.name != ".done")
 bad = 0
 for extra in sorted(set(new_files) ^ set(files)):
     print(f"only in one: {extra}")
     bad += 1
 timed_charts = {"explore/hogels.png", "sweeps/speed_vs_error/chart.png"}
+files = [f for f in files if str(f) != "explore.txt"]  # stdout of older runs
 for rel in files:
     a, b = old / rel, new / rel
     if not b.exists():
