@@ -33,7 +33,7 @@ use serde::Serialize;
 
 use super::chart::{dashed, lines, runs, series, solid, vline};
 use super::{PlaneWaveCrop, Study, StudyError, check_pitch, check_positive, config, span};
-use crate::cgh::{KernelOptions, SlmGrid, Walk};
+use crate::cgh::{Kernel, KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, Grid, hogel_layout, optics};
 use crate::lightfield::{self, CameraLayout, LightField};
@@ -179,7 +179,7 @@ pub struct Fig11Row {
 fn methods() -> [(&'static str, CameraLayout, KernelOptions); 3] {
     let paper = KernelOptions::default();
     [
-        ("light-field", CameraLayout::Offset, paper),
+        (Kernel::LightField.name(), CameraLayout::Offset, paper),
         (
             "center-camera",
             CameraLayout::CenterCamera,
@@ -407,7 +407,7 @@ impl Rendered<'_> {
 /// A method's name for the legend.
 fn label(method: &str) -> &str {
     match method {
-        "light-field" => "offset camera, window + angle test (the paper)",
+        m if m == Kernel::LightField.name() => "offset camera, window + angle test (the paper)",
         "center-camera" => "centre camera + angle test",
         "center-camera/no-angle-test" => "centre camera, no angle test (Zhang et al.)",
         other => other,

@@ -41,11 +41,11 @@ use serde::Serialize;
 use super::chart::{dashed, level, lines, marker, solid, vline};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depth_range, check_pitch, check_positive};
-use crate::cgh::{KernelOptions, PhaseModel, SlmGrid, fast};
+use crate::cgh::{Method, PhaseModel, SlmGrid};
 use crate::display::metrics::{hogel_layout, layout_wavelength};
 use crate::display::{Design, Grid, optics};
-use crate::lightfield::{self, CameraLayout};
 use crate::metrics::Image;
+use crate::pipeline;
 use crate::plot::{Figure, Lines, Panel};
 use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Colours, Mesh, Scene};
@@ -380,17 +380,11 @@ impl Study for Fig15Config {
             // Larger than every pixel's cone (±z·tan θ about the pixel) with a margin: no edge.
             let tan = optics::tan_max_deflection(WAVELENGTH_M, grid.pitch_m);
             let scene = uniform_plane(z, w_s + 4.0 * z * tan);
-            let views = lightfield::views(&design, CameraLayout::Offset, None)
-                .map_err(|e| config("hogels_across", e.to_string()))?;
-            let lf = lightfield::render(&scene, views);
-            let h = fast::light_field_fast(
-                &lf,
-                &grid,
-                WAVELENGTH_M,
-                PhaseModel::Zero,
-                KernelOptions::default(),
-                fast::simd(),
-            );
+            // The paper's method through the one pipeline (the design has the one wavelength).
+            let h = pipeline::holograms(&design, &scene, &Method::paper(), PhaseModel::Zero, None)
+                .map_err(|e| config("hogels_across", e.to_string()))?
+                .holograms
+                .remove(0);
             let eye_relief_m = width_eye_relief_m(&grid);
             let setup = Setup {
                 slm: grid,

@@ -25,7 +25,7 @@ use serde::Serialize;
 use super::chart::{dashed, lines, marker, series, solid};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depths, check_pitch, check_positive};
-use crate::cgh::{self, KernelOptions, PhaseModel, SlmGrid, Walk};
+use crate::cgh::{self, Kernel, KernelOptions, PhaseModel, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, Grid, optics};
 use crate::lightfield::{self, CameraLayout, LightField};
@@ -253,13 +253,13 @@ fn methods() -> [(&'static str, KernelOptions); 2] {
                 ..paper
             },
         ),
-        ("light-field", paper),
+        (Kernel::LightField.name(), paper),
     ]
 }
 
 /// A short name of a method for the legend.
 fn short(method: &str) -> &'static str {
-    if method == "light-field" {
+    if method == Kernel::LightField.name() {
         "window + angle test"
     } else {
         "no window, no angle test"
@@ -350,7 +350,7 @@ impl Study for Fig17Config {
                     |r| r.method == method && r.depth_m == z0,
                     |r| (r.hogel_um, r.copy_energy_fraction),
                 );
-                energy.push(if method == "light-field" {
+                energy.push(if method == Kernel::LightField.name() {
                     dashed(label, points)
                 } else {
                     solid(label, points)
@@ -375,7 +375,7 @@ impl Study for Fig17Config {
         // The paper's kernel sums nothing outside the cone: all its rows sit at x = 0.
         let worst = rows
             .iter()
-            .filter(|r| r.method == "light-field")
+            .filter(|r| r.method == Kernel::LightField.name())
             .map(|r| r.copy_energy_fraction)
             .fold(0.0, f64::max);
         let clean = vec![marker(
