@@ -239,6 +239,10 @@ fn bad_input_exits_2_naming_the_field_and_writes_nothing() {
             with(&["--scene", "occluders", "--focus-mm", "10"]),
             "--scene",
         ),
+        (
+            with(&["--method", "reference", "--focus-mm", "10"]),
+            "method",
+        ),
         (with(&["--focus-mm", "10", "--pupil-mm", "0"]), "pupil_mm"),
         (
             with(&["--focus-mm", "10", "--pupil-at-mm", "1"]),

@@ -15,11 +15,10 @@ pub struct MethodArgs {
     /// the default), f64 (the slow exact one; the reference's default), f32-naive (shows the
     /// failure), fresnel, no-window, no-angle-test, an encoding (complex, phase-only,
     /// quantized:BITS with 1 to 8 bits, double-phase), or a number of depth planes (layer,
-    /// default 16). E.g. light-field/f64/phase-only, layer/8.
+    /// default 16). E.g. light-field/f64/phase-only, layer/8. Default: light-field/f32.
     #[arg(
         long = "method",
         visible_alias = "methods",
-        default_value = "light-field/f32",
         value_name = "LABEL,...",
         value_delimiter = ','
     )]
@@ -27,9 +26,18 @@ pub struct MethodArgs {
 }
 
 impl MethodArgs {
+    /// The methods given, or the paper's when none is.
+    pub fn methods(&self) -> Vec<Method> {
+        if self.methods.is_empty() {
+            vec![Method::paper()]
+        } else {
+            self.methods.clone()
+        }
+    }
+
     /// The one method a command that computes a single hologram takes.
     pub fn one(&self) -> anyhow::Result<Method> {
-        match self.methods.as_slice() {
+        match self.methods().as_slice() {
             [m] => Ok(*m),
             many => bail!(
                 "method: this command computes one method; {} were given",

@@ -236,6 +236,9 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
             "hologram, scene: give the holograms (--hologram FILE.npy,...) or a scene to compute them from (--scene NAME)"
         ),
         (Some(_), false) => bail!("hologram, scene: give one of --hologram and --scene, not both"),
+        (None, false) if !args.method.methods.is_empty() => bail!(
+            "method: the holograms are read from --hologram; --method computes them from --scene"
+        ),
         (None, false) => read_holograms(&args.hologram, &design, &grid)?,
         (Some(scene), true) => compute_holograms(&args, scene, &design)?,
     };
@@ -330,7 +333,7 @@ fn source(args: &ReconstructArgs) -> serde_json::Value {
     match &args.scene {
         Some(scene) => json!({
             "scene": scene,
-            "method": args.method.methods.iter().map(ToString::to_string).collect::<Vec<_>>().join(","),
+            "method": args.method.methods().iter().map(ToString::to_string).collect::<Vec<_>>().join(","),
             "phases": args.phases,
             "seed": args.seed,
         }),

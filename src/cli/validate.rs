@@ -77,7 +77,7 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         anyhow::bail!("focus_mm: {bad} must be a depth behind the SLM (> 0)");
     }
     let plan = Plan {
-        methods: args.method.methods.clone(),
+        methods: args.method.methods(),
         tolerance_psnr_db: args.tolerance_db,
         tile_hogels: args.tile_hogels,
         pupil_diameter_m: args.pupil_mm * 1e-3,
