@@ -67,17 +67,6 @@ pub struct Computed {
     pub pairs: u64,
 }
 
-/// Every pixel of the design's effective SLM.
-pub fn whole_slm(design: &Design) -> HogelRect {
-    let g = SlmGrid::of(design).pixels;
-    HogelRect {
-        x0: 0,
-        y0: 0,
-        width: g.x,
-        height: g.y,
-    }
-}
-
 /// SLM pixels per hogel of `kernel`'s cameras on `design` (one for the reference).
 pub fn hogel_px(design: &Design, kernel: Kernel) -> Grid {
     let slm = SlmGrid::of(design).pixels;

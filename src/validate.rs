@@ -399,19 +399,13 @@ impl<'a> Context<'a> {
     /// The tiles of the plan's sites; a small grid puts several sites on one tile, validated
     /// once.
     fn tiles(&self) -> Vec<Tile> {
-        let (hw, hh) = (self.hogel_px.x, self.hogel_px.y);
         let mut tiles: Vec<Tile> = Vec::new();
         for &site in &self.plan.sites {
             let hogels = site.rect(self.hogel_grid, self.plan.tile_hogels);
             if tiles.iter().any(|t| t.hogels == hogels) {
                 continue;
             }
-            let pixels = HogelRect {
-                x0: hogels.x0 * hw,
-                y0: hogels.y0 * hh,
-                width: hogels.width * hw,
-                height: hogels.height * hh,
-            };
+            let pixels = pipeline::hogels_to_pixels(self.design, Kernel::LightField, hogels);
             tiles.push(Tile {
                 site,
                 hogels,
