@@ -44,14 +44,21 @@ pub struct ValidateArgs {
     /// Seed of the surface-anchored random initial phases.
     #[arg(long, default_value_t = 1)]
     pub seed: u64,
-    /// Validate only N×N pixels of each tile, at its corner farthest from the SLM centre (a
-    /// hogel corner, where the hogel approximation errs most; the reference's one view per
-    /// pixel is the costly part); default: the whole tile.
+    /// The compared crop's side, pixels (default: the pupil's footprint on the SLM at the
+    /// scene's far depth).
     #[arg(long, value_name = "N")]
     pub reference_px: Option<u32>,
-    /// Initial phases: smooth (seeded, surface-anchored; the default) or zero.
-    #[arg(long, default_value = "smooth", value_name = "smooth|zero")]
+    /// Initial phases: random (independent per surface point, the paper's diffuse surface;
+    /// the default), smooth (seeded, surface-anchored, nearly specular) or zero.
+    #[arg(long, default_value = "random", value_name = "random|smooth|zero")]
     pub phases: String,
+    /// The eye's acuity: FWHM of the Gaussian every image is blurred by, arcmin.
+    #[arg(long, default_value_t = 1.0, value_name = "ARCMIN")]
+    pub acuity_arcmin: f64,
+    /// The reference's pupil sampling: cells across the pupil's diameter (its convergence is
+    /// checked against half of it).
+    #[arg(long, default_value_t = 24, value_name = "N")]
+    pub pupil_samples: u32,
     /// Print the record as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -86,12 +93,10 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
             .as_ref()
             .map(|d| d.iter().map(|z| z * 1e-3).collect()),
         seed: args.seed,
-        phases: Some(match args.phases.as_str() {
-            "smooth" => holodesign::cgh::PhaseModel::Smooth { seed: args.seed },
-            "zero" => holodesign::cgh::PhaseModel::Zero,
-            other => anyhow::bail!("phases: '{other}' is not smooth or zero"),
-        }),
+        phases: Some(super::method_args::parse_phases(&args.phases, args.seed)?),
         reference_px: args.reference_px,
+        acuity_arcmin: args.acuity_arcmin,
+        pupil_samples: args.pupil_samples,
         ..Plan::default()
     };
     Ok(Request {
@@ -108,16 +113,25 @@ pub fn print_report(report: &Report) {
         "holodesign validate: design '{}', scene '{}', tolerance {} dB",
         report.design, report.scene, report.tolerance_psnr_db
     );
-    println!("  tiles: {}", report.tiles);
-    println!("  compared: {}", report.comparison);
-    let (render, cgh, recon) = report.reference.iter().fold((0.0, 0.0, 0.0), |a, t| {
-        (
-            a.0 + t.times.render_s,
-            a.1 + t.times.cgh_s,
-            a.2 + t.times.reconstruct_s,
-        )
-    });
-    println!("  reference: render {render:.2} s, hologram {cgh:.2} s, reconstruction {recon:.2} s");
+    println!("  compared: {}", report.tiles);
+    println!("  how: {}", report.comparison);
+    let r = &report.reference;
+    println!(
+        "  reference {}: {} ({} s); converged {} dB (against half its pupil sampling)",
+        r.id,
+        r.form,
+        holodesign::format::summary(r.seconds),
+        format_db(r.converged_db)
+    );
+    for s in &report.sites {
+        match &s.why_not {
+            None => println!(
+                "  site {:?}: pixels {:?}, pupils (mm) {:?}, depths (mm) {:?}, hogel corners {:?}",
+                s.site, s.pixels, s.pupils_mm, s.depths_mm, s.hogel_corners
+            ),
+            Some(why) => println!("  site {:?}: skipped: {why}", s.site),
+        }
+    }
     println!(
         "  {:<34} {:>9} {:>7} {:>9} {:>9} {:>9} {:>10} {:>11}  result",
         "method", "PSNR dB", "SSIM", "render s", "cgh s", "recon s", "pairs/s", "frame s"
@@ -142,6 +156,11 @@ pub fn print_report(report: &Report) {
             m.frame_s,
             if m.passed { "pass" } else { "FAIL" }
         );
+        println!(
+            "      expected intensity from {} classes of samples; two partitions agree to {} dB",
+            m.subsets,
+            format_db(m.subsets_agree_db)
+        );
         for t in &m.tiles {
             let per: Vec<String> = t
                 .depths
@@ -157,17 +176,10 @@ pub fn print_report(report: &Report) {
                     format!("{:.0} nm: {}", w.wavelength_nm, d.join(", "))
                 })
                 .collect();
-            let site = format!("{:?}", t.site).to_lowercase();
-            if t.depths.is_empty() && t.worst_psnr_db.is_infinite() {
-                println!(
-                    "      {site:<11} hogels {:?}: not compared: no light of the scene reaches the pupil from these pixels, in the reference or the method",
-                    t.rect
-                );
-                continue;
-            }
             println!(
-                "      {site:<11} hogels {:?}: worst {} dB; {}",
-                t.rect,
+                "      pupil at ({:.2}, {:.2}) mm: worst {} dB; {}",
+                t.pupil_mm[0],
+                t.pupil_mm[1],
                 format_db(t.worst_psnr_db),
                 per.join("; ")
             );

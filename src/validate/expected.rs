@@ -1,0 +1,275 @@
+//! A candidate's expected intensity: what the eye sees of its hologram averaged over the
+//! diffuse surface's random phases, computed with the candidate's own kernel
+//! (`shared/VALIDATION.md`, sec. 2).
+//!
+//! With independent phases the cross terms between light-field samples average out:
+//! E[I] = Σ_s |G_s|², G_s the image of sample s's own contribution. The samples are split into
+//! classes whose images do not overlap: by the angular cell (of `cell_rad`, the design's sample
+//! angle) in which the eye-box centre sees the sample's surface point, taken modulo `angular`
+//! along each axis, and by the hogel that carries it, modulo `hogel` along each axis (in the
+//! paper's Algorithm 1 a sample reaches only its own hogel's pixels, and two hogels `hogel`
+//! apart are farther apart than the pupil's footprint, so no surface point sends light through
+//! both). Each angular class is one run of the method's real kernel on the compared pixels
+//! (its rounding, window, visibility and encoding are what is measured); the hologram is cut
+//! into its hogel classes, each part reconstructed, and the intensities added. What is left of
+//! the cross terms (the tails of spots a class keeps apart) is measured by a second partition
+//! with twice the angular classes along x ([`Partition::doubled`]): the PSNR between the two is
+//! reported as the subsets' agreement.
+//!
+//! The encoding is applied to each class's hologram, not to the sum: a phase-only or
+//! double-phase encoding of the whole hologram is not yet what this measures.
+
+use std::time::Instant;
+
+use nalgebra::Point3;
+use rayon::prelude::*;
+
+use crate::cgh::method::Method;
+use crate::cgh::{Hologram, PhaseModel, SlmGrid};
+use crate::display::Design;
+use crate::display::design::Grid;
+use crate::lightfield::{HogelRect, LightField};
+use crate::metrics::Image;
+use crate::pipeline::{self, Rendered};
+use crate::reconstruct::{Eye, PupilField, Setup};
+
+use super::ValidateError;
+
+/// How a light field's samples are split into classes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Partition {
+    /// Angular classes along x.
+    pub angular_x: u32,
+    /// Angular classes along y.
+    pub angular_y: u32,
+    /// Hogel classes along each axis (1: no split by hogel).
+    pub hogel: u32,
+    /// The angular cell (rad).
+    pub cell_rad: f64,
+    /// Where the angles are seen from: the eye-box centre (world frame).
+    pub eye: Point3<f64>,
+}
+
+impl Partition {
+    /// The same partition with twice the angular classes along x.
+    pub fn doubled(self) -> Partition {
+        Partition {
+            angular_x: 2 * self.angular_x,
+            ..self
+        }
+    }
+
+    /// Angular classes in all.
+    pub fn angular(&self) -> u32 {
+        self.angular_x * self.angular_y
+    }
+
+    /// Classes in all (angular × hogel).
+    pub fn classes(&self) -> u32 {
+        self.angular() * self.hogel * self.hogel
+    }
+
+    /// The angular class of a surface point.
+    fn angular_class(&self, q: &Point3<f64>) -> u32 {
+        let d = self.eye.z - q.z;
+        let cell = |v: f64, e: f64, n: u32| {
+            (((v - e) / d / self.cell_rad).floor() as i64).rem_euclid(n as i64) as u32
+        };
+        cell(q.x, self.eye.x, self.angular_x)
+            + self.angular_x * cell(q.y, self.eye.y, self.angular_y)
+    }
+}
+
+/// One reconstruction setting: the eye (its pupil in the crop's own frame) and the depths.
+pub struct Look<'a> {
+    /// The crop as an SLM of its own, and the eye relief.
+    pub setup: Setup,
+    /// The pupils, in the crop's frame.
+    pub eyes: &'a [Eye],
+    /// The focus depths.
+    pub depths: &'a [f64],
+}
+
+/// What the classes of one candidate gave: per pupil, per wavelength, per depth, the summed
+/// intensity; and the seconds spent.
+pub struct Expected {
+    /// `images[pupil][wavelength][depth]`.
+    pub images: Vec<Vec<Vec<Image>>>,
+    /// Seconds in the kernel and encoding, all classes.
+    pub cgh_s: f64,
+    /// Seconds reconstructing.
+    pub reconstruct_s: f64,
+    /// Kernel pairs evaluated, all classes and wavelengths.
+    pub pairs: u64,
+}
+
+/// `method`'s expected intensity through `look` on the pixels `crop`, from its rendered light
+/// field, with the classes of `partition`.
+pub fn expected(
+    design: &Design,
+    rendered: &Rendered,
+    method: &Method,
+    phases: PhaseModel,
+    crop: HogelRect,
+    partition: Partition,
+    look: &Look,
+) -> Result<Expected, ValidateError> {
+    let lf = &rendered.light_field;
+    let classes: Vec<u32> = lf
+        .position
+        .iter()
+        .map(|q| partition.angular_class(q))
+        .collect();
+    let hogel_px = pipeline::hogel_px(design, method.kernel);
+    let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);
+    let mut images: Option<Vec<Vec<Vec<Image>>>> = None;
+    for a in 0..partition.angular() {
+        let subset = Rendered {
+            light_field: only(lf, &classes, a),
+            render_s: 0.0,
+        };
+        let start = Instant::now();
+        let pixels = method.kernel.tiles().then_some(crop);
+        let computed = pipeline::compute(design, &subset, method, phases, pixels)?;
+        cgh_s += start.elapsed().as_secs_f64();
+        pairs += computed.pairs;
+        let start = Instant::now();
+        let parts: Vec<(usize, Hologram)> = computed
+            .holograms
+            .iter()
+            .enumerate()
+            .flat_map(|(l, h)| {
+                let h = pipeline::crop(h, crop);
+                split(&h, hogel_px, partition.hogel)
+                    .into_iter()
+                    .map(move |p| (l, p))
+            })
+            .collect();
+        let per_part = parts
+            .par_iter()
+            .map(|(l, h)| Ok((*l, views(h, look)?)))
+            .collect::<Result<Vec<_>, ValidateError>>()?;
+        let acc = images.get_or_insert_with(|| {
+            look.eyes
+                .iter()
+                .map(|_| {
+                    design
+                        .wavelengths_m
+                        .iter()
+                        .map(|_| Vec::new())
+                        .collect::<Vec<_>>()
+                })
+                .collect()
+        });
+        for (l, per_eye) in per_part {
+            for (e, stack) in per_eye.into_iter().enumerate() {
+                add(&mut acc[e][l], stack)?;
+            }
+        }
+        reconstruct_s += start.elapsed().as_secs_f64();
+    }
+    let mut images = images.expect("at least one class");
+    // A wavelength no class lit: dark images of the right size.
+    for per_eye in images.iter_mut() {
+        for (l, stack) in per_eye.iter_mut().enumerate() {
+            if stack.is_empty() {
+                let blank = Hologram::over(
+                    crop,
+                    design.wavelengths_m[l],
+                    vec![Default::default(); (crop.width * crop.height) as usize],
+                );
+                *stack = views(&blank, look)?.swap_remove(0);
+            }
+        }
+    }
+    Ok(Expected {
+        images,
+        cgh_s,
+        reconstruct_s,
+        pairs,
+    })
+}
+
+/// The images of one hologram (on the crop) through each of `look`'s eyes at its depths.
+pub fn views(h: &Hologram, look: &Look) -> Result<Vec<Vec<Image>>, ValidateError> {
+    let local = local(h);
+    look.eyes
+        .iter()
+        .map(|eye| {
+            let field = PupilField::new(&local, &look.setup, eye)?;
+            look.depths
+                .iter()
+                .map(|&d| Ok(field.focus(d)?.image))
+                .collect()
+        })
+        .collect()
+}
+
+/// The crop's hologram placed as an SLM of its own (the crop's frame).
+pub fn local(h: &Hologram) -> Hologram {
+    Hologram {
+        x0: 0,
+        y0: 0,
+        ..h.clone()
+    }
+}
+
+/// The crop's own SLM: `grid` cut to `crop`'s size.
+pub fn crop_grid(grid: &SlmGrid, crop: HogelRect) -> SlmGrid {
+    SlmGrid {
+        pixels: Grid {
+            x: crop.width,
+            y: crop.height,
+        },
+        ..*grid
+    }
+}
+
+fn add(acc: &mut Vec<Image>, stack: Vec<Image>) -> Result<(), ValidateError> {
+    if acc.is_empty() {
+        *acc = stack;
+        return Ok(());
+    }
+    for (a, b) in acc.iter_mut().zip(stack) {
+        let data: Vec<f64> = a.data().iter().zip(b.data()).map(|(x, y)| x + y).collect();
+        *a = Image::new(a.width(), a.height(), data)?;
+    }
+    Ok(())
+}
+
+/// `lf` with only the samples of class `a` (the others emptied).
+fn only(lf: &LightField, classes: &[u32], a: u32) -> LightField {
+    let mut out = lf.clone();
+    for (s, &c) in classes.iter().enumerate() {
+        if c != a {
+            out.depth[s] = f64::INFINITY;
+            out.colour[s] = [0.0; 3];
+        }
+    }
+    out
+}
+
+/// `h` cut into its hogel classes: pixels of hogels (i, j) with the same (i mod m, j mod m)
+/// together; classes with no light are dropped.
+fn split(h: &Hologram, hogel_px: Grid, m: u32) -> Vec<Hologram> {
+    if m <= 1 {
+        return vec![h.clone()];
+    }
+    let mut parts: Vec<Option<Hologram>> = vec![None; (m * m) as usize];
+    for j in 0..h.height {
+        for i in 0..h.width {
+            let v = h.field[(j * h.width + i) as usize];
+            if v.norm_sqr() == 0.0 {
+                continue;
+            }
+            let (hx, hy) = ((h.x0 + i) / hogel_px.x, (h.y0 + j) / hogel_px.y);
+            let c = ((hx % m) + m * (hy % m)) as usize;
+            let part = parts[c].get_or_insert_with(|| Hologram {
+                field: vec![Default::default(); h.field.len()],
+                ..h.clone()
+            });
+            part.field[(j * h.width + i) as usize] = v;
+        }
+    }
+    parts.into_iter().flatten().collect()
+}

@@ -1,0 +1,1074 @@
+//! Validation of a candidate design against a reference built from the scene alone
+//! (`shared/VALIDATION.md`): the eye's ideal image of the diffuse scene, through the same SLM
+//! pixels and pupils, against each candidate's expected (speckle-free) intensity computed with
+//! its own kernel. [`validate`] reads as the steps: where to look (the crop, the pupils, the
+//! depths), the reference, then each method through the pipeline, its classes reconstructed and
+//! compared.
+//!
+//! **Where.** One crop of the SLM, square, as wide as the pupil's footprint on the SLM at the
+//! scene's farthest depth (D·z/(z_p + z), z_p the pupil plane's distance: light from a point
+//! reaches the pupil through that much of the SLM), centred on the four-hogel corner nearest the
+//! SLM's centre that every candidate's hogel grid shares (nested grids share the coarse grid's
+//! corners), so seams and eq. 16's occlusion error are inside it. Every candidate is computed on
+//! these pixels and reconstructed as an SLM of their own (the crop's frame; the pupils are
+//! placed so that, in the world frame, they sit where the report says). Pupils at the eye-box
+//! centre and toward its edge along x and along y. Off-axis sites are not compared yet (a crop
+//! far from the axis, reconstructed as an SLM of its own, would put the eye outside its one
+//! diffraction order); the report lists them with that reason.
+//!
+//! **Reference.** [`ideal`]: incoherent imaging of the scene through the crop and the pupil,
+//! nothing of any candidate in it; its convergence is the PSNR between two pupil samplings, and
+//! its `id` a hash of its images, equal for every candidate.
+//!
+//! **Candidates.** [`expected`]: the method renders its light field for the crop, runs its own
+//! kernel once per class of samples whose images do not overlap, and the reconstructed
+//! intensities are added: the average over the diffuse surface's random phases. The classes'
+//! residual cross terms are measured by a second, finer partition.
+//!
+//! **Comparison.** Both sides are blurred by one Gaussian of the eye's acuity (FWHM
+//! `acuity_arcmin`, the same for every candidate), one least-squares gain per focal stack is
+//! fitted, and PSNR and SSIM are taken per depth; the worst over wavelengths, depths and pupils
+//! is the method's score.
+//!
+//! **Extrapolation.** The time per RGB frame of the whole SLM: one plain run of the method on
+//! the crop (not the classes), its hologram time per pixel times the SLM's pixels, summed over
+//! its wavelengths, plus the render time per hogel times its hogels.
+
+pub mod expected;
+pub mod ideal;
+
+use std::time::Instant;
+
+use nalgebra::{Point3, Vector2};
+use serde::Serialize;
+
+use crate::cgh::method::Method;
+use crate::cgh::{Hologram, PhaseModel, SlmGrid};
+use crate::display::design::Grid;
+use crate::display::layout::projection;
+use crate::display::{Design, DesignSpec};
+use crate::lightfield::raster::{self, Target};
+use crate::lightfield::{self, HogelRect};
+use crate::metrics::{self, CompareOptions, DepthScore};
+use crate::pipeline;
+use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
+use crate::scene::{Scene, Triangle};
+use expected::{Look, Partition};
+
+/// Where on the SLM a tile sits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "kebab-case")]
+pub enum Site {
+    /// The SLM's centre.
+    Centre,
+    /// The middle of the right edge (the largest offset along x).
+    RightEdge,
+    /// The middle of the top edge (the largest offset along y).
+    TopEdge,
+    /// The top-right corner (the largest offset).
+    Corner,
+}
+
+impl Site {
+    /// All four, in order.
+    pub const ALL: [Site; 4] = [Site::Centre, Site::RightEdge, Site::TopEdge, Site::Corner];
+
+    /// The tile of `side`×`side` hogels at this site of a `grid` of hogels.
+    pub fn rect(self, grid: Grid, side: u32) -> HogelRect {
+        let (w, h) = (side.min(grid.x), side.min(grid.y));
+        let centre = |n: u32, s: u32| (n - s) / 2;
+        let (x0, y0) = match self {
+            Site::Centre => (centre(grid.x, w), centre(grid.y, h)),
+            Site::RightEdge => (grid.x - w, centre(grid.y, h)),
+            Site::TopEdge => (centre(grid.x, w), 0),
+            Site::Corner => (grid.x - w, 0),
+        };
+        HogelRect {
+            x0,
+            y0,
+            width: w,
+            height: h,
+        }
+    }
+}
+
+/// A site's name in reports.
+pub fn site_name(site: Site) -> &'static str {
+    match site {
+        Site::Centre => "the centre",
+        Site::RightEdge => "the right edge",
+        Site::TopEdge => "the top edge",
+        Site::Corner => "the corner",
+    }
+}
+
+/// What a validation runs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The methods under test.
+    pub methods: Vec<Method>,
+    /// A candidate passes when its PSNR against the reference is at least this at every
+    /// focus depth, wavelength and pupil (dB).
+    pub tolerance_psnr_db: f64,
+    /// Kept for configurations written before the crop was set by the pupil's footprint; not
+    /// used by the validation.
+    pub tile_hogels: u32,
+    /// The sites asked for (the centre is compared; see the module notes).
+    pub sites: Vec<Site>,
+    /// The eye's pupil diameter (m).
+    pub pupil_diameter_m: f64,
+    /// Focus depths (m behind the SLM); `None`: the nearest, middle and farthest depth of the
+    /// scene the eye-box centre sees through the crop.
+    pub focus_depths_m: Option<Vec<f64>>,
+    /// Seed of the initial phases.
+    pub seed: u64,
+    /// The initial phases: independent random phases per surface point with `seed`
+    /// ([`PhaseModel::Random`], the paper's diffuse surface) unless given.
+    pub phases: Option<PhaseModel>,
+    /// The crop's side in pixels; `None`: the pupil's footprint at the scene's far depth.
+    pub reference_px: Option<u32>,
+    /// The eye's acuity: the FWHM of the Gaussian both sides are blurred by (arcmin).
+    pub acuity_arcmin: f64,
+    /// The ideal image's pupil sampling: cells across the pupil's diameter.
+    pub pupil_samples: u32,
+}
+
+impl Plan {
+    /// The initial phases: [`PhaseModel::Random`] with the seed unless given.
+    pub fn phases(&self) -> PhaseModel {
+        self.phases
+            .unwrap_or(PhaseModel::Random { seed: self.seed })
+    }
+}
+
+impl Default for Plan {
+    fn default() -> Self {
+        Plan {
+            methods: vec![Method::paper()],
+            tolerance_psnr_db: 30.0,
+            tile_hogels: 1,
+            sites: Site::ALL.to_vec(),
+            pupil_diameter_m: reconstruct::DEFAULT_PUPIL_DIAMETER_M,
+            focus_depths_m: None,
+            seed: 1,
+            phases: None,
+            reference_px: None,
+            acuity_arcmin: 1.0,
+            pupil_samples: 24,
+        }
+    }
+}
+
+/// A validation as a user asks for it: the design's spec, the scene (a built-in name or an OBJ
+/// path, loaded at the edge) and the plan.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Request {
+    /// The design spec.
+    pub spec: DesignSpec,
+    /// The scene's name or path.
+    pub scene: String,
+    /// Scale and place the scene in the design's viewing volume.
+    pub fit: bool,
+    /// What to run.
+    pub plan: Plan,
+}
+
+/// Seconds spent per stage.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize)]
+pub struct Times {
+    /// Rendering the light field.
+    pub render_s: f64,
+    /// Computing (and encoding) the holograms, all wavelengths.
+    pub cgh_s: f64,
+    /// Reconstructing the focal stacks.
+    pub reconstruct_s: f64,
+}
+
+/// One method through one pupil, all wavelengths.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct TileScore {
+    /// Where on the SLM.
+    pub site: Site,
+    /// The pupil's centre, world frame (mm).
+    pub pupil_mm: [f64; 2],
+    /// The compared pixels [x0, y0, width, height].
+    pub rect: [u32; 4],
+    /// Per wavelength and depth.
+    pub depths: Vec<WavelengthScore>,
+    /// The worst PSNR over wavelengths and depths (dB; infinite when identical).
+    #[serde(with = "metrics::db_serde")]
+    pub worst_psnr_db: f64,
+    /// The lowest SSIM.
+    pub worst_ssim: f64,
+    /// Time per stage (the method's, shared by its pupils).
+    pub times: Times,
+    /// Point-pixel pairs of one plain run (the light-field kernels; 0 for the layer kernel).
+    pub pairs: u64,
+}
+
+/// One wavelength's scores at its focus depths.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct WavelengthScore {
+    /// Wavelength, nm.
+    pub wavelength_nm: f64,
+    /// PSNR and SSIM per depth.
+    pub per_depth: Vec<DepthScore>,
+}
+
+/// One method over all pupils.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct MethodScore {
+    /// The method.
+    pub method: Method,
+    /// Its label.
+    pub label: String,
+    /// Per pupil.
+    pub tiles: Vec<TileScore>,
+    /// The worst PSNR over pupils (dB).
+    #[serde(with = "metrics::db_serde")]
+    pub worst_psnr_db: f64,
+    /// The lowest SSIM over pupils.
+    pub worst_ssim: f64,
+    /// Whether the worst PSNR meets the tolerance.
+    pub passed: bool,
+    /// Hologram pairs per second of the plain run.
+    pub pairs_per_s: f64,
+    /// Extrapolated seconds per RGB frame of the whole SLM: render plus hologram.
+    pub frame_s: f64,
+    /// Classes of samples its expected intensity was computed with.
+    pub subsets: u32,
+    /// PSNR between the expected intensities of two partitions (the finer one is scored): the
+    /// accuracy of the expected intensity (dB).
+    #[serde(with = "metrics::db_serde")]
+    pub subsets_agree_db: f64,
+}
+
+/// The reference every candidate is compared with.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ReferenceRecord {
+    /// What it is, in words.
+    pub form: String,
+    /// A hash of its images (hex): equal for every candidate and every run on the same design,
+    /// scene, crop, pupils and depths.
+    pub id: String,
+    /// PSNR between the reference at its pupil sampling and at half of it (dB).
+    #[serde(with = "metrics::db_serde")]
+    pub converged_db: f64,
+    /// Pupil cells across the diameter.
+    pub pupil_samples: u32,
+    /// Pupil points per mm² of pupil.
+    pub samples_per_mm2: f64,
+    /// Seconds it took (both samplings, all pupils, wavelengths and depths).
+    pub seconds: f64,
+}
+
+/// A site asked for: where, what it holds, and whether it was compared.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct SiteRecord {
+    /// Which.
+    pub site: Site,
+    /// The compared pixels [x0, y0, width, height] (empty when not compared).
+    pub pixels: Vec<u32>,
+    /// Per method (by label): the four-hogel corners of its grid inside the pixels.
+    pub hogel_corners: Vec<(String, u32)>,
+    /// The pupils' centres, world frame (mm).
+    pub pupils_mm: Vec<[f64; 2]>,
+    /// The focus depths (mm behind the SLM).
+    pub depths_mm: Vec<f64>,
+    /// Whether it was compared.
+    pub compared: bool,
+    /// Why not, when not.
+    pub why_not: Option<String>,
+}
+
+/// The validation record.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Report {
+    /// The design's name.
+    pub design: String,
+    /// The scene's name.
+    pub scene: String,
+    /// The tolerance (dB).
+    pub tolerance_psnr_db: f64,
+    /// How the holograms were compared.
+    pub comparison: String,
+    /// Where, in words.
+    pub tiles: String,
+    /// The initial phases' model.
+    pub phases: String,
+    /// The acuity filter's FWHM (arcmin).
+    pub acuity_arcmin: f64,
+    /// The reference.
+    pub reference: ReferenceRecord,
+    /// The sites asked for.
+    pub sites: Vec<SiteRecord>,
+    /// The methods.
+    pub methods: Vec<MethodScore>,
+    /// All methods passed.
+    pub passed: bool,
+}
+
+/// Why a validation could not run.
+#[derive(Debug, thiserror::Error)]
+pub enum ValidateError {
+    /// A renderer refusal (a tile outside the grid).
+    #[error(transparent)]
+    Render(#[from] lightfield::RenderError),
+    /// A reconstruction refusal.
+    #[error(transparent)]
+    Reconstruct(#[from] reconstruct::ReconstructError),
+    /// A metric refusal.
+    #[error(transparent)]
+    Metrics(#[from] metrics::MetricsError),
+    /// A refusal of the method's pipeline (render, layer propagation, pixels).
+    #[error(transparent)]
+    Pipeline(#[from] pipeline::PipelineError),
+    /// Bad plan.
+    #[error("{field}: {reason}")]
+    Plan {
+        /// The field.
+        field: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// The reference does not agree with itself at half its sampling well enough to rank.
+    #[error(
+        "pupil_samples: the reference has not converged: {converged_db:.1} dB between {samples} and {half} pupil cells across, and ranking candidates at a {tolerance_db} dB tolerance needs {needed_db} dB; raise --pupil-samples"
+    )]
+    NotConverged {
+        /// The agreement (dB).
+        converged_db: f64,
+        /// What it must reach.
+        needed_db: f64,
+        /// The tolerance.
+        tolerance_db: f64,
+        /// The sampling.
+        samples: u32,
+        /// Half of it.
+        half: u32,
+    },
+}
+
+/// Where a validation looks: shared by the reference and every candidate.
+struct Context<'a> {
+    design: &'a Design,
+    scene: &'a Scene,
+    triangles: Vec<Triangle>,
+    plan: &'a Plan,
+    grid: SlmGrid,
+    /// The pupil plane's z: the eye relief under a plane wave, d_F under a converging wave.
+    pupil_z_m: f64,
+    /// The eye relief to reconstruct with (`None` under a converging wave).
+    eye_relief_m: Option<f64>,
+    phases: PhaseModel,
+    /// The compared pixels.
+    crop: HogelRect,
+    /// World position of the crop's frame origin: world = crop frame + offset (m).
+    offset_m: (f64, f64),
+    /// The pupils' centres, world frame (m).
+    pupils_m: Vec<(f64, f64)>,
+    /// The scene's nearest and farthest depth seen through the crop (m).
+    depth_range_m: (f64, f64),
+    depths_m: Vec<f64>,
+}
+
+/// The reference: per pupil, per wavelength, its blurred focal stack, and its record.
+struct Reference {
+    stacks: Vec<Vec<metrics::FocalStack>>,
+    record: ReferenceRecord,
+}
+
+impl<'a> Context<'a> {
+    fn new(design: &'a Design, scene: &'a Scene, plan: &'a Plan) -> Result<Self, ValidateError> {
+        let bad = |field, reason: &str| ValidateError::Plan {
+            field,
+            reason: reason.into(),
+        };
+        if plan.methods.is_empty() {
+            return Err(bad("methods", "no method to validate"));
+        }
+        if !(plan.acuity_arcmin.is_finite() && plan.acuity_arcmin >= 0.0) {
+            return Err(bad("acuity_arcmin", "must be a non-negative angle"));
+        }
+        if !(2..=256).contains(&plan.pupil_samples) {
+            return Err(bad("pupil_samples", "must be from 2 to 256 cells across"));
+        }
+        if plan.reference_px == Some(0) {
+            return Err(bad("reference_px", "must be at least 1 pixel"));
+        }
+        let grid = SlmGrid::of(design);
+        let (pupil_z_m, eye_relief_m) = match grid.focal_length_m {
+            None => {
+                let d = reconstruct::min_eye_relief_m(&grid, &design.wavelengths_m);
+                (d, Some(d))
+            }
+            Some(f) => (f, None),
+        };
+        let far_bound = scene
+            .bounds()
+            .map(|b| b.depth_range()[1])
+            .ok_or_else(|| bad("scene", "is empty"))?;
+        let d = plan.pupil_diameter_m;
+        let footprint_px =
+            (d * far_bound.max(0.0) / (pupil_z_m + far_bound.max(0.0)) / grid.pitch_m).ceil();
+        let side = plan
+            .reference_px
+            .unwrap_or((footprint_px as u32).max(8).next_multiple_of(2));
+        let crop = crop_at_corner(design, &plan.methods, &grid, side);
+        let slm_centre = grid.pixel_center(crop.x0, crop.y0);
+        let local_centre =
+            expected::crop_grid(&grid, crop).pixel_center(0, 0);
+        let offset_m = (
+            slm_centre.x - local_centre.x,
+            slm_centre.y - local_centre.y,
+        );
+        let pupils_m = pupils(design, &grid, pupil_z_m, d);
+        let mut cx = Context {
+            design,
+            scene,
+            triangles: scene.triangles(),
+            plan,
+            grid,
+            pupil_z_m,
+            eye_relief_m,
+            phases: plan.phases(),
+            crop,
+            offset_m,
+            pupils_m,
+            depth_range_m: (0.0, 0.0),
+            depths_m: Vec::new(),
+        };
+        cx.depth_range_m = cx
+            .seen_depths()
+            .ok_or_else(|| bad("scene", "the eye-box centre sees none of the scene through the compared pixels; fit it to the viewing volume (--fit)"))?;
+        cx.depths_m = match &plan.focus_depths_m {
+            Some(d) => d.clone(),
+            None => {
+                let (near, far) = cx.depth_range_m;
+                if far - near < 1e-9 {
+                    vec![near]
+                } else {
+                    vec![near, 0.5 * (near + far), far]
+                }
+            }
+        };
+        Ok(cx)
+    }
+
+    /// The nearest and farthest depth the eye-box centre sees through the crop.
+    fn seen_depths(&self) -> Option<(f64, f64)> {
+        let a = ideal::Aperture::of_pixels(
+            &self.grid,
+            self.crop.x0,
+            self.crop.y0,
+            self.crop.width,
+            self.crop.height,
+        );
+        let n = 128usize;
+        let (w, h) = (a.x_m.1 - a.x_m.0, a.y_m.1 - a.y_m.0);
+        let centre = Vector2::new(0.5 * (a.x_m.0 + a.x_m.1), 0.5 * (a.y_m.0 + a.y_m.1));
+        let far = self.pupil_z_m + 2.0 * self.design.depth_far_m.max(1.0);
+        let view = raster::View {
+            camera: Point3::new(0.0, 0.0, self.pupil_z_m),
+            projection: projection(Vector2::new(w, h), self.pupil_z_m, centre, 0.5 * self.pupil_z_m, far),
+            width: n as u32,
+            height: n as u32,
+        };
+        let (mut depth, mut colour, mut position, mut triangle) = (
+            vec![f64::INFINITY; n * n],
+            vec![[0.0f32; 3]; n * n],
+            vec![Point3::origin(); n * n],
+            vec![u32::MAX; n * n],
+        );
+        let mut target = Target {
+            depth: &mut depth,
+            colour: &mut colour,
+            position: &mut position,
+            triangle: &mut triangle,
+        };
+        raster::draw(&self.triangles, &view, &mut target);
+        for (k, p) in self.scene.points.iter().enumerate() {
+            raster::draw_point(p, k as u32, &view, &mut target);
+        }
+        let (near, far) = (0..n * n)
+            .filter(|&k| depth[k].is_finite() && position[k].z < 0.0)
+            .map(|k| -position[k].z)
+            .fold((f64::MAX, f64::MIN), |(a, b), z| (a.min(z), b.max(z)));
+        (near <= far).then_some((near, far))
+    }
+
+    /// The crop as an SLM of its own, with the eye relief.
+    fn setup(&self) -> Setup {
+        Setup::new(expected::crop_grid(&self.grid, self.crop), self.eye_relief_m)
+    }
+
+    /// The pupils in the crop's frame.
+    fn eyes(&self) -> Vec<Eye> {
+        self.pupils_m
+            .iter()
+            .map(|&(x, y)| Eye {
+                pupil_diameter_m: self.plan.pupil_diameter_m,
+                pupil_centre_m: (x - self.offset_m.0, y - self.offset_m.1),
+                focus_depth_m: self.depths_m[0],
+            })
+            .collect()
+    }
+
+    /// The Gaussian σ (pixels of `pitch_m`) of the acuity filter on the focus plane at `depth_m`.
+    fn acuity_sigma_px(&self, depth_m: f64, pitch_m: f64) -> f64 {
+        let fwhm_rad = self.plan.acuity_arcmin / 60.0 * std::f64::consts::PI / 180.0;
+        fwhm_rad / (8.0 * 2f64.ln()).sqrt() * (self.pupil_z_m + depth_m) / pitch_m
+    }
+
+    /// Images per depth as a focal stack, acuity-blurred.
+    fn stack(&self, images: &[metrics::Image], pitches: &[f64]) -> Result<metrics::FocalStack, ValidateError> {
+        let slices = images
+            .iter()
+            .zip(&self.depths_m)
+            .zip(pitches)
+            .map(|((image, &d), &pitch)| {
+                Ok(metrics::FocalSlice {
+                    focus_depth_m: d,
+                    image: blur(image, self.acuity_sigma_px(d, pitch))?,
+                })
+            })
+            .collect::<Result<Vec<_>, metrics::MetricsError>>()?;
+        Ok(metrics::FocalStack::new(slices)?)
+    }
+
+    /// The image grids (crop frame) of each pupil, wavelength and depth: those of a dark
+    /// hologram on the crop, which depend on the setup only.
+    fn image_grids(&self) -> Result<Vec<Vec<Vec<(ImageGeometry, usize)>>>, ValidateError> {
+        let setup = self.setup();
+        self.eyes()
+            .iter()
+            .map(|eye| {
+                self.design
+                    .wavelengths_m
+                    .iter()
+                    .map(|&l| {
+                        let blank = Hologram::over(
+                            HogelRect { x0: 0, y0: 0, ..self.crop },
+                            l,
+                            vec![Default::default(); (self.crop.width * self.crop.height) as usize],
+                        );
+                        let field = reconstruct::PupilField::new(&blank, &setup, eye)?;
+                        self.depths_m
+                            .iter()
+                            .map(|&d| {
+                                let v = field.focus(d)?;
+                                Ok((v.geometry, v.image.width()))
+                            })
+                            .collect()
+                    })
+                    .collect()
+            })
+            .collect()
+    }
+
+    /// The ideal images at `samples` cells across the pupil: per pupil, per wavelength, per
+    /// depth.
+    fn ideal_images(
+        &self,
+        grids: &[Vec<Vec<(ImageGeometry, usize)>>],
+        samples: u32,
+    ) -> Result<Vec<Vec<Vec<metrics::Image>>>, ValidateError> {
+        let subject = ideal::Subject::new(self.scene, &self.triangles);
+        let aperture = ideal::Aperture::of_pixels(
+            &self.grid,
+            self.crop.x0,
+            self.crop.y0,
+            self.crop.width,
+            self.crop.height,
+        );
+        let mut out = Vec::new();
+        for (&(px, py), per_pupil) in self.pupils_m.iter().zip(grids) {
+            let pupil = ideal::Pupil {
+                plane_z_m: self.pupil_z_m,
+                centre_m: (px, py),
+                diameter_m: self.plan.pupil_diameter_m,
+            };
+            let mut per_l = Vec::new();
+            for (&l, per_depth) in self.design.wavelengths_m.iter().zip(per_pupil) {
+                let mut images = Vec::new();
+                for (&d, &(g, n)) in self.depths_m.iter().zip(per_depth) {
+                    let world = ImageGeometry {
+                        x0_m: g.x0_m + self.offset_m.0,
+                        y0_m: g.y0_m + self.offset_m.1,
+                        ..g
+                    };
+                    let grid = ideal::Grid { geometry: world, width: n, height: n };
+                    images.push(ideal::image(&subject, &pupil, &aperture, l, d, grid, samples)?);
+                }
+                per_l.push(images);
+            }
+            out.push(per_l);
+        }
+        Ok(out)
+    }
+
+    /// The reference: the ideal image at the plan's pupil sampling and at half of it.
+    fn reference(&self) -> Result<Reference, ValidateError> {
+        let start = Instant::now();
+        let grids = self.image_grids()?;
+        let n = self.plan.pupil_samples;
+        let full = self.ideal_images(&grids, n)?;
+        let half = self.ideal_images(&grids, (n / 2).max(1))?;
+        let pitches = |p: usize, l: usize| -> Vec<f64> {
+            grids[p][l].iter().map(|(g, _)| g.pitch_m).collect()
+        };
+        let mut stacks = Vec::new();
+        let mut converged_db = f64::INFINITY;
+        let mut hash = Fnv::default();
+        for (p, (f, h)) in full.iter().zip(&half).enumerate() {
+            let mut per_l = Vec::new();
+            for (l, (fi, hi)) in f.iter().zip(h).enumerate() {
+                let a = self.stack(fi, &pitches(p, l))?;
+                let b = self.stack(hi, &pitches(p, l))?;
+                if a.max() > 0.0 {
+                    let cmp = metrics::compare_focal_stacks(&b, &a, CompareOptions::default())?;
+                    for d in &cmp.per_depth {
+                        converged_db = converged_db.min(d.psnr_db);
+                    }
+                }
+                for s in a.slices() {
+                    hash.add(s.image.data());
+                }
+                per_l.push(a);
+            }
+            stacks.push(per_l);
+        }
+        let r = 0.5e3 * self.plan.pupil_diameter_m;
+        let points = ideal::Pupil {
+            plane_z_m: 0.0,
+            centre_m: (0.0, 0.0),
+            diameter_m: self.plan.pupil_diameter_m,
+        }
+        .samples(n)
+        .len();
+        Ok(Reference {
+            stacks,
+            record: ReferenceRecord {
+                form: format!(
+                    "the ideal image: incoherent imaging of the scene through the compared pixels and a {:.1} mm pupil ({} points), each point's view with its own visibility, Airy-blurred; nothing of any candidate in it",
+                    self.plan.pupil_diameter_m * 1e3,
+                    points
+                ),
+                id: format!("{:016x}", hash.0),
+                converged_db,
+                pupil_samples: n,
+                samples_per_mm2: points as f64 / (std::f64::consts::PI * r * r),
+                seconds: start.elapsed().as_secs_f64(),
+            },
+        })
+    }
+
+    /// How `method`'s samples are split (see [`expected`]).
+    fn partition(&self, method: &Method, fine: bool) -> Partition {
+        let l_max = self.design.wavelengths_m.iter().cloned().fold(0.0, f64::max);
+        let (near, far) = self.depth_range_m;
+        let d = self.plan.pupil_diameter_m;
+        let footprint = d * far / (self.pupil_z_m + far);
+        let tiled = method.kernel.tiles();
+        let hogel_w = pipeline::hogel_px(self.design, method.kernel).x as f64 * self.grid.pitch_m;
+        let aperture = if tiled { hogel_w.min(footprint) } else { footprint };
+        let spot = 2.44 * l_max / aperture.max(1e-9);
+        let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
+        let cell = 1.0 / self.design.angular_sampling_per_rad;
+        let k = (((2.0 * spot + defocus) / cell).ceil() as u32 + 1).clamp(2, 12);
+        let hogel = if tiled {
+            (footprint / hogel_w).ceil() as u32 + 1
+        } else {
+            1
+        };
+        let p = Partition {
+            angular_x: k,
+            angular_y: k,
+            hogel,
+            cell_rad: cell,
+            eye: Point3::new(0.0, 0.0, self.pupil_z_m),
+        };
+        if fine { p.doubled() } else { p }
+    }
+
+    /// `method` on the crop: its expected intensity against the reference, per pupil.
+    fn candidate(&self, method: &Method, reference: &Reference) -> Result<MethodScore, ValidateError> {
+        let pixels = method.kernel.tiles().then_some(self.crop);
+        let rendered = pipeline::render(self.design, self.scene, method, pixels)?;
+        // One plain run: the method's own time.
+        let plain = pipeline::compute(self.design, &rendered, method, self.phases, pixels)?;
+        let eyes = self.eyes();
+        let look = Look {
+            setup: self.setup(),
+            eyes: &eyes,
+            depths: &self.depths_m,
+        };
+        let run = |fine| {
+            expected::expected(
+                self.design,
+                &rendered,
+                method,
+                self.phases,
+                self.crop,
+                self.partition(method, fine),
+                &look,
+            )
+        };
+        let coarse = run(false)?;
+        let finer = run(true)?;
+        let grids = self.image_grids()?;
+        let mut agree = f64::INFINITY;
+        let mut tiles = Vec::new();
+        for (p, &(px, py)) in self.pupils_m.iter().enumerate() {
+            let mut scored = Vec::new();
+            for l in 0..self.design.wavelengths_m.len() {
+                let pitches: Vec<f64> = grids[p][l].iter().map(|(g, _)| g.pitch_m).collect();
+                let a = self.stack(&coarse.images[p][l], &pitches)?;
+                let b = self.stack(&finer.images[p][l], &pitches)?;
+                if b.max() > 0.0 {
+                    let cmp = metrics::compare_focal_stacks(&a, &b, CompareOptions::default())?;
+                    for d in &cmp.per_depth {
+                        agree = agree.min(d.psnr_db);
+                    }
+                }
+                scored.push(b);
+            }
+            let (depths, worst_psnr_db, worst_ssim) =
+                compare(&scored, &reference.stacks[p], &self.design.wavelengths_m)?;
+            tiles.push(TileScore {
+                site: Site::Centre,
+                pupil_mm: [px * 1e3, py * 1e3],
+                rect: self.rect(),
+                depths,
+                worst_psnr_db,
+                worst_ssim,
+                times: Times {
+                    render_s: rendered.render_s,
+                    cgh_s: plain.cgh_s,
+                    reconstruct_s: coarse.reconstruct_s + finer.reconstruct_s,
+                },
+                pairs: plain.pairs,
+            });
+        }
+        Ok(self.method_score(method, tiles, self.partition(method, true).classes(), agree))
+    }
+
+    fn rect(&self) -> [u32; 4] {
+        let c = self.crop;
+        [c.x0, c.y0, c.width, c.height]
+    }
+
+    fn slm_px(&self) -> f64 {
+        self.grid.pixels.x as f64 * self.grid.pixels.y as f64
+    }
+
+    /// A method's record over its pupils, with its time per RGB frame extrapolated to the
+    /// whole SLM from its plain run.
+    fn method_score(&self, method: &Method, tiles: Vec<TileScore>, subsets: u32, agree: f64) -> MethodScore {
+        let worst_psnr_db = tiles
+            .iter()
+            .map(|t| t.worst_psnr_db)
+            .fold(f64::INFINITY, f64::min);
+        let worst_ssim = tiles.iter().map(|t| t.worst_ssim).fold(1.0, f64::min);
+        let (times, pairs) = tiles
+            .first()
+            .map(|t| (t.times, t.pairs))
+            .unwrap_or_default();
+        let slm_px = self.slm_px();
+        let frame_s = if method.kernel.tiles() {
+            let hogel_px = pipeline::hogel_px(self.design, method.kernel);
+            let covered = covered_hogels(self.crop, hogel_px);
+            let hogels = self.design.hogels.x as f64 * self.design.hogels.y as f64;
+            let computed_px = covered * (hogel_px.x * hogel_px.y) as f64;
+            times.render_s / covered * hogels + times.cgh_s / computed_px * slm_px
+        } else {
+            times.render_s + times.cgh_s
+        };
+        MethodScore {
+            method: *method,
+            label: method.label(),
+            passed: worst_psnr_db >= self.plan.tolerance_psnr_db,
+            worst_psnr_db,
+            worst_ssim,
+            pairs_per_s: if times.cgh_s > 0.0 {
+                pairs as f64 / times.cgh_s
+            } else {
+                0.0
+            },
+            frame_s: frame_s * 3.0 / self.design.wavelengths_m.len() as f64,
+            subsets,
+            subsets_agree_db: agree,
+            tiles,
+        }
+    }
+
+    /// The sites asked for: the centre compared, the others with the reason they were not.
+    fn sites(&self) -> Vec<SiteRecord> {
+        let mut asked = self.plan.sites.clone();
+        if !asked.contains(&Site::Centre) {
+            asked.insert(0, Site::Centre);
+        }
+        asked
+            .into_iter()
+            .map(|site| {
+                let compared = site == Site::Centre;
+                SiteRecord {
+                    site,
+                    pixels: if compared { self.rect().to_vec() } else { Vec::new() },
+                    hogel_corners: if compared {
+                        self.plan
+                            .methods
+                            .iter()
+                            .map(|m| (m.label(), self.corners(m)))
+                            .collect()
+                    } else {
+                        Vec::new()
+                    },
+                    pupils_mm: if compared {
+                        self.pupils_m.iter().map(|&(x, y)| [x * 1e3, y * 1e3]).collect()
+                    } else {
+                        Vec::new()
+                    },
+                    depths_mm: if compared {
+                        self.depths_m.iter().map(|d| d * 1e3).collect()
+                    } else {
+                        Vec::new()
+                    },
+                    compared,
+                    why_not: (!compared).then(|| {
+                        "off-axis sites are not compared yet: a crop far from the axis, reconstructed as an SLM of its own, puts the eye outside its one diffraction order".to_string()
+                    }),
+                }
+            })
+            .collect()
+    }
+
+    /// Four-hogel corners of `method`'s grid strictly inside the crop.
+    fn corners(&self, method: &Method) -> u32 {
+        if !method.kernel.tiles() {
+            return 0;
+        }
+        let g = pipeline::hogel_px(self.design, method.kernel);
+        let inside = |x0: u32, w: u32, step: u32| {
+            (x0 / step + 1..)
+                .map(|k| k * step)
+                .take_while(|&v| v < x0 + w)
+                .filter(|&v| v > x0)
+                .count() as u32
+        };
+        inside(self.crop.x0, self.crop.width, g.x) * inside(self.crop.y0, self.crop.height, g.y)
+    }
+
+    /// How the holograms were compared, in words.
+    fn comparison(&self) -> String {
+        format!(
+            "expected (speckle-free) intensities through {} pupil{} of {:.1} mm, against the ideal image of the scene through the same pixels; both blurred by the eye's acuity ({} arcmin FWHM); {} phases (seed {}); one least-squares gain per stack",
+            self.pupils_m.len(),
+            if self.pupils_m.len() == 1 { "" } else { "s" },
+            self.plan.pupil_diameter_m * 1e3,
+            self.plan.acuity_arcmin,
+            self.phases.name(),
+            self.plan.seed
+        )
+    }
+
+    /// Where, in words.
+    fn tiles_text(&self) -> String {
+        let c = self.crop;
+        format!(
+            "{}x{} px at ({}, {}): the pupil's footprint on the SLM at the scene's far depth ({:.0} mm), centred on the four-hogel corner every candidate's grid shares nearest the SLM centre",
+            c.width,
+            c.height,
+            c.x0,
+            c.y0,
+            self.depth_range_m.1 * 1e3
+        )
+    }
+}
+
+/// The crop of `side` pixels centred on the pixel corner nearest the SLM centre that is a
+/// hogel corner of every tiling method's grid.
+fn crop_at_corner(design: &Design, methods: &[Method], grid: &SlmGrid, side: u32) -> HogelRect {
+    let (mut lx, mut ly) = (1u32, 1u32);
+    for m in methods.iter().filter(|m| m.kernel.tiles()) {
+        let g = pipeline::hogel_px(design, m.kernel);
+        lx = lcm(lx, g.x);
+        ly = lcm(ly, g.y);
+    }
+    let (w, h) = (side.min(grid.pixels.x), side.min(grid.pixels.y));
+    let at = |n: u32, step: u32, s: u32| {
+        let c = ((n as f64 / 2.0 / step as f64).round() as u32 * step).clamp(s / 2, n - (s - s / 2));
+        c - s / 2
+    };
+    HogelRect {
+        x0: at(grid.pixels.x, lx, w),
+        y0: at(grid.pixels.y, ly, h),
+        width: w,
+        height: h,
+    }
+}
+
+fn lcm(a: u32, b: u32) -> u32 {
+    fn gcd(a: u32, b: u32) -> u32 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    (a / gcd(a, b)).saturating_mul(b).max(1)
+}
+
+/// Hogels of `hogel_px` the crop touches.
+fn covered_hogels(crop: HogelRect, hogel_px: Grid) -> f64 {
+    let span = |x0: u32, w: u32, g: u32| ((x0 + w).div_ceil(g) - x0 / g) as f64;
+    span(crop.x0, crop.width, hogel_px.x) * span(crop.y0, crop.height, hogel_px.y)
+}
+
+/// The pupils' centres (world): the eye-box centre, and toward the eye box's edge along x and
+/// along y, as far as the pupil stays inside the eye box and the one diffraction order of the
+/// shortest wavelength.
+fn pupils(design: &Design, grid: &SlmGrid, pupil_z_m: f64, diameter_m: f64) -> Vec<(f64, f64)> {
+    let l_min = design.wavelengths_m.iter().cloned().fold(f64::MAX, f64::min);
+    let order = l_min * pupil_z_m / grid.pitch_m;
+    let room = 0.5 * (design.eye_box_m.min(order) - diameter_m);
+    if room < 1e-4 {
+        return vec![(0.0, 0.0)];
+    }
+    vec![(0.0, 0.0), (room, 0.0), (0.0, room)]
+}
+
+/// FNV-1a over f64 bit patterns: the reference's id.
+struct Fnv(u64);
+
+impl Default for Fnv {
+    fn default() -> Self {
+        Fnv(0xcbf2_9ce4_8422_2325)
+    }
+}
+
+impl Fnv {
+    fn add(&mut self, data: &[f64]) {
+        for v in data {
+            for b in v.to_bits().to_le_bytes() {
+                self.0 ^= b as u64;
+                self.0 = self.0.wrapping_mul(0x0000_0100_0000_01b3);
+            }
+        }
+    }
+}
+
+/// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
+/// PSNR and the lowest SSIM.
+fn compare(
+    candidate: &[metrics::FocalStack],
+    reference: &[metrics::FocalStack],
+    wavelengths_m: &[f64],
+) -> Result<(Vec<WavelengthScore>, f64, f64), ValidateError> {
+    let mut scores = Vec::new();
+    let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
+    for ((c, r), &l) in candidate.iter().zip(reference).zip(wavelengths_m) {
+        // No light of the scene reaches the pupil from these pixels in the reference (their
+        // cones miss the scene): there is no image to compare, and the candidate must be dark
+        // too; light where the reference has none fails at 0 dB.
+        if r.max() <= 0.0 {
+            if c.max() > 0.0 {
+                worst_psnr = worst_psnr.min(0.0);
+                worst_ssim = worst_ssim.min(0.0);
+            }
+            continue;
+        }
+        // A candidate that shows nothing has no gain to fit: it is compared as it is (and
+        // fails unless the reference is dark too).
+        let options = CompareOptions {
+            gain: if c.max() > 0.0 {
+                metrics::Gain::LeastSquares
+            } else {
+                metrics::Gain::AsIs
+            },
+            ..CompareOptions::default()
+        };
+        let cmp = metrics::compare_focal_stacks(c, r, options)?;
+        for d in &cmp.per_depth {
+            worst_psnr = worst_psnr.min(d.psnr_db);
+            worst_ssim = worst_ssim.min(d.ssim);
+        }
+        scores.push(WavelengthScore {
+            wavelength_nm: l * 1e9,
+            per_depth: cmp.per_depth,
+        });
+    }
+    Ok((scores, worst_psnr, worst_ssim))
+}
+
+/// A separable Gaussian blur of σ `sigma_px` pixels (edges clamped).
+fn blur(image: &metrics::Image, sigma_px: f64) -> Result<metrics::Image, metrics::MetricsError> {
+    if sigma_px.is_nan() || sigma_px <= 0.3 {
+        return Ok(image.clone());
+    }
+    let radius = (3.0 * sigma_px).ceil() as isize;
+    let weights: Vec<f64> = (-radius..=radius)
+        .map(|k| (-(k as f64).powi(2) / (2.0 * sigma_px * sigma_px)).exp())
+        .collect();
+    let total: f64 = weights.iter().sum();
+    let (w, h) = (image.width(), image.height());
+    let pass = |data: &[f64], along_x: bool| -> Vec<f64> {
+        let mut out = vec![0.0; w * h];
+        for y in 0..h {
+            for x in 0..w {
+                let mut acc = 0.0;
+                for (k, wt) in (-radius..=radius).zip(&weights) {
+                    let (sx, sy) = if along_x {
+                        ((x as isize + k).clamp(0, w as isize - 1) as usize, y)
+                    } else {
+                        (x, (y as isize + k).clamp(0, h as isize - 1) as usize)
+                    };
+                    acc += wt * data[sy * w + sx];
+                }
+                out[y * w + x] = acc / total;
+            }
+        }
+        out
+    };
+    let rows = pass(image.data(), true);
+    metrics::Image::new(w, h, pass(&rows, false))
+}
+
+
+/// Validate `plan.methods` for `design` on `scene`: where to look, the reference, then each
+/// method through the pipeline, its expected intensity compared with the reference.
+/// `progress` is called with a short note after each step (for a progress bar at the edge).
+pub fn validate(
+    design: &Design,
+    scene: &Scene,
+    plan: &Plan,
+    mut progress: impl FnMut(&str),
+) -> Result<Report, ValidateError> {
+    let cx = Context::new(design, scene, plan)?;
+    let reference = cx.reference()?;
+    progress("reference");
+    let needed_db = plan.tolerance_psnr_db + 10.0;
+    if reference.record.converged_db < needed_db {
+        return Err(ValidateError::NotConverged {
+            converged_db: reference.record.converged_db,
+            needed_db,
+            tolerance_db: plan.tolerance_psnr_db,
+            samples: plan.pupil_samples,
+            half: (plan.pupil_samples / 2).max(1),
+        });
+    }
+    let mut methods = Vec::new();
+    for method in &plan.methods {
+        methods.push(cx.candidate(method, &reference)?);
+        progress(&method.label());
+    }
+    Ok(Report {
+        design: design.name.clone(),
+        scene: scene.name.clone(),
+        tolerance_psnr_db: plan.tolerance_psnr_db,
+        comparison: cx.comparison(),
+        tiles: cx.tiles_text(),
+        phases: cx.phases.name().to_string(),
+        acuity_arcmin: plan.acuity_arcmin,
+        passed: methods.iter().all(|m| m.passed),
+        sites: cx.sites(),
+        reference: reference.record,
+        methods,
+    })
+}
