@@ -504,13 +504,54 @@ impl PupilField {
     /// Carry `hologram` (shown on `setup.slm`) to the pupil plane and through the pupil of
     /// `eye` (its focus depth is not used here).
     pub fn new(hologram: &Hologram, setup: &Setup, eye: &Eye) -> Result<Self, ReconstructError> {
+        Ok(Self::for_eyes(hologram, setup, std::slice::from_ref(eye))?.remove(0))
+    }
+
+    /// [`PupilField::new`] for several eyes at once: the pupil plane is computed once, on a
+    /// window that holds every pupil (so its sampling is that of the farthest pupil's), and
+    /// each eye's pupil is cut from it.
+    pub fn for_eyes(
+        hologram: &Hologram,
+        setup: &Setup,
+        eyes: &[Eye],
+    ) -> Result<Vec<Self>, ReconstructError> {
+        Self::for_eyes_within(hologram, setup, eyes, 0.0)
+    }
+
+    /// [`PupilField::for_eyes`] on a pupil-plane window that reaches at least `min_reach_m`
+    /// from the SLM's centre along each axis. Under a converging wave the image window is the
+    /// pupil-plane window's width in SLM pixels, magnified to the focus plane: a reach wide
+    /// enough keeps light that spreads beyond the pupils' own reach (a defocused or
+    /// diffraction-widened spot) from wrapping around the single-FFT output.
+    pub fn for_eyes_within(
+        hologram: &Hologram,
+        setup: &Setup,
+        eyes: &[Eye],
+        min_reach_m: f64,
+    ) -> Result<Vec<Self>, ReconstructError> {
+        if !(min_reach_m.is_finite() && min_reach_m >= 0.0) {
+            return Err(ReconstructError::PupilCentre(min_reach_m, min_reach_m));
+        }
         let wavelength_m = hologram.wavelength_m;
         check_setup(setup, wavelength_m)?;
-        check_eye_pupil(eye)?;
+        for eye in eyes {
+            check_eye_pupil(eye)?;
+        }
         let slm = slm_plane(hologram, &setup.slm)?;
         let p = setup.slm.pitch_m;
-        let radius = eye.pupil_diameter_m / 2.0;
-        let (cx, cy) = eye.pupil_centre_m;
+        // The farthest reach of any pupil along an axis, from a point `o`.
+        let reach = |axis: usize, o: f64| {
+            eyes.iter()
+                .map(|e| {
+                    let c = if axis == 0 {
+                        e.pupil_centre_m.0
+                    } else {
+                        e.pupil_centre_m.1
+                    };
+                    (c - o).abs() + e.pupil_diameter_m / 2.0
+                })
+                .fold(min_reach_m, f64::max)
+        };
         let illumination = setup.illumination();
         let (pupil_plane, to_pupil, pupil_distance_m) = match illumination {
             Illumination::Plane => {
@@ -518,11 +559,9 @@ impl PupilField {
                     .eye_relief_m
                     .ok_or(ReconstructError::EyeReliefMissing)?;
                 // A window of pitch Δp holding the SLM and the pupil.
-                let side = |n: usize, c: f64, o: f64| {
-                    fft_size(n.max(2 * (((c - o).abs() + radius) / p).ceil() as usize + 4))
-                };
-                let wx = side(slm.grid.nx, cx, slm.origin.0);
-                let wy = side(slm.grid.ny, cy, slm.origin.1);
+                let side = |n: usize, r: f64| fft_size(n.max(2 * (r / p).ceil() as usize + 4));
+                let wx = side(slm.grid.nx, reach(0, slm.origin.0));
+                let wy = side(slm.grid.ny, reach(1, slm.origin.1));
                 too_large(
                     "pupil_diameter_m, pupil_centre_m",
                     "pupil-plane window",
@@ -548,7 +587,7 @@ impl PupilField {
             Illumination::Spherical { focal_length_m: f } => {
                 // Sample the pupil field's curvature exp(iπ|u|²/(λd_F)) below Nyquist at every
                 // pupil point: N·Δp > 2·max|u|.
-                let reach = cx.abs().max(cy.abs()) + radius;
+                let reach = reach(0, 0.0).max(reach(1, 0.0));
                 let n = fft_size(
                     slm.grid
                         .nx
@@ -583,12 +622,15 @@ impl PupilField {
                 let fresnel = Fresnel::new(&step)?;
                 let grid = fresnel.output_grid();
                 let eye_box_m = grid.nx as f64 * grid.pitch_m;
-                if cx.abs() > eye_box_m / 2.0 || cy.abs() > eye_box_m / 2.0 {
-                    return Err(ReconstructError::PupilOutsideEyeBox {
-                        x: cx,
-                        y: cy,
-                        eye_box_m,
-                    });
+                for eye in eyes {
+                    let (cx, cy) = eye.pupil_centre_m;
+                    if cx.abs() > eye_box_m / 2.0 || cy.abs() > eye_box_m / 2.0 {
+                        return Err(ReconstructError::PupilOutsideEyeBox {
+                            x: cx,
+                            y: cy,
+                            eye_box_m,
+                        });
+                    }
                 }
                 let plane = Plane {
                     grid,
@@ -599,41 +641,47 @@ impl PupilField {
             }
         };
 
-        // Step 2: the pupil's bounding box, then the pupil.
-        let du = pupil_plane.grid.pitch_m;
-        let np = fft_size(2 * (radius / du).ceil() as usize + 4);
-        too_large("pupil_diameter_m", "pupil box", np)?;
-        too_large(
-            "oversample",
-            "image",
-            np.saturating_mul(2).saturating_mul(setup.oversample),
-        )?;
-        let centre = (
-            Plane::index_of(cx, pupil_plane.origin.0, pupil_plane.grid.nx, du),
-            Plane::index_of(cy, pupil_plane.origin.1, pupil_plane.grid.ny, du),
-        );
-        let (gx, gy) = (pupil_plane.grid.nx as isize, pupil_plane.grid.ny as isize);
-        let half = du / 2.0;
-        let clipped = cx - radius < pupil_plane.x(0) - half
-            || cx + radius > pupil_plane.x(gx - 1) + half
-            || cy - radius < pupil_plane.y(0) - half
-            || cy + radius > pupil_plane.y(gy - 1) + half;
-        let mut support = pupil_plane.window(centre, np, np);
-        Pupil {
-            diameter_m: eye.pupil_diameter_m,
-            centre_x_m: cx - support.origin.0,
-            centre_y_m: cy - support.origin.1,
-        }
-        .apply(&mut support.field, &support.grid)?;
-        Ok(PupilField {
-            support,
-            wavelength_m,
-            pupil_distance_m,
-            illumination,
-            to_pupil,
-            clipped,
-            oversample: setup.oversample,
-        })
+        // Step 2, per eye: the pupil's bounding box, then the pupil.
+        eyes.iter()
+            .map(|eye| {
+                let radius = eye.pupil_diameter_m / 2.0;
+                let (cx, cy) = eye.pupil_centre_m;
+                let du = pupil_plane.grid.pitch_m;
+                let np = fft_size(2 * (radius / du).ceil() as usize + 4);
+                too_large("pupil_diameter_m", "pupil box", np)?;
+                too_large(
+                    "oversample",
+                    "image",
+                    np.saturating_mul(2).saturating_mul(setup.oversample),
+                )?;
+                let centre = (
+                    Plane::index_of(cx, pupil_plane.origin.0, pupil_plane.grid.nx, du),
+                    Plane::index_of(cy, pupil_plane.origin.1, pupil_plane.grid.ny, du),
+                );
+                let (gx, gy) = (pupil_plane.grid.nx as isize, pupil_plane.grid.ny as isize);
+                let half = du / 2.0;
+                let clipped = cx - radius < pupil_plane.x(0) - half
+                    || cx + radius > pupil_plane.x(gx - 1) + half
+                    || cy - radius < pupil_plane.y(0) - half
+                    || cy + radius > pupil_plane.y(gy - 1) + half;
+                let mut support = pupil_plane.window(centre, np, np);
+                Pupil {
+                    diameter_m: eye.pupil_diameter_m,
+                    centre_x_m: cx - support.origin.0,
+                    centre_y_m: cy - support.origin.1,
+                }
+                .apply(&mut support.field, &support.grid)?;
+                Ok(PupilField {
+                    support,
+                    wavelength_m,
+                    pupil_distance_m,
+                    illumination,
+                    to_pupil,
+                    clipped,
+                    oversample: setup.oversample,
+                })
+            })
+            .collect()
     }
 
     /// The method that carried the field from the SLM to the pupil plane.

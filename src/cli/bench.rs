@@ -24,8 +24,9 @@ pub struct BenchArgs {
     /// What to measure: `model` (designs and sweep rows per second), `render` (light-field
     /// pixels per second for the paper's case and for one-pixel hogels), `kernel` (hologram
     /// point-pixel pairs per second, beside the NumPy peer), `propagation` (one 2048×2048
-    /// band-limited angular spectrum propagation, beside the NumPy peer), or `all` (model and
-    /// render).
+    /// band-limited angular spectrum propagation, beside the NumPy peer), `reference` (the
+    /// validation's reference for one site of the prototype and the bunny: seconds), or `all`
+    /// (model and render).
     #[arg(default_value = "all", value_name = "WHAT")]
     what: String,
     /// Repetitions per figure (the median is reported).
@@ -183,13 +184,16 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
     if args.what == "kernel" {
         return kernel(args.repeats, args.json);
     }
+    if args.what == "reference" {
+        return reference(args.repeats, args.json);
+    }
     let (model, render) = match args.what.as_str() {
         "all" => (true, true),
         "model" => (true, false),
         "render" => (false, true),
         "propagation" => return super::bench_propagation::run(args.repeats, args.json),
         other => {
-            anyhow::bail!("bench: '{other}' is not one of model, render, kernel, propagation, all")
+            anyhow::bail!("bench: '{other}' is not one of model, render, kernel, propagation, reference, all")
         }
     };
     let figures = if model {
@@ -566,4 +570,72 @@ pub(super) fn numpy_peer(script: &str, args: &[&str], key: &str) -> Option<(Stri
         .find_map(|w| w.strip_prefix(key))
         .and_then(|v| v.parse::<f64>().ok())?;
     Some((line, value))
+}
+
+#[derive(Debug, Serialize)]
+struct ReferenceFigure {
+    case: String,
+    threads: usize,
+    pixels: [u32; 2],
+    pupils: usize,
+    wavelengths: usize,
+    depths: usize,
+    pupil_samples: u32,
+    /// The median seconds of one site's reference (both samplings).
+    seconds: f64,
+    converged_db: f64,
+    id: String,
+}
+
+/// The validation's reference for the prototype and the bunny (fitted), its one compared site,
+/// `repeats` times; the median.
+fn reference(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
+    use holodesign::display::{Design, DesignSpec};
+    use holodesign::scene::{self, SceneParams};
+    use holodesign::validate::{self, Plan};
+    let design = Design::from_spec(&DesignSpec::prototype())?;
+    let params = SceneParams::for_design(&design);
+    let bunny = scene::fit(&scene::builtin("bunny", &params)?, &params);
+    let plan = Plan::default();
+    let mut seconds = Vec::new();
+    let mut last = None;
+    for _ in 0..repeats.max(1) {
+        let r = validate::reference(&design, &bunny, &plan)?;
+        seconds.push(r.record.seconds);
+        last = Some(r);
+    }
+    seconds.sort_by(f64::total_cmp);
+    let r = last.expect("at least one run");
+    let site = r.site();
+    let figure = ReferenceFigure {
+        case: "prototype, bunny, the centre site".into(),
+        threads: rayon::current_num_threads(),
+        pixels: [site.0.width, site.0.height],
+        pupils: site.1,
+        wavelengths: design.wavelengths_m.len(),
+        depths: site.2,
+        pupil_samples: plan.pupil_samples,
+        seconds: seconds[seconds.len() / 2],
+        converged_db: r.record.converged_db,
+        id: r.record.id.clone(),
+    };
+    if json {
+        println!("{}", serde_json::to_string_pretty(&figure)?);
+    } else {
+        println!(
+            "reference, {}: {}x{} px, {} pupils x {} wavelengths x {} depths, {} pupil cells across: {:.2} s (median of {}), converged {:.1} dB, id {}",
+            figure.case,
+            figure.pixels[0],
+            figure.pixels[1],
+            figure.pupils,
+            figure.wavelengths,
+            figure.depths,
+            figure.pupil_samples,
+            figure.seconds,
+            seconds.len(),
+            figure.converged_db,
+            figure.id
+        );
+    }
+    Ok(Outcome::Success)
 }

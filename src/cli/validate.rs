@@ -57,7 +57,7 @@ pub struct ValidateArgs {
     pub acuity_arcmin: f64,
     /// The reference's pupil sampling: cells across the pupil's diameter (its convergence is
     /// checked against half of it).
-    #[arg(long, default_value_t = 24, value_name = "N")]
+    #[arg(long, default_value_t = 16, value_name = "N")]
     pub pupil_samples: u32,
     /// Print the record as one JSON object.
     #[arg(long)]

@@ -81,11 +81,18 @@ impl Partition {
 }
 
 /// One reconstruction setting: the eye (its pupil in the crop's own frame) and the depths.
+#[derive(Clone, Copy)]
 pub struct Look<'a> {
     /// The crop as an SLM of its own, and the eye relief.
     pub setup: Setup,
-    /// The pupils, in the crop's frame.
+    /// The pupils, in the crop's frame (all of them set the pupil plane's window, so that
+    /// every look at one crop samples its images alike).
     pub eyes: &'a [Eye],
+    /// How many of them (the first) are focused and returned.
+    pub focused: usize,
+    /// The pupil-plane window's least reach from the crop's centre (m), so that the image
+    /// window holds all the light the crop sends toward the pupils.
+    pub reach_m: f64,
     /// The focus depths.
     pub depths: &'a [f64],
 }
@@ -122,7 +129,7 @@ pub fn expected(
         .collect();
     let hogel_px = pipeline::hogel_px(design, method.kernel);
     let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);
-    let mut images: Option<Vec<Vec<Vec<Image>>>> = None;
+    let mut sums: Option<Vec<Vec<Vec<(usize, usize, Vec<f64>)>>>> = None;
     for a in 0..partition.angular() {
         let subset = Rendered {
             light_field: only(lf, &classes, a),
@@ -149,9 +156,8 @@ pub fn expected(
             .par_iter()
             .map(|(l, h)| Ok((*l, views(h, look)?)))
             .collect::<Result<Vec<_>, ValidateError>>()?;
-        let acc = images.get_or_insert_with(|| {
-            look.eyes
-                .iter()
+        let acc = sums.get_or_insert_with(|| {
+            (0..look.focused)
                 .map(|_| {
                     design
                         .wavelengths_m
@@ -163,24 +169,32 @@ pub fn expected(
         });
         for (l, per_eye) in per_part {
             for (e, stack) in per_eye.into_iter().enumerate() {
-                add(&mut acc[e][l], stack)?;
+                add(&mut acc[e][l], stack);
             }
         }
         reconstruct_s += start.elapsed().as_secs_f64();
     }
-    let mut images = images.expect("at least one class");
-    // A wavelength no class lit: dark images of the right size.
-    for per_eye in images.iter_mut() {
-        for (l, stack) in per_eye.iter_mut().enumerate() {
-            if stack.is_empty() {
+    let sums = sums.expect("at least one class");
+    let mut images = Vec::new();
+    for (e, per_eye) in sums.into_iter().enumerate() {
+        let mut per_l = Vec::new();
+        for (l, stack) in per_eye.into_iter().enumerate() {
+            per_l.push(if stack.is_empty() {
+                // A wavelength no class lit: dark images of the right size.
                 let blank = Hologram::over(
                     crop,
                     design.wavelengths_m[l],
                     vec![Default::default(); (crop.width * crop.height) as usize],
                 );
-                *stack = views(&blank, look)?.swap_remove(0);
-            }
+                views(&blank, look)?.swap_remove(e)
+            } else {
+                stack
+                    .into_iter()
+                    .map(|(w, h, d)| Image::new(w, h, d))
+                    .collect::<Result<Vec<_>, _>>()?
+            });
         }
+        images.push(per_l);
     }
     Ok(Expected {
         images,
@@ -193,10 +207,10 @@ pub fn expected(
 /// The images of one hologram (on the crop) through each of `look`'s eyes at its depths.
 pub fn views(h: &Hologram, look: &Look) -> Result<Vec<Vec<Image>>, ValidateError> {
     let local = local(h);
-    look.eyes
+    PupilField::for_eyes_within(&local, &look.setup, look.eyes, look.reach_m)?
         .iter()
-        .map(|eye| {
-            let field = PupilField::new(&local, &look.setup, eye)?;
+        .take(look.focused)
+        .map(|field| {
             look.depths
                 .iter()
                 .map(|&d| Ok(field.focus(d)?.image))
@@ -225,16 +239,18 @@ pub fn crop_grid(grid: &SlmGrid, crop: HogelRect) -> SlmGrid {
     }
 }
 
-fn add(acc: &mut Vec<Image>, stack: Vec<Image>) -> Result<(), ValidateError> {
+/// Add a stack's images into running sums (one per depth, with the images' sizes).
+fn add(acc: &mut Vec<(usize, usize, Vec<f64>)>, stack: Vec<Image>) {
     if acc.is_empty() {
-        *acc = stack;
-        return Ok(());
+        *acc = stack
+            .into_iter()
+            .map(|i| (i.width(), i.height(), i.into_data()))
+            .collect();
+        return;
     }
     for (a, b) in acc.iter_mut().zip(stack) {
-        let data: Vec<f64> = a.data().iter().zip(b.data()).map(|(x, y)| x + y).collect();
-        *a = Image::new(a.width(), a.height(), data)?;
+        a.2.iter_mut().zip(b.data()).for_each(|(x, y)| *x += y);
     }
-    Ok(())
 }
 
 /// `lf` with only the samples of class `a` (the others emptied).

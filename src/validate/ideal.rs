@@ -64,18 +64,28 @@ impl Aperture {
         }
     }
 
-    /// Whether light leaving SLM point `xi` toward `u` is inside the compared pixels and
-    /// inside the crossing pixel's diffraction cone at `cos_max`.
-    fn passes(&self, xi: &Point3<f64>, u: &Point3<f64>, cos_max: f64) -> bool {
-        if xi.x < self.x_m.0 || xi.x > self.x_m.1 || xi.y < self.y_m.0 || xi.y > self.y_m.1 {
-            return false;
+    /// The share of light leaving SLM point `xi` toward `u` that the compared pixels carry:
+    /// the overlap with them of the square of half-width `spread_m` around `xi` (the pupil
+    /// cell's rays to one image point cross the SLM over that square, so the aperture's edge
+    /// is integrated over the cell rather than sampled at its centre), or 0 outside the
+    /// crossing pixel's diffraction cone at `cos_max`.
+    fn weight(&self, xi: &Point3<f64>, u: &Point3<f64>, cos_max: f64, spread_m: f64) -> f64 {
+        let overlap = |v: f64, (lo, hi): (f64, f64)| {
+            if spread_m <= 0.0 {
+                return if v >= lo && v <= hi { 1.0 } else { 0.0 };
+            }
+            ((v + spread_m).min(hi) - (v - spread_m).max(lo)).max(0.0) / (2.0 * spread_m)
+        };
+        let share = overlap(xi.x, self.x_m) * overlap(xi.y, self.y_m);
+        if share == 0.0 {
+            return 0.0;
         }
         let out = (u - xi).normalize();
         let axis = match self.focal_length_m {
             None => Vector3::z(),
             Some(f) => (Point3::new(0.0, 0.0, f) - xi).normalize(),
         };
-        out.dot(&axis) >= cos_max
+        if out.dot(&axis) >= cos_max { share } else { 0.0 }
     }
 }
 
@@ -207,54 +217,54 @@ fn geometric(
     let cos_max = optics::max_deflection_half_angle(wavelength_m, aperture.pitch_m).cos();
     let zp = pupil.plane_z_m;
     let g = grid.geometry;
+    // A pupil cell's rays to one image point cross the SLM over this half-width.
+    let spread_m =
+        0.5 * pupil.diameter_m / samples_across as f64 * focus_depth_m / (zp + focus_depth_m);
+    let n = rw * rh;
     let sum = samples
         .par_iter()
         .fold(
-            || vec![0.0; rw * rh],
-            |mut acc, u| {
+            || Buffers::new(n),
+            |mut b, u| {
                 let view = view_through(u, zp + focus_depth_m, subject.far_depth_m, g, rect);
-                let n = rw * rh;
-                let (mut depth, mut colour, mut position, mut triangle) = (
-                    vec![f64::INFINITY; n],
-                    vec![Rgb::default(); n],
-                    vec![Point3::origin(); n],
-                    vec![u32::MAX; n],
-                );
+                b.clear();
                 let mut target = Target {
-                    depth: &mut depth,
-                    colour: &mut colour,
-                    position: &mut position,
-                    triangle: &mut triangle,
+                    depth: &mut b.depth,
+                    colour: &mut b.colour,
+                    position: &mut b.position,
+                    triangle: &mut b.triangle,
                 };
                 raster::draw(subject.triangles, &view, &mut target);
                 let base = subject.triangles.len() as u32;
                 for (k, p) in subject.points.iter().enumerate() {
                     raster::draw_point(p, base + k as u32, &view, &mut target);
                 }
-                for b in 0..rh {
+                for row in 0..rh {
                     for a in 0..rw {
-                        let k = b * rw + a;
-                        if !depth[k].is_finite() || position[k].z >= 0.0 {
+                        let k = row * rw + a;
+                        if !b.depth[k].is_finite() || b.position[k].z >= 0.0 {
                             continue;
                         }
                         let x = Point3::new(
                             g.x_m((i0 + a) as f64),
-                            g.y_m((j0 + b) as f64),
+                            g.y_m((j0 + row) as f64),
                             -focus_depth_m,
                         );
                         let xi = u + (x - u) * (zp / (zp + focus_depth_m));
-                        if !aperture.passes(&xi, u, cos_max) {
+                        let share = aperture.weight(&xi, u, cos_max, spread_m);
+                        if share == 0.0 {
                             continue;
                         }
-                        let c = colour[k][channel] as f64;
-                        acc[k] += if triangle[k] >= base { c * c } else { c };
+                        let c = b.colour[k][channel] as f64;
+                        b.sum[k] += share * if b.triangle[k] >= base { c * c } else { c };
                     }
                 }
-                acc
+                b
             },
         )
+        .map(|b| b.sum)
         .reduce(
-            || vec![0.0; rw * rh],
+            || vec![0.0; n],
             |mut a, b| {
                 a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
                 a
@@ -267,6 +277,32 @@ fn geometric(
         }
     }
     out
+}
+
+/// One thread's render buffers and its running sum.
+struct Buffers {
+    depth: Vec<f64>,
+    colour: Vec<Rgb>,
+    position: Vec<Point3<f64>>,
+    triangle: Vec<u32>,
+    sum: Vec<f64>,
+}
+
+impl Buffers {
+    fn new(n: usize) -> Buffers {
+        Buffers {
+            depth: vec![f64::INFINITY; n],
+            colour: vec![Rgb::default(); n],
+            position: vec![Point3::origin(); n],
+            triangle: vec![u32::MAX; n],
+            sum: vec![0.0; n],
+        }
+    }
+
+    fn clear(&mut self) {
+        self.depth.fill(f64::INFINITY);
+        self.triangle.fill(u32::MAX);
+    }
 }
 
 /// The pixels (column, row, width, height) of `grid` that a ray from the pupil through the

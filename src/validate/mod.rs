@@ -131,6 +131,10 @@ pub struct Plan {
     pub acuity_arcmin: f64,
     /// The ideal image's pupil sampling: cells across the pupil's diameter.
     pub pupil_samples: u32,
+    /// Centre the crop on a multiple of these pixels too (a hogel corner that several designs'
+    /// grids share, so that they are compared on the same pixels against one reference);
+    /// `None`: the methods' own grids only.
+    pub align_px: Option<(u32, u32)>,
 }
 
 impl Plan {
@@ -154,7 +158,8 @@ impl Default for Plan {
             phases: None,
             reference_px: None,
             acuity_arcmin: 1.0,
-            pupil_samples: 24,
+            pupil_samples: 16,
+            align_px: None,
         }
     }
 }
@@ -372,10 +377,24 @@ struct Context<'a> {
     depths_m: Vec<f64>,
 }
 
-/// The reference: per pupil, per wavelength, its blurred focal stack, and its record.
-struct Reference {
+/// The reference of one design's crop, pupils and depths: per pupil, per wavelength, its
+/// acuity-blurred focal stack, and its record. It depends on the scene, the display and the
+/// eye, not on any candidate: one serves every candidate whose design shares the crop
+/// ([`Plan::align_px`]).
+#[derive(Debug, Clone)]
+pub struct Reference {
     stacks: Vec<Vec<metrics::FocalStack>>,
-    record: ReferenceRecord,
+    /// Where it was made: the crop, the pupils (world, m), the depths (m), the wavelengths (m).
+    key: (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>),
+    /// Its record.
+    pub record: ReferenceRecord,
+}
+
+impl Reference {
+    /// The compared pixels, and how many pupils and depths.
+    pub fn site(&self) -> (HogelRect, usize, usize) {
+        (self.key.0, self.key.1.len(), self.key.2.len())
+    }
 }
 
 impl<'a> Context<'a> {
@@ -414,7 +433,7 @@ impl<'a> Context<'a> {
         let side = plan
             .reference_px
             .unwrap_or((footprint_px as u32).max(8).next_multiple_of(2));
-        let crop = crop_at_corner(design, &plan.methods, &grid, side);
+        let crop = crop_at_corner(design, plan, &grid, side);
         let slm_centre = grid.pixel_center(crop.x0, crop.y0);
         let local_centre =
             expected::crop_grid(&grid, crop).pixel_center(0, 0);
@@ -443,16 +462,25 @@ impl<'a> Context<'a> {
             .ok_or_else(|| bad("scene", "the eye-box centre sees none of the scene through the compared pixels; fit it to the viewing volume (--fit)"))?;
         cx.depths_m = match &plan.focus_depths_m {
             Some(d) => d.clone(),
-            None => {
-                let (near, far) = cx.depth_range_m;
-                if far - near < 1e-9 {
-                    vec![near]
-                } else {
-                    vec![near, 0.5 * (near + far), far]
-                }
-            }
+            None => cx.focus_depths(),
         };
         Ok(cx)
+    }
+
+    /// The focus depths: the middle of the scene's depth range when all of it lies within one
+    /// depth of field (defocus blur under the acuity from the middle, D·|1/L₁ − 1/L₂| at most
+    /// one acuity over the range, L the distances from the pupil), else its nearest, middle
+    /// and farthest depth.
+    fn focus_depths(&self) -> Vec<f64> {
+        let (near, far) = self.depth_range_m;
+        let acuity_rad = (self.plan.acuity_arcmin / 60.0).to_radians();
+        let z = self.pupil_z_m;
+        let blur = self.plan.pupil_diameter_m * (1.0 / (z + near) - 1.0 / (z + far));
+        if blur <= acuity_rad {
+            vec![0.5 * (near + far)]
+        } else {
+            vec![near, 0.5 * (near + far), far]
+        }
     }
 
     /// The nearest and farthest depth the eye-box centre sees through the crop.
@@ -495,6 +523,17 @@ impl<'a> Context<'a> {
             .map(|k| -position[k].z)
             .fold((f64::MAX, f64::MIN), |(a, b), z| (a.min(z), b.max(z)));
         (near <= far).then_some((near, far))
+    }
+
+    /// The pupil-plane window's least reach: 1.5× the SLM-plane width of the light the crop
+    /// sends to the pupil from the farthest depth (the crop plus the pupil's shadow,
+    /// D·z/(z_p + z)), halved: the image window then holds that light with room for its
+    /// diffraction spread.
+    fn reach_m(&self) -> f64 {
+        let far = self.depth_range_m.1;
+        let width = self.crop.width.max(self.crop.height) as f64 * self.grid.pitch_m
+            + self.plan.pupil_diameter_m * far / (self.pupil_z_m + far);
+        0.75 * width
     }
 
     /// The crop as an SLM of its own, with the eye relief.
@@ -540,30 +579,39 @@ impl<'a> Context<'a> {
     /// hologram on the crop, which depend on the setup only.
     fn image_grids(&self) -> Result<Vec<Vec<Vec<(ImageGeometry, usize)>>>, ValidateError> {
         let setup = self.setup();
-        self.eyes()
+        let eyes = self.eyes();
+        // Per wavelength, per eye: as the candidates' classes are reconstructed.
+        let per_l = self
+            .design
+            .wavelengths_m
             .iter()
-            .map(|eye| {
-                self.design
-                    .wavelengths_m
+            .map(|&l| {
+                let blank = Hologram::over(
+                    HogelRect {
+                        x0: 0,
+                        y0: 0,
+                        ..self.crop
+                    },
+                    l,
+                    vec![Default::default(); (self.crop.width * self.crop.height) as usize],
+                );
+                reconstruct::PupilField::for_eyes_within(&blank, &setup, &eyes, self.reach_m())?
                     .iter()
-                    .map(|&l| {
-                        let blank = Hologram::over(
-                            HogelRect { x0: 0, y0: 0, ..self.crop },
-                            l,
-                            vec![Default::default(); (self.crop.width * self.crop.height) as usize],
-                        );
-                        let field = reconstruct::PupilField::new(&blank, &setup, eye)?;
+                    .map(|field| {
                         self.depths_m
                             .iter()
                             .map(|&d| {
                                 let v = field.focus(d)?;
                                 Ok((v.geometry, v.image.width()))
                             })
-                            .collect()
+                            .collect::<Result<Vec<_>, ValidateError>>()
                     })
-                    .collect()
+                    .collect::<Result<Vec<_>, ValidateError>>()
             })
-            .collect()
+            .collect::<Result<Vec<_>, ValidateError>>()?;
+        Ok((0..eyes.len())
+            .map(|e| per_l.iter().map(|per_eye| per_eye[e].clone()).collect())
+            .collect())
     }
 
     /// The ideal images at `samples` cells across the pupil: per pupil, per wavelength, per
@@ -607,6 +655,15 @@ impl<'a> Context<'a> {
         Ok(out)
     }
 
+    fn key(&self) -> (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>) {
+        (
+            self.crop,
+            self.pupils_m.clone(),
+            self.depths_m.clone(),
+            self.design.wavelengths_m.clone(),
+        )
+    }
+
     /// The reference: the ideal image at the plan's pupil sampling and at half of it.
     fn reference(&self) -> Result<Reference, ValidateError> {
         let start = Instant::now();
@@ -648,6 +705,7 @@ impl<'a> Context<'a> {
         .len();
         Ok(Reference {
             stacks,
+            key: self.key(),
             record: ReferenceRecord {
                 form: format!(
                     "the ideal image: incoherent imaging of the scene through the compared pixels and a {:.1} mm pupil ({} points), each point's view with its own visibility, Airy-blurred; nothing of any candidate in it",
@@ -675,7 +733,7 @@ impl<'a> Context<'a> {
         let spot = 2.44 * l_max / aperture.max(1e-9);
         let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
         let cell = 1.0 / self.design.angular_sampling_per_rad;
-        let k = (((2.0 * spot + defocus) / cell).ceil() as u32 + 1).clamp(2, 12);
+        let k = (((spot + defocus) / cell).ceil() as u32 + 1).clamp(2, 12);
         let hogel = if tiled {
             (footprint / hogel_w).ceil() as u32 + 1
         } else {
@@ -701,9 +759,11 @@ impl<'a> Context<'a> {
         let look = Look {
             setup: self.setup(),
             eyes: &eyes,
+            focused: eyes.len(),
+            reach_m: self.reach_m(),
             depths: &self.depths_m,
         };
-        let run = |fine| {
+        let run = |fine, look: &Look| {
             expected::expected(
                 self.design,
                 &rendered,
@@ -711,11 +771,15 @@ impl<'a> Context<'a> {
                 self.phases,
                 self.crop,
                 self.partition(method, fine),
-                &look,
+                look,
             )
         };
-        let coarse = run(false)?;
-        let finer = run(true)?;
+        let finer = run(true, &look)?;
+        // The residual of the partition, through the first pupil (the eye-box centre).
+        let coarse = run(
+            false,
+            &Look { focused: 1, ..look },
+        )?;
         let grids = self.image_grids()?;
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
@@ -723,9 +787,9 @@ impl<'a> Context<'a> {
             let mut scored = Vec::new();
             for l in 0..self.design.wavelengths_m.len() {
                 let pitches: Vec<f64> = grids[p][l].iter().map(|(g, _)| g.pitch_m).collect();
-                let a = self.stack(&coarse.images[p][l], &pitches)?;
                 let b = self.stack(&finer.images[p][l], &pitches)?;
-                if b.max() > 0.0 {
+                if p == 0 && b.max() > 0.0 {
+                    let a = self.stack(&coarse.images[p][l], &pitches)?;
                     let cmp = metrics::compare_focal_stacks(&a, &b, CompareOptions::default())?;
                     for d in &cmp.per_depth {
                         agree = agree.min(d.psnr_db);
@@ -888,9 +952,9 @@ impl<'a> Context<'a> {
 
 /// The crop of `side` pixels centred on the pixel corner nearest the SLM centre that is a
 /// hogel corner of every tiling method's grid.
-fn crop_at_corner(design: &Design, methods: &[Method], grid: &SlmGrid, side: u32) -> HogelRect {
-    let (mut lx, mut ly) = (1u32, 1u32);
-    for m in methods.iter().filter(|m| m.kernel.tiles()) {
+fn crop_at_corner(design: &Design, plan: &Plan, grid: &SlmGrid, side: u32) -> HogelRect {
+    let (mut lx, mut ly) = plan.align_px.unwrap_or((1, 1));
+    for m in plan.methods.iter().filter(|m| m.kernel.tiles()) {
         let g = pipeline::hogel_px(design, m.kernel);
         lx = lcm(lx, g.x);
         ly = lcm(ly, g.y);
@@ -1031,18 +1095,10 @@ fn blur(image: &metrics::Image, sigma_px: f64) -> Result<metrics::Image, metrics
 }
 
 
-/// Validate `plan.methods` for `design` on `scene`: where to look, the reference, then each
-/// method through the pipeline, its expected intensity compared with the reference.
-/// `progress` is called with a short note after each step (for a progress bar at the edge).
-pub fn validate(
-    design: &Design,
-    scene: &Scene,
-    plan: &Plan,
-    mut progress: impl FnMut(&str),
-) -> Result<Report, ValidateError> {
-    let cx = Context::new(design, scene, plan)?;
-    let reference = cx.reference()?;
-    progress("reference");
+/// The reference `plan` compares `design`'s candidates on `scene` with (see the module
+/// notes), refused when it has not converged to 10 dB beyond the tolerance.
+pub fn reference(design: &Design, scene: &Scene, plan: &Plan) -> Result<Reference, ValidateError> {
+    let reference = Context::new(design, scene, plan)?.reference()?;
     let needed_db = plan.tolerance_psnr_db + 10.0;
     if reference.record.converged_db < needed_db {
         return Err(ValidateError::NotConverged {
@@ -1053,9 +1109,42 @@ pub fn validate(
             half: (plan.pupil_samples / 2).max(1),
         });
     }
+    Ok(reference)
+}
+
+/// Validate `plan.methods` for `design` on `scene`: where to look, the reference, then each
+/// method through the pipeline, its expected intensity compared with the reference.
+/// `progress` is called with a short note after each step (for a progress bar at the edge).
+pub fn validate(
+    design: &Design,
+    scene: &Scene,
+    plan: &Plan,
+    mut progress: impl FnMut(&str),
+) -> Result<Report, ValidateError> {
+    let reference = reference(design, scene, plan)?;
+    progress("reference");
+    validate_against(design, scene, plan, &reference, progress)
+}
+
+/// [`validate`] against a reference already made ([`reference`]) for the same crop, pupils,
+/// depths and wavelengths (refused otherwise).
+pub fn validate_against(
+    design: &Design,
+    scene: &Scene,
+    plan: &Plan,
+    reference: &Reference,
+    mut progress: impl FnMut(&str),
+) -> Result<Report, ValidateError> {
+    let cx = Context::new(design, scene, plan)?;
+    if cx.key() != reference.key {
+        return Err(ValidateError::Plan {
+            field: "reference",
+            reason: "was made for other pixels, pupils, depths or wavelengths than this design's; align the crops (align_px) or make the reference for this design".into(),
+        });
+    }
     let mut methods = Vec::new();
     for method in &plan.methods {
-        methods.push(cx.candidate(method, &reference)?);
+        methods.push(cx.candidate(method, reference)?);
         progress(&method.label());
     }
     Ok(Report {
@@ -1068,7 +1157,7 @@ pub fn validate(
         acuity_arcmin: plan.acuity_arcmin,
         passed: methods.iter().all(|m| m.passed),
         sites: cx.sites(),
-        reference: reference.record,
+        reference: reference.record.clone(),
         methods,
     })
 }
