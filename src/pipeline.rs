@@ -173,12 +173,31 @@ pub fn kernel(
     wavelength_m: f64,
     phases: PhaseModel,
 ) -> Result<Hologram, PipelineError> {
+    kernel_within(method, lf, grid, wavelength_m, phases, None)
+}
+
+/// [`kernel`], the fast kernels computing only the pixels inside `within` (zero elsewhere;
+/// the others compute every pixel `lf` covers).
+pub fn kernel_within(
+    method: &Method,
+    lf: &LightField,
+    grid: &SlmGrid,
+    wavelength_m: f64,
+    phases: PhaseModel,
+    within: Option<HogelRect>,
+) -> Result<Hologram, PipelineError> {
     let options = method.options();
     Ok(match method.kernel {
         Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
-        _ if method.runs_fast() => {
-            cgh::fast::light_field_fast(lf, grid, wavelength_m, phases, options, cgh::fast::simd())
-        }
+        _ if method.runs_fast() => cgh::fast::light_field_fast_within(
+            lf,
+            grid,
+            wavelength_m,
+            phases,
+            options,
+            cgh::fast::simd(),
+            within,
+        ),
         _ => cgh::light_field(lf, grid, wavelength_m, phases, options),
     })
 }
@@ -199,7 +218,10 @@ pub fn compute(
         .wavelengths_m
         .iter()
         .map(|&l| {
-            let h = encode(&kernel(method, lf, &grid, l, phases)?, method.encoding);
+            let h = encode(
+                &kernel_within(method, lf, &grid, l, phases, pixels)?,
+                method.encoding,
+            );
             Ok(match pixels {
                 Some(px) if !covers_exactly(&h, px) => crop(&h, px),
                 _ => h,
@@ -210,7 +232,7 @@ pub fn compute(
         holograms,
         render_s: rendered.render_s,
         cgh_s: start.elapsed().as_secs_f64(),
-        pairs: pairs(lf, method) * design.wavelengths_m.len() as u64,
+        pairs: computed_pairs(lf, method, pixels) * design.wavelengths_m.len() as u64,
     })
 }
 
@@ -239,6 +261,19 @@ pub fn crop(full: &Hologram, px: HogelRect) -> Hologram {
         field.extend_from_slice(&full.field[row..row + px.width as usize]);
     }
     Hologram::over(px, full.wavelength_m, field)
+}
+
+/// The pairs a run over `pixels` evaluates: the fast kernels compute only those pixels.
+fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -> u64 {
+    let all = pairs(lf, method);
+    match pixels {
+        Some(px) if method.runs_fast() && method.kernel.tiles() => {
+            let v = &lf.views;
+            let covered = v.views.len() as u64 * (v.hogel_px.x * v.hogel_px.y) as u64;
+            (all as f64 * (px.width as f64 * px.height as f64) / covered.max(1) as f64) as u64
+        }
+        _ => all,
+    }
 }
 
 /// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength.

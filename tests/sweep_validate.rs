@@ -18,11 +18,12 @@ illumination = "plane"
 pitch_um = 8.0
 resolution = "240x120"
 wavelength_nm = [532.0]
+angular_sampling_ppd = 10.0
 
 [validate]
 scenes = ["plane"]
 methods = ["light-field/f32", "light-field/f32/phase-only"]
-reference_px = 8
+reference_px = 32
 sites = ["centre"]
 
 [[axes]]
@@ -107,7 +108,7 @@ fn a_bad_method_label_is_refused_naming_the_field() {
 #[test]
 fn an_unknown_validate_key_is_refused() {
     let dir = tempfile::tempdir().unwrap();
-    let spec = SPEC.replace("reference_px = 8", "reference_px = 8\nrefrence = 3");
+    let spec = SPEC.replace("reference_px = 32", "reference_px = 32\nrefrence = 3");
     fs::write(dir.path().join("t.toml"), spec).unwrap();
     let out = sweep(dir.path()).failure();
     let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();

@@ -668,6 +668,23 @@ pub fn light_field_fast(
     options: KernelOptions,
     simd: Simd,
 ) -> Hologram {
+    light_field_fast_within(lf, grid, wavelength_m, phases, options, simd, None)
+}
+
+/// [`light_field_fast`] computing only the SLM pixels inside `within` (the others are left
+/// zero): a validation's crop costs its own pixels, not its covering hogels'.
+pub fn light_field_fast_within(
+    lf: &LightField,
+    grid: &SlmGrid,
+    wavelength_m: f64,
+    phases: PhaseModel,
+    options: KernelOptions,
+    simd: Simd,
+    within: Option<crate::lightfield::HogelRect>,
+) -> Hologram {
+    let inside = |i: u32, j: u32| {
+        within.is_none_or(|r| i >= r.x0 && i < r.x0 + r.width && j >= r.y0 && j < r.y0 + r.height)
+    };
     let simd = narrowest(simd, self::simd());
     let v = &lf.views;
     let walk = Walk::new(lf, options);
@@ -728,6 +745,10 @@ pub fn light_field_fast(
                 let (centre, points) = (&reduced[n].0, &reduced[n].1);
                 let mut block = Vec::with_capacity(hw as usize);
                 for li in 0..hw {
+                    if !inside(hi * hw + li, hj * hh + lj) {
+                        block.push(Complex64::default());
+                        continue;
+                    }
                     let p = grid.pixel_center(hi * hw + li, hj * hh + lj);
                     let axis = grid.central_ray(&p);
                     // Two unit vectors across the axis: b₁ ⟂ a in the plane of a and x, b₂ = a × b₁.

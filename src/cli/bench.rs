@@ -193,7 +193,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         "render" => (false, true),
         "propagation" => return super::bench_propagation::run(args.repeats, args.json),
         other => {
-            anyhow::bail!("bench: '{other}' is not one of model, render, kernel, propagation, reference, all")
+            anyhow::bail!(
+                "bench: '{other}' is not one of model, render, kernel, propagation, reference, all"
+            )
         }
     };
     let figures = if model {

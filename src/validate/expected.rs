@@ -16,8 +16,9 @@
 //! with twice the angular classes along x ([`Partition::doubled`]): the PSNR between the two is
 //! reported as the subsets' agreement.
 //!
-//! The encoding is applied to each class's hologram, not to the sum: a phase-only or
-//! double-phase encoding of the whole hologram is not yet what this measures.
+//! The kernel's hologram is linear in the samples; an encoding is not (a class's sparse
+//! hologram, phase-only encoded, would light every pixel), so the classes are computed with
+//! the complex field and the validation measures the encoding's own error beside it.
 
 use std::time::Instant;
 

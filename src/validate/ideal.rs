@@ -85,7 +85,11 @@ impl Aperture {
             None => Vector3::z(),
             Some(f) => (Point3::new(0.0, 0.0, f) - xi).normalize(),
         };
-        if out.dot(&axis) >= cos_max { share } else { 0.0 }
+        if out.dot(&axis) >= cos_max {
+            share
+        } else {
+            0.0
+        }
     }
 }
 
@@ -109,10 +113,7 @@ impl Pupil {
         let mut out = Vec::new();
         for j in 0..n {
             for i in 0..n {
-                let (dx, dy) = (
-                    -r + (i as f64 + 0.5) * cell,
-                    -r + (j as f64 + 0.5) * cell,
-                );
+                let (dx, dy) = (-r + (i as f64 + 0.5) * cell, -r + (j as f64 + 0.5) * cell);
                 if dx * dx + dy * dy <= r * r {
                     out.push(Point3::new(
                         self.centre_m.0 + dx,
@@ -221,55 +222,56 @@ fn geometric(
     let spread_m =
         0.5 * pupil.diameter_m / samples_across as f64 * focus_depth_m / (zp + focus_depth_m);
     let n = rw * rh;
-    let sum = samples
-        .par_iter()
-        .fold(
-            || Buffers::new(n),
-            |mut b, u| {
-                let view = view_through(u, zp + focus_depth_m, subject.far_depth_m, g, rect);
-                b.clear();
-                let mut target = Target {
-                    depth: &mut b.depth,
-                    colour: &mut b.colour,
-                    position: &mut b.position,
-                    triangle: &mut b.triangle,
-                };
-                raster::draw(subject.triangles, &view, &mut target);
-                let base = subject.triangles.len() as u32;
-                for (k, p) in subject.points.iter().enumerate() {
-                    raster::draw_point(p, base + k as u32, &view, &mut target);
-                }
-                for row in 0..rh {
-                    for a in 0..rw {
-                        let k = row * rw + a;
-                        if !b.depth[k].is_finite() || b.position[k].z >= 0.0 {
-                            continue;
-                        }
-                        let x = Point3::new(
-                            g.x_m((i0 + a) as f64),
-                            g.y_m((j0 + row) as f64),
-                            -focus_depth_m,
-                        );
-                        let xi = u + (x - u) * (zp / (zp + focus_depth_m));
-                        let share = aperture.weight(&xi, u, cos_max, spread_m);
-                        if share == 0.0 {
-                            continue;
-                        }
-                        let c = b.colour[k][channel] as f64;
-                        b.sum[k] += share * if b.triangle[k] >= base { c * c } else { c };
+    // Fixed chunks of pupil points, each summed in order and the chunks added in order: the
+    // same sum, bit for bit, however the threads share the work.
+    let chunks: Vec<Vec<f64>> = samples
+        .par_chunks(8)
+        .map(|chunk| {
+            chunk
+                .iter()
+                .fold(Buffers::new(n), |mut b, u| {
+                    let view = view_through(u, zp + focus_depth_m, subject.far_depth_m, g, rect);
+                    b.clear();
+                    let mut target = Target {
+                        depth: &mut b.depth,
+                        colour: &mut b.colour,
+                        position: &mut b.position,
+                        triangle: &mut b.triangle,
+                    };
+                    raster::draw(subject.triangles, &view, &mut target);
+                    let base = subject.triangles.len() as u32;
+                    for (k, p) in subject.points.iter().enumerate() {
+                        raster::draw_point(p, base + k as u32, &view, &mut target);
                     }
-                }
-                b
-            },
-        )
-        .map(|b| b.sum)
-        .reduce(
-            || vec![0.0; n],
-            |mut a, b| {
-                a.iter_mut().zip(b).for_each(|(x, y)| *x += y);
-                a
-            },
-        );
+                    for row in 0..rh {
+                        for a in 0..rw {
+                            let k = row * rw + a;
+                            if !b.depth[k].is_finite() || b.position[k].z >= 0.0 {
+                                continue;
+                            }
+                            let x = Point3::new(
+                                g.x_m((i0 + a) as f64),
+                                g.y_m((j0 + row) as f64),
+                                -focus_depth_m,
+                            );
+                            let xi = u + (x - u) * (zp / (zp + focus_depth_m));
+                            let share = aperture.weight(&xi, u, cos_max, spread_m);
+                            if share == 0.0 {
+                                continue;
+                            }
+                            let c = b.colour[k][channel] as f64;
+                            b.sum[k] += share * if b.triangle[k] >= base { c * c } else { c };
+                        }
+                    }
+                    b
+                })
+                .sum
+        })
+        .collect();
+    let mut sum = vec![0.0; n];
+    for c in chunks {
+        sum.iter_mut().zip(c).for_each(|(x, y)| *x += y);
+    }
     let norm = 1.0 / samples.len().max(1) as f64;
     for b in 0..rh {
         for a in 0..rw {
@@ -391,8 +393,7 @@ pub fn bessel_j1(x: f64) -> f64 {
                     + y * (242396853.1
                         + y * (-2972611.439 + y * (15704.48260 + y * (-30.16036606))))));
         let d = 144725228442.0
-            + y * (2300535178.0
-                + y * (18583304.74 + y * (99447.43394 + y * (376.9991397 + y))));
+            + y * (2300535178.0 + y * (18583304.74 + y * (99447.43394 + y * (376.9991397 + y))));
         n / d
     } else {
         let z = 8.0 / ax;
@@ -471,7 +472,13 @@ fn smooth(n: usize) -> usize {
 }
 
 /// A 2-D FFT in place (rows, then columns), unnormalised.
-fn fft2(data: &mut [Complex64], nx: usize, ny: usize, planner: &mut FftPlanner<f64>, inverse: bool) {
+fn fft2(
+    data: &mut [Complex64],
+    nx: usize,
+    ny: usize,
+    planner: &mut FftPlanner<f64>,
+    inverse: bool,
+) {
     let (row, col) = if inverse {
         (planner.plan_fft_inverse(nx), planner.plan_fft_inverse(ny))
     } else {

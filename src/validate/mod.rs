@@ -43,6 +43,7 @@ use nalgebra::{Point3, Vector2};
 use serde::Serialize;
 
 use crate::cgh::method::Method;
+use crate::cgh::encode::Encoding;
 use crate::cgh::{Hologram, PhaseModel, SlmGrid};
 use crate::display::design::Grid;
 use crate::display::layout::projection;
@@ -435,13 +436,9 @@ impl<'a> Context<'a> {
             .unwrap_or((footprint_px as u32).max(8).next_multiple_of(2));
         let crop = crop_at_corner(design, plan, &grid, side);
         let slm_centre = grid.pixel_center(crop.x0, crop.y0);
-        let local_centre =
-            expected::crop_grid(&grid, crop).pixel_center(0, 0);
-        let offset_m = (
-            slm_centre.x - local_centre.x,
-            slm_centre.y - local_centre.y,
-        );
-        let pupils_m = pupils(design, &grid, pupil_z_m, d);
+        let local_centre = expected::crop_grid(&grid, crop).pixel_center(0, 0);
+        let offset_m = (slm_centre.x - local_centre.x, slm_centre.y - local_centre.y);
+        let pupils_m = pupils(design, &grid, pupil_z_m, d, offset_m);
         let mut cx = Context {
             design,
             scene,
@@ -498,7 +495,13 @@ impl<'a> Context<'a> {
         let far = self.pupil_z_m + 2.0 * self.design.depth_far_m.max(1.0);
         let view = raster::View {
             camera: Point3::new(0.0, 0.0, self.pupil_z_m),
-            projection: projection(Vector2::new(w, h), self.pupil_z_m, centre, 0.5 * self.pupil_z_m, far),
+            projection: projection(
+                Vector2::new(w, h),
+                self.pupil_z_m,
+                centre,
+                0.5 * self.pupil_z_m,
+                far,
+            ),
             width: n as u32,
             height: n as u32,
         };
@@ -538,7 +541,10 @@ impl<'a> Context<'a> {
 
     /// The crop as an SLM of its own, with the eye relief.
     fn setup(&self) -> Setup {
-        Setup::new(expected::crop_grid(&self.grid, self.crop), self.eye_relief_m)
+        Setup::new(
+            expected::crop_grid(&self.grid, self.crop),
+            self.eye_relief_m,
+        )
     }
 
     /// The pupils in the crop's frame.
@@ -560,7 +566,11 @@ impl<'a> Context<'a> {
     }
 
     /// Images per depth as a focal stack, acuity-blurred.
-    fn stack(&self, images: &[metrics::Image], pitches: &[f64]) -> Result<metrics::FocalStack, ValidateError> {
+    fn stack(
+        &self,
+        images: &[metrics::Image],
+        pitches: &[f64],
+    ) -> Result<metrics::FocalStack, ValidateError> {
         let slices = images
             .iter()
             .zip(&self.depths_m)
@@ -645,8 +655,14 @@ impl<'a> Context<'a> {
                         y0_m: g.y0_m + self.offset_m.1,
                         ..g
                     };
-                    let grid = ideal::Grid { geometry: world, width: n, height: n };
-                    images.push(ideal::image(&subject, &pupil, &aperture, l, d, grid, samples)?);
+                    let grid = ideal::Grid {
+                        geometry: world,
+                        width: n,
+                        height: n,
+                    };
+                    images.push(ideal::image(
+                        &subject, &pupil, &aperture, l, d, grid, samples,
+                    )?);
                 }
                 per_l.push(images);
             }
@@ -723,13 +739,19 @@ impl<'a> Context<'a> {
 
     /// How `method`'s samples are split (see [`expected`]).
     fn partition(&self, method: &Method, fine: bool) -> Partition {
-        let l_max = self.design.wavelengths_m.iter().cloned().fold(0.0, f64::max);
+        let l_max = self
+            .design
+            .wavelengths_m
+            .iter()
+            .cloned()
+            .fold(0.0, f64::max);
         let (near, far) = self.depth_range_m;
         let d = self.plan.pupil_diameter_m;
         let footprint = d * far / (self.pupil_z_m + far);
         let tiled = method.kernel.tiles();
         let hogel_w = pipeline::hogel_px(self.design, method.kernel).x as f64 * self.grid.pitch_m;
-        let aperture = if tiled { hogel_w.min(footprint) } else { footprint };
+        let crop_w = self.crop.width.min(self.crop.height) as f64 * self.grid.pitch_m;
+        let aperture = if tiled { hogel_w.min(footprint) } else { footprint }.min(crop_w);
         let spot = 2.44 * l_max / aperture.max(1e-9);
         let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
         let cell = 1.0 / self.design.angular_sampling_per_rad;
@@ -750,7 +772,11 @@ impl<'a> Context<'a> {
     }
 
     /// `method` on the crop: its expected intensity against the reference, per pupil.
-    fn candidate(&self, method: &Method, reference: &Reference) -> Result<MethodScore, ValidateError> {
+    fn candidate(
+        &self,
+        method: &Method,
+        reference: &Reference,
+    ) -> Result<MethodScore, ValidateError> {
         let pixels = method.kernel.tiles().then_some(self.crop);
         let rendered = pipeline::render(self.design, self.scene, method, pixels)?;
         // One plain run: the method's own time.
@@ -763,11 +789,17 @@ impl<'a> Context<'a> {
             reach_m: self.reach_m(),
             depths: &self.depths_m,
         };
+        // The expected intensity is of the complex field; an encoding's own error is
+        // measured beside it (see `encoding_error`).
+        let complex = Method {
+            encoding: Encoding::Complex,
+            ..*method
+        };
         let run = |fine, look: &Look| {
             expected::expected(
                 self.design,
                 &rendered,
-                method,
+                &complex,
                 self.phases,
                 self.crop,
                 self.partition(method, fine),
@@ -776,11 +808,13 @@ impl<'a> Context<'a> {
         };
         let finer = run(true, &look)?;
         // The residual of the partition, through the first pupil (the eye-box centre).
-        let coarse = run(
-            false,
-            &Look { focused: 1, ..look },
-        )?;
+        let coarse = run(false, &Look { focused: 1, ..look })?;
         let grids = self.image_grids()?;
+        let encoding = if method.encoding == Encoding::Complex {
+            None
+        } else {
+            Some(self.encoding_error(&rendered, &complex, &plain, &look, &grids)?)
+        };
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
         for (p, &(px, py)) in self.pupils_m.iter().enumerate() {
@@ -797,8 +831,22 @@ impl<'a> Context<'a> {
                 }
                 scored.push(b);
             }
-            let (depths, worst_psnr_db, worst_ssim) =
+            let (mut depths, mut worst_psnr_db, mut worst_ssim) =
                 compare(&scored, &reference.stacks[p], &self.design.wavelengths_m)?;
+            if let Some(e) = &encoding {
+                // Independent errors add: the MSEs, each relative to its own peak.
+                (worst_psnr_db, worst_ssim) = (f64::INFINITY, f64::INFINITY);
+                for (w, per_l) in depths.iter_mut().zip(&e[p]) {
+                    for (d, enc) in w.per_depth.iter_mut().zip(per_l) {
+                        d.psnr_db = -10.0
+                            * (10f64.powf(-d.psnr_db / 10.0) + 10f64.powf(-enc.psnr_db / 10.0))
+                                .log10();
+                        d.ssim = d.ssim.min(enc.ssim);
+                        worst_psnr_db = worst_psnr_db.min(d.psnr_db);
+                        worst_ssim = worst_ssim.min(d.ssim);
+                    }
+                }
+            }
             tiles.push(TileScore {
                 site: Site::Centre,
                 pupil_mm: [px * 1e3, py * 1e3],
@@ -817,6 +865,38 @@ impl<'a> Context<'a> {
         Ok(self.method_score(method, tiles, self.partition(method, true).classes(), agree))
     }
 
+    /// An encoding's own error, per pupil, wavelength and depth: the encoded hologram of one
+    /// draw of the phases against the complex hologram of the same draw, both reconstructed
+    /// and acuity-blurred, one gain fitted (the same speckle on both sides, so what differs is
+    /// what the encoding did). It is added to the complex field's error against the
+    /// reference as an independent error.
+    fn encoding_error(
+        &self,
+        rendered: &pipeline::Rendered,
+        complex: &Method,
+        encoded: &pipeline::Computed,
+        look: &Look,
+        grids: &[Vec<Vec<(ImageGeometry, usize)>>],
+    ) -> Result<Vec<Vec<Vec<DepthScore>>>, ValidateError> {
+        let pixels = complex.kernel.tiles().then_some(self.crop);
+        let plain = pipeline::compute(self.design, rendered, complex, self.phases, pixels)?;
+        let mut out: Vec<Vec<Vec<DepthScore>>> = vec![Vec::new(); self.pupils_m.len()];
+        for (l, (c, e)) in plain.holograms.iter().zip(&encoded.holograms).enumerate() {
+            let vc = expected::views(&pipeline::crop(c, self.crop), look)?;
+            let ve = expected::views(&pipeline::crop(e, self.crop), look)?;
+            for (p, (ic, ie)) in vc.iter().zip(&ve).enumerate() {
+                let pitches: Vec<f64> = grids[p][l].iter().map(|(g, _)| g.pitch_m).collect();
+                let (sc, se) = (self.stack(ic, &pitches)?, self.stack(ie, &pitches)?);
+                out[p].push(if sc.max() > 0.0 && se.max() > 0.0 {
+                    metrics::compare_focal_stacks(&se, &sc, CompareOptions::default())?.per_depth
+                } else {
+                    Vec::new()
+                });
+            }
+        }
+        Ok(out)
+    }
+
     fn rect(&self) -> [u32; 4] {
         let c = self.crop;
         [c.x0, c.y0, c.width, c.height]
@@ -828,7 +908,13 @@ impl<'a> Context<'a> {
 
     /// A method's record over its pupils, with its time per RGB frame extrapolated to the
     /// whole SLM from its plain run.
-    fn method_score(&self, method: &Method, tiles: Vec<TileScore>, subsets: u32, agree: f64) -> MethodScore {
+    fn method_score(
+        &self,
+        method: &Method,
+        tiles: Vec<TileScore>,
+        subsets: u32,
+        agree: f64,
+    ) -> MethodScore {
         let worst_psnr_db = tiles
             .iter()
             .map(|t| t.worst_psnr_db)
@@ -843,7 +929,12 @@ impl<'a> Context<'a> {
             let hogel_px = pipeline::hogel_px(self.design, method.kernel);
             let covered = covered_hogels(self.crop, hogel_px);
             let hogels = self.design.hogels.x as f64 * self.design.hogels.y as f64;
-            let computed_px = covered * (hogel_px.x * hogel_px.y) as f64;
+            // The fast kernels computed the crop's pixels, the others its covering hogels'.
+            let computed_px = if method.runs_fast() {
+                self.crop.width as f64 * self.crop.height as f64
+            } else {
+                covered * (hogel_px.x * hogel_px.y) as f64
+            };
             times.render_s / covered * hogels + times.cgh_s / computed_px * slm_px
         } else {
             times.render_s + times.cgh_s
@@ -960,9 +1051,18 @@ fn crop_at_corner(design: &Design, plan: &Plan, grid: &SlmGrid, side: u32) -> Ho
         ly = lcm(ly, g.y);
     }
     let (w, h) = (side.min(grid.pixels.x), side.min(grid.pixels.y));
+    // The interior multiple of `step` nearest the middle (the middle itself when the grid
+    // has no interior corner along this axis), the crop kept on the SLM.
     let at = |n: u32, step: u32, s: u32| {
-        let c = ((n as f64 / 2.0 / step as f64).round() as u32 * step).clamp(s / 2, n - (s - s / 2));
-        c - s / 2
+        let k = (n as f64 / 2.0 / step as f64).round() as u32;
+        let c = if k > 0 && k * step < n {
+            k * step
+        } else if step < n {
+            step
+        } else {
+            n / 2
+        };
+        c.clamp(s / 2, n - (s - s / 2)) - s / 2
     };
     HogelRect {
         x0: at(grid.pixels.x, lx, w),
@@ -986,12 +1086,20 @@ fn covered_hogels(crop: HogelRect, hogel_px: Grid) -> f64 {
 }
 
 /// The pupils' centres (world): the eye-box centre, and toward the eye box's edge along x and
-/// along y, as far as the pupil stays inside the eye box and the one diffraction order of the
-/// shortest wavelength.
-fn pupils(design: &Design, grid: &SlmGrid, pupil_z_m: f64, diameter_m: f64) -> Vec<(f64, f64)> {
+/// along y, as far as the pupil stays inside the eye box and inside the one diffraction order
+/// of the shortest wavelength about the crop's centre (`offset_m`: the crop is reconstructed as
+/// an SLM of its own, whose order is centred on it).
+fn pupils(
+    design: &Design,
+    grid: &SlmGrid,
+    pupil_z_m: f64,
+    diameter_m: f64,
+    offset_m: (f64, f64),
+) -> Vec<(f64, f64)> {
     let l_min = design.wavelengths_m.iter().cloned().fold(f64::MAX, f64::min);
     let order = l_min * pupil_z_m / grid.pitch_m;
-    let room = 0.5 * (design.eye_box_m.min(order) - diameter_m);
+    let shift = offset_m.0.abs().max(offset_m.1.abs());
+    let room = (0.5 * (design.eye_box_m - diameter_m)).min(0.5 * (order - diameter_m) - shift);
     if room < 1e-4 {
         return vec![(0.0, 0.0)];
     }
@@ -1093,7 +1201,6 @@ fn blur(image: &metrics::Image, sigma_px: f64) -> Result<metrics::Image, metrics
     let rows = pass(image.data(), true);
     metrics::Image::new(w, h, pass(&rows, false))
 }
-
 
 /// The reference `plan` compares `design`'s candidates on `scene` with (see the module
 /// notes), refused when it has not converged to 10 dB beyond the tolerance.
