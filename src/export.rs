@@ -85,6 +85,14 @@ pub struct KernelConfig {
     pub seed: u64,
 }
 
+fn default_acuity() -> f64 {
+    Plan::default().acuity_arcmin
+}
+
+fn default_pupil_samples() -> u32 {
+    Plan::default().pupil_samples
+}
+
 /// What the validation found for the exported method.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ValidationRecord {
@@ -105,8 +113,14 @@ pub struct ValidationRecord {
     pub tile_hogels: u32,
     /// Pupil diameter, mm.
     pub pupil_mm: f64,
-    /// The central pixels validated per tile (`None`: the whole tile).
+    /// The compared crop's side, pixels (`None`: the pupil's footprint).
     pub reference_px: Option<u32>,
+    /// The acuity filter's FWHM, arcmin (absent in older files: 1).
+    #[serde(default = "default_acuity")]
+    pub acuity_arcmin: f64,
+    /// The reference's pupil cells across (absent in older files: the default).
+    #[serde(default = "default_pupil_samples")]
+    pub pupil_samples: u32,
     /// Extrapolated seconds per RGB frame of the whole SLM.
     pub frame_s: f64,
     /// Hologram pairs per second measured.
@@ -164,12 +178,13 @@ impl RendererConfig {
             .parse()
             .map_err(|e: crate::cgh::method::MethodError| bad("kernel.method", e.0))?;
         let phases = match k.phases.as_str() {
+            "random" => PhaseModel::Random { seed: k.seed },
             "smooth" => PhaseModel::Smooth { seed: k.seed },
             "zero" => PhaseModel::Zero,
             other => {
                 return Err(bad(
                     "kernel.phases",
-                    format!("'{other}' is not smooth or zero"),
+                    format!("'{other}' is not random, smooth or zero"),
                 ));
             }
         };
@@ -205,6 +220,8 @@ impl RendererConfig {
                 seed: k.seed,
                 phases: Some(phases),
                 reference_px: v.reference_px,
+                acuity_arcmin: v.acuity_arcmin,
+                pupil_samples: v.pupil_samples,
                 ..Plan::default()
             },
         })
@@ -287,6 +304,8 @@ pub fn config(
             tile_hogels: plan.tile_hogels,
             pupil_mm: plan.pupil_diameter_m * 1e3,
             reference_px: plan.reference_px,
+            acuity_arcmin: plan.acuity_arcmin,
+            pupil_samples: plan.pupil_samples,
             frame_s: score.frame_s,
             pairs_per_s: score.pairs_per_s,
             report: serde_json::to_value(report).unwrap_or_default(),

@@ -120,18 +120,33 @@ fn validate_passes_and_fails_with_the_tolerance() {
     assert_eq!(method["label"], "light-field/f32");
     assert_eq!(method["passed"], true);
     assert!(method["worst_psnr_db"].as_f64().unwrap() >= 30.0);
-    // Centre and right edge: the 2×2 grid puts the other sites on those tiles.
-    assert_eq!(report["reference"].as_array().unwrap().len(), 2);
-    assert!(report["tiles"].as_str().unwrap().contains("validated once"));
+    // The reference converged well beyond the tolerance, and says what it is.
+    assert!(report["reference"]["converged_db"].as_f64().unwrap() >= 40.0);
+    assert_eq!(report["reference"]["id"].as_str().unwrap().len(), 16);
+    // The centre is compared; the other sites are named with the reason they were not.
+    let sites = report["sites"].as_array().unwrap();
+    assert_eq!(sites.len(), 4);
+    assert_eq!(sites[0]["compared"], true);
+    assert!(sites[1..].iter().all(|s| s["why_not"].is_string()));
+    // The occluders are deeper than one depth of field: near, middle and far.
     let depths = &method["tiles"][0]["depths"][0]["per_depth"];
     assert_eq!(depths.as_array().unwrap().len(), 3, "near, middle, far");
-    // No kernel reaches 200 dB against the reference: exit 1, a check that failed.
+    // The kernel misses a 50 dB tolerance the reference supports: exit 1, a check that failed.
     holodesign()
         .args(["validate", "--scene", "occluders", "--fit", "-q"])
-        .args(["--tolerance-db", "200"])
+        .args(["--tolerance-db", "50"])
         .args(DESIGN)
         .assert()
         .code(1);
+    // A tolerance the reference cannot support is refused, naming the sampling to raise.
+    let out = holodesign()
+        .args(["validate", "--scene", "occluders", "--fit", "-q"])
+        .args(["--tolerance-db", "200"])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has not converged"));
 }
 
 #[test]
@@ -177,7 +192,7 @@ fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
     assert!(String::from_utf8_lossy(&out.stderr).contains("schema_version"));
     // A tightened tolerance that the design no longer meets fails the re-check.
     let mut strict = config;
-    strict["validation"]["tolerance_psnr_db"] = 200.0.into();
+    strict["validation"]["tolerance_psnr_db"] = 50.0.into();
     let strict_path = dir.path().join("strict.json");
     std::fs::write(&strict_path, strict.to_string()).unwrap();
     holodesign()
@@ -199,7 +214,7 @@ fn export_refuses_a_design_that_did_not_pass() {
             "--fit",
             "-q",
             "--tolerance-db",
-            "200",
+            "50",
             "-o",
         ])
         .arg(&path)

@@ -42,8 +42,8 @@ use std::time::Instant;
 use nalgebra::{Point3, Vector2};
 use serde::Serialize;
 
-use crate::cgh::method::Method;
 use crate::cgh::encode::Encoding;
+use crate::cgh::method::Method;
 use crate::cgh::{Hologram, PhaseModel, SlmGrid};
 use crate::display::design::Grid;
 use crate::display::layout::projection;
@@ -751,7 +751,12 @@ impl<'a> Context<'a> {
         let tiled = method.kernel.tiles();
         let hogel_w = pipeline::hogel_px(self.design, method.kernel).x as f64 * self.grid.pitch_m;
         let crop_w = self.crop.width.min(self.crop.height) as f64 * self.grid.pitch_m;
-        let aperture = if tiled { hogel_w.min(footprint) } else { footprint }.min(crop_w);
+        let aperture = if tiled {
+            hogel_w.min(footprint)
+        } else {
+            footprint
+        }
+        .min(crop_w);
         let spot = 2.44 * l_max / aperture.max(1e-9);
         let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
         let cell = 1.0 / self.design.angular_sampling_per_rad;
@@ -1096,7 +1101,11 @@ fn pupils(
     diameter_m: f64,
     offset_m: (f64, f64),
 ) -> Vec<(f64, f64)> {
-    let l_min = design.wavelengths_m.iter().cloned().fold(f64::MAX, f64::min);
+    let l_min = design
+        .wavelengths_m
+        .iter()
+        .cloned()
+        .fold(f64::MAX, f64::min);
     let order = l_min * pupil_z_m / grid.pitch_m;
     let shift = offset_m.0.abs().max(offset_m.1.abs());
     let room = (0.5 * (design.eye_box_m - diameter_m)).min(0.5 * (order - diameter_m) - shift);

@@ -1,0 +1,173 @@
+//! The validation's reference and what it can rank (`shared/VALIDATION.md`).
+//!
+//! - One point: the ideal image's model (rays through the compared pixels and the pupil, the
+//!   Airy spot) against the exact spherical wave of the point summed on the pixels and
+//!   reconstructed through the same pupil: the closed form of the expected image; and the sign
+//!   of depth (a point behind the SLM is in focus behind it and blurred in front of it).
+//! - The prototype cut to one crop with a 2 mm pupil (a 128-pixel crop, one wavelength: the
+//!   optics per pixel are the prototype's, the crop is what keeps it fast): the same reference
+//!   for two samplings of the light field, and the coarser one scores lower against it.
+//! - A reference sampled too coarsely for the tolerance is refused, not used to rank.
+
+use holodesign::cgh::{self, Emitter, SlmGrid};
+use holodesign::display::design::Grid;
+use holodesign::display::{Design, DesignSpec};
+use holodesign::lightfield::HogelRect;
+use holodesign::metrics::{self, PeakValue};
+use holodesign::reconstruct::{Eye, PupilField, Setup};
+use holodesign::scene::{self, PointSource, SceneParams};
+use holodesign::validate::{self, Plan, ValidateError, ideal};
+use nalgebra::Point3;
+
+/// A 256² crop of the prototype's virtual SLM (11.22 um, d_F = 225 mm), a point 300 mm behind
+/// it on the axis, a 4 mm pupil at the focus: the point's footprint on the SLM (2.3 mm) lies
+/// inside the crop (2.9 mm), so its light fills the pupil.
+fn point_setup() -> (SlmGrid, Point3<f64>, f64) {
+    let grid = SlmGrid {
+        pitch_m: 11.22e-6,
+        pixels: Grid { x: 256, y: 256 },
+        focal_length_m: Some(0.225),
+    };
+    (grid, Point3::new(0.0, 0.0, -0.3), 515e-9)
+}
+
+#[test]
+fn a_point_reconstructs_as_the_ideal_image_says_and_in_focus_where_it_is() {
+    let (grid, point, l) = point_setup();
+    let all = HogelRect {
+        x0: 0,
+        y0: 0,
+        width: 256,
+        height: 256,
+    };
+    let emitter = Emitter {
+        position: point,
+        amplitude: 1.0,
+        phase: 0.0,
+    };
+    let hologram = cgh::direct(&[emitter], &grid, all, l, true);
+    let eye = Eye {
+        pupil_diameter_m: 4e-3,
+        pupil_centre_m: (0.0, 0.0),
+        focus_depth_m: 0.3,
+    };
+    let setup = Setup::new(grid, None);
+    let field = PupilField::new(&hologram, &setup, &eye).unwrap();
+    let focused = field.focus(0.3).unwrap();
+    // The ideal image on the same grid: the point through the crop and the pupil, Airy.
+    let scene_points = [PointSource {
+        position: point,
+        colour: [1.0; 3],
+    }];
+    let subject = ideal::Subject {
+        triangles: &[],
+        points: &scene_points,
+        far_depth_m: 0.3,
+    };
+    let pupil = ideal::Pupil {
+        plane_z_m: 0.225,
+        centre_m: (0.0, 0.0),
+        diameter_m: 4e-3,
+    };
+    let aperture = ideal::Aperture::of_pixels(&grid, 0, 0, 256, 256);
+    let n = focused.image.width();
+    let image_grid = ideal::Grid {
+        geometry: focused.geometry,
+        width: n,
+        height: n,
+    };
+    let expected = ideal::image(&subject, &pupil, &aperture, l, 0.3, image_grid, 16).unwrap();
+    // Same place: the brightest pixel of each within one pixel.
+    let argmax = |i: &metrics::Image| {
+        let k = i
+            .data()
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.total_cmp(b.1))
+            .unwrap()
+            .0;
+        ((k % n) as i64, (k / n) as i64)
+    };
+    let (a, b) = (argmax(&focused.image), argmax(&expected));
+    assert!(
+        (a.0 - b.0).abs() <= 1 && (a.1 - b.1).abs() <= 1,
+        "{a:?} {b:?}"
+    );
+    // Same spot: the pupil-limited Airy pattern, to the pixelated hologram's accuracy.
+    let scaled = metrics::scale_to_reference(&focused.image, &expected).unwrap();
+    let psnr = metrics::psnr(&scaled, &expected, PeakValue::default()).unwrap();
+    assert!(psnr > 30.0, "point against its closed form: {psnr:.1} dB");
+    // Its energy sits where the point is: focused in front of the SLM it is blurred.
+    let blurred = field.focus(-0.1).unwrap();
+    let peak = |i: &metrics::Image| i.max() / i.sum();
+    assert!(
+        peak(&focused.image) > 20.0 * peak(&blurred.image),
+        "{} {}",
+        peak(&focused.image),
+        peak(&blurred.image)
+    );
+    // A wrong sign would put the sharp image at −z: focusing at the mirror depth in front of
+    // the SLM (which the pupil allows: it is 225 mm away) must be blurred too.
+    let mirror = field.focus(-0.2).unwrap();
+    assert!(peak(&focused.image) > 20.0 * peak(&mirror.image));
+}
+
+/// The prototype at one wavelength, a 2 mm pupil (a 128-pixel crop), the bunny.
+fn small_prototype(ppd: f64) -> (Design, scene::Scene, Plan) {
+    let spec = DesignSpec {
+        wavelength_nm: Some(vec![515.0]),
+        angular_sampling_ppd: Some(ppd),
+        ..DesignSpec::prototype()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let params = SceneParams::for_design(&design);
+    let bunny = scene::fit(&scene::builtin("bunny", &params).unwrap(), &params);
+    let plan = Plan {
+        pupil_diameter_m: 2e-3,
+        ..Plan::default()
+    };
+    (design, bunny, plan)
+}
+
+#[test]
+fn one_reference_ranks_the_angular_sampling() {
+    let (coarse, bunny, plan) = small_prototype(12.0);
+    let (fine, _, _) = small_prototype(30.0);
+    let a = validate::validate(&coarse, &bunny, &plan, |_| {}).unwrap();
+    let b = validate::validate(&fine, &bunny, &plan, |_| {}).unwrap();
+    // The reference is the scene's, not the candidate's: one id for both samplings.
+    assert_eq!(a.reference.id, b.reference.id);
+    assert!(a.reference.converged_db >= plan.tolerance_psnr_db + 10.0);
+    assert_eq!(a.sites[0].pixels, vec![1856, 1136, 128, 128]);
+    // Both candidates saw the same pixels, with a four-hogel corner inside.
+    assert_eq!(a.sites[0].pixels, b.sites[0].pixels);
+    assert_eq!(a.sites[0].hogel_corners[0].1, 1);
+    let (pa, pb) = (a.methods[0].worst_psnr_db, b.methods[0].worst_psnr_db);
+    // Measured 25.1 and 35.6 dB; the sampling must show by at least 3 dB, and neither may sit
+    // at the f32 floor the old self-reference gave (> 70 dB).
+    assert!(pb > pa + 3.0, "12 px/deg {pa:.1} dB, 30 px/deg {pb:.1} dB");
+    assert!(pa < 70.0 && pb < 70.0);
+    // The expected intensities are accurate beyond the tolerance.
+    for m in [&a.methods[0], &b.methods[0]] {
+        assert!(m.subsets_agree_db > 40.0, "{}", m.subsets_agree_db);
+    }
+}
+
+#[test]
+fn a_reference_too_coarse_for_the_tolerance_is_refused() {
+    let (design, bunny, plan) = small_prototype(12.0);
+    let strict = Plan {
+        tolerance_psnr_db: 70.0,
+        ..plan.clone()
+    };
+    match validate::reference(&design, &bunny, &strict) {
+        Err(ValidateError::NotConverged {
+            converged_db,
+            needed_db,
+            ..
+        }) => assert!(converged_db < needed_db),
+        other => panic!("expected a refusal, got {:?}", other.map(|r| r.record)),
+    }
+    // The same sampling is enough for the default 30 dB tolerance.
+    assert!(validate::reference(&design, &bunny, &plan).is_ok());
+}
