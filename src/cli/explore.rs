@@ -40,10 +40,10 @@ pub struct HogelStudyArgs {
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
     #[arg(long, default_value_t = 30.0, value_name = "DB")]
     pub tolerance_db: f64,
-    /// The N×N pixels of each tile validated, at its corner farthest from the SLM centre (the
-    /// reference kernel's cost).
-    #[arg(long, default_value_t = 48, value_name = "N")]
-    pub reference_px: u32,
+    /// The compared crop's side, pixels (default: the pupil's footprint on the SLM at the
+    /// scene's far depth).
+    #[arg(long, value_name = "N")]
+    pub reference_px: Option<u32>,
     /// No progress bars.
     #[arg(short, long)]
     pub quiet: bool,
@@ -133,20 +133,16 @@ pub fn hogel_study(
     summary: &mut String,
 ) -> anyhow::Result<Outcome> {
     let plan = study.plan();
-    let progress = progress_bar(
-        (study.grids.len() * plan.sites.len() * 2) as u64,
-        "steps",
-        quiet,
-    );
+    let progress = progress_bar(1 + study.grids.len() as u64, "steps", quiet);
     let (rows, measured) = study.measure(&mut |step| {
         progress.set_message(step.to_string());
         progress.inc(1);
     })?;
     progress.finish_and_clear();
     println!(
-        "3/4 validate: {} hogel grids on {} tiles each",
+        "3/4 validate: {} hogel grids against one reference ({})",
         study.grids.len(),
-        plan.sites.len()
+        rows.first().map_or("", |r| r.reference_id.as_str())
     );
     write_csv(&out.join("hogels.csv"), &rows)?;
     write_atomic(&out.join("hogels.png"), &render_png(&study.chart(&rows))?)?;
@@ -199,26 +195,27 @@ pub fn hogel_study(
 /// The study's table in the summary.
 fn hogel_table(study: &HogelStudy, rows: &[HogelRow], summary: &mut String) -> anyhow::Result<()> {
     writeln!(summary, "## 3. Hogel sizes, predicted and measured\n")?;
+    let reference = &measured_reference(rows);
     writeln!(
         summary,
-        "Validated with light-field/f32 on the {} scene: {} tiles (centre and corner), the {}x{} pixels at the corner of each farthest from the SLM centre (a hogel corner, where the hogel approximation errs most) against the reference kernel on the same surface samples, every wavelength of the design, tolerance {} dB. Chart: hogels.png; data: hogels.csv.\n",
+        "Validated with light-field/f32 on the {} scene, every grid on the same pixels (a crop as wide as the pupil's footprint, centred on a hogel corner all the grids share) against one reference made from the scene alone (id {}, converged to {} dB at half its pupil sampling): the ideal image of the diffuse scene through those pixels and the eye's pupil, at the eye-box centre and toward its edge, every wavelength of the design; each grid's expected (speckle-free) intensity from its own kernel, both blurred by the eye's 1 arcmin acuity; tolerance {} dB. Chart: hogels.png; data: hogels.csv.\n",
         study.scene.name,
-        study.plan().sites.len(),
-        study.reference_px,
-        study.reference_px,
+        reference.0,
+        format_db(reference.1),
         study.tolerance_db
     )?;
     writeln!(
         summary,
-        "| hogels | size mm | error-free w3/w2 | pairs/frame | worst PSNR dB | worst SSIM | s/frame | result |\n|---|---|---|---|---|---|---|---|"
+        "| hogels | size mm | error-free w3/w2 | λ/w_h arcmin | pairs/frame | worst PSNR dB | worst SSIM | s/frame | result |\n|---|---|---|---|---|---|---|---|---|"
     )?;
     for r in rows {
         writeln!(
             summary,
-            "| {} | {:.2} | {:.3} | {:.3e} | {} | {:.3} | {:.1} | {} |",
+            "| {} | {:.2} | {:.3} | {:.2} | {:.3e} | {} | {:.3} | {:.1} | {} |",
             r.hogels,
             r.hogel_mm,
             r.error_free_fraction,
+            r.subaperture_arcmin,
             r.pairs_per_frame as f64,
             format_db(r.worst_psnr_db),
             r.worst_ssim,
@@ -226,5 +223,50 @@ fn hogel_table(study: &HogelStudy, rows: &[HogelRow], summary: &mut String) -> a
             if r.passed { "pass" } else { "fail" }
         )?;
     }
+    writeln!(summary, "\n{}", explain(rows))?;
     Ok(())
+}
+
+/// The reference every row was measured against (its id and convergence).
+fn measured_reference(rows: &[HogelRow]) -> (String, f64) {
+    rows.first()
+        .map(|r| (r.reference_id.clone(), r.reference_converged_db))
+        .unwrap_or_default()
+}
+
+/// What the measured curve says, against the two effects that pull the hogel size apart:
+/// eq. 16's occlusion error, which grows with the hogel, and the sub-aperture spread λ/w_h of a
+/// sample that radiates only through its own hogel, which grows as the hogel shrinks below the
+/// pupil's footprint.
+fn explain(rows: &[HogelRow]) -> String {
+    if rows.is_empty() {
+        return String::new();
+    }
+    let best = (0..rows.len())
+        .max_by(|&a, &b| rows[a].worst_psnr_db.total_cmp(&rows[b].worst_psnr_db))
+        .expect("rows");
+    let shape = if best == 0 {
+        "best at the largest hogel: the error falls as the hogel grows, so here the sub-aperture spread of small hogels outweighs the occlusion error of large ones"
+    } else if best == rows.len() - 1 {
+        "best at the smallest hogel: the error grows with the hogel, as eq. 16's occlusion error predicts"
+    } else {
+        "best in between: the U-shape the two effects predict"
+    };
+    let foot = rows[0].footprint_arcmin;
+    format!(
+        "Measured: {shape} ({} hogels, {} dB). The pupil's footprint spreads a sample by λ/footprint = {:.2} arcmin; a hogel narrower than the footprint spreads it by λ/w_h instead ({}), against the 1 arcmin acuity; eq. 16's error-free fraction falls from {:.3} to {:.3} as the hogel grows.",
+        rows[best].hogels,
+        format_db(rows[best].worst_psnr_db),
+        foot,
+        rows.iter()
+            .map(|r| format!("{}: {:.2}", r.hogels, r.subaperture_arcmin))
+            .collect::<Vec<_>>()
+            .join(", "),
+        rows.iter()
+            .map(|r| r.error_free_fraction)
+            .fold(0.0, f64::max),
+        rows.iter()
+            .map(|r| r.error_free_fraction)
+            .fold(1.0, f64::min),
+    )
 }

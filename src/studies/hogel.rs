@@ -1,8 +1,10 @@
 //! Picking a hogel size: each candidate hogel grid of one design predicted (eq. 16's
-//! error-free fraction, the cost model's point-pixel pairs per frame) and measured (validation
-//! of the paper's method against the reference on the centre and corner tiles), and the
-//! recommendation: the cheapest grid by the cost model that meets the tolerance. Measured
-//! seconds on a shared machine move by 2× between runs, so they are reported, not ranked on.
+//! error-free fraction; the sub-aperture spot λ/w_h of a light-field sample that radiates only
+//! through its own hogel, against the pupil's λ/footprint; the cost model's point-pixel pairs
+//! per frame) and measured (validation of the paper's method against one reference, made once
+//! from the scene, on pixels every grid shares), and the recommendation: the cheapest grid by
+//! the cost model that meets the tolerance. Measured seconds on a shared machine move by 2×
+//! between runs, so they are reported, not ranked on.
 
 use serde::Serialize;
 
@@ -26,8 +28,8 @@ pub struct HogelStudy {
     pub grids: Vec<(u32, u32)>,
     /// Pass when the worst PSNR against the reference is at least this, dB.
     pub tolerance_db: f64,
-    /// The N×N pixels of each tile validated, at its corner farthest from the SLM centre.
-    pub reference_px: u32,
+    /// The compared crop's side, pixels (`None`: the pupil's footprint).
+    pub reference_px: Option<u32>,
 }
 
 impl Default for HogelStudy {
@@ -43,7 +45,7 @@ impl Default for HogelStudy {
             scene: scene::fit(&bunny, &params),
             grids: vec![(16, 9), (32, 18), (64, 36)],
             tolerance_db: 30.0,
-            reference_px: 48,
+            reference_px: None,
         }
     }
 }
@@ -67,6 +69,18 @@ pub struct HogelRow {
     pub frame_s: f64,
     /// Whether it met the tolerance.
     pub passed: bool,
+    /// The sub-aperture spot of one light-field sample, λ/w_h at the design's longest
+    /// wavelength (arcmin): its spread once the hogel is narrower than the pupil's footprint.
+    pub subaperture_arcmin: f64,
+    /// The same for the pupil's footprint on the SLM at the scene's far depth (arcmin): what
+    /// a sample spreads by when its hogel is wider than that.
+    pub footprint_arcmin: f64,
+    /// Four-hogel corners of this grid inside the compared pixels.
+    pub hogel_corners: u32,
+    /// The reference's id: the same for every row.
+    pub reference_id: String,
+    /// The reference's agreement with itself at half its sampling (dB).
+    pub reference_converged_db: f64,
 }
 
 /// A candidate's validation: what was asked, the design and the record.
@@ -81,19 +95,30 @@ pub struct Measured {
 }
 
 impl HogelStudy {
-    /// The validation plan every candidate runs: the paper's method on the centre and
-    /// corner tiles.
+    /// The validation plan every candidate runs: the paper's method at the centre, its crop
+    /// on a hogel corner every grid of the study shares.
     pub fn plan(&self) -> Plan {
+        let slm = Design::from_spec(&self.spec)
+            .ok()
+            .and_then(|d| d.effective().ok())
+            .map(|e| (e.pixels.x, e.pixels.y));
+        let align = slm.map(|(w, h)| {
+            self.grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
+                (lcm(ax, w / hx), lcm(ay, h / hy))
+            })
+        });
         Plan {
             methods: vec![Method::paper()],
             tolerance_psnr_db: self.tolerance_db,
-            sites: vec![Site::Centre, Site::Corner],
-            reference_px: Some(self.reference_px),
+            sites: vec![Site::Centre],
+            reference_px: self.reference_px,
+            align_px: align,
             ..Plan::default()
         }
     }
 
-    /// Predict and measure every grid: the rows and each candidate's validation.
+    /// Predict and measure every grid against one reference: the rows and each candidate's
+    /// validation.
     pub fn measure(
         &self,
         progress: &mut dyn FnMut(&str),
@@ -101,6 +126,7 @@ impl HogelStudy {
         let plan = self.plan();
         let mut rows = Vec::new();
         let mut measured = Vec::new();
+        let mut reference = None;
         for &(hx, hy) in &self.grids {
             let spec = DesignSpec {
                 hogels: Some(format!("{hx}x{hy}")),
@@ -116,10 +142,17 @@ impl HogelStudy {
                 .iter()
                 .map(|w| w.error_free_fraction)
                 .fold(1.0, f64::min);
-            let report = validate::validate(&design, &self.scene, &plan, |step| {
-                progress(&format!("{hx}x{hy} hogels: {step}"))
-            })?;
+            if reference.is_none() {
+                reference = Some(validate::reference(&design, &self.scene, &plan)?);
+                progress("reference");
+            }
+            let reference = reference.as_ref().expect("made above");
+            let report =
+                validate::validate_against(&design, &self.scene, &plan, reference, |step| {
+                    progress(&format!("{hx}x{hy} hogels: {step}"))
+                })?;
             let m = &report.methods[0];
+            let (sub, foot) = spots(&design, &report);
             rows.push(HogelRow {
                 hogels: format!("{hx}x{hy}"),
                 hogel_mm: model.hogel_size_mm[0],
@@ -129,6 +162,11 @@ impl HogelStudy {
                 worst_ssim: m.worst_ssim,
                 frame_s: m.frame_s,
                 passed: m.passed,
+                subaperture_arcmin: sub,
+                footprint_arcmin: foot,
+                hogel_corners: report.sites[0].hogel_corners.first().map_or(0, |c| c.1),
+                reference_id: report.reference.id.clone(),
+                reference_converged_db: report.reference.converged_db,
             });
             measured.push(Measured {
                 request: Request {
@@ -143,6 +181,33 @@ impl HogelStudy {
         }
         Ok((rows, measured))
     }
+}
+
+/// A light-field sample's spread in arcmin at the longest wavelength: λ/w_h through its own
+/// hogel, and λ/footprint through the pupil's footprint at the scene's far depth.
+fn spots(design: &Design, report: &Report) -> (f64, f64) {
+    let l = design.wavelengths_m.iter().cloned().fold(0.0, f64::max);
+    let eff = design
+        .effective()
+        .expect("a validated design has an effective SLM");
+    let hogel_m = eff.pitch_m * (eff.pixels.x / design.hogels.x) as f64;
+    let far_m = report.sites[0]
+        .depths_mm
+        .iter()
+        .cloned()
+        .fold(0.0, f64::max)
+        * 1e-3;
+    let pupil_z = eff.focal_length_m.unwrap_or(0.0);
+    let footprint = crate::reconstruct::DEFAULT_PUPIL_DIAMETER_M * far_m / (pupil_z + far_m);
+    let arcmin = |rad: f64| rad.to_degrees() * 60.0;
+    (arcmin(l / hogel_m), arcmin(l / footprint.max(1e-9)))
+}
+
+fn lcm(a: u32, b: u32) -> u32 {
+    fn gcd(a: u32, b: u32) -> u32 {
+        if b == 0 { a } else { gcd(b, a % b) }
+    }
+    (a / gcd(a, b).max(1)).saturating_mul(b).max(1)
 }
 
 impl Study for HogelStudy {

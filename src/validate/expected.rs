@@ -130,7 +130,7 @@ pub fn expected(
         .collect();
     let hogel_px = pipeline::hogel_px(design, method.kernel);
     let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);
-    let mut sums: Option<Vec<Vec<Vec<(usize, usize, Vec<f64>)>>>> = None;
+    let mut sums: Option<Vec<Vec<Vec<Sum>>>> = None;
     for a in 0..partition.angular() {
         let subset = Rendered {
             light_field: only(lf, &classes, a),
@@ -240,8 +240,11 @@ pub fn crop_grid(grid: &SlmGrid, crop: HogelRect) -> SlmGrid {
     }
 }
 
+/// A running sum of images: width, height, data.
+type Sum = (usize, usize, Vec<f64>);
+
 /// Add a stack's images into running sums (one per depth, with the images' sizes).
-fn add(acc: &mut Vec<(usize, usize, Vec<f64>)>, stack: Vec<Image>) {
+fn add(acc: &mut Vec<Sum>, stack: Vec<Image>) {
     if acc.is_empty() {
         *acc = stack
             .into_iter()

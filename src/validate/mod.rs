@@ -378,6 +378,13 @@ struct Context<'a> {
     depths_m: Vec<f64>,
 }
 
+/// Where a reference was made: the crop, the pupils (world, m), the depths (m), the
+/// wavelengths (m).
+type Key = (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
+
+/// Per pupil, per wavelength, per depth: an image's grid (crop frame) and side.
+type ImageGrids = Vec<Vec<Vec<(ImageGeometry, usize)>>>;
+
 /// The reference of one design's crop, pupils and depths: per pupil, per wavelength, its
 /// acuity-blurred focal stack, and its record. It depends on the scene, the display and the
 /// eye, not on any candidate: one serves every candidate whose design shares the crop
@@ -386,7 +393,7 @@ struct Context<'a> {
 pub struct Reference {
     stacks: Vec<Vec<metrics::FocalStack>>,
     /// Where it was made: the crop, the pupils (world, m), the depths (m), the wavelengths (m).
-    key: (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>),
+    key: Key,
     /// Its record.
     pub record: ReferenceRecord,
 }
@@ -587,7 +594,7 @@ impl<'a> Context<'a> {
 
     /// The image grids (crop frame) of each pupil, wavelength and depth: those of a dark
     /// hologram on the crop, which depend on the setup only.
-    fn image_grids(&self) -> Result<Vec<Vec<Vec<(ImageGeometry, usize)>>>, ValidateError> {
+    fn image_grids(&self) -> Result<ImageGrids, ValidateError> {
         let setup = self.setup();
         let eyes = self.eyes();
         // Per wavelength, per eye: as the candidates' classes are reconstructed.
@@ -628,7 +635,7 @@ impl<'a> Context<'a> {
     /// depth.
     fn ideal_images(
         &self,
-        grids: &[Vec<Vec<(ImageGeometry, usize)>>],
+        grids: &ImageGrids,
         samples: u32,
     ) -> Result<Vec<Vec<Vec<metrics::Image>>>, ValidateError> {
         let subject = ideal::Subject::new(self.scene, &self.triangles);
@@ -671,7 +678,7 @@ impl<'a> Context<'a> {
         Ok(out)
     }
 
-    fn key(&self) -> (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>) {
+    fn key(&self) -> Key {
         (
             self.crop,
             self.pupils_m.clone(),
@@ -824,8 +831,8 @@ impl<'a> Context<'a> {
         let mut tiles = Vec::new();
         for (p, &(px, py)) in self.pupils_m.iter().enumerate() {
             let mut scored = Vec::new();
-            for l in 0..self.design.wavelengths_m.len() {
-                let pitches: Vec<f64> = grids[p][l].iter().map(|(g, _)| g.pitch_m).collect();
+            for (l, grid) in grids[p].iter().enumerate() {
+                let pitches: Vec<f64> = grid.iter().map(|(g, _)| g.pitch_m).collect();
                 let b = self.stack(&finer.images[p][l], &pitches)?;
                 if p == 0 && b.max() > 0.0 {
                     let a = self.stack(&coarse.images[p][l], &pitches)?;
@@ -881,7 +888,7 @@ impl<'a> Context<'a> {
         complex: &Method,
         encoded: &pipeline::Computed,
         look: &Look,
-        grids: &[Vec<Vec<(ImageGeometry, usize)>>],
+        grids: &ImageGrids,
     ) -> Result<Vec<Vec<Vec<DepthScore>>>, ValidateError> {
         let pixels = complex.kernel.tiles().then_some(self.crop);
         let plain = pipeline::compute(self.design, rendered, complex, self.phases, pixels)?;
