@@ -325,9 +325,28 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
                 .to_string()
         );
     }
+    // The reference kernel's one-pixel hogels would be split into classes of one pixel's
+    // samples each, too many to run here: `validate` takes its label (refused below on the
+    // reference's convergence, which comes first, not on the label), the others run.
+    let out = holodesign()
+        .args([
+            "validate",
+            "-q",
+            "--scene",
+            "occluders",
+            "--fit",
+            "--method",
+            "reference",
+        ])
+        .args(["--tolerance-db", "200"])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert!(String::from_utf8_lossy(&out.stderr).contains("has not converged"));
+    let labels: Vec<&str> = labels.into_iter().filter(|l| *l != "reference").collect();
     let out = holodesign()
         .args(["validate", "--json", "-q", "--scene", "occluders", "--fit"])
-        .args(["--reference-px", "8", "--method", &labels.join(",")])
+        .args(["--method", &labels.join(",")])
         .args(DESIGN)
         .output()
         .unwrap();

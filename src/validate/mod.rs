@@ -768,8 +768,10 @@ impl<'a> Context<'a> {
         let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
         let cell = 1.0 / self.design.angular_sampling_per_rad;
         let k = (((spot + defocus) / cell).ceil() as u32 + 1).clamp(2, 12);
+        // At most 8 along each axis: one-pixel hogels (the reference kernel) would ask for
+        // hundreds; what a capped partition leaves of the cross terms is in the residual.
         let hogel = if tiled {
-            (footprint / hogel_w).ceil() as u32 + 1
+            ((footprint / hogel_w).ceil() as u32 + 1).min(8)
         } else {
             1
         };
