@@ -379,6 +379,43 @@ impl Plane {
     }
 }
 
+/// Step 2 for one eye: the pupil's bounding box cut from the pupil plane, the pupil applied,
+/// and whether the pupil reached past the plane's window.
+fn pupil_support(
+    pupil_plane: &Plane,
+    eye: &Eye,
+    oversample: usize,
+) -> Result<(Plane, bool), ReconstructError> {
+    let radius = eye.pupil_diameter_m / 2.0;
+    let (cx, cy) = eye.pupil_centre_m;
+    let du = pupil_plane.grid.pitch_m;
+    let np = fft_size(2 * (radius / du).ceil() as usize + 4);
+    too_large("pupil_diameter_m", "pupil box", np)?;
+    too_large(
+        "oversample",
+        "image",
+        np.saturating_mul(2).saturating_mul(oversample),
+    )?;
+    let centre = (
+        Plane::index_of(cx, pupil_plane.origin.0, pupil_plane.grid.nx, du),
+        Plane::index_of(cy, pupil_plane.origin.1, pupil_plane.grid.ny, du),
+    );
+    let (gx, gy) = (pupil_plane.grid.nx as isize, pupil_plane.grid.ny as isize);
+    let half = du / 2.0;
+    let clipped = cx - radius < pupil_plane.x(0) - half
+        || cx + radius > pupil_plane.x(gx - 1) + half
+        || cy - radius < pupil_plane.y(0) - half
+        || cy + radius > pupil_plane.y(gy - 1) + half;
+    let mut support = pupil_plane.window(centre, np, np);
+    Pupil {
+        diameter_m: eye.pupil_diameter_m,
+        centre_x_m: cx - support.origin.0,
+        centre_y_m: cy - support.origin.1,
+    }
+    .apply(&mut support.field, &support.grid)?;
+    Ok((support, clipped))
+}
+
 /// The smallest even n' ≥ n whose only prime factors are 2, 3 and 5 (fast FFT sizes).
 fn fft_size(n: usize) -> usize {
     let smooth = |mut m: usize| {
@@ -644,33 +681,7 @@ impl PupilField {
         // Step 2, per eye: the pupil's bounding box, then the pupil.
         eyes.iter()
             .map(|eye| {
-                let radius = eye.pupil_diameter_m / 2.0;
-                let (cx, cy) = eye.pupil_centre_m;
-                let du = pupil_plane.grid.pitch_m;
-                let np = fft_size(2 * (radius / du).ceil() as usize + 4);
-                too_large("pupil_diameter_m", "pupil box", np)?;
-                too_large(
-                    "oversample",
-                    "image",
-                    np.saturating_mul(2).saturating_mul(setup.oversample),
-                )?;
-                let centre = (
-                    Plane::index_of(cx, pupil_plane.origin.0, pupil_plane.grid.nx, du),
-                    Plane::index_of(cy, pupil_plane.origin.1, pupil_plane.grid.ny, du),
-                );
-                let (gx, gy) = (pupil_plane.grid.nx as isize, pupil_plane.grid.ny as isize);
-                let half = du / 2.0;
-                let clipped = cx - radius < pupil_plane.x(0) - half
-                    || cx + radius > pupil_plane.x(gx - 1) + half
-                    || cy - radius < pupil_plane.y(0) - half
-                    || cy + radius > pupil_plane.y(gy - 1) + half;
-                let mut support = pupil_plane.window(centre, np, np);
-                Pupil {
-                    diameter_m: eye.pupil_diameter_m,
-                    centre_x_m: cx - support.origin.0,
-                    centre_y_m: cy - support.origin.1,
-                }
-                .apply(&mut support.field, &support.grid)?;
+                let (support, clipped) = pupil_support(&pupil_plane, eye, setup.oversample)?;
                 Ok(PupilField {
                     support,
                     wavelength_m,
