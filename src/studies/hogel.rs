@@ -104,7 +104,7 @@ impl HogelStudy {
             .map(|e| (e.pixels.x, e.pixels.y));
         let align = slm.map(|(w, h)| {
             self.grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
-                (lcm(ax, w / hx), lcm(ay, h / hy))
+                (validate::lcm(ax, w / hx), validate::lcm(ay, h / hy))
             })
         });
         Plan {
@@ -201,13 +201,6 @@ fn spots(design: &Design, report: &Report) -> (f64, f64) {
     let footprint = crate::reconstruct::DEFAULT_PUPIL_DIAMETER_M * far_m / (pupil_z + far_m);
     let arcmin = |rad: f64| rad.to_degrees() * 60.0;
     (arcmin(l / hogel_m), arcmin(l / footprint.max(1e-9)))
-}
-
-fn lcm(a: u32, b: u32) -> u32 {
-    fn gcd(a: u32, b: u32) -> u32 {
-        if b == 0 { a } else { gcd(b, a % b) }
-    }
-    (a / gcd(a, b).max(1)).saturating_mul(b).max(1)
 }
 
 impl Study for HogelStudy {

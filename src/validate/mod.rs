@@ -1086,7 +1086,8 @@ fn crop_at_corner(design: &Design, plan: &Plan, grid: &SlmGrid, side: u32) -> Ho
     }
 }
 
-fn lcm(a: u32, b: u32) -> u32 {
+/// The least common multiple (at least 1): the period of two hogel grids' shared corners.
+pub fn lcm(a: u32, b: u32) -> u32 {
     fn gcd(a: u32, b: u32) -> u32 {
         if b == 0 { a } else { gcd(b, a % b) }
     }
