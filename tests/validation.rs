@@ -112,6 +112,90 @@ fn a_point_reconstructs_as_the_ideal_image_says_and_in_focus_where_it_is() {
     assert!(peak(&focused.image) > 20.0 * peak(&mirror.image));
 }
 
+/// An unoccluded uniform plane 300 mm behind the 256² crop of `point_setup`, seen through a
+/// 4 mm pupil at the focus: a ray from pupil point u to the plane's point x crosses the SLM at
+/// s = (u·z + x·f)/(f + z), so x is lit by the pupil points whose s falls inside the crop. On
+/// the row y = 0 that region is the disk cut by a vertical strip (the crop's y extent, mapped
+/// to the pupil, is wider than the disk), whose area is a difference of circular segments:
+/// the closed form the ideal image's crop-edge integration must reproduce. The Airy blur
+/// (68 um at the image) is small against the 5.3 mm edge ramp; 2% of the plateau allows it.
+#[test]
+fn an_unoccluded_plane_images_as_the_pupil_area_that_sees_it_through_the_crop() {
+    let (grid, _, l) = point_setup();
+    let (f, z, r) = (0.225, 0.3, 2e-3);
+    // Shifted 20 um along x so that the two triangles' shared diagonal misses the image's
+    // pixel centres: with it through them, every view loses those pixels to rounding on both
+    // sides of the edge, a 17% crack after the Airy blur (the tie is measure-zero on a real
+    // mesh, systematic on this symmetric one).
+    let plane = |x: f64, y: f64| Point3::new(x + 20e-6, y, -z);
+    let corners = [
+        plane(-0.02, -0.02),
+        plane(0.02, -0.02),
+        plane(0.02, 0.02),
+        plane(-0.02, 0.02),
+    ];
+    let triangles = [
+        scene::Triangle {
+            positions: [corners[0], corners[1], corners[2]],
+            colours: [[1.0; 3]; 3],
+            id: (0, 0),
+        },
+        scene::Triangle {
+            positions: [corners[0], corners[2], corners[3]],
+            colours: [[1.0; 3]; 3],
+            id: (0, 1),
+        },
+    ];
+    let subject = ideal::Subject {
+        triangles: &triangles,
+        points: &[],
+        far_depth_m: z,
+    };
+    let pupil = ideal::Pupil {
+        plane_z_m: f,
+        centre_m: (0.0, 0.0),
+        diameter_m: 2.0 * r,
+    };
+    let aperture = ideal::Aperture::of_pixels(&grid, 0, 0, 256, 256);
+    let (n, pitch) = (256usize, 62.5e-6);
+    let geometry = holodesign::reconstruct::ImageGeometry {
+        pitch_m: pitch,
+        x0_m: -(n as f64 / 2.0) * pitch,
+        y0_m: (n as f64 / 2.0) * pitch,
+    };
+    let image_grid = ideal::Grid {
+        geometry,
+        width: n,
+        height: n,
+    };
+    let image = ideal::image(&subject, &pupil, &aperture, l, z, image_grid, 16).unwrap();
+    // The disk's area with u_x in [a, b], over its whole area.
+    let segment = |t: f64| {
+        let t = t.clamp(-r, r);
+        r * r * (t / r).asin() + t * (r * r - t * t).sqrt()
+    };
+    let half_w = 0.5 * (aperture.x_m.1 - aperture.x_m.0);
+    let centre_x = 0.5 * (aperture.x_m.0 + aperture.x_m.1);
+    let fraction = |x: f64| {
+        let a = ((centre_x - half_w) * (f + z) - x * f) / z;
+        let b = ((centre_x + half_w) * (f + z) - x * f) / z;
+        (segment(b) - segment(a)).max(0.0) / (std::f64::consts::PI * r * r)
+    };
+    let row = n / 2;
+    let plateau = image.get(n / 2, row);
+    assert!(plateau > 0.0);
+    let mut worst: f64 = 0.0;
+    for i in 0..n {
+        let x = geometry.x_m(i as f64);
+        let got = image.get(i, row) / plateau;
+        worst = worst.max((got - fraction(x) / fraction(centre_x)).abs());
+    }
+    assert!(worst < 0.02, "plane against the pupil-area closed form: {worst:.4} of the plateau");
+    // The ramp is real: a quarter of the way out it is neither dark nor full.
+    let mid = fraction(centre_x + 4.5e-3) / fraction(centre_x);
+    assert!(mid > 0.05 && mid < 0.95, "{mid}");
+}
+
 /// The prototype at one wavelength, a 2 mm pupil (a 128-pixel crop), the bunny.
 fn small_prototype(ppd: f64) -> (Design, scene::Scene, Plan) {
     let spec = DesignSpec {

@@ -15,9 +15,10 @@ use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::render_png;
 use holodesign::studies::Study;
 use holodesign::studies::hogel::{HogelRow, HogelStudy, recommend};
+use holodesign::validate::{self, pictures::Column};
 
 use super::Outcome;
-use super::output::{progress_bar, write_atomic, write_csv};
+use super::output::{progress_bar, write_atomic, write_csv, write_pictures};
 use super::render::load_scene;
 use super::validate::print_report;
 
@@ -147,6 +148,26 @@ pub fn hogel_study(
     write_csv(&out.join("hogels.csv"), &rows)?;
     write_atomic(&out.join("hogels.png"), &render_png(&study.chart(&rows))?)?;
     hogel_table(study, &rows, summary)?;
+    if let Some(first) = measured.first() {
+        let names: Vec<String> = rows.iter().map(|r| format!("{} hogels", r.hogels)).collect();
+        let columns: Vec<Column> = measured
+            .iter()
+            .zip(&names)
+            .map(|(m, name)| Column {
+                name,
+                psnr_db: m.report.methods[0].worst_psnr_db,
+                images: &m.report.methods[0].images,
+            })
+            .collect();
+        let title = format!("{}, {}", first.report.design, first.report.scene);
+        write_pictures(&out.join("pictures"), &first.report.pictures, &title, &columns)?;
+        writeln!(
+            summary,
+            "\nWhat the eye at the eye-box centre sees at each focus depth: the ideal image (the reference), each grid's expected intensity and its difference from the reference, ×{} (a difference at full brightness is {:.0}% of the reference's peak). Each image is also in `pictures/`.\n\n![validation pictures](pictures/contact_sheet.png)",
+            validate::pictures::DIFFERENCE_GAIN,
+            100.0 / validate::pictures::DIFFERENCE_GAIN
+        )?;
+    }
     // 4. The recommendation: the cheapest candidate that passes, by the cost model's pairs
     // per frame.
     writeln!(summary, "\n## 4. Recommendation\n")?;

@@ -37,6 +37,24 @@ pub fn write_png(path: &Path, image: impl Into<image::DynamicImage>) -> anyhow::
     write_atomic(path, &png)
 }
 
+/// Write a validation's pictures into the folder `dir` (made if missing), each atomically;
+/// the sheet's path.
+pub fn write_pictures(
+    dir: &Path,
+    pictures: &holodesign::validate::pictures::Pictures,
+    title: &str,
+    columns: &[holodesign::validate::pictures::Column],
+) -> anyhow::Result<std::path::PathBuf> {
+    fs::create_dir_all(dir).with_context(|| format!("pictures: creating {}", dir.display()))?;
+    let files = pictures
+        .files(&pictures.title(title), columns)
+        .context("pictures: drawing them")?;
+    for (name, png) in &files {
+        write_atomic(&dir.join(name), png)?;
+    }
+    Ok(dir.join("contact_sheet.png"))
+}
+
 /// Write `rows` to `path` as CSV (a header from the field names, then one line per row),
 /// atomically.
 pub fn write_csv<T: Serialize>(path: &Path, rows: &[T]) -> anyhow::Result<()> {

@@ -12,7 +12,7 @@ use holodesign::validate::{self, Plan, Report, Request};
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::method_args::MethodArgs;
-use super::output::{progress_bar, write_atomic};
+use super::output::{progress_bar, write_atomic, write_pictures};
 use super::render::{SceneArgs, load_scene};
 
 /// Arguments of `validate`.
@@ -59,9 +59,18 @@ pub struct ValidateArgs {
     /// checked against half of it).
     #[arg(long, default_value_t = 16, value_name = "N")]
     pub pupil_samples: u32,
+    /// Also measure the light-field methods' error budget: each validated again with one
+    /// approximation switched off (angular sampling doubled, no window, no angle test, f64,
+    /// complex), against the same reference. One full validation per line.
+    #[arg(long)]
+    pub budget: bool,
     /// Print the record as one JSON object.
     #[arg(long)]
     pub json: bool,
+    /// Write pictures into this folder: per focus depth, what the eye-box centre sees of the
+    /// reference and of each method and their difference, and a contact sheet of them all.
+    #[arg(long, value_name = "DIR")]
+    pub pictures: Option<PathBuf>,
     /// Also write the JSON record to this file.
     #[arg(short, long, value_name = "FILE")]
     pub output: Option<PathBuf>,
@@ -97,6 +106,7 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         reference_px: args.reference_px,
         acuity_arcmin: args.acuity_arcmin,
         pupil_samples: args.pupil_samples,
+        budget: args.budget,
         ..Plan::default()
     };
     Ok(Request {
@@ -184,6 +194,25 @@ pub fn print_report(report: &Report) {
                 per.join("; ")
             );
         }
+        if !m.budget.is_empty() {
+            println!("      error budget (worst PSNR with one approximation switched off):");
+        }
+        for b in &m.budget {
+            match (b.worst_psnr_db, b.gain_db, &b.why_not) {
+                (Some(db), Some(gain), _) => println!(
+                    "        {:<72} {:>7} dB ({:+.1} dB)  {}",
+                    b.switched_off,
+                    format_db(db),
+                    gain,
+                    b.label
+                ),
+                (_, _, why) => println!(
+                    "        {:<72} not run: {}",
+                    b.switched_off,
+                    why.as_deref().unwrap_or("")
+                ),
+            }
+        }
     }
     println!(
         "  frame s: extrapolated to the whole SLM per RGB frame (render + hologram). {}",
@@ -211,7 +240,7 @@ pub fn validated(request: Request, quiet: bool) -> anyhow::Result<Validated> {
     let scene = load_scene(&request.scene, request.fit, &design)?;
     let plan = &request.plan;
     let bar = progress_bar(
-        (plan.sites.len() * (1 + plan.methods.len())) as u64,
+        (1 + plan.methods.len() * if plan.budget { 5 } else { 1 }) as u64,
         "steps",
         quiet,
     );
@@ -254,6 +283,11 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
         println!("{json}");
     } else {
         print_report(&report);
+    }
+    if let Some(dir) = &args.pictures {
+        let title = format!("{}, {}", report.design, report.scene);
+        let sheet = write_pictures(dir, &report.pictures, &title, &report.columns())?;
+        eprintln!("wrote pictures into {} (sheet: {})", dir.display(), sheet.display());
     }
     Ok(if report.passed {
         Outcome::Success

@@ -16,10 +16,12 @@ mod heatmap;
 mod layout;
 mod lines;
 mod scatter;
+mod sheet;
 
 use plotters::prelude::*;
 
 use self::draw::backend;
+pub use self::sheet::{SheetRow, contact_sheet};
 use self::font::Sizes;
 
 /// Smallest panel that leaves room for titles, tick labels and axis labels, pixels.

@@ -146,8 +146,24 @@ impl Fresnel {
     /// Transform `field` (row-major on the plan's grid) into a new field on
     /// [`Fresnel::output_grid`].
     pub fn transform(&self, field: &[Complex64]) -> Result<Vec<Complex64>, PropagationError> {
+        thread_local! {
+            // One scratch per thread, kept between calls: a validation transforms thousands
+            // of fields of one size, and zeroing two fresh N² buffers each time cost as much
+            // as a third of the transform. Busy (a transform waiting in rayon ran another on
+            // this thread): a fresh one.
+            static SCRATCH: std::cell::RefCell<FresnelScratch> =
+                std::cell::RefCell::new(FresnelScratch::default());
+        }
         let mut out = vec![Complex64::default(); self.n * self.n];
-        self.transform_with_scratch(field, &mut out, &mut self.scratch())?;
+        SCRATCH.with(|cell| match cell.try_borrow_mut() {
+            Ok(mut scratch) => {
+                if scratch.parts.len() < fft2::default_parts() {
+                    scratch.parts = vec![Part::default(); fft2::default_parts()];
+                }
+                self.transform_with_scratch(field, &mut out, &mut scratch)
+            }
+            Err(_) => self.transform_with_scratch(field, &mut out, &mut self.scratch()),
+        })?;
         Ok(out)
     }
 
@@ -182,8 +198,12 @@ impl Fresnel {
                 if y < oy || y >= oy + grid.ny {
                     continue;
                 }
-                any = true;
                 let src = &field[(y - oy) * grid.nx..][..grid.nx];
+                // A dark row stays dark (a sparse field, one hogel of a window, skips most).
+                if src.iter().all(|v| v.re == 0.0 && v.im == 0.0) {
+                    continue;
+                }
+                any = true;
                 for ((v, &u), &p) in row[ox..ox + grid.nx].iter_mut().zip(src).zip(&pre[ox..]) {
                     *v = u * p * pre[y];
                 }

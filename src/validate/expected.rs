@@ -13,8 +13,9 @@
 //! (its rounding, window, visibility and encoding are what is measured); the hologram is cut
 //! into its hogel classes, each part reconstructed, and the intensities added. What is left of
 //! the cross terms (the tails of spots a class keeps apart) is measured by a second partition
-//! with twice the angular classes along x ([`Partition::doubled`]): the PSNR between the two is
-//! reported as the subsets' agreement.
+//! with twice the angular classes along x ([`Partition::doubled`]), through one pupil at one
+//! wavelength ([`Look::wavelength`]): the PSNR between the two is reported as the subsets'
+//! agreement.
 //!
 //! The kernel's hologram is linear in the samples; an encoding is not (a class's sparse
 //! hologram, phase-only encoded, would light every pixel), so the classes are computed with
@@ -96,6 +97,8 @@ pub struct Look<'a> {
     pub reach_m: f64,
     /// The focus depths.
     pub depths: &'a [f64],
+    /// Only this wavelength (index into the design's), the others left empty; `None`: all.
+    pub wavelength: Option<usize>,
 }
 
 /// What the classes of one candidate gave: per pupil, per wavelength, per depth, the summed
@@ -146,6 +149,7 @@ pub fn expected(
             .holograms
             .iter()
             .enumerate()
+            .filter(|(l, _)| look.wavelength.is_none_or(|w| w == *l))
             .flat_map(|(l, h)| {
                 let h = pipeline::crop(h, crop);
                 split(&h, hogel_px, partition.hogel)
@@ -180,7 +184,9 @@ pub fn expected(
     for (e, per_eye) in sums.into_iter().enumerate() {
         let mut per_l = Vec::new();
         for (l, stack) in per_eye.into_iter().enumerate() {
-            per_l.push(if stack.is_empty() {
+            per_l.push(if look.wavelength.is_some_and(|w| w != l) {
+                Vec::new()
+            } else if stack.is_empty() {
                 // A wavelength no class lit: dark images of the right size.
                 let blank = Hologram::over(
                     crop,

@@ -23,7 +23,8 @@
 //! **Candidates.** [`expected`]: the method renders its light field for the crop, runs its own
 //! kernel once per class of samples whose images do not overlap, and the reconstructed
 //! intensities are added: the average over the diffuse surface's random phases. The classes'
-//! residual cross terms are measured by a second, finer partition.
+//! residual cross terms are measured against a second, finer partition, through the eye-box
+//! centre at the longest wavelength.
 //!
 //! **Comparison.** Both sides are blurred by one Gaussian of the eye's acuity (FWHM
 //! `acuity_arcmin`, the same for every candidate), one least-squares gain per focal stack is
@@ -36,6 +37,7 @@
 
 pub mod expected;
 pub mod ideal;
+pub mod pictures;
 
 use std::time::Instant;
 
@@ -136,6 +138,9 @@ pub struct Plan {
     /// grids share, so that they are compared on the same pixels against one reference);
     /// `None`: the methods' own grids only.
     pub align_px: Option<(u32, u32)>,
+    /// Also measure each light-field method's error budget ([`BudgetEntry`]): one full
+    /// validation per approximation switched off.
+    pub budget: bool,
 }
 
 impl Plan {
@@ -161,6 +166,7 @@ impl Default for Plan {
             acuity_arcmin: 1.0,
             pupil_samples: 16,
             align_px: None,
+            budget: false,
         }
     }
 }
@@ -243,10 +249,33 @@ pub struct MethodScore {
     pub frame_s: f64,
     /// Classes of samples its expected intensity was computed with.
     pub subsets: u32,
-    /// PSNR between the expected intensities of two partitions (the finer one is scored): the
+    /// PSNR of the scored expected intensity against one from twice the angular classes
+    /// (through the eye-box centre, at the longest wavelength, whose spots overlap most): the
     /// accuracy of the expected intensity (dB).
     #[serde(with = "metrics::db_serde")]
     pub subsets_agree_db: f64,
+    /// Its images through the first pupil (the eye-box centre), per wavelength, per depth,
+    /// acuity-blurred, its fitted gain applied: what [`Report::pictures`] shows.
+    #[serde(skip)]
+    pub images: Vec<Vec<metrics::Image>>,
+    /// Its error budget, where asked for ([`Plan::budget`]) and the kernel has one.
+    pub budget: Vec<BudgetEntry>,
+}
+
+/// One line of an error budget: the method validated again against the same reference with
+/// one of its approximations switched off, so that what each costs can be read off.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct BudgetEntry {
+    /// What was switched off, in words.
+    pub switched_off: String,
+    /// The method that ran instead (its label; the angular sampling is the design's).
+    pub label: String,
+    /// Its worst PSNR against the reference (dB), when it ran.
+    pub worst_psnr_db: Option<f64>,
+    /// How much better than the method as it is (dB), when it ran.
+    pub gain_db: Option<f64>,
+    /// Why it did not run.
+    pub why_not: Option<String>,
 }
 
 /// The reference every candidate is compared with.
@@ -312,6 +341,23 @@ pub struct Report {
     pub methods: Vec<MethodScore>,
     /// All methods passed.
     pub passed: bool,
+    /// What the eye-box centre saw, for pictures ([`pictures`]).
+    #[serde(skip)]
+    pub pictures: pictures::Pictures,
+}
+
+impl Report {
+    /// Its methods as picture columns, named by their labels.
+    pub fn columns(&self) -> Vec<pictures::Column<'_>> {
+        self.methods
+            .iter()
+            .map(|m| pictures::Column {
+                name: &m.label,
+                psnr_db: m.worst_psnr_db,
+                images: &m.images,
+            })
+            .collect()
+    }
 }
 
 /// Why a validation could not run.
@@ -802,6 +848,7 @@ impl<'a> Context<'a> {
             focused: eyes.len(),
             reach_m: self.reach_m(),
             depths: &self.depths_m,
+            wavelength: None,
         };
         // The expected intensity is of the complex field; an encoding's own error is
         // measured beside it (see `encoding_error`).
@@ -820,9 +867,21 @@ impl<'a> Context<'a> {
                 look,
             )
         };
-        let finer = run(true, &look)?;
-        // The residual of the partition, through the first pupil (the eye-box centre).
-        let coarse = run(false, &Look { focused: 1, ..look })?;
+        // The scored partition, through every pupil; its residual against one with twice the
+        // angular classes, through the first pupil (the eye-box centre) at the longest
+        // wavelength (the widest spots, the most overlap).
+        let scored_run = run(false, &look)?;
+        let longest = (0..self.design.wavelengths_m.len())
+            .max_by(|&a, &b| self.design.wavelengths_m[a].total_cmp(&self.design.wavelengths_m[b]))
+            .unwrap_or(0);
+        let finer = run(
+            true,
+            &Look {
+                focused: 1,
+                wavelength: Some(longest),
+                ..look
+            },
+        )?;
         let grids = self.image_grids()?;
         let encoding = if method.encoding == Encoding::Complex {
             None
@@ -831,22 +890,32 @@ impl<'a> Context<'a> {
         };
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
+        let mut images = Vec::new();
         for (p, &(px, py)) in self.pupils_m.iter().enumerate() {
             let mut scored = Vec::new();
             for (l, grid) in grids[p].iter().enumerate() {
                 let pitches: Vec<f64> = grid.iter().map(|(g, _)| g.pitch_m).collect();
-                let b = self.stack(&finer.images[p][l], &pitches)?;
-                if p == 0 && b.max() > 0.0 {
-                    let a = self.stack(&coarse.images[p][l], &pitches)?;
-                    let cmp = metrics::compare_focal_stacks(&a, &b, CompareOptions::default())?;
+                let b = self.stack(&scored_run.images[p][l], &pitches)?;
+                if p == 0 && l == longest && b.max() > 0.0 {
+                    let a = self.stack(&finer.images[p][l], &pitches)?;
+                    let cmp = metrics::compare_focal_stacks(&b, &a, CompareOptions::default())?;
                     for d in &cmp.per_depth {
                         agree = agree.min(d.psnr_db);
                     }
                 }
                 scored.push(b);
             }
-            let (mut depths, mut worst_psnr_db, mut worst_ssim) =
+            let (mut depths, mut worst_psnr_db, mut worst_ssim, gains) =
                 compare(&scored, &reference.stacks[p], &self.design.wavelengths_m)?;
+            if p == 0 {
+                images = scored
+                    .iter()
+                    .zip(&gains)
+                    .map(|(stack, &g)| {
+                        stack.slices().iter().map(|s| s.image.scaled(g)).collect()
+                    })
+                    .collect::<Result<_, _>>()?;
+            }
             if let Some(e) = &encoding {
                 // Independent errors add: the MSEs, each relative to its own peak.
                 (worst_psnr_db, worst_ssim) = (f64::INFINITY, f64::INFINITY);
@@ -871,12 +940,15 @@ impl<'a> Context<'a> {
                 times: Times {
                     render_s: rendered.render_s,
                     cgh_s: plain.cgh_s,
-                    reconstruct_s: coarse.reconstruct_s + finer.reconstruct_s,
+                    reconstruct_s: scored_run.reconstruct_s + finer.reconstruct_s,
                 },
                 pairs: plain.pairs,
             });
         }
-        Ok(self.method_score(method, tiles, self.partition(method, true).classes(), agree))
+        let mut score =
+            self.method_score(method, tiles, self.partition(method, false).classes(), agree);
+        score.images = images;
+        Ok(score)
     }
 
     /// An encoding's own error, per pupil, wavelength and depth: the encoded hologram of one
@@ -908,6 +980,105 @@ impl<'a> Context<'a> {
                 });
             }
         }
+        Ok(out)
+    }
+
+    /// `method`'s error budget against `reference`: the method again with one approximation
+    /// switched off at a time, where that is cheap (see [`BudgetEntry`]); `base` is its own
+    /// worst PSNR.
+    fn budget(
+        &self,
+        method: &Method,
+        reference: &Reference,
+        base: f64,
+        progress: &mut dyn FnMut(&str),
+    ) -> Result<Vec<BudgetEntry>, ValidateError> {
+        let ran = |what: String, score: MethodScore| BudgetEntry {
+            switched_off: what,
+            label: score.label,
+            worst_psnr_db: Some(score.worst_psnr_db),
+            gain_db: Some(score.worst_psnr_db - base),
+            why_not: None,
+        };
+        let skipped = |what: &str, label: String, why: String| BudgetEntry {
+            switched_off: what.into(),
+            label,
+            worst_psnr_db: None,
+            gain_db: None,
+            why_not: Some(why),
+        };
+        let mut out = Vec::new();
+        // The angular sampling, doubled: the same crop, pupils and depths, a finer light field.
+        let mut finer = self.design.clone();
+        finer.angular_sampling_per_rad *= 2.0;
+        let per_deg = |d: &Design| d.angular_sampling_per_rad * std::f64::consts::PI / 180.0;
+        let what = format!(
+            "angular sampling {:.0} px/deg (raised to {:.0})",
+            per_deg(self.design),
+            per_deg(&finer)
+        );
+        let cx = Context::new(&finer, self.scene, self.plan)?;
+        out.push(if cx.key() == reference.key {
+            let score = cx.candidate(method, reference)?;
+            ran(what, score)
+        } else {
+            skipped(
+                &what,
+                method.label(),
+                "the finer light field changes what the eye-box centre sees through the crop (its depths), so it cannot share the reference".into(),
+            )
+        });
+        progress("budget: angular sampling");
+        let variants = [
+            (
+                "the sliding window (every sample of the hogel's view reaches every pixel)",
+                method.window,
+                Method {
+                    window: false,
+                    ..*method
+                },
+            ),
+            (
+                "the diffraction-angle test",
+                method.angle_test,
+                Method {
+                    angle_test: false,
+                    ..*method
+                },
+            ),
+            (
+                "f32 rounding (the f64 kernel)",
+                method.precision != crate::cgh::Precision::F64,
+                Method {
+                    precision: crate::cgh::Precision::F64,
+                    ..*method
+                },
+            ),
+            (
+                "the encoding (the complex field)",
+                method.encoding != Encoding::Complex,
+                Method {
+                    encoding: Encoding::Complex,
+                    ..*method
+                },
+            ),
+        ];
+        for (what, applies, variant) in variants {
+            if applies {
+                out.push(ran(what.into(), self.candidate(&variant, reference)?));
+                progress(&format!("budget: {}", variant.label()));
+            }
+        }
+        let views = self.crop.width as u64 * self.crop.height as u64;
+        out.push(skipped(
+            "the hogel's visibility (each pixel's own view: the reference kernel)",
+            Method {
+                kernel: crate::cgh::method::Kernel::Reference,
+                ..*method
+            }
+            .label(),
+            format!("not cheap: one rendered view per pixel, {views} views on the crop"),
+        ));
         Ok(out)
     }
 
@@ -968,6 +1139,8 @@ impl<'a> Context<'a> {
             subsets,
             subsets_agree_db: agree,
             tiles,
+            images: Vec::new(),
+            budget: Vec::new(),
         }
     }
 
@@ -1151,14 +1324,16 @@ fn compare(
     candidate: &[metrics::FocalStack],
     reference: &[metrics::FocalStack],
     wavelengths_m: &[f64],
-) -> Result<(Vec<WavelengthScore>, f64, f64), ValidateError> {
+) -> Result<(Vec<WavelengthScore>, f64, f64, Vec<f64>), ValidateError> {
     let mut scores = Vec::new();
+    let mut gains = Vec::new();
     let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
     for ((c, r), &l) in candidate.iter().zip(reference).zip(wavelengths_m) {
         // No light of the scene reaches the pupil from these pixels in the reference (their
         // cones miss the scene): there is no image to compare, and the candidate must be dark
         // too; light where the reference has none fails at 0 dB.
         if r.max() <= 0.0 {
+            gains.push(1.0);
             if c.max() > 0.0 {
                 worst_psnr = worst_psnr.min(0.0);
                 worst_ssim = worst_ssim.min(0.0);
@@ -1176,6 +1351,7 @@ fn compare(
             ..CompareOptions::default()
         };
         let cmp = metrics::compare_focal_stacks(c, r, options)?;
+        gains.push(cmp.overall.gain);
         for d in &cmp.per_depth {
             worst_psnr = worst_psnr.min(d.psnr_db);
             worst_ssim = worst_ssim.min(d.ssim);
@@ -1185,7 +1361,7 @@ fn compare(
             per_depth: cmp.per_depth,
         });
     }
-    Ok((scores, worst_psnr, worst_ssim))
+    Ok((scores, worst_psnr, worst_ssim, gains))
 }
 
 /// A separable Gaussian blur of σ `sigma_px` pixels (edges clamped).
@@ -1270,8 +1446,12 @@ pub fn validate_against(
     }
     let mut methods = Vec::new();
     for method in &plan.methods {
-        methods.push(cx.candidate(method, reference)?);
+        let mut score = cx.candidate(method, reference)?;
         progress(&method.label());
+        if plan.budget && method.kernel == crate::cgh::method::Kernel::LightField {
+            score.budget = cx.budget(method, reference, score.worst_psnr_db, &mut progress)?;
+        }
+        methods.push(score);
     }
     Ok(Report {
         design: design.name.clone(),
@@ -1284,6 +1464,19 @@ pub fn validate_against(
         passed: methods.iter().all(|m| m.passed),
         sites: cx.sites(),
         reference: reference.record.clone(),
+        pictures: pictures::Pictures {
+            geometries: cx.image_grids()?[0]
+                .iter()
+                .map(|per_d| per_d.iter().map(|(g, _)| *g).collect())
+                .collect(),
+            wavelengths_m: design.wavelengths_m.clone(),
+            depths_m: cx.depths_m.clone(),
+            pupil_mm: [cx.pupils_m[0].0 * 1e3, cx.pupils_m[0].1 * 1e3],
+            reference: reference.stacks[0]
+                .iter()
+                .map(|s| s.slices().iter().map(|s| s.image.clone()).collect())
+                .collect(),
+        },
         methods,
     })
 }
