@@ -167,9 +167,14 @@ pub fn print_report(report: &Report) {
             if m.passed { "pass" } else { "FAIL" }
         );
         println!(
-            "      expected intensity from {} classes of samples; two partitions agree to {} dB",
+            "      expected intensity from {} classes of samples; two partitions agree to {} dB{}",
             m.subsets,
-            format_db(m.subsets_agree_db)
+            format_db(m.subsets_agree_db),
+            if m.subsets_agree_db < report.tolerance_psnr_db + 10.0 {
+                " (under the tolerance + 10 dB: not accurate enough to pass)"
+            } else {
+                ""
+            }
         );
         for t in &m.tiles {
             let per: Vec<String> = t

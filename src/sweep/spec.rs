@@ -58,6 +58,8 @@ pub struct ValidateSpec {
     pub fit: bool,
     /// Seed of the initial phases (default 1).
     pub seed: Option<u64>,
+    /// The eye's pupil diameter, mm (default 4); the compared crop is its footprint.
+    pub pupil_mm: Option<f64>,
 }
 
 /// One axis: a field and its values.
@@ -352,6 +354,12 @@ fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
     }
     if let Some(seed) = v.seed {
         plan.seed = seed;
+    }
+    if let Some(mm) = v.pupil_mm {
+        if !(mm.is_finite() && mm > 0.0 && mm <= 20.0) {
+            return Err(err("validate.pupil_mm", "must be a pupil diameter from 0 to 20 mm"));
+        }
+        plan.pupil_diameter_m = mm * 1e-3;
     }
     if let Some(sites) = &v.sites {
         if sites.is_empty() {

@@ -241,7 +241,8 @@ pub struct MethodScore {
     pub worst_psnr_db: f64,
     /// The lowest SSIM over pupils.
     pub worst_ssim: f64,
-    /// Whether the worst PSNR meets the tolerance.
+    /// Whether the worst PSNR meets the tolerance, with the expected intensity accurate to
+    /// 10 dB beyond it (`subsets_agree_db`).
     pub passed: bool,
     /// Hologram pairs per second of the plain run.
     pub pairs_per_s: f64,
@@ -1127,7 +1128,10 @@ impl<'a> Context<'a> {
         MethodScore {
             method: *method,
             label: method.label(),
-            passed: worst_psnr_db >= self.plan.tolerance_psnr_db,
+            // A score is trusted only when its expected intensity is known to 10 dB better
+            // than the tolerance, as the reference's convergence must be.
+            passed: worst_psnr_db >= self.plan.tolerance_psnr_db
+                && agree >= self.plan.tolerance_psnr_db + 10.0,
             worst_psnr_db,
             worst_ssim,
             pairs_per_s: if times.cgh_s > 0.0 {
