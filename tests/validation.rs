@@ -190,7 +190,10 @@ fn an_unoccluded_plane_images_as_the_pupil_area_that_sees_it_through_the_crop() 
         let got = image.get(i, row) / plateau;
         worst = worst.max((got - fraction(x) / fraction(centre_x)).abs());
     }
-    assert!(worst < 0.02, "plane against the pupil-area closed form: {worst:.4} of the plateau");
+    assert!(
+        worst < 0.02,
+        "plane against the pupil-area closed form: {worst:.4} of the plateau"
+    );
     // The ramp is real: a quarter of the way out it is neither dark nor full.
     let mid = fraction(centre_x + 4.5e-3) / fraction(centre_x);
     assert!(mid > 0.05 && mid < 0.95, "{mid}");

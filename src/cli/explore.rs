@@ -149,7 +149,10 @@ pub fn hogel_study(
     write_atomic(&out.join("hogels.png"), &render_png(&study.chart(&rows))?)?;
     hogel_table(study, &rows, summary)?;
     if let Some(first) = measured.first() {
-        let names: Vec<String> = rows.iter().map(|r| format!("{} hogels", r.hogels)).collect();
+        let names: Vec<String> = rows
+            .iter()
+            .map(|r| format!("{} hogels", r.hogels))
+            .collect();
         let columns: Vec<Column> = measured
             .iter()
             .zip(&names)
@@ -160,7 +163,12 @@ pub fn hogel_study(
             })
             .collect();
         let title = format!("{}, {}", first.report.design, first.report.scene);
-        write_pictures(&out.join("pictures"), &first.report.pictures, &title, &columns)?;
+        write_pictures(
+            &out.join("pictures"),
+            &first.report.pictures,
+            &title,
+            &columns,
+        )?;
         writeln!(
             summary,
             "\nWhat the eye at the eye-box centre sees at each focus depth: the ideal image (the reference), each grid's expected intensity and its difference from the reference, ×{} (a difference at full brightness is {:.0}% of the reference's peak). Each image is also in `pictures/`.\n\n![validation pictures](pictures/contact_sheet.png)",

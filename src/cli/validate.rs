@@ -292,7 +292,11 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
     if let Some(dir) = &args.pictures {
         let title = format!("{}, {}", report.design, report.scene);
         let sheet = write_pictures(dir, &report.pictures, &title, &report.columns())?;
-        eprintln!("wrote pictures into {} (sheet: {})", dir.display(), sheet.display());
+        eprintln!(
+            "wrote pictures into {} (sheet: {})",
+            dir.display(),
+            sheet.display()
+        );
     }
     Ok(if report.passed {
         Outcome::Success

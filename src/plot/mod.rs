@@ -21,8 +21,8 @@ mod sheet;
 use plotters::prelude::*;
 
 use self::draw::backend;
-pub use self::sheet::{SheetRow, contact_sheet};
 use self::font::Sizes;
+pub use self::sheet::{SheetRow, contact_sheet};
 
 /// Smallest panel that leaves room for titles, tick labels and axis labels, pixels.
 const MIN_PANEL: (u32, u32) = (240, 180);

@@ -132,7 +132,10 @@ mod tests {
         // The first cell's centre is red, the empty second cell white.
         let y = top + TILE / 2;
         assert_eq!(sheet.get_pixel(LABEL_W + TILE / 2, y).0, [255, 0, 0]);
-        assert_eq!(sheet.get_pixel(LABEL_W + TILE + GAP + TILE / 2, y).0, [255, 255, 255]);
+        assert_eq!(
+            sheet.get_pixel(LABEL_W + TILE + GAP + TILE / 2, y).0,
+            [255, 255, 255]
+        );
         let ragged = contact_sheet("t", &["a".into()], &[("row".into(), vec![None, None])]);
         assert!(matches!(ragged, Err(PlotError::Data { .. })));
     }

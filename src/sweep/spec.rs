@@ -357,7 +357,10 @@ fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
     }
     if let Some(mm) = v.pupil_mm {
         if !(mm.is_finite() && mm > 0.0 && mm <= 20.0) {
-            return Err(err("validate.pupil_mm", "must be a pupil diameter from 0 to 20 mm"));
+            return Err(err(
+                "validate.pupil_mm",
+                "must be a pupil diameter from 0 to 20 mm",
+            ));
         }
         plan.pupil_diameter_m = mm * 1e-3;
     }

@@ -912,9 +912,7 @@ impl<'a> Context<'a> {
                 images = scored
                     .iter()
                     .zip(&gains)
-                    .map(|(stack, &g)| {
-                        stack.slices().iter().map(|s| s.image.scaled(g)).collect()
-                    })
+                    .map(|(stack, &g)| stack.slices().iter().map(|s| s.image.scaled(g)).collect())
                     .collect::<Result<_, _>>()?;
             }
             if let Some(e) = &encoding {
@@ -946,8 +944,12 @@ impl<'a> Context<'a> {
                 pairs: plain.pairs,
             });
         }
-        let mut score =
-            self.method_score(method, tiles, self.partition(method, false).classes(), agree);
+        let mut score = self.method_score(
+            method,
+            tiles,
+            self.partition(method, false).classes(),
+            agree,
+        );
         score.images = images;
         Ok(score)
     }

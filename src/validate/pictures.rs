@@ -7,8 +7,8 @@
 //! difference at full brightness is 10% of the peak.
 
 use crate::metrics::Image;
-use crate::reconstruct::ImageGeometry;
 use crate::plot::{self, PlotError, SheetRow};
+use crate::reconstruct::ImageGeometry;
 
 /// How much the difference pictures are amplified.
 pub const DIFFERENCE_GAIN: f64 = 4.0;
@@ -84,7 +84,10 @@ fn sample(image: &Image, g: &ImageGeometry, x_m: f64, y_m: f64) -> f64 {
         return 0.0;
     }
     let (i, j) = (u.floor() as usize, v.floor() as usize);
-    let (i1, j1) = ((i + 1).min(image.width() - 1), (j + 1).min(image.height() - 1));
+    let (i1, j1) = (
+        (i + 1).min(image.width() - 1),
+        (j + 1).min(image.height() - 1),
+    );
     let (fu, fv) = (u - i as f64, v - j as f64);
     let top = image.get(i, j) * (1.0 - fu) + image.get(i1, j) * fu;
     let bottom = image.get(i, j1) * (1.0 - fu) + image.get(i1, j1) * fu;
@@ -281,7 +284,10 @@ mod tests {
             geometries: vec![vec![g]; 3],
         };
         // Red and green at their peaks, blue dark.
-        assert_eq!(p.seen(&p.reference, 0).unwrap().get_pixel(0, 0).0, [255, 255, 0]);
+        assert_eq!(
+            p.seen(&p.reference, 0).unwrap().get_pixel(0, 0).0,
+            [255, 255, 0]
+        );
         // A candidate 12.5% under the reference in red: a difference of half brightness.
         let c = vec![vec![flat(0.875)], vec![flat(2.0)], vec![flat(0.0)]];
         assert_eq!(p.difference(&c, 0).unwrap().get_pixel(1, 1).0, [128, 0, 0]);
