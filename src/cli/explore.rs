@@ -253,6 +253,10 @@ fn hogel_table(study: &HogelStudy, rows: &[HogelRow], summary: &mut String) -> a
         )?;
     }
     writeln!(summary, "\n{}", explain(rows))?;
+    writeln!(
+        summary,
+        "\nRead the dB as a ranking: PSNR and SSIM are taken over the whole image window, whose dark margin (the same for every grid) raises every figure alike; inside the part the reference lights they are several dB lower (README, \"Caveat on the absolute dB\")."
+    )?;
     Ok(())
 }
 
