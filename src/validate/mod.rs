@@ -423,6 +423,9 @@ struct Context<'a> {
     /// The scene's nearest and farthest depth seen through the crop (m).
     depth_range_m: (f64, f64),
     depths_m: Vec<f64>,
+    /// The image grids of every pupil, wavelength and depth ([`Context::image_grids`]), made
+    /// once: the reference, each candidate and the pictures share them.
+    grids: ImageGrids,
 }
 
 /// Where a reference was made: the crop, the pupils (world, m), the depths (m), the
@@ -507,6 +510,7 @@ impl<'a> Context<'a> {
             pupils_m,
             depth_range_m: (0.0, 0.0),
             depths_m: Vec::new(),
+            grids: Vec::new(),
         };
         cx.depth_range_m = cx
             .seen_depths()
@@ -515,6 +519,7 @@ impl<'a> Context<'a> {
             Some(d) => d.clone(),
             None => cx.focus_depths(),
         };
+        cx.grids = cx.image_grids()?;
         Ok(cx)
     }
 
@@ -737,10 +742,10 @@ impl<'a> Context<'a> {
     /// The reference: the ideal image at the plan's pupil sampling and at half of it.
     fn reference(&self) -> Result<Reference, ValidateError> {
         let start = Instant::now();
-        let grids = self.image_grids()?;
+        let grids = &self.grids;
         let n = self.plan.pupil_samples;
-        let full = self.ideal_images(&grids, n)?;
-        let half = self.ideal_images(&grids, (n / 2).max(1))?;
+        let full = self.ideal_images(grids, n)?;
+        let half = self.ideal_images(grids, (n / 2).max(1))?;
         let pitches = |p: usize, l: usize| -> Vec<f64> {
             grids[p][l].iter().map(|(g, _)| g.pitch_m).collect()
         };
@@ -883,11 +888,11 @@ impl<'a> Context<'a> {
                 ..look
             },
         )?;
-        let grids = self.image_grids()?;
+        let grids = &self.grids;
         let encoding = if method.encoding == Encoding::Complex {
             None
         } else {
-            Some(self.encoding_error(&rendered, &complex, &plain, &look, &grids)?)
+            Some(self.encoding_error(&rendered, &complex, &plain, &look, grids)?)
         };
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
@@ -1471,7 +1476,7 @@ pub fn validate_against(
         sites: cx.sites(),
         reference: reference.record.clone(),
         pictures: pictures::Pictures {
-            geometries: cx.image_grids()?[0]
+            geometries: cx.grids[0]
                 .iter()
                 .map(|per_d| per_d.iter().map(|(g, _)| *g).collect())
                 .collect(),

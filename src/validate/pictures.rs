@@ -71,6 +71,8 @@ fn depth_name(d_m: f64) -> String {
 /// to the part the reference lights.
 struct Canvas {
     geometry: ImageGeometry,
+    /// The reference's peak per wavelength, over its depths.
+    peaks: Vec<f64>,
     /// Columns and rows of the cut.
     cols: std::ops::Range<usize>,
     rows: std::ops::Range<usize>,
@@ -135,6 +137,7 @@ impl Pictures {
         if c0 >= c1 {
             return Some(Canvas {
                 geometry,
+                peaks,
                 cols: 0..w,
                 rows: 0..h,
             });
@@ -142,6 +145,7 @@ impl Pictures {
         let margin = (c1 - c0).max(r1 - r0) / 10 + 1;
         Some(Canvas {
             geometry,
+            peaks,
             cols: c0.saturating_sub(margin)..(c1 + margin).min(w),
             rows: r0.saturating_sub(margin)..(r1 + margin).min(h),
         })
@@ -154,10 +158,10 @@ impl Pictures {
         &self,
         images: &[Vec<Image>],
         d: usize,
+        canvas: &Canvas,
         f: impl Fn(f64, f64) -> f64,
     ) -> Option<image::RgbImage> {
-        let canvas = self.canvas(d)?;
-        let peaks = self.peaks();
+        let peaks = &canvas.peaks;
         let (w, h) = (canvas.cols.len(), canvas.rows.len());
         let mut rgb = vec![[0.0f64; 3]; w * h];
         for (l, per_d) in images.iter().enumerate() {
@@ -187,13 +191,18 @@ impl Pictures {
     }
 
     /// The reference's or a candidate's picture at depth `d`.
-    fn seen(&self, images: &[Vec<Image>], d: usize) -> Option<image::RgbImage> {
-        self.colour(images, d, |v, _| v.max(0.0).powf(1.0 / 2.2))
+    fn seen(&self, images: &[Vec<Image>], d: usize, canvas: &Canvas) -> Option<image::RgbImage> {
+        self.colour(images, d, canvas, |v, _| v.max(0.0).powf(1.0 / 2.2))
     }
 
     /// |candidate − reference| at depth `d`, ×[`DIFFERENCE_GAIN`].
-    fn difference(&self, images: &[Vec<Image>], d: usize) -> Option<image::RgbImage> {
-        self.colour(images, d, |v, r| (v - r).abs() * DIFFERENCE_GAIN)
+    fn difference(
+        &self,
+        images: &[Vec<Image>],
+        d: usize,
+        canvas: &Canvas,
+    ) -> Option<image::RgbImage> {
+        self.colour(images, d, canvas, |v, r| (v - r).abs() * DIFFERENCE_GAIN)
     }
 
     /// The pictures as (file name, PNG bytes): per depth the reference (`ideal_<d>mm.png`),
@@ -214,13 +223,24 @@ impl Pictures {
         let mut rows: Vec<SheetRow> = Vec::new();
         for (d, &depth) in self.depths_m.iter().enumerate() {
             let mut cells = Vec::new();
-            let reference = self.seen(&self.reference, d);
+            // One canvas per depth, shared by every picture of it.
+            let Some(canvas) = self.canvas(d) else {
+                rows.push((
+                    format!("focus {:.0} mm", depth * 1e3),
+                    vec![None; 1 + 2 * columns.len()],
+                ));
+                continue;
+            };
+            let reference = self.seen(&self.reference, d, &canvas);
             if let Some(image) = &reference {
                 files.push((format!("ideal_{}.png", depth_name(depth)), encode(image)?));
             }
             cells.push(reference);
             for c in columns {
-                let (seen, diff) = (self.seen(c.images, d), self.difference(c.images, d));
+                let (seen, diff) = (
+                    self.seen(c.images, d, &canvas),
+                    self.difference(c.images, d, &canvas),
+                );
                 let name = format!("{}_{}", slug(c.name), depth_name(depth));
                 if let Some(image) = &seen {
                     files.push((format!("{name}.png"), encode(image)?));
@@ -284,13 +304,17 @@ mod tests {
             geometries: vec![vec![g]; 3],
         };
         // Red and green at their peaks, blue dark.
+        let canvas = p.canvas(0).unwrap();
         assert_eq!(
-            p.seen(&p.reference, 0).unwrap().get_pixel(0, 0).0,
+            p.seen(&p.reference, 0, &canvas).unwrap().get_pixel(0, 0).0,
             [255, 255, 0]
         );
         // A candidate 12.5% under the reference in red: a difference of half brightness.
         let c = vec![vec![flat(0.875)], vec![flat(2.0)], vec![flat(0.0)]];
-        assert_eq!(p.difference(&c, 0).unwrap().get_pixel(1, 1).0, [128, 0, 0]);
+        assert_eq!(
+            p.difference(&c, 0, &canvas).unwrap().get_pixel(1, 1).0,
+            [128, 0, 0]
+        );
         let files = p
             .files(
                 "t",
