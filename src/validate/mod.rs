@@ -28,8 +28,10 @@
 //!
 //! **Comparison.** Both sides are blurred by one Gaussian of the eye's acuity (FWHM
 //! `acuity_arcmin`, the same for every candidate), one least-squares gain per focal stack is
-//! fitted, and PSNR and SSIM are taken per depth; the worst over wavelengths, depths and pupils
-//! is the method's score.
+//! fitted, and PSNR and SSIM are taken per depth inside the part of the image the reference
+//! lights (above 1% of its peak, grown by a tenth: [`lit`]), the same for every candidate, so
+//! that the window's dark margin does not dilute the error; the worst over wavelengths, depths
+//! and pupils is the method's score.
 //!
 //! **Extrapolation.** The time per RGB frame of the whole SLM: one plain run of the method on
 //! the crop (not the classes), its hologram time per pixel times the SLM's pixels, summed over
@@ -758,7 +760,7 @@ impl<'a> Context<'a> {
                 let a = self.stack(fi, &pitches(p, l))?;
                 let b = self.stack(hi, &pitches(p, l))?;
                 if a.max() > 0.0 {
-                    let cmp = metrics::compare_focal_stacks(&b, &a, CompareOptions::default())?;
+                    let cmp = compare_lit(&b, &a, &a, CompareOptions::default())?;
                     for d in &cmp.per_depth {
                         converged_db = converged_db.min(d.psnr_db);
                     }
@@ -892,7 +894,7 @@ impl<'a> Context<'a> {
         let encoding = if method.encoding == Encoding::Complex {
             None
         } else {
-            Some(self.encoding_error(&rendered, &complex, &plain, &look, grids)?)
+            Some(self.encoding_error(&rendered, &complex, &plain, &look, grids, reference)?)
         };
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
@@ -904,7 +906,8 @@ impl<'a> Context<'a> {
                 let b = self.stack(&scored_run.images[p][l], &pitches)?;
                 if p == 0 && l == longest && b.max() > 0.0 {
                     let a = self.stack(&finer.images[p][l], &pitches)?;
-                    let cmp = metrics::compare_focal_stacks(&b, &a, CompareOptions::default())?;
+                    let cmp =
+                        compare_lit(&b, &a, &reference.stacks[p][l], CompareOptions::default())?;
                     for d in &cmp.per_depth {
                         agree = agree.min(d.psnr_db);
                     }
@@ -971,6 +974,7 @@ impl<'a> Context<'a> {
         encoded: &pipeline::Computed,
         look: &Look,
         grids: &ImageGrids,
+        reference: &Reference,
     ) -> Result<Vec<Vec<Vec<DepthScore>>>, ValidateError> {
         let pixels = complex.kernel.tiles().then_some(self.crop);
         let plain = pipeline::compute(self.design, rendered, complex, self.phases, pixels)?;
@@ -982,7 +986,8 @@ impl<'a> Context<'a> {
                 let pitches: Vec<f64> = grids[p][l].iter().map(|(g, _)| g.pitch_m).collect();
                 let (sc, se) = (self.stack(ic, &pitches)?, self.stack(ie, &pitches)?);
                 out[p].push(if sc.max() > 0.0 && se.max() > 0.0 {
-                    metrics::compare_focal_stacks(&se, &sc, CompareOptions::default())?.per_depth
+                    let lit = &reference.stacks[p][l];
+                    compare_lit(&se, &sc, lit, CompareOptions::default())?.per_depth
                 } else {
                     Vec::new()
                 });
@@ -1331,6 +1336,69 @@ impl Fnv {
 
 /// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
 /// PSNR and the lowest SSIM.
+/// The part of a reference stack's images the comparison is taken over: the bounding box
+/// (x0, y0, width, height) of the pixels where any depth exceeds 1% of the stack's peak, grown
+/// by a tenth of its side and at least 4 pixels; the whole image when nothing is lit. The
+/// window around it is dark on both sides and, counted in, would dilute every error by the
+/// same factor.
+fn lit(reference: &metrics::FocalStack) -> (usize, usize, usize, usize) {
+    let Some(first) = reference.slices().first() else {
+        return (0, 0, 0, 0);
+    };
+    let (w, h) = (first.image.width(), first.image.height());
+    let threshold = 0.01 * reference.max();
+    let (mut x0, mut x1, mut y0, mut y1) = (w, 0, h, 0);
+    for s in reference.slices() {
+        for y in 0..h {
+            for (x, &v) in s.image.row(y).iter().enumerate() {
+                if v > threshold {
+                    (x0, x1, y0, y1) = (x0.min(x), x1.max(x + 1), y0.min(y), y1.max(y + 1));
+                }
+            }
+        }
+    }
+    if threshold <= 0.0 || x0 >= x1 {
+        return (0, 0, w, h);
+    }
+    let margin = ((x1 - x0).max(y1 - y0) / 10).max(4);
+    let (x0, y0) = (x0.saturating_sub(margin), y0.saturating_sub(margin));
+    let (x1, y1) = ((x1 + margin).min(w), (y1 + margin).min(h));
+    (x0, y0, x1 - x0, y1 - y0)
+}
+
+/// `stack` cut to `rect` (x0, y0, width, height).
+fn cut(
+    stack: &metrics::FocalStack,
+    (x0, y0, w, h): (usize, usize, usize, usize),
+) -> Result<metrics::FocalStack, ValidateError> {
+    let slices = stack
+        .slices()
+        .iter()
+        .map(|s| {
+            Ok(metrics::FocalSlice {
+                focus_depth_m: s.focus_depth_m,
+                image: metrics::Image::from_fn(w, h, |x, y| s.image.get(x0 + x, y0 + y))?,
+            })
+        })
+        .collect::<Result<Vec<_>, metrics::MetricsError>>()?;
+    Ok(metrics::FocalStack::new(slices)?)
+}
+
+/// [`metrics::compare_focal_stacks`] inside the part of `reference` that is lit ([`lit`]).
+fn compare_lit(
+    test: &metrics::FocalStack,
+    against: &metrics::FocalStack,
+    reference: &metrics::FocalStack,
+    options: CompareOptions,
+) -> Result<metrics::StackComparison, ValidateError> {
+    let rect = lit(reference);
+    Ok(metrics::compare_focal_stacks(
+        &cut(test, rect)?,
+        &cut(against, rect)?,
+        options,
+    )?)
+}
+
 fn compare(
     candidate: &[metrics::FocalStack],
     reference: &[metrics::FocalStack],
@@ -1361,7 +1429,7 @@ fn compare(
             },
             ..CompareOptions::default()
         };
-        let cmp = metrics::compare_focal_stacks(c, r, options)?;
+        let cmp = compare_lit(c, r, r, options)?;
         gains.push(cmp.overall.gain);
         for d in &cmp.per_depth {
             worst_psnr = worst_psnr.min(d.psnr_db);
