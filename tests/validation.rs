@@ -221,7 +221,13 @@ fn one_reference_ranks_the_angular_sampling() {
     let (coarse, bunny, plan) = small_prototype(12.0);
     let (fine, _, _) = small_prototype(30.0);
     let a = validate::validate(&coarse, &bunny, &plan, |_| {}).unwrap();
-    let b = validate::validate(&fine, &bunny, &plan, |_| {}).unwrap();
+    // The finer sampling's expected intensity is also checked against the mean of 64 single
+    // draws of its random phases, an estimate that shares only the kernel with the classes.
+    let checked = Plan {
+        draws: 64,
+        ..plan.clone()
+    };
+    let b = validate::validate(&fine, &bunny, &checked, |_| {}).unwrap();
     // The reference is the scene's, not the candidate's: one id for both samplings.
     assert_eq!(a.reference.id, b.reference.id);
     assert!(a.reference.converged_db >= plan.tolerance_psnr_db + 10.0);
@@ -230,14 +236,29 @@ fn one_reference_ranks_the_angular_sampling() {
     assert_eq!(a.sites[0].pixels, b.sites[0].pixels);
     assert_eq!(a.sites[0].hogel_corners[0].1, 1);
     let (pa, pb) = (a.methods[0].worst_psnr_db, b.methods[0].worst_psnr_db);
-    // Measured 25.1 and 35.6 dB; the sampling must show by at least 3 dB, and neither may sit
+    // Measured 14.6 and 36.5 dB; the sampling must show by at least 3 dB, and neither may sit
     // at the f32 floor the old self-reference gave (> 70 dB).
     assert!(pb > pa + 3.0, "12 px/deg {pa:.1} dB, 30 px/deg {pb:.1} dB");
     assert!(pa < 70.0 && pb < 70.0);
-    // The expected intensities are accurate beyond the tolerance.
+    // The expected intensities are accurate beyond the tolerance (measured 47.0 and 43.5 dB).
     for m in [&a.methods[0], &b.methods[0]] {
         assert!(m.subsets_agree_db > 40.0, "{}", m.subsets_agree_db);
     }
+    // The mean of 64 draws is still speckled (contrast about 1/8 of one draw's), so it agrees
+    // only to about 35 dB (the mean of 128 agreed to 36.5); classes that grouped samples by
+    // where the eye-box centre sees them, which put neighbouring samples of one hogel
+    // together, agreed to 26.6 dB at 64 draws and scored this sampling at 25.5 dB.
+    let draws = &b.methods[0].draws;
+    assert_eq!(draws.count, 64);
+    let agree = draws.mean_agrees_db.unwrap();
+    assert!(agree > 31.0, "the mean of 64 draws agrees to {agree:.1} dB");
+    // One draw is fully developed speckle, blurred by the acuity: its contrast is well above
+    // the mean's and at most that of unblurred speckle (1).
+    assert!(
+        draws.speckle_contrast > 0.2 && draws.speckle_contrast <= 1.2,
+        "{}",
+        draws.speckle_contrast
+    );
 }
 
 #[test]

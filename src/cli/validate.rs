@@ -64,6 +64,11 @@ pub struct ValidateArgs {
     /// complex), against the same reference. One full validation per line.
     #[arg(long)]
     pub budget: bool,
+    /// Also check each method's expected intensity against the mean of this many single
+    /// draws of its random phases (an independent estimate; its own speckle falls as
+    /// 1/sqrt(N)). One draw is always made, for the speckle contrast.
+    #[arg(long, default_value_t = 0, value_name = "N")]
+    pub draws: u32,
     /// Print the record as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -79,6 +84,9 @@ pub struct ValidateArgs {
     pub quiet: bool,
 }
 
+/// The most single draws `--draws` takes.
+const MAX_DRAWS: u32 = 4096;
+
 /// The validation the arguments describe.
 pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
     if !(args.tolerance_db.is_finite()) {
@@ -91,6 +99,12 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         && let Some(bad) = d.iter().find(|z| !(z.is_finite() && **z > 0.0))
     {
         anyhow::bail!("focus_mm: {bad} must be a depth behind the SLM (> 0)");
+    }
+    if args.draws > MAX_DRAWS {
+        anyhow::bail!(
+            "draws: {} is more than {MAX_DRAWS}: each draw is one more hologram and reconstruction per method",
+            args.draws
+        );
     }
     let plan = Plan {
         methods: args.method.methods(),
@@ -107,6 +121,7 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         acuity_arcmin: args.acuity_arcmin,
         pupil_samples: args.pupil_samples,
         budget: args.budget,
+        draws: args.draws,
         ..Plan::default()
     };
     Ok(Request {
@@ -175,6 +190,18 @@ pub fn print_report(report: &Report) {
             } else {
                 ""
             }
+        );
+        println!(
+            "      one draw of the random phases: speckle contrast {:.2}{}",
+            m.draws.speckle_contrast,
+            m.draws
+                .mean_agrees_db
+                .map(|db| format!(
+                    "; the mean of {} draws agrees with the expected intensity to {} dB",
+                    m.draws.count,
+                    format_db(db)
+                ))
+                .unwrap_or_default()
         );
         for t in &m.tiles {
             let per: Vec<String> = t

@@ -23,7 +23,6 @@
 
 use std::time::Instant;
 
-use nalgebra::Point3;
 use rayon::prelude::*;
 
 use crate::cgh::method::Method;
@@ -46,10 +45,6 @@ pub struct Partition {
     pub angular_y: u32,
     /// Hogel classes along each axis (1: no split by hogel).
     pub hogel: u32,
-    /// The angular cell (rad).
-    pub cell_rad: f64,
-    /// Where the angles are seen from: the eye-box centre (world frame).
-    pub eye: Point3<f64>,
 }
 
 impl Partition {
@@ -71,14 +66,13 @@ impl Partition {
         self.angular() * self.hogel * self.hogel
     }
 
-    /// The angular class of a surface point.
-    fn angular_class(&self, q: &Point3<f64>) -> u32 {
-        let d = self.eye.z - q.z;
-        let cell = |v: f64, e: f64, n: u32| {
-            (((v - e) / d / self.cell_rad).floor() as i64).rem_euclid(n as i64) as u32
-        };
-        cell(q.x, self.eye.x, self.angular_x)
-            + self.angular_x * cell(q.y, self.eye.y, self.angular_y)
+    /// The angular class of pixel `k` of an elemental image `width` pixels wide: its column
+    /// modulo `angular_x` and its row modulo `angular_y`. One view's pixels sample directions
+    /// on a regular grid, so two samples of one class are at least `angular_x` (`angular_y`)
+    /// sample angles apart whatever their depths.
+    fn angular_class(&self, k: usize, width: usize) -> u32 {
+        let (u, v) = ((k % width) as u32, (k / width) as u32);
+        u % self.angular_x + self.angular_x * (v % self.angular_y)
     }
 }
 
@@ -126,10 +120,9 @@ pub fn expected(
     look: &Look,
 ) -> Result<Expected, ValidateError> {
     let lf = &rendered.light_field;
-    let classes: Vec<u32> = lf
-        .position
-        .iter()
-        .map(|q| partition.angular_class(q))
+    let (ex, n) = (lf.views.elemental_px.x as usize, lf.view_px());
+    let classes: Vec<u32> = (0..lf.len())
+        .map(|s| partition.angular_class(s % n, ex))
         .collect();
     let hogel_px = pipeline::hogel_px(design, method.kernel);
     let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);

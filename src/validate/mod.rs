@@ -143,6 +143,11 @@ pub struct Plan {
     /// Also measure each light-field method's error budget ([`BudgetEntry`]): one full
     /// validation per approximation switched off.
     pub budget: bool,
+    /// Also check each candidate's expected intensity against the mean of this many
+    /// single-draw intensities (random phases with seeds `seed + 1`, …), an estimate that
+    /// shares nothing with the classes but the kernel; 0: only the one draw the speckle
+    /// contrast is taken from ([`Draws`]).
+    pub draws: u32,
 }
 
 impl Plan {
@@ -169,6 +174,7 @@ impl Default for Plan {
             pupil_samples: 16,
             align_px: None,
             budget: false,
+            draws: 0,
         }
     }
 }
@@ -263,6 +269,26 @@ pub struct MethodScore {
     pub images: Vec<Vec<metrics::Image>>,
     /// Its error budget, where asked for ([`Plan::budget`]) and the kernel has one.
     pub budget: Vec<BudgetEntry>,
+    /// Single draws of its random phases, through the eye-box centre at the longest
+    /// wavelength.
+    pub draws: Draws,
+}
+
+/// What single draws of the random phases show beside the expected intensity: each draw is
+/// the whole light field at once (the hogel classes still added as intensities, as in the
+/// expected intensity), with random phases of its own seed.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Draws {
+    /// How many draws were averaged ([`Plan::draws`]; at least the one of the contrast).
+    pub count: u32,
+    /// The speckle contrast of one draw: the RMS of its acuity-blurred intensity over the
+    /// expected one, less 1, where the expected intensity exceeds a tenth of its peak (the
+    /// draw scaled to the same mean). What one frame shows the eye; not scored.
+    pub speckle_contrast: f64,
+    /// PSNR of the mean of the draws against the expected intensity, inside the reference's
+    /// lit region; `None` for one draw. The mean's own speckle falls as 1/√count, so this
+    /// rises with the count until it reaches the classes' error.
+    pub mean_agrees_db: Option<f64>,
 }
 
 /// One line of an error budget: the method validated again against the same reference with
@@ -798,6 +824,94 @@ impl<'a> Context<'a> {
         })
     }
 
+    /// Single draws of `method`'s random phases through the eye-box centre at wavelength `l`
+    /// ([`Draws`]), against `expected` (its expected intensity).
+    fn draws(
+        &self,
+        rendered: &pipeline::Rendered,
+        method: &Method,
+        look: &Look,
+        expected: &expected::Expected,
+        reference: &Reference,
+        l: usize,
+    ) -> Result<Draws, ValidateError> {
+        let one = Look {
+            focused: 1,
+            wavelength: Some(l),
+            ..*look
+        };
+        let whole = Partition {
+            angular_x: 1,
+            angular_y: 1,
+            ..self.partition(method, false)
+        };
+        let base = match self.phases {
+            PhaseModel::Random { seed } => seed,
+            _ => self.plan.seed,
+        };
+        let pitches: Vec<f64> = self.grids[0][l].iter().map(|(g, _)| g.pitch_m).collect();
+        let count = self.plan.draws.max(1);
+        let mut sum: Vec<Vec<f64>> = Vec::new();
+        let mut first = None;
+        for i in 0..count {
+            let phases = PhaseModel::Random {
+                seed: base.wrapping_add(1 + u64::from(i)),
+            };
+            let run = expected::expected(
+                self.design,
+                rendered,
+                method,
+                phases,
+                self.crop,
+                whole,
+                &one,
+            )?;
+            let images = &run.images[0][l];
+            if sum.is_empty() {
+                sum = images.iter().map(|im| vec![0.0; im.data().len()]).collect();
+            }
+            for (acc, im) in sum.iter_mut().zip(images) {
+                acc.iter_mut().zip(im.data()).for_each(|(a, v)| *a += v);
+            }
+            if first.is_none() {
+                first = Some(self.stack(images, &pitches)?);
+            }
+        }
+        let want = self.stack(&expected.images[0][l], &pitches)?;
+        let first = first.expect("at least one draw");
+        let speckle_contrast = contrast(&first, &want);
+        let mean_agrees_db = if count > 1 {
+            let mean = sum
+                .into_iter()
+                .zip(&expected.images[0][l])
+                .map(|(d, im)| {
+                    let d = d.into_iter().map(|v| v / f64::from(count)).collect();
+                    metrics::Image::new(im.width(), im.height(), d)
+                })
+                .collect::<Result<Vec<_>, _>>()?;
+            let mean = self.stack(&mean, &pitches)?;
+            let cmp = compare_lit(
+                &mean,
+                &want,
+                &reference.stacks[0][l],
+                CompareOptions::default(),
+            )?;
+            Some(
+                cmp.per_depth
+                    .iter()
+                    .map(|d| d.psnr_db)
+                    .fold(f64::INFINITY, f64::min),
+            )
+        } else {
+            None
+        };
+        Ok(Draws {
+            count,
+            speckle_contrast,
+            mean_agrees_db,
+        })
+    }
+
     /// How `method`'s samples are split (see [`expected`]).
     fn partition(&self, method: &Method, fine: bool) -> Partition {
         let l_max = self
@@ -821,7 +935,7 @@ impl<'a> Context<'a> {
         let spot = 2.44 * l_max / aperture.max(1e-9);
         let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
         let cell = 1.0 / self.design.angular_sampling_per_rad;
-        let k = (((spot + defocus) / cell).ceil() as u32 + 1).clamp(2, 12);
+        let k = (((5.0 * spot + defocus) / cell).ceil() as u32).clamp(2, 16);
         // At most 8 along each axis: one-pixel hogels (the reference kernel) would ask for
         // hundreds; what a capped partition leaves of the cross terms is in the residual.
         let hogel = if tiled {
@@ -833,8 +947,6 @@ impl<'a> Context<'a> {
             angular_x: k,
             angular_y: k,
             hogel,
-            cell_rad: cell,
-            eye: Point3::new(0.0, 0.0, self.pupil_z_m),
         };
         if fine { p.doubled() } else { p }
     }
@@ -890,6 +1002,7 @@ impl<'a> Context<'a> {
                 ..look
             },
         )?;
+        let draws = self.draws(&rendered, &complex, &look, &scored_run, reference, longest)?;
         let grids = &self.grids;
         let encoding = if method.encoding == Encoding::Complex {
             None
@@ -957,6 +1070,7 @@ impl<'a> Context<'a> {
             tiles,
             self.partition(method, false).classes(),
             agree,
+            draws,
         );
         score.images = images;
         Ok(score)
@@ -1112,6 +1226,7 @@ impl<'a> Context<'a> {
         tiles: Vec<TileScore>,
         subsets: u32,
         agree: f64,
+        draws: Draws,
     ) -> MethodScore {
         let worst_psnr_db = tiles
             .iter()
@@ -1157,6 +1272,7 @@ impl<'a> Context<'a> {
             tiles,
             images: Vec::new(),
             budget: Vec::new(),
+            draws,
         }
     }
 
@@ -1334,8 +1450,6 @@ impl Fnv {
     }
 }
 
-/// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
-/// PSNR and the lowest SSIM.
 /// The part of a reference stack's images the comparison is taken over: the bounding box
 /// (x0, y0, width, height) of the pixels where any depth exceeds 1% of the stack's peak, grown
 /// by a tenth of its side and at least 4 pixels; the whole image when nothing is lit. The
@@ -1364,6 +1478,36 @@ fn lit(reference: &metrics::FocalStack) -> (usize, usize, usize, usize) {
     let (x0, y0) = (x0.saturating_sub(margin), y0.saturating_sub(margin));
     let (x1, y1) = ((x1 + margin).min(w), (y1 + margin).min(h));
     (x0, y0, x1 - x0, y1 - y0)
+}
+
+/// The speckle contrast of `draw` against `expected` ([`Draws::speckle_contrast`]): over the
+/// pixels of every depth where `expected` exceeds a tenth of its peak, the RMS of
+/// `draw / expected - 1`, `draw` scaled to the same sum there; 0 where nothing is lit.
+fn contrast(draw: &metrics::FocalStack, expected: &metrics::FocalStack) -> f64 {
+    let threshold = 0.1 * expected.max();
+    let mut pairs = Vec::new();
+    for (d, e) in draw.slices().iter().zip(expected.slices()) {
+        for y in 0..e.image.height() {
+            for (x, &v) in e.image.row(y).iter().enumerate() {
+                if v > threshold && threshold > 0.0 {
+                    pairs.push((d.image.get(x, y), v));
+                }
+            }
+        }
+    }
+    let (sd, se) = pairs
+        .iter()
+        .fold((0.0, 0.0), |(a, b), &(d, e)| (a + d, b + e));
+    if pairs.is_empty() || sd <= 0.0 {
+        return 0.0;
+    }
+    let g = se / sd;
+    let ms = pairs
+        .iter()
+        .map(|&(d, e)| (g * d / e - 1.0).powi(2))
+        .sum::<f64>()
+        / pairs.len() as f64;
+    ms.sqrt()
 }
 
 /// `stack` cut to `rect` (x0, y0, width, height).
@@ -1399,6 +1543,8 @@ fn compare_lit(
     )?)
 }
 
+/// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
+/// PSNR and the lowest SSIM.
 fn compare(
     candidate: &[metrics::FocalStack],
     reference: &[metrics::FocalStack],
