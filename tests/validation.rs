@@ -236,18 +236,19 @@ fn one_reference_ranks_the_angular_sampling() {
     assert_eq!(a.sites[0].pixels, b.sites[0].pixels);
     assert_eq!(a.sites[0].hogel_corners[0].1, 1);
     let (pa, pb) = (a.methods[0].worst_psnr_db, b.methods[0].worst_psnr_db);
-    // Measured 14.6 and 36.5 dB; the sampling must show by at least 3 dB, and neither may sit
+    // Measured 14.6 and 35.5 dB; the sampling must show by at least 3 dB, and neither may sit
     // at the f32 floor the old self-reference gave (> 70 dB).
     assert!(pb > pa + 3.0, "12 px/deg {pa:.1} dB, 30 px/deg {pb:.1} dB");
     assert!(pa < 70.0 && pb < 70.0);
-    // The expected intensities are accurate beyond the tolerance (measured 47.0 and 43.5 dB).
+    // The expected intensities are accurate beyond the tolerance (measured 43.5 and 43.0 dB).
     for m in [&a.methods[0], &b.methods[0]] {
         assert!(m.subsets_agree_db > 40.0, "{}", m.subsets_agree_db);
     }
     // The mean of 64 draws is still speckled (contrast about 1/8 of one draw's), so it agrees
-    // only to about 35 dB (the mean of 128 agreed to 36.5); classes that grouped samples by
-    // where the eye-box centre sees them, which put neighbouring samples of one hogel
-    // together, agreed to 26.6 dB at 64 draws and scored this sampling at 25.5 dB.
+    // only to 33.9 dB (measured); classes that grouped samples by where the eye-box centre
+    // sees them, which put neighbouring samples of one hogel together, agreed with it to
+    // 26.6 dB and scored this sampling at 25.5 dB, where the mean of 128 draws alone scores
+    // 37.3 dB against the reference.
     let draws = &b.methods[0].draws;
     assert_eq!(draws.count, 64);
     let agree = draws.mean_agrees_db.unwrap();

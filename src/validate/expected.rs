@@ -4,14 +4,19 @@
 //!
 //! With independent phases the cross terms between light-field samples average out:
 //! E[I] = Σ_s |G_s|², G_s the image of sample s's own contribution. The samples are split into
-//! classes whose images do not overlap: by the angular cell (of `cell_rad`, the design's sample
-//! angle) in which the eye-box centre sees the sample's surface point, taken modulo `angular`
-//! along each axis, and by the hogel that carries it, modulo `hogel` along each axis (in the
-//! paper's Algorithm 1 a sample reaches only its own hogel's pixels, and two hogels `hogel`
-//! apart are farther apart than the pupil's footprint, so no surface point sends light through
-//! both). Each angular class is one run of the method's real kernel on the compared pixels
-//! (its rounding, window, visibility and encoding are what is measured); the hologram is cut
-//! into its hogel classes, each part reconstructed, and the intensities added. What is left of
+//! classes whose images do not overlap: by the sample's column and row in its elemental image,
+//! taken modulo `angular_x` and `angular_y` (one view's samples lie on a regular grid of
+//! directions, so two of one class are that many sample angles apart whatever their depths;
+//! classing by where the eye sees each sample's surface point instead put neighbouring samples
+//! of one hogel into one cell wherever the eye sees them closer than one sample angle, and
+//! their cross terms stayed in every partition), and by the hogel that carries it, modulo
+//! `hogel` along each axis (in the paper's Algorithm 1 a sample reaches only its own hogel's
+//! pixels, and two hogels `hogel` apart are farther apart than the pupil's footprint, so no
+//! surface point sends light through both; hogels therefore add as intensities, as with the
+//! paper's phases independent per light-field sample). Each angular class is one run of the
+//! method's real kernel on the compared pixels (its rounding, window, visibility and encoding
+//! are what is measured); the hologram is cut into its hogel classes, each part reconstructed,
+//! and the intensities added. What is left of
 //! the cross terms (the tails of spots a class keeps apart) is measured by a second partition
 //! with twice the angular classes along x ([`Partition::doubled`]), through one pupil at one
 //! wavelength ([`Look::wavelength`]): the PSNR between the two is reported as the subsets'

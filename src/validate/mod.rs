@@ -933,9 +933,22 @@ impl<'a> Context<'a> {
         }
         .min(crop_w);
         let spot = 2.44 * l_max / aperture.max(1e-9);
-        let defocus = d * (1.0 / (self.pupil_z_m + near) - 1.0 / (self.pupil_z_m + far)).abs();
+        // The widest defocus blur (rad) of a scene point at any compared focus depth.
+        let vergence = |z: f64| 1.0 / (self.pupil_z_m + z);
+        let defocus = self
+            .depths_m
+            .iter()
+            .map(|&f| {
+                let e = |z: f64| (vergence(f) - vergence(z)).abs();
+                d * e(near).max(e(far))
+            })
+            .fold(0.0, f64::max);
         let cell = 1.0 / self.design.angular_sampling_per_rad;
-        let k = (((5.0 * spot + defocus) / cell).ceil() as u32).clamp(2, 16);
+        // Samples of one class are k sample angles apart: four of their spots' widths plus
+        // the defocus. Measured residuals (`subsets_agree_db`) with 4 widths: 43.0 dB on the
+        // 2 mm test crop of the prototype at 30 px/deg (3 widths: 40.4), 42.9 and 47.3 dB on
+        // the prototype's 16x9 and 32x18 hogels at 515 nm; each run measures its own.
+        let k = (((4.0 * spot + defocus) / cell).ceil() as u32).clamp(2, 16);
         // At most 8 along each axis: one-pixel hogels (the reference kernel) would ask for
         // hundreds; what a capped partition leaves of the cross terms is in the residual.
         let hogel = if tiled {
