@@ -956,10 +956,39 @@ impl<'a> Context<'a> {
         } else {
             1
         };
-        let p = Partition {
+        let split = Partition {
             angular_x: k,
             angular_y: k,
             hogel,
+        };
+        // Or no split by hogel, with classes so far apart that two samples of one class in
+        // different hogels see one surface region only from hogels more than the pupil's
+        // footprint (plus two hogels) apart, so that at most one of them reaches the pupil:
+        // the parallax between two hogels Δx apart is about Δx/(z − d_cz) seen from their
+        // cameras, and one class's samples differ by a multiple of k sample angles. (With one
+        // hogel of margin the 32x18 prototype's residual was 35 dB: too close.) Taken when it makes fewer reconstructions: small
+        // hogels, many of them in the crop.
+        let d_cz = crate::display::metrics::hogel_layout(self.design, l_max)
+            .camera_distance_m
+            .abs();
+        let k_whole = ((footprint + 2.0 * hogel_w) / (cell * (near - d_cz).max(1e-9))).ceil();
+        let pieces = |m: u32| {
+            let across = (crop_w / hogel_w).ceil() as u32 + 1;
+            f64::from(m.min(across).pow(2))
+        };
+        let p = if tiled
+            && hogel > 1
+            && k_whole <= 24.0
+            && 2.0 * k_whole.max(f64::from(k)).powi(2) < f64::from(k * k) * pieces(hogel)
+        {
+            let k = (k_whole as u32).max(k);
+            Partition {
+                angular_x: k,
+                angular_y: k,
+                hogel: 1,
+            }
+        } else {
+            split
         };
         if fine { p.doubled() } else { p }
     }
