@@ -255,7 +255,7 @@ fn hogel_table(study: &HogelStudy, rows: &[HogelRow], summary: &mut String) -> a
     writeln!(summary, "\n{}", explain(rows))?;
     writeln!(
         summary,
-        "\nRead the dB as a ranking: PSNR and SSIM are taken over the whole image window, whose dark margin (the same for every grid) raises every figure alike; inside the part the reference lights they are several dB lower (README, \"Caveat on the absolute dB\")."
+        "\nPSNR and SSIM are taken where the reference is lit (above 1% of its peak, the box grown by a tenth), the same pixels for every grid, so the figures are over what the eye sees, not diluted by the image window's dark margin."
     )?;
     Ok(())
 }

@@ -24,7 +24,8 @@
 //! kernel once per class of samples whose images do not overlap, and the reconstructed
 //! intensities are added: the average over the diffuse surface's random phases. The classes'
 //! residual cross terms are measured against a second, finer partition, through the eye-box
-//! centre at the longest wavelength.
+//! centre at the longest wavelength. Single draws of the random phases give the speckle
+//! contrast of one frame and, averaged ([`Plan::draws`]), an independent check of the classes.
 //!
 //! **Comparison.** Both sides are blurred by one Gaussian of the eye's acuity (FWHM
 //! `acuity_arcmin`, the same for every candidate), one least-squares gain per focal stack is
