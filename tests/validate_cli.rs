@@ -1,5 +1,5 @@
 //! `validate`, `export` and `validate --config` end to end, on a small plane-wave design
-//! (160×120 pixels of 8 um, 2×2 hogels, a coarse 10 px/deg elemental sampling) so that the
+//! (160×120 pixels of 8 um, 2×2 hogels, a coarse 5 px/deg elemental sampling) so that the
 //! reference kernel's one-view-per-pixel tiles render in seconds; the physics per pixel is
 //! the full design's.
 
@@ -7,10 +7,12 @@ use assert_cmd::Command;
 use serde_json::Value;
 
 /// The tolerance the tests pass at. Against the reference made from the scene alone, compared
-/// where the reference is lit, this design's kernel scores about 14 dB at 10 px/deg (16.6 at
-/// 30, 17.1 at 45): its 0.64 mm hogels widen each sample's spot by about λz/w_h = 0.4 mm at
-/// 495 mm, which no angular sampling removes. Its 16-cell reference converges to 37.9 dB, so
-/// it supports tolerances up to about 27 dB: the tests pass at 10 and fail at 25.
+/// where the reference is lit, this design's kernel scores 12.3 dB at its 5 px/deg (14.1 at
+/// 10, 16.6 at 30, 17.1 at 45): its 0.64 mm hogels widen each sample's spot by about
+/// λz/w_h = 0.4 mm at 495 mm, which no angular sampling removes. Its 16-cell reference
+/// converges to 37.9 dB, so it supports tolerances up to about 27 dB: the tests pass at 10 and
+/// fail at 25. 5 px/deg keeps the expected intensity to 16 classes (64 at 10 px/deg, three
+/// times the run time).
 const TOLERANCE: [&str; 2] = ["--tolerance-db", "10"];
 
 const DESIGN: [&str; 8] = [
@@ -21,7 +23,7 @@ const DESIGN: [&str; 8] = [
     "--hogels",
     "2x2",
     "--angular-sampling-ppd",
-    "10",
+    "5",
 ];
 
 fn holodesign() -> Command {
