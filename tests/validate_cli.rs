@@ -396,3 +396,29 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
         );
     }
 }
+
+/// An encoded method whose encoding comparison has nothing to compare (here a 4 px/deg light
+/// field that leaves the 32 px crop dark for one draw) keeps its complex field's score: it
+/// once passed at +inf dB, the worst taken only over the depths the encoding compared.
+#[test]
+fn an_encoding_with_nothing_to_compare_keeps_the_complex_score() {
+    let out = holodesign()
+        .args(["validate", "--scene", "plane", "--json", "-q"])
+        .args(["--illumination", "plane", "--pitch-um", "8"])
+        .args(["--resolution", "240x120", "--wavelength-nm", "532"])
+        .args(["--angular-sampling-ppd", "4", "--hogels", "2x1"])
+        .args(["--reference-px", "32"])
+        .args(["--method", "light-field/f32,light-field/f32/phase-only"])
+        .output()
+        .unwrap();
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let methods = report["methods"].as_array().unwrap();
+    let complex = methods[0]["worst_psnr_db"].as_f64().unwrap();
+    let encoded = methods[1]["worst_psnr_db"].as_f64();
+    assert!(
+        encoded.is_some_and(|db| db.is_finite() && db <= complex + 1e-9),
+        "complex {complex} dB, phase-only {:?}",
+        methods[1]["worst_psnr_db"]
+    );
+    assert_eq!(methods[1]["passed"], methods[0]["passed"]);
+}

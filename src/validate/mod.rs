@@ -1080,18 +1080,20 @@ impl<'a> Context<'a> {
                     .collect::<Result<_, _>>()?;
             }
             if let Some(e) = &encoding {
-                // Independent errors add: the MSEs, each relative to its own peak.
-                (worst_psnr_db, worst_ssim) = (f64::INFINITY, f64::INFINITY);
+                // Independent errors add: the MSEs, each relative to its own peak. A depth
+                // without an encoding comparison (one side dark) keeps the complex field's
+                // score; the worst is taken over every depth either way.
                 for (w, per_l) in depths.iter_mut().zip(&e[p]) {
                     for (d, enc) in w.per_depth.iter_mut().zip(per_l) {
                         d.psnr_db = -10.0
                             * (10f64.powf(-d.psnr_db / 10.0) + 10f64.powf(-enc.psnr_db / 10.0))
                                 .log10();
                         d.ssim = d.ssim.min(enc.ssim);
-                        worst_psnr_db = worst_psnr_db.min(d.psnr_db);
-                        worst_ssim = worst_ssim.min(d.ssim);
                     }
                 }
+                let all = || depths.iter().flat_map(|w| &w.per_depth);
+                worst_psnr_db = all().map(|d| d.psnr_db).fold(f64::INFINITY, f64::min);
+                worst_ssim = all().map(|d| d.ssim).fold(f64::INFINITY, f64::min);
             }
             tiles.push(TileScore {
                 site: Site::Centre,
