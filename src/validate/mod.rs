@@ -966,9 +966,11 @@ impl<'a> Context<'a> {
         // different hogels see one surface region only from hogels more than the pupil's
         // footprint (plus two hogels) apart, so that at most one of them reaches the pupil:
         // the parallax between two hogels Δx apart is about Δx/(z − d_cz) seen from their
-        // cameras, and one class's samples differ by a multiple of k sample angles. (With one
-        // hogel of margin the 32x18 prototype's residual was 35 dB: too close.) Taken when it makes fewer reconstructions: small
-        // hogels, many of them in the crop.
+        // cameras, and one class's samples differ by a multiple of k sample angles. Taken when
+        // it makes less than half the reconstructions (small hogels, many in the crop).
+        // Measured on the prototype at 515 nm: 32x18 28.01 dB unsplit (400 classes, residual
+        // 46.7 dB) against 27.99 split (784 classes, 47.3 dB); 64x36 34.8 dB unsplit (225
+        // classes, 48.9 dB). With one hogel of margin 32x18's residual was 35 dB: too close.
         let d_cz = crate::display::metrics::hogel_layout(self.design, l_max)
             .camera_distance_m
             .abs();
@@ -1749,4 +1751,48 @@ pub fn validate_against(
         },
         methods,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn stack(w: usize, h: usize, f: impl Fn(usize, usize) -> f64) -> metrics::FocalStack {
+        let image = metrics::Image::from_fn(w, h, f).unwrap();
+        metrics::FocalStack::new(vec![metrics::FocalSlice {
+            focus_depth_m: 0.5,
+            image,
+        }])
+        .unwrap()
+    }
+
+    #[test]
+    fn the_lit_region_is_the_box_above_one_percent_grown_by_a_tenth() {
+        // Lit on x in 40..80, y in 50..70 (a 40-pixel side: margin 4), dim below 1% elsewhere.
+        let s = stack(200, 100, |x, y| {
+            if (40..80).contains(&x) && (50..70).contains(&y) {
+                1.0
+            } else {
+                0.005
+            }
+        });
+        assert_eq!(lit(&s), (36, 46, 48, 28));
+        // Nothing lit: the whole image.
+        assert_eq!(lit(&stack(10, 8, |_, _| 0.0)), (0, 0, 10, 8));
+    }
+
+    #[test]
+    fn speckle_contrast_is_the_rms_of_the_scaled_ratio() {
+        let expected = stack(20, 20, |x, _| 1.0 + x as f64);
+        // A draw proportional to the expected intensity has no speckle at any scale.
+        assert!(contrast(&stack(20, 20, |x, _| 3.0 * (1.0 + x as f64)), &expected) < 1e-12);
+        // Alternating 1 ± 0.5 of it: RMS 0.5 (the mean ratio is already 1 over pairs of
+        // columns, so the scaling changes nothing).
+        let draw = stack(20, 20, |x, y| {
+            let r = if (x + y) % 2 == 0 { 1.5 } else { 0.5 };
+            r * (1.0 + x as f64)
+        });
+        let c = contrast(&draw, &expected);
+        assert!((c - 0.5).abs() < 0.02, "{c}");
+    }
 }
