@@ -16,7 +16,7 @@ use holodesign::lightfield::HogelRect;
 use holodesign::metrics::{self, PeakValue};
 use holodesign::reconstruct::{Eye, PupilField, Setup};
 use holodesign::scene::{self, PointSource, SceneParams};
-use holodesign::validate::{self, Plan, ValidateError, ideal};
+use holodesign::validate::{self, Plan, Site, ValidateError, ideal};
 use nalgebra::Point3;
 
 /// A 256² crop of the prototype's virtual SLM (11.22 um, d_F = 225 mm), a point 300 mm behind
@@ -211,9 +211,87 @@ fn small_prototype(ppd: f64) -> (Design, scene::Scene, Plan) {
     let bunny = scene::fit(&scene::builtin("bunny", &params).unwrap(), &params);
     let plan = Plan {
         pupil_diameter_m: 2e-3,
+        sites: vec![Site::Centre],
         ..Plan::default()
     };
     (design, bunny, plan)
+}
+
+/// An off-axis site is compared where it is. The prototype at 515 nm with a 2 mm pupil, and
+/// two points 300 mm behind the SLM where the eye-box centre sees them through the centre
+/// site's hogel corner and through the last interior one toward the right edge, 18.9 mm off
+/// the axis. Under the converging wave the crop there is reconstructed as an SLM of its
+/// own with the eye kept at its world position, and its image moved by the crop's offset
+/// times (d_F + z)/d_F (25 mm more than the offset alone): a wrong move would put the spot
+/// millimetres away from the ideal image's (its Airy spot and the acuity blur are 0.2 mm), and
+/// the site would score near 0 dB. It must score as the centre does, within 3 dB.
+#[test]
+fn an_off_axis_site_is_compared_where_the_eye_sees_it() {
+    let spec = DesignSpec {
+        wavelength_nm: Some(vec![515.0]),
+        ..DesignSpec::prototype()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let grid = SlmGrid::of(&design);
+    let f = grid.focal_length_m.unwrap();
+    let z = 0.3;
+    // The hogel corners the crops are centred on: the one nearest the SLM centre (its row is
+    // 120 px below the middle: 9 hogels high) and the last one toward the right edge.
+    let (hx, hy) = (
+        grid.pixels.x / design.hogels.x,
+        grid.pixels.y / design.hogels.y,
+    );
+    let corner = (design.hogels.x - 1) * hx;
+    let row = (design.hogels.y as f64 / 2.0).round() as u32 * hy;
+    let offset = (corner as f64 - grid.pixels.x as f64 / 2.0) * grid.pitch_m;
+    let y = (grid.pixels.y as f64 / 2.0 - row as f64) * grid.pitch_m;
+    // Where the eye-box centre sees a crop's centre at depth z.
+    let point = |x: f64| PointSource {
+        position: Point3::new(x * (f + z) / f, y * (f + z) / f, -z),
+        colour: [1.0; 3],
+    };
+    let scene = scene::Scene {
+        name: "two points".into(),
+        meshes: Vec::new(),
+        points: vec![point(0.0), point(offset)],
+    };
+    let plan = Plan {
+        pupil_diameter_m: 2e-3,
+        sites: vec![Site::Centre, Site::RightEdge, Site::Discontinuity],
+        ..Plan::default()
+    };
+    let report = validate::validate(&design, &scene, &plan, |_| {}).unwrap();
+    let right = report
+        .sites
+        .iter()
+        .find(|s| s.site == Site::RightEdge)
+        .unwrap();
+    assert!(right.compared, "{:?}", right.why_not);
+    // Centred on the corner it was aimed at.
+    assert_eq!(right.pixels[0] + right.pixels[2] / 2, corner);
+    // Points have no depth step: that site is skipped, with its reason.
+    let step = report
+        .sites
+        .iter()
+        .find(|s| s.site == Site::Discontinuity)
+        .unwrap();
+    assert!(!step.compared && step.why_not.as_ref().unwrap().contains("depth step"));
+    let worst = |site: Site| {
+        report.methods[0]
+            .tiles
+            .iter()
+            .filter(|t| t.site == site)
+            .map(|t| t.worst_psnr_db)
+            .fold(f64::INFINITY, f64::min)
+    };
+    let (centre, edge) = (worst(Site::Centre), worst(Site::RightEdge));
+    assert!(centre > 20.0, "centre {centre:.1} dB");
+    assert!(
+        (edge - centre).abs() < 3.0,
+        "centre {centre:.1} dB, right edge {edge:.1} dB"
+    );
+    // The method's score is the worst over both sites.
+    assert_eq!(report.methods[0].worst_psnr_db, centre.min(edge));
 }
 
 #[test]

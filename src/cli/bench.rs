@@ -598,7 +598,10 @@ fn reference(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
     let design = Design::from_spec(&DesignSpec::prototype())?;
     let params = SceneParams::for_design(&design);
     let bunny = scene::fit(&scene::builtin("bunny", &params)?, &params);
-    let plan = Plan::default();
+    let plan = Plan {
+        sites: vec![validate::Site::Centre],
+        ..Plan::default()
+    };
     let mut seconds = Vec::new();
     let mut last = None;
     for _ in 0..repeats.max(1) {

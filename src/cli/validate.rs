@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 use holodesign::export::RendererConfig;
 use holodesign::format::db as format_db;
-use holodesign::validate::{self, Plan, Report, Request};
+use holodesign::validate::{self, Plan, Report, Request, Site};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -31,6 +31,16 @@ pub struct ValidateArgs {
     /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
     #[arg(long, default_value_t = 30.0, value_name = "DB")]
     pub tolerance_db: f64,
+    /// Where to compare: centre, discontinuity (where the eye-box centre sees the scene's
+    /// largest depth step), right-edge, top-edge, corner, or all. The centre always is; each
+    /// more site is one more reference and one more validation of every method.
+    #[arg(
+        long,
+        default_value = "centre,discontinuity",
+        value_name = "SITE,...",
+        value_delimiter = ','
+    )]
+    pub sites: Vec<String>,
     /// Tiles of N×N hogels.
     #[arg(long, default_value_t = 1, value_name = "N")]
     pub tile_hogels: u32,
@@ -69,6 +79,10 @@ pub struct ValidateArgs {
     /// 1/sqrt(N)). One draw is always made, for the speckle contrast.
     #[arg(long, default_value_t = 0, value_name = "N")]
     pub draws: u32,
+    /// Time each method by repeated plain runs on the crop lasting at least this long (and at
+    /// least three): the median run is the one reported and extrapolated; 0: one run.
+    #[arg(long, default_value_t = 1.0, value_name = "SECONDS")]
+    pub timing_s: f64,
     /// Print the record as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -106,8 +120,20 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
             args.draws
         );
     }
+    let mut sites = Vec::new();
+    for name in &args.sites {
+        if name == "all" {
+            sites.extend(Site::ALL);
+        } else {
+            sites.push(
+                name.parse::<Site>()
+                    .map_err(|why| anyhow::anyhow!("sites: {why}"))?,
+            );
+        }
+    }
     let plan = Plan {
         methods: args.method.methods(),
+        sites,
         tolerance_psnr_db: args.tolerance_db,
         tile_hogels: args.tile_hogels,
         pupil_diameter_m: args.pupil_mm * 1e-3,
@@ -122,6 +148,7 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         pupil_samples: args.pupil_samples,
         budget: args.budget,
         draws: args.draws,
+        timing_s: args.timing_s,
         ..Plan::default()
     };
     Ok(Request {
@@ -151,10 +178,14 @@ pub fn print_report(report: &Report) {
     for s in &report.sites {
         match &s.why_not {
             None => println!(
-                "  site {:?}: pixels {:?}, pupils (mm) {:?}, depths (mm) {:?}, hogel corners {:?}",
-                s.site, s.pixels, s.pupils_mm, s.depths_mm, s.hogel_corners
+                "  site {}: pixels {:?}, pupils (mm) {:?}, depths (mm) {:?}, hogel corners {:?}",
+                s.site.name(),
+                s.pixels,
+                s.pupils_mm,
+                s.depths_mm,
+                s.hogel_corners
             ),
-            Some(why) => println!("  site {:?}: skipped: {why}", s.site),
+            Some(why) => println!("  site {}: skipped: {why}", s.site.name()),
         }
     }
     println!(
@@ -219,7 +250,8 @@ pub fn print_report(report: &Report) {
                 })
                 .collect();
             println!(
-                "      pupil at ({:.2}, {:.2}) mm: worst {} dB; {}",
+                "      {}, pupil at ({:.2}, {:.2}) mm: worst {} dB; {}",
+                t.site.name(),
                 t.pupil_mm[0],
                 t.pupil_mm[1],
                 format_db(t.worst_psnr_db),
@@ -324,6 +356,13 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
             dir.display(),
             sheet.display()
         );
+        // Each further site into a folder of its name.
+        for (k, (site, pictures)) in report.site_pictures.iter().enumerate() {
+            let title = format!("{title}, the {} site", site.name());
+            let sub = dir.join(site.name());
+            let sheet = write_pictures(&sub, pictures, &title, &report.site_columns(k))?;
+            eprintln!("  and {} (sheet: {})", sub.display(), sheet.display());
+        }
     }
     Ok(if report.passed {
         Outcome::Success

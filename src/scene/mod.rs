@@ -193,19 +193,23 @@ impl Scene {
         self.meshes.iter().map(|m| m.triangles.len()).sum()
     }
 
-    /// The world-frame bounding box of every vertex a triangle uses; `None` without triangles.
+    /// The world-frame bounding box of every vertex a triangle uses and every point source;
+    /// `None` when the scene has neither.
     pub fn bounds(&self) -> Option<Bounds> {
         let mut bounds: Option<Bounds> = None;
+        let mut add = |p: &Point3<f64>| {
+            bounds = Some(match bounds {
+                None => Bounds { min: *p, max: *p },
+                Some(b) => b.include(p),
+            });
+        };
         for mesh in &self.meshes {
             let world = mesh.world_vertices();
             for &i in mesh.triangles.iter().flatten() {
-                let p = &world[i as usize];
-                bounds = Some(match bounds {
-                    None => Bounds { min: *p, max: *p },
-                    Some(b) => b.include(p),
-                });
+                add(&world[i as usize]);
             }
         }
+        self.points.iter().for_each(|p| add(&p.position));
         bounds
     }
 

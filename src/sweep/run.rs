@@ -125,6 +125,40 @@ pub fn compute_job(plan: &Plan, job: usize, progress: &mut dyn FnMut(&str)) -> V
         .collect()
 }
 
+/// The period (SLM pixels) of the hogel corners that every point of the sweep with `design`'s
+/// SLM shares: the validation then compares those points on the same pixels (a sweep over
+/// hogel grids would otherwise compare each grid where its own corner nearest the centre
+/// lies: 16x9 and 32x18 on the prototype 120 px apart, one crop on the occluders' depth step
+/// and one beside it). `None` when no other point shares the SLM.
+fn shared_corners(plan: &Plan, design: &Design) -> Option<(u32, u32)> {
+    let pixels = |d: &Design| d.effective().ok().map(|e| e.pixels);
+    let own = pixels(design)?;
+    // A validated sweep is small; a huge one is not scanned.
+    if plan.len() > 10_000 {
+        return None;
+    }
+    let mut period = (1, 1);
+    let mut others = 0;
+    for p in 0..plan.len() {
+        let Some(d) = plan
+            .design_spec(p)
+            .ok()
+            .and_then(|s| Design::from_spec(&s).ok())
+        else {
+            continue;
+        };
+        if pixels(&d) != Some(own) || d.hogels.x == 0 || d.hogels.y == 0 {
+            continue;
+        }
+        others += 1;
+        period = (
+            crate::validate::lcm(period.0, own.x / d.hogels.x),
+            crate::validate::lcm(period.1, own.y / d.hogels.y),
+        );
+    }
+    (others > 1).then_some(period)
+}
+
 /// The validation figures of each method at `point` on `scene_name`, in
 /// [`super::spec::VALIDATE_COLUMNS`] order.
 fn validated(
@@ -143,9 +177,12 @@ fn validated(
     } else {
         scene
     };
-    let report =
-        crate::validate::validate(&design, &scene, &validation.plan, |note| progress(note))
-            .map_err(|e| e.to_string())?;
+    let vplan = crate::validate::Plan {
+        align_px: shared_corners(plan, &design).or(validation.plan.align_px),
+        ..validation.plan.clone()
+    };
+    let report = crate::validate::validate(&design, &scene, &vplan, |note| progress(note))
+        .map_err(|e| e.to_string())?;
     Ok(report
         .methods
         .iter()

@@ -371,15 +371,9 @@ fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {
         plan.sites = sites
             .iter()
             .enumerate()
-            .map(|(i, s)| match s.as_str() {
-                "centre" | "center" => Ok(Site::Centre),
-                "right-edge" => Ok(Site::RightEdge),
-                "top-edge" => Ok(Site::TopEdge),
-                "corner" => Ok(Site::Corner),
-                other => Err(err(
-                    format!("validate.sites[{i}]"),
-                    format!("'{other}' is not centre, right-edge, top-edge or corner"),
-                )),
+            .map(|(i, s)| {
+                s.parse::<Site>()
+                    .map_err(|why| err(format!("validate.sites[{i}]"), why))
             })
             .collect::<Result<_, _>>()?;
     }

@@ -5,16 +5,18 @@
 //! depths), the reference, then each method through the pipeline, its classes reconstructed and
 //! compared.
 //!
-//! **Where.** One crop of the SLM, square, as wide as the pupil's footprint on the SLM at the
-//! scene's farthest depth (D·z/(z_p + z), z_p the pupil plane's distance: light from a point
-//! reaches the pupil through that much of the SLM), centred on the four-hogel corner nearest the
-//! SLM's centre that every candidate's hogel grid shares (nested grids share the coarse grid's
-//! corners), so seams and eq. 16's occlusion error are inside it. Every candidate is computed on
-//! these pixels and reconstructed as an SLM of their own (the crop's frame; the pupils are
-//! placed so that, in the world frame, they sit where the report says). Pupils at the eye-box
-//! centre and toward its edge along x and along y. Off-axis sites are not compared yet (a crop
-//! far from the axis, reconstructed as an SLM of its own, would put the eye outside its one
-//! diffraction order); the report lists them with that reason.
+//! **Where.** One crop of the SLM per site ([`Site`]: the centre, where the eye-box centre sees
+//! the scene's largest depth step, the edges, the corner), square, as wide as the pupil's
+//! footprint on the SLM at the scene's farthest depth (D·z/(z_p + z), z_p the pupil plane's
+//! distance: light from a point reaches the pupil through that much of the SLM), centred on the
+//! four-hogel corner nearest the site that every candidate's hogel grid shares (nested grids
+//! share the coarse grid's corners), so seams and eq. 16's occlusion error are inside it. Every
+//! candidate is computed on these pixels and reconstructed as an SLM of their own (the crop's
+//! frame): under a plane wave the pupils move with the crop, under a converging wave they keep
+//! their world position and the image is moved ([`Context::image_shift_m`]), so that, in the
+//! world frame, they sit where the report says. Pupils at the eye-box centre and toward its
+//! edge along x and along y. A site is skipped, with its reason, when the eye-box centre sees
+//! nothing of the scene through it or its crop is another site's.
 //!
 //! **Reference.** [`ideal`]: incoherent imaging of the scene through the crop and the pupil,
 //! nothing of any candidate in it; its convergence is the PSNR between two pupil samplings, and
@@ -34,9 +36,10 @@
 //! that the window's dark margin does not dilute the error; the worst over wavelengths, depths
 //! and pupils is the method's score.
 //!
-//! **Extrapolation.** The time per RGB frame of the whole SLM: one plain run of the method on
-//! the crop (not the classes), its hologram time per pixel times the SLM's pixels, summed over
-//! its wavelengths, plus the render time per hogel times its hogels.
+//! **Extrapolation.** The time per RGB frame of the whole SLM: plain runs of the method on the
+//! crop (not the classes), repeated for at least [`Plan::timing_s`] and three runs, their
+//! median hologram time per pixel times the SLM's pixels, summed over its wavelengths, plus
+//! the median render time per hogel times its hogels.
 
 pub mod expected;
 pub mod ideal;
@@ -61,12 +64,16 @@ use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Scene, Triangle};
 use expected::{Look, Partition};
 
-/// Where on the SLM a tile sits.
+/// Where on the SLM a compared crop sits. Each is centred on the four-hogel corner every
+/// candidate's grid shares nearest its point, and kept on the SLM.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "kebab-case")]
 pub enum Site {
     /// The SLM's centre.
     Centre,
+    /// Where the eye-box centre sees the scene's largest depth step (a near surface's edge
+    /// over a far one): occlusion errors show there first.
+    Discontinuity,
     /// The middle of the right edge (the largest offset along x).
     RightEdge,
     /// The middle of the top edge (the largest offset along y).
@@ -76,35 +83,40 @@ pub enum Site {
 }
 
 impl Site {
-    /// All four, in order.
-    pub const ALL: [Site; 4] = [Site::Centre, Site::RightEdge, Site::TopEdge, Site::Corner];
+    /// All five, in order.
+    pub const ALL: [Site; 5] = [
+        Site::Centre,
+        Site::Discontinuity,
+        Site::RightEdge,
+        Site::TopEdge,
+        Site::Corner,
+    ];
 
-    /// The tile of `side`×`side` hogels at this site of a `grid` of hogels.
-    pub fn rect(self, grid: Grid, side: u32) -> HogelRect {
-        let (w, h) = (side.min(grid.x), side.min(grid.y));
-        let centre = |n: u32, s: u32| (n - s) / 2;
-        let (x0, y0) = match self {
-            Site::Centre => (centre(grid.x, w), centre(grid.y, h)),
-            Site::RightEdge => (grid.x - w, centre(grid.y, h)),
-            Site::TopEdge => (centre(grid.x, w), 0),
-            Site::Corner => (grid.x - w, 0),
-        };
-        HogelRect {
-            x0,
-            y0,
-            width: w,
-            height: h,
+    /// Its name in reports and on the command line.
+    pub fn name(self) -> &'static str {
+        match self {
+            Site::Centre => "centre",
+            Site::Discontinuity => "discontinuity",
+            Site::RightEdge => "right-edge",
+            Site::TopEdge => "top-edge",
+            Site::Corner => "corner",
         }
     }
 }
 
-/// A site's name in reports.
-pub fn site_name(site: Site) -> &'static str {
-    match site {
-        Site::Centre => "the centre",
-        Site::RightEdge => "the right edge",
-        Site::TopEdge => "the top edge",
-        Site::Corner => "the corner",
+impl std::str::FromStr for Site {
+    type Err = String;
+
+    fn from_str(s: &str) -> Result<Site, String> {
+        if s == "center" {
+            return Ok(Site::Centre);
+        }
+        Site::ALL
+            .into_iter()
+            .find(|x| x.name() == s)
+            .ok_or_else(|| {
+                format!("'{s}' is not centre, discontinuity, right-edge, top-edge or corner")
+            })
     }
 }
 
@@ -119,7 +131,9 @@ pub struct Plan {
     /// Kept for configurations written before the crop was set by the pupil's footprint; not
     /// used by the validation.
     pub tile_hogels: u32,
-    /// The sites asked for (the centre is compared; see the module notes).
+    /// The sites to compare (the centre always is): each one reference and one more
+    /// validation of every candidate; a site is skipped, with its reason, when the eye-box
+    /// centre sees none of the scene through it or it holds the same pixels as one before it.
     pub sites: Vec<Site>,
     /// The eye's pupil diameter (m).
     pub pupil_diameter_m: f64,
@@ -149,6 +163,9 @@ pub struct Plan {
     /// shares nothing with the classes but the kernel; 0: only the one draw the speckle
     /// contrast is taken from ([`Draws`]).
     pub draws: u32,
+    /// Each method's time is the median of repeated plain runs (render, then hologram) that
+    /// last at least this long in all, and at least three of them (s); 0: one run.
+    pub timing_s: f64,
 }
 
 impl Plan {
@@ -165,7 +182,7 @@ impl Default for Plan {
             methods: vec![Method::paper()],
             tolerance_psnr_db: 30.0,
             tile_hogels: 1,
-            sites: Site::ALL.to_vec(),
+            sites: vec![Site::Centre, Site::Discontinuity],
             pupil_diameter_m: reconstruct::DEFAULT_PUPIL_DIAMETER_M,
             focus_depths_m: None,
             seed: 1,
@@ -176,6 +193,7 @@ impl Default for Plan {
             align_px: None,
             budget: false,
             draws: 0,
+            timing_s: 1.0,
         }
     }
 }
@@ -268,11 +286,29 @@ pub struct MethodScore {
     /// acuity-blurred, its fitted gain applied: what [`Report::pictures`] shows.
     #[serde(skip)]
     pub images: Vec<Vec<metrics::Image>>,
+    /// The same at each further site ([`Report::site_pictures`]).
+    #[serde(skip)]
+    pub site_images: Vec<Vec<Vec<metrics::Image>>>,
     /// Its error budget, where asked for ([`Plan::budget`]) and the kernel has one.
     pub budget: Vec<BudgetEntry>,
     /// Single draws of its random phases, through the eye-box centre at the longest
     /// wavelength.
     pub draws: Draws,
+}
+
+impl MethodScore {
+    /// Add the same method's score at another site: its pupils join the tiles, the worst
+    /// scores and the residual are taken over both, and it passes only if both do. Time,
+    /// draws, pictures and budget stay this one's (the centre's).
+    fn join(&mut self, other: MethodScore) {
+        self.worst_psnr_db = self.worst_psnr_db.min(other.worst_psnr_db);
+        self.worst_ssim = self.worst_ssim.min(other.worst_ssim);
+        self.passed &= other.passed;
+        self.subsets = self.subsets.max(other.subsets);
+        self.subsets_agree_db = self.subsets_agree_db.min(other.subsets_agree_db);
+        self.tiles.extend(other.tiles);
+        self.site_images.push(other.images);
+    }
 }
 
 /// What single draws of the random phases show beside the expected intensity: each draw is
@@ -346,6 +382,21 @@ pub struct SiteRecord {
     pub why_not: Option<String>,
 }
 
+impl SiteRecord {
+    /// A site not compared, and why.
+    fn skipped(site: Site, why: String) -> SiteRecord {
+        SiteRecord {
+            site,
+            pixels: Vec::new(),
+            hogel_corners: Vec::new(),
+            pupils_mm: Vec::new(),
+            depths_mm: Vec::new(),
+            compared: false,
+            why_not: Some(why),
+        }
+    }
+}
+
 /// The validation record.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Report {
@@ -371,13 +422,16 @@ pub struct Report {
     pub methods: Vec<MethodScore>,
     /// All methods passed.
     pub passed: bool,
-    /// What the eye-box centre saw, for pictures ([`pictures`]).
+    /// What the eye-box centre saw at the first site, for pictures ([`pictures`]).
     #[serde(skip)]
     pub pictures: pictures::Pictures,
+    /// The same at each further compared site, with its name.
+    #[serde(skip)]
+    pub site_pictures: Vec<(Site, pictures::Pictures)>,
 }
 
 impl Report {
-    /// Its methods as picture columns, named by their labels.
+    /// Its methods as picture columns at the first site, named by their labels.
     pub fn columns(&self) -> Vec<pictures::Column<'_>> {
         self.methods
             .iter()
@@ -385,6 +439,25 @@ impl Report {
                 name: &m.label,
                 psnr_db: m.worst_psnr_db,
                 images: &m.images,
+            })
+            .collect()
+    }
+
+    /// The same at further site `k` (of [`Report::site_pictures`]), each with its worst PSNR
+    /// there.
+    pub fn site_columns(&self, k: usize) -> Vec<pictures::Column<'_>> {
+        let site = self.site_pictures[k].0;
+        self.methods
+            .iter()
+            .map(|m| pictures::Column {
+                name: &m.label,
+                psnr_db: m
+                    .tiles
+                    .iter()
+                    .filter(|t| t.site == site)
+                    .map(|t| t.worst_psnr_db)
+                    .fold(f64::INFINITY, f64::min),
+                images: &m.site_images[k],
             })
             .collect()
     }
@@ -443,10 +516,14 @@ struct Context<'a> {
     /// The eye relief to reconstruct with (`None` under a converging wave).
     eye_relief_m: Option<f64>,
     phases: PhaseModel,
+    /// Which site.
+    site: Site,
     /// The compared pixels.
     crop: HogelRect,
     /// World position of the crop's frame origin: world = crop frame + offset (m).
     offset_m: (f64, f64),
+    /// The eyes' world positions less this are their positions in the crop's frame.
+    eye_shift_m: (f64, f64),
     /// The pupils' centres, world frame (m).
     pupils_m: Vec<(f64, f64)>,
     /// The scene's nearest and farthest depth seen through the crop (m).
@@ -470,22 +547,43 @@ type ImageGrids = Vec<Vec<Vec<(ImageGeometry, usize)>>>;
 /// ([`Plan::align_px`]).
 #[derive(Debug, Clone)]
 pub struct Reference {
-    stacks: Vec<Vec<metrics::FocalStack>>,
-    /// Where it was made: the crop, the pupils (world, m), the depths (m), the wavelengths (m).
-    key: Key,
+    /// Per compared site, in the order of the report's sites.
+    sites: Vec<SiteReference>,
     /// Its record.
     pub record: ReferenceRecord,
 }
 
+/// The reference at one site.
+#[derive(Debug, Clone)]
+struct SiteReference {
+    stacks: Vec<Vec<metrics::FocalStack>>,
+    /// Where it was made: the crop, the pupils (world, m), the depths (m), the wavelengths (m).
+    key: Key,
+}
+
 impl Reference {
-    /// The compared pixels, and how many pupils and depths.
+    /// The first site's compared pixels, and how many pupils and depths.
     pub fn site(&self) -> (HogelRect, usize, usize) {
-        (self.key.0, self.key.1.len(), self.key.2.len())
+        let k = &self.sites[0].key;
+        (k.0, k.1.len(), k.2.len())
     }
 }
 
 impl<'a> Context<'a> {
+    /// The centre site.
     fn new(design: &'a Design, scene: &'a Scene, plan: &'a Plan) -> Result<Self, ValidateError> {
+        Self::at(design, scene, plan, Site::Centre)
+    }
+
+    /// Where `site` looks. A site that cannot be compared fails with a [`ValidateError::Plan`]
+    /// on `scene` (the eye-box centre sees none of the scene through it) or `sites` (no depth
+    /// step to look at).
+    fn at(
+        design: &'a Design,
+        scene: &'a Scene,
+        plan: &'a Plan,
+        site: Site,
+    ) -> Result<Self, ValidateError> {
         let bad = |field, reason: &str| ValidateError::Plan {
             field,
             reason: reason.into(),
@@ -501,6 +599,9 @@ impl<'a> Context<'a> {
         }
         if plan.reference_px == Some(0) {
             return Err(bad("reference_px", "must be at least 1 pixel"));
+        }
+        if !(plan.timing_s.is_finite() && (0.0..=600.0).contains(&plan.timing_s)) {
+            return Err(bad("timing_s", "must be from 0 to 600 s"));
         }
         let grid = SlmGrid::of(design);
         let (pupil_z_m, eye_relief_m) = match grid.focal_length_m {
@@ -520,22 +621,55 @@ impl<'a> Context<'a> {
         let side = plan
             .reference_px
             .unwrap_or((footprint_px as u32).max(8).next_multiple_of(2));
-        let crop = crop_at_corner(design, plan, &grid, side);
+        let triangles = scene.triangles();
+        let (nx, ny) = (grid.pixels.x as f64, grid.pixels.y as f64);
+        let target = match site {
+            Site::Centre => (0.5 * nx, 0.5 * ny),
+            Site::RightEdge => (nx, 0.5 * ny),
+            Site::TopEdge => (0.5 * nx, 0.0),
+            Site::Corner => (nx, 0.0),
+            Site::Discontinuity => depth_step_px(scene, &triangles, &grid, pupil_z_m, design)
+                .ok_or_else(|| {
+                    bad(
+                        "sites",
+                        "the eye-box centre sees no depth step of the scene on the SLM",
+                    )
+                })?,
+        };
+        let crop = crop_near(
+            design,
+            plan,
+            &grid,
+            side,
+            target,
+            site == Site::Discontinuity,
+        );
         let slm_centre = grid.pixel_center(crop.x0, crop.y0);
         let local_centre = expected::crop_grid(&grid, crop).pixel_center(0, 0);
         let offset_m = (slm_centre.x - local_centre.x, slm_centre.y - local_centre.y);
-        let pupils_m = pupils(design, &grid, pupil_z_m, d, offset_m);
+        // A plane wave carries the crop and the eye together: in the crop's frame the eye
+        // sits at its world position less the crop's. A converging wave's pupil plane is the
+        // Fourier plane of the whole SLM: a crop's light reaches the pupil plane where the
+        // whole SLM's would (its frequencies are the same wherever it sits), so the eye keeps
+        // its world position and only the image moves ([`Context::image_shift_m`]).
+        let eye_shift_m = match grid.focal_length_m {
+            None => offset_m,
+            Some(_) => (0.0, 0.0),
+        };
+        let pupils_m = pupils(design, &grid, pupil_z_m, d, eye_shift_m);
         let mut cx = Context {
             design,
             scene,
-            triangles: scene.triangles(),
+            triangles,
             plan,
+            site,
             grid,
             pupil_z_m,
             eye_relief_m,
             phases: plan.phases(),
             crop,
             offset_m,
+            eye_shift_m,
             pupils_m,
             depth_range_m: (0.0, 0.0),
             depths_m: Vec::new(),
@@ -577,38 +711,16 @@ impl<'a> Context<'a> {
             self.crop.width,
             self.crop.height,
         );
-        let n = 128usize;
-        let (w, h) = (a.x_m.1 - a.x_m.0, a.y_m.1 - a.y_m.0);
-        let centre = Vector2::new(0.5 * (a.x_m.0 + a.x_m.1), 0.5 * (a.y_m.0 + a.y_m.1));
-        let far = self.pupil_z_m + 2.0 * self.design.depth_far_m.max(1.0);
-        let view = raster::View {
-            camera: Point3::new(0.0, 0.0, self.pupil_z_m),
-            projection: projection(
-                Vector2::new(w, h),
-                self.pupil_z_m,
-                centre,
-                0.5 * self.pupil_z_m,
-                far,
-            ),
-            width: n as u32,
-            height: n as u32,
-        };
-        let (mut depth, mut colour, mut position, mut triangle) = (
-            vec![f64::INFINITY; n * n],
-            vec![[0.0f32; 3]; n * n],
-            vec![Point3::origin(); n * n],
-            vec![u32::MAX; n * n],
+        let n = 128;
+        let (depth, position) = eye_centre_view(
+            self.scene,
+            &self.triangles,
+            &a,
+            self.pupil_z_m,
+            self.design,
+            n,
+            n,
         );
-        let mut target = Target {
-            depth: &mut depth,
-            colour: &mut colour,
-            position: &mut position,
-            triangle: &mut triangle,
-        };
-        raster::draw(&self.triangles, &view, &mut target);
-        for (k, p) in self.scene.points.iter().enumerate() {
-            raster::draw_point(p, k as u32, &view, &mut target);
-        }
         let (near, far) = (0..n * n)
             .filter(|&k| depth[k].is_finite() && position[k].z < 0.0)
             .map(|k| -position[k].z)
@@ -627,6 +739,23 @@ impl<'a> Context<'a> {
         0.75 * width
     }
 
+    /// World position less crop-frame position of an image point on the focus plane at
+    /// `depth_m`. A plane wave: the crop's offset. A converging wave: in the crop's frame the
+    /// crop's light heads for the eye as if the crop sat on the axis, turned by the crop's
+    /// offset o over d_F from the direction it really takes (the converging wave about the
+    /// true axis is the one about the crop's centre times a tilt exp(−2πi·o·x/(λ·d_F))), so
+    /// the image seen at distance d_F + z from the pupil is moved by o·(d_F + z)/d_F.
+    fn image_shift_m(&self, depth_m: f64) -> (f64, f64) {
+        let (ox, oy) = self.offset_m;
+        match self.grid.focal_length_m {
+            None => (ox, oy),
+            Some(f) => {
+                let s = (f + depth_m) / f;
+                (ox * s, oy * s)
+            }
+        }
+    }
+
     /// The crop as an SLM of its own, with the eye relief.
     fn setup(&self) -> Setup {
         Setup::new(
@@ -641,7 +770,7 @@ impl<'a> Context<'a> {
             .iter()
             .map(|&(x, y)| Eye {
                 pupil_diameter_m: self.plan.pupil_diameter_m,
-                pupil_centre_m: (x - self.offset_m.0, y - self.offset_m.1),
+                pupil_centre_m: (x - self.eye_shift_m.0, y - self.eye_shift_m.1),
                 focus_depth_m: self.depths_m[0],
             })
             .collect()
@@ -738,9 +867,10 @@ impl<'a> Context<'a> {
             for (&l, per_depth) in self.design.wavelengths_m.iter().zip(per_pupil) {
                 let mut images = Vec::new();
                 for (&d, &(g, n)) in self.depths_m.iter().zip(per_depth) {
+                    let (sx, sy) = self.image_shift_m(d);
                     let world = ImageGeometry {
-                        x0_m: g.x0_m + self.offset_m.0,
-                        y0_m: g.y0_m + self.offset_m.1,
+                        x0_m: g.x0_m + sx,
+                        y0_m: g.y0_m + sy,
                         ..g
                     };
                     let grid = ideal::Grid {
@@ -768,9 +898,9 @@ impl<'a> Context<'a> {
         )
     }
 
-    /// The reference: the ideal image at the plan's pupil sampling and at half of it.
-    fn reference(&self) -> Result<Reference, ValidateError> {
-        let start = Instant::now();
+    /// The reference at this site: the ideal image at the plan's pupil sampling and at half
+    /// of it; the PSNR between them; its images added to `hash`.
+    fn reference(&self, hash: &mut Fnv) -> Result<(SiteReference, f64), ValidateError> {
         let grids = &self.grids;
         let n = self.plan.pupil_samples;
         let full = self.ideal_images(grids, n)?;
@@ -780,7 +910,6 @@ impl<'a> Context<'a> {
         };
         let mut stacks = Vec::new();
         let mut converged_db = f64::INFINITY;
-        let mut hash = Fnv::default();
         for (p, (f, h)) in full.iter().zip(&half).enumerate() {
             let mut per_l = Vec::new();
             for (l, (fi, hi)) in f.iter().zip(h).enumerate() {
@@ -799,6 +928,18 @@ impl<'a> Context<'a> {
             }
             stacks.push(per_l);
         }
+        Ok((
+            SiteReference {
+                stacks,
+                key: self.key(),
+            },
+            converged_db,
+        ))
+    }
+
+    /// The reference's record: what it is, at this context's pupil sampling.
+    fn reference_record(&self, id: u64, converged_db: f64, seconds: f64) -> ReferenceRecord {
+        let n = self.plan.pupil_samples;
         let r = 0.5e3 * self.plan.pupil_diameter_m;
         let points = ideal::Pupil {
             plane_z_m: 0.0,
@@ -807,22 +948,18 @@ impl<'a> Context<'a> {
         }
         .samples(n)
         .len();
-        Ok(Reference {
-            stacks,
-            key: self.key(),
-            record: ReferenceRecord {
-                form: format!(
-                    "the ideal image: incoherent imaging of the scene through the compared pixels and a {:.1} mm pupil ({} points), each point's view with its own visibility, Airy-blurred; nothing of any candidate in it",
-                    self.plan.pupil_diameter_m * 1e3,
-                    points
-                ),
-                id: format!("{:016x}", hash.0),
-                converged_db,
-                pupil_samples: n,
-                samples_per_mm2: points as f64 / (std::f64::consts::PI * r * r),
-                seconds: start.elapsed().as_secs_f64(),
-            },
-        })
+        ReferenceRecord {
+            form: format!(
+                "the ideal image: incoherent imaging of the scene through the compared pixels and a {:.1} mm pupil ({} points), each point's view with its own visibility, Airy-blurred; nothing of any candidate in it",
+                self.plan.pupil_diameter_m * 1e3,
+                points
+            ),
+            id: format!("{id:016x}"),
+            converged_db,
+            pupil_samples: n,
+            samples_per_mm2: points as f64 / (std::f64::consts::PI * r * r),
+            seconds,
+        }
     }
 
     /// Single draws of `method`'s random phases through the eye-box centre at wavelength `l`
@@ -833,7 +970,7 @@ impl<'a> Context<'a> {
         method: &Method,
         look: &Look,
         expected: &expected::Expected,
-        reference: &Reference,
+        reference: &SiteReference,
         l: usize,
     ) -> Result<Draws, ValidateError> {
         let one = Look {
@@ -996,16 +1133,39 @@ impl<'a> Context<'a> {
         if fine { p.doubled() } else { p }
     }
 
-    /// `method` on the crop: its expected intensity against the reference, per pupil.
+    /// The median render and hologram seconds of `method`'s plain runs on the crop
+    /// ([`Plan::timing_s`]; only a `primary` run repeats them).
+    fn timed(
+        &self,
+        method: &Method,
+        rendered: &pipeline::Rendered,
+        plain: &pipeline::Computed,
+        primary: bool,
+    ) -> Result<(f64, f64), ValidateError> {
+        let pixels = method.kernel.tiles().then_some(self.crop);
+        let budget_s = if primary { self.plan.timing_s } else { 0.0 };
+        let render_s = median_seconds(rendered.render_s, budget_s, || {
+            Ok(pipeline::render(self.design, self.scene, method, pixels)?.render_s)
+        })?;
+        let cgh_s = median_seconds(plain.cgh_s, budget_s, || {
+            Ok(pipeline::compute(self.design, rendered, method, self.phases, pixels)?.cgh_s)
+        })?;
+        Ok((render_s, cgh_s))
+    }
+
+    /// `method` on the crop: its expected intensity against the reference, per pupil. Only a
+    /// `primary` run is timed (repeated plain runs) and makes single draws.
     fn candidate(
         &self,
         method: &Method,
-        reference: &Reference,
+        reference: &SiteReference,
+        primary: bool,
     ) -> Result<MethodScore, ValidateError> {
         let pixels = method.kernel.tiles().then_some(self.crop);
         let rendered = pipeline::render(self.design, self.scene, method, pixels)?;
-        // One plain run: the method's own time.
+        // One plain run, repeated for the method's own time.
         let plain = pipeline::compute(self.design, &rendered, method, self.phases, pixels)?;
+        let (render_s, cgh_s) = self.timed(method, &rendered, &plain, primary)?;
         let eyes = self.eyes();
         let look = Look {
             setup: self.setup(),
@@ -1047,7 +1207,15 @@ impl<'a> Context<'a> {
                 ..look
             },
         )?;
-        let draws = self.draws(&rendered, &complex, &look, &scored_run, reference, longest)?;
+        let draws = if primary {
+            self.draws(&rendered, &complex, &look, &scored_run, reference, longest)?
+        } else {
+            Draws {
+                count: 0,
+                speckle_contrast: 0.0,
+                mean_agrees_db: None,
+            }
+        };
         let grids = &self.grids;
         let encoding = if method.encoding == Encoding::Complex {
             None
@@ -1057,6 +1225,10 @@ impl<'a> Context<'a> {
         let mut agree = f64::INFINITY;
         let mut tiles = Vec::new();
         let mut images = Vec::new();
+        // Per wavelength, the brightest lit reference over the pupils and the gain there; the
+        // candidate's light through pupils whose reference is dark.
+        let mut lit: Vec<Option<(f64, f64)>> = vec![None; self.design.wavelengths_m.len()];
+        let mut dark_at = Vec::new();
         for (p, &(px, py)) in self.pupils_m.iter().enumerate() {
             let mut scored = Vec::new();
             for (l, grid) in grids[p].iter().enumerate() {
@@ -1072,8 +1244,14 @@ impl<'a> Context<'a> {
                 }
                 scored.push(b);
             }
-            let (mut depths, mut worst_psnr_db, mut worst_ssim, gains) =
+            let (mut depths, mut worst_psnr_db, mut worst_ssim, gains, dark) =
                 compare(&scored, &reference.stacks[p], &self.design.wavelengths_m)?;
+            for (l, r) in reference.stacks[p].iter().enumerate() {
+                if r.max() > lit[l].map_or(0.0, |(peak, _)| peak) {
+                    lit[l] = Some((r.max(), gains[l]));
+                }
+            }
+            dark_at.extend(dark.into_iter().map(|(l, peak)| (p, l, peak)));
             if p == 0 {
                 images = scored
                     .iter()
@@ -1098,19 +1276,23 @@ impl<'a> Context<'a> {
                 worst_ssim = all().map(|d| d.ssim).fold(f64::INFINITY, f64::min);
             }
             tiles.push(TileScore {
-                site: Site::Centre,
+                site: self.site,
                 pupil_mm: [px * 1e3, py * 1e3],
                 rect: self.rect(),
                 depths,
                 worst_psnr_db,
                 worst_ssim,
                 times: Times {
-                    render_s: rendered.render_s,
-                    cgh_s: plain.cgh_s,
+                    render_s,
+                    cgh_s,
                     reconstruct_s: scored_run.reconstruct_s + finer.reconstruct_s,
                 },
                 pairs: plain.pairs,
             });
+        }
+        for (p, l, peak) in dark_at {
+            let t = &mut tiles[p];
+            t.worst_psnr_db = t.worst_psnr_db.min(dark_score_db(lit[l], peak));
         }
         let mut score = self.method_score(
             method,
@@ -1135,7 +1317,7 @@ impl<'a> Context<'a> {
         encoded: &pipeline::Computed,
         look: &Look,
         grids: &ImageGrids,
-        reference: &Reference,
+        reference: &SiteReference,
     ) -> Result<Vec<Vec<Vec<DepthScore>>>, ValidateError> {
         let pixels = complex.kernel.tiles().then_some(self.crop);
         let plain = pipeline::compute(self.design, rendered, complex, self.phases, pixels)?;
@@ -1163,7 +1345,7 @@ impl<'a> Context<'a> {
     fn budget(
         &self,
         method: &Method,
-        reference: &Reference,
+        reference: &SiteReference,
         base: f64,
         progress: &mut dyn FnMut(&str),
     ) -> Result<Vec<BudgetEntry>, ValidateError> {
@@ -1191,9 +1373,9 @@ impl<'a> Context<'a> {
             per_deg(self.design),
             per_deg(&finer)
         );
-        let cx = Context::new(&finer, self.scene, self.plan)?;
+        let cx = Context::at(&finer, self.scene, self.plan, self.site)?;
         out.push(if cx.key() == reference.key {
-            let score = cx.candidate(method, reference)?;
+            let score = cx.candidate(method, reference, false)?;
             ran(what, score)
         } else {
             skipped(
@@ -1239,7 +1421,10 @@ impl<'a> Context<'a> {
         ];
         for (what, applies, variant) in variants {
             if applies {
-                out.push(ran(what.into(), self.candidate(&variant, reference)?));
+                out.push(ran(
+                    what.into(),
+                    self.candidate(&variant, reference, false)?,
+                ));
                 progress(&format!("budget: {}", variant.label()));
             }
         }
@@ -1318,50 +1503,49 @@ impl<'a> Context<'a> {
             subsets_agree_db: agree,
             tiles,
             images: Vec::new(),
+            site_images: Vec::new(),
             budget: Vec::new(),
             draws,
         }
     }
 
-    /// The sites asked for: the centre compared, the others with the reason they were not.
-    fn sites(&self) -> Vec<SiteRecord> {
-        let mut asked = self.plan.sites.clone();
-        if !asked.contains(&Site::Centre) {
-            asked.insert(0, Site::Centre);
+    /// What the eye-box centre sees of the reference here, for pictures.
+    fn pictures(&self, reference: &SiteReference) -> pictures::Pictures {
+        pictures::Pictures {
+            geometries: self.grids[0]
+                .iter()
+                .map(|per_d| per_d.iter().map(|(g, _)| *g).collect())
+                .collect(),
+            wavelengths_m: self.design.wavelengths_m.clone(),
+            depths_m: self.depths_m.clone(),
+            pupil_mm: [self.pupils_m[0].0 * 1e3, self.pupils_m[0].1 * 1e3],
+            reference: reference.stacks[0]
+                .iter()
+                .map(|s| s.slices().iter().map(|s| s.image.clone()).collect())
+                .collect(),
         }
-        asked
-            .into_iter()
-            .map(|site| {
-                let compared = site == Site::Centre;
-                SiteRecord {
-                    site,
-                    pixels: if compared { self.rect().to_vec() } else { Vec::new() },
-                    hogel_corners: if compared {
-                        self.plan
-                            .methods
-                            .iter()
-                            .map(|m| (m.label(), self.corners(m)))
-                            .collect()
-                    } else {
-                        Vec::new()
-                    },
-                    pupils_mm: if compared {
-                        self.pupils_m.iter().map(|&(x, y)| [x * 1e3, y * 1e3]).collect()
-                    } else {
-                        Vec::new()
-                    },
-                    depths_mm: if compared {
-                        self.depths_m.iter().map(|d| d * 1e3).collect()
-                    } else {
-                        Vec::new()
-                    },
-                    compared,
-                    why_not: (!compared).then(|| {
-                        "off-axis sites are not compared yet: a crop far from the axis, reconstructed as an SLM of its own, puts the eye outside its one diffraction order".to_string()
-                    }),
-                }
-            })
-            .collect()
+    }
+
+    /// This site's record.
+    fn record(&self) -> SiteRecord {
+        SiteRecord {
+            site: self.site,
+            pixels: self.rect().to_vec(),
+            hogel_corners: self
+                .plan
+                .methods
+                .iter()
+                .map(|m| (m.label(), self.corners(m)))
+                .collect(),
+            pupils_mm: self
+                .pupils_m
+                .iter()
+                .map(|&(x, y)| [x * 1e3, y * 1e3])
+                .collect(),
+            depths_mm: self.depths_m.iter().map(|d| d * 1e3).collect(),
+            compared: true,
+            why_not: None,
+        }
     }
 
     /// Four-hogel corners of `method`'s grid strictly inside the crop.
@@ -1392,24 +1576,37 @@ impl<'a> Context<'a> {
             self.plan.seed
         )
     }
-
-    /// Where, in words.
-    fn tiles_text(&self) -> String {
-        let c = self.crop;
-        format!(
-            "{}x{} px at ({}, {}): the pupil's footprint on the SLM at the scene's far depth ({:.0} mm), centred on the four-hogel corner every candidate's grid shares nearest the SLM centre",
-            c.width,
-            c.height,
-            c.x0,
-            c.y0,
-            self.depth_range_m.1 * 1e3
-        )
-    }
 }
 
-/// The crop of `side` pixels centred on the pixel corner nearest the SLM centre that is a
-/// hogel corner of every tiling method's grid.
-fn crop_at_corner(design: &Design, plan: &Plan, grid: &SlmGrid, side: u32) -> HogelRect {
+/// Where, in words.
+fn tiles_text(contexts: &[Context]) -> String {
+    let c = contexts[0].crop;
+    let at: Vec<String> = contexts
+        .iter()
+        .map(|cx| format!("{} at ({}, {})", cx.site.name(), cx.crop.x0, cx.crop.y0))
+        .collect();
+    format!(
+        "{}x{} px: the pupil's footprint on the SLM at the scene's far depth ({:.0} mm), centred on the four-hogel corner every candidate's grid shares nearest each site: {}",
+        c.width,
+        c.height,
+        contexts[0].depth_range_m.1 * 1e3,
+        at.join(", ")
+    )
+}
+
+/// The crop of `side` pixels centred on the pixel corner nearest `target` (SLM pixels, column
+/// and row from the top left) that is a hogel corner of every tiling method's grid, kept on
+/// the SLM. With `hold`, the target stays inside the crop, an eighth of the crop from its
+/// edge: the crop moves from the corner toward the target as far as that needs (the corner may
+/// then fall outside; the site's `hogel_corners` say so).
+fn crop_near(
+    design: &Design,
+    plan: &Plan,
+    grid: &SlmGrid,
+    side: u32,
+    target: (f64, f64),
+    hold: bool,
+) -> HogelRect {
     let (mut lx, mut ly) = plan.align_px.unwrap_or((1, 1));
     for m in plan.methods.iter().filter(|m| m.kernel.tiles()) {
         let g = pipeline::hogel_px(design, m.kernel);
@@ -1417,25 +1614,159 @@ fn crop_at_corner(design: &Design, plan: &Plan, grid: &SlmGrid, side: u32) -> Ho
         ly = lcm(ly, g.y);
     }
     let (w, h) = (side.min(grid.pixels.x), side.min(grid.pixels.y));
-    // The interior multiple of `step` nearest the middle (the middle itself when the grid
-    // has no interior corner along this axis), the crop kept on the SLM.
-    let at = |n: u32, step: u32, s: u32| {
-        let k = (n as f64 / 2.0 / step as f64).round() as u32;
-        let c = if k > 0 && k * step < n {
-            k * step
-        } else if step < n {
-            step
+    // The interior multiple of `step` nearest `t` (the middle when the grid has no interior
+    // corner along this axis), the crop kept on the SLM.
+    let at = |n: u32, step: u32, s: u32, t: f64| {
+        let last = (n - 1) / step;
+        let mut c = if last >= 1 {
+            ((t / step as f64).round().max(0.0) as u32).clamp(1, last) * step
         } else {
             n / 2
         };
+        if hold {
+            let reach = f64::from(s / 2 - s / 8);
+            c = (c as f64).clamp(t - reach, t + reach).round().max(0.0) as u32;
+        }
         c.clamp(s / 2, n - (s - s / 2)) - s / 2
     };
     HogelRect {
-        x0: at(grid.pixels.x, lx, w),
-        y0: at(grid.pixels.y, ly, h),
+        x0: at(grid.pixels.x, lx, w, target.0),
+        y0: at(grid.pixels.y, ly, h, target.1),
         width: w,
         height: h,
     }
+}
+
+/// The SLM pixel (column, row) where the eye-box centre sees the scene's largest depth step:
+/// on a 256-px view of the whole SLM, the largest difference in dioptres (as the eye sees
+/// depth) between neighbouring pixels that both see the scene; of the steps at least half as
+/// large, the one nearest the SLM's centre (a step far off the axis may lie outside what the
+/// display shows well). `None` when the scene shows no step.
+fn depth_step_px(
+    scene: &Scene,
+    triangles: &[Triangle],
+    grid: &SlmGrid,
+    pupil_z_m: f64,
+    design: &Design,
+) -> Option<(f64, f64)> {
+    let a = ideal::Aperture::of_pixels(grid, 0, 0, grid.pixels.x, grid.pixels.y);
+    let (w, h) = (a.x_m.1 - a.x_m.0, a.y_m.1 - a.y_m.0);
+    let n = 256usize;
+    let (vx, vy) = if w >= h {
+        (n, ((n as f64 * h / w).round() as usize).max(2))
+    } else {
+        (((n as f64 * w / h).round() as usize).max(2), n)
+    };
+    let (depth, position) = eye_centre_view(scene, triangles, &a, pupil_z_m, design, vx, vy);
+    let dioptres = |k: usize| {
+        (depth[k].is_finite() && position[k].z < 0.0).then(|| 1.0 / (pupil_z_m - position[k].z))
+    };
+    let mut steps = Vec::new();
+    for j in 0..vy {
+        for i in 0..vx {
+            let Some(here) = dioptres(j * vx + i) else {
+                continue;
+            };
+            let right = (i + 1 < vx).then(|| dioptres(j * vx + i + 1)).flatten();
+            let below = (j + 1 < vy).then(|| dioptres((j + 1) * vx + i)).flatten();
+            let step = [right, below]
+                .into_iter()
+                .flatten()
+                .map(|d| (d - here).abs())
+                .fold(0.0, f64::max);
+            if step > 0.0 {
+                steps.push((step, i, j));
+            }
+        }
+    }
+    let largest = steps.iter().map(|s| s.0).fold(0.0, f64::max);
+    // Below a part in a thousand of the nearest depth's dioptres, a step is a slope's
+    // sampling, not an edge.
+    let nearest = (0..depth.len()).filter_map(dioptres).fold(0.0, f64::max);
+    if largest <= 1e-3 * nearest {
+        return None;
+    }
+    let centre = |i: usize, j: usize| {
+        let (x, y) = (
+            i as f64 + 0.5 - 0.5 * vx as f64,
+            j as f64 + 0.5 - 0.5 * vy as f64,
+        );
+        x * x + y * y
+    };
+    let (_, i, j) = steps
+        .into_iter()
+        .filter(|s| s.0 >= 0.5 * largest)
+        .min_by(|a, b| centre(a.1, a.2).total_cmp(&centre(b.1, b.2)))?;
+    // Between the pixel and its neighbour, in SLM pixels.
+    Some((
+        (i as f64 + 1.0) / vx as f64 * grid.pixels.x as f64,
+        (j as f64 + 1.0) / vy as f64 * grid.pixels.y as f64,
+    ))
+}
+
+/// What the eye-box centre sees through `aperture` on a `vx`×`vy` view: per pixel, the depth
+/// buffer and the surface point met first (world).
+fn eye_centre_view(
+    scene: &Scene,
+    triangles: &[Triangle],
+    aperture: &ideal::Aperture,
+    pupil_z_m: f64,
+    design: &Design,
+    vx: usize,
+    vy: usize,
+) -> (Vec<f64>, Vec<Point3<f64>>) {
+    let a = aperture;
+    let (w, h) = (a.x_m.1 - a.x_m.0, a.y_m.1 - a.y_m.0);
+    let centre = Vector2::new(0.5 * (a.x_m.0 + a.x_m.1), 0.5 * (a.y_m.0 + a.y_m.1));
+    let far = pupil_z_m + 2.0 * design.depth_far_m.max(1.0);
+    let view = raster::View {
+        camera: Point3::new(0.0, 0.0, pupil_z_m),
+        projection: projection(Vector2::new(w, h), pupil_z_m, centre, 0.5 * pupil_z_m, far),
+        width: vx as u32,
+        height: vy as u32,
+    };
+    let n = vx * vy;
+    let (mut depth, mut colour, mut position, mut triangle) = (
+        vec![f64::INFINITY; n],
+        vec![[0.0f32; 3]; n],
+        vec![Point3::origin(); n],
+        vec![u32::MAX; n],
+    );
+    let mut target = Target {
+        depth: &mut depth,
+        colour: &mut colour,
+        position: &mut position,
+        triangle: &mut triangle,
+    };
+    raster::draw(triangles, &view, &mut target);
+    for (k, p) in scene.points.iter().enumerate() {
+        raster::draw_point(p, k as u32, &view, &mut target);
+    }
+    (depth, position)
+}
+
+/// The median seconds of a run: `first_s` (a run already made) and as many more runs of `run`
+/// as last at least `budget_s` in all and make at least three, unless ten budgets have passed
+/// (a slow kernel is not run three times over); at most 1000 runs.
+fn median_seconds(
+    first_s: f64,
+    budget_s: f64,
+    mut run: impl FnMut() -> Result<f64, ValidateError>,
+) -> Result<f64, ValidateError> {
+    let mut times = vec![first_s];
+    if budget_s > 0.0 {
+        let mut total = first_s;
+        let more = |n: usize, total: f64| {
+            n < 1000 && (total < budget_s || (n < 3 && total < 10.0 * budget_s))
+        };
+        while more(times.len(), total) {
+            let t = run()?;
+            total += t;
+            times.push(t);
+        }
+    }
+    times.sort_by(f64::total_cmp);
+    Ok(times[times.len() / 2])
 }
 
 /// The least common multiple (at least 1): the period of two hogel grids' shared corners.
@@ -1454,8 +1785,8 @@ fn covered_hogels(crop: HogelRect, hogel_px: Grid) -> f64 {
 
 /// The pupils' centres (world): the eye-box centre, and toward the eye box's edge along x and
 /// along y, as far as the pupil stays inside the eye box and inside the one diffraction order
-/// of the shortest wavelength about the crop's centre (`offset_m`: the crop is reconstructed as
-/// an SLM of its own, whose order is centred on it).
+/// of the shortest wavelength of the crop reconstructed as an SLM of its own, whose order is
+/// centred at `offset_m` (world) from the eye-box centre.
 fn pupils(
     design: &Design,
     grid: &SlmGrid,
@@ -1590,25 +1921,35 @@ fn compare_lit(
     )?)
 }
 
-/// A candidate's focal stacks against the reference's, per wavelength: the scores, the worst
-/// PSNR and the lowest SSIM.
+/// What [`compare`] finds: per wavelength compared, the scores; the worst PSNR and the lowest
+/// SSIM; the gain fitted per wavelength; and, per wavelength whose reference is dark, the
+/// candidate's peak there when it is not dark too.
+type Compared = (Vec<WavelengthScore>, f64, f64, Vec<f64>, Vec<(usize, f64)>);
+
+/// A candidate's focal stacks against the reference's, per wavelength.
 fn compare(
     candidate: &[metrics::FocalStack],
     reference: &[metrics::FocalStack],
     wavelengths_m: &[f64],
-) -> Result<(Vec<WavelengthScore>, f64, f64, Vec<f64>), ValidateError> {
+) -> Result<Compared, ValidateError> {
     let mut scores = Vec::new();
     let mut gains = Vec::new();
+    let mut dark = Vec::new();
     let (mut worst_psnr, mut worst_ssim) = (f64::INFINITY, f64::INFINITY);
-    for ((c, r), &l) in candidate.iter().zip(reference).zip(wavelengths_m) {
+    for (k, ((c, r), &l)) in candidate
+        .iter()
+        .zip(reference)
+        .zip(wavelengths_m)
+        .enumerate()
+    {
         // No light of the scene reaches the pupil from these pixels in the reference (their
         // cones miss the scene): there is no image to compare, and the candidate must be dark
-        // too; light where the reference has none fails at 0 dB.
+        // too. Light where the reference has none is scored by the caller, against what the
+        // same hologram shows where the reference is lit ([`dark_score_db`]).
         if r.max() <= 0.0 {
             gains.push(1.0);
             if c.max() > 0.0 {
-                worst_psnr = worst_psnr.min(0.0);
-                worst_ssim = worst_ssim.min(0.0);
+                dark.push((k, c.max()));
             }
             continue;
         }
@@ -1633,7 +1974,20 @@ fn compare(
             per_depth: cmp.per_depth,
         });
     }
-    Ok((scores, worst_psnr, worst_ssim, gains))
+    Ok((scores, worst_psnr, worst_ssim, gains, dark))
+}
+
+/// The score of light a candidate shows through a pupil where the reference is dark: the
+/// reference's peak where it is lit (`lit`: that peak and the gain fitted there, the same
+/// hologram's) over the candidate's peak here, that gain applied, in dB (a peak error, so no
+/// better than a PSNR of the same light); 0 dB when the reference is lit nowhere.
+fn dark_score_db(lit: Option<(f64, f64)>, peak: f64) -> f64 {
+    match lit {
+        Some((reference_peak, gain)) if gain * peak > 0.0 => {
+            20.0 * (reference_peak / (gain * peak)).log10()
+        }
+        _ => 0.0,
+    }
 }
 
 /// A separable Gaussian blur of σ `sigma_px` pixels (edges clamped).
@@ -1672,18 +2026,68 @@ fn blur(image: &metrics::Image, sigma_px: f64) -> Result<metrics::Image, metrics
 /// The reference `plan` compares `design`'s candidates on `scene` with (see the module
 /// notes), refused when it has not converged to 10 dB beyond the tolerance.
 pub fn reference(design: &Design, scene: &Scene, plan: &Plan) -> Result<Reference, ValidateError> {
-    let reference = Context::new(design, scene, plan)?.reference()?;
+    let start = Instant::now();
+    let (contexts, _) = contexts(design, scene, plan)?;
+    let mut hash = Fnv::default();
+    let mut converged_db = f64::INFINITY;
+    let mut sites = Vec::new();
+    for cx in &contexts {
+        let (site, db) = cx.reference(&mut hash)?;
+        converged_db = converged_db.min(db);
+        sites.push(site);
+    }
+    let record = contexts[0].reference_record(hash.0, converged_db, start.elapsed().as_secs_f64());
     let needed_db = plan.tolerance_psnr_db + 10.0;
-    if reference.record.converged_db < needed_db {
+    if record.converged_db < needed_db {
         return Err(ValidateError::NotConverged {
-            converged_db: reference.record.converged_db,
+            converged_db: record.converged_db,
             needed_db,
             tolerance_db: plan.tolerance_psnr_db,
             samples: plan.pupil_samples,
             half: (plan.pupil_samples / 2).max(1),
         });
     }
-    Ok(reference)
+    Ok(Reference { sites, record })
+}
+
+/// Where a validation looks: the contexts of the sites compared, the centre first, and the
+/// record of every site asked for (a site is skipped when the eye-box centre sees nothing of
+/// the scene through it, when it has no depth step, or when its pixels are a site's before
+/// it).
+fn contexts<'a>(
+    design: &'a Design,
+    scene: &'a Scene,
+    plan: &'a Plan,
+) -> Result<(Vec<Context<'a>>, Vec<SiteRecord>), ValidateError> {
+    let centre = Context::new(design, scene, plan)?;
+    let mut records = vec![centre.record()];
+    let mut out = vec![centre];
+    for &site in &plan.sites {
+        if records.iter().any(|r| r.site == site) {
+            continue;
+        }
+        match Context::at(design, scene, plan, site) {
+            Ok(cx) => match out.iter().find(|o| o.crop == cx.crop) {
+                Some(same) => records.push(SiteRecord::skipped(
+                    site,
+                    format!(
+                        "its crop holds the same pixels as the {} site's",
+                        same.site.name()
+                    ),
+                )),
+                None => {
+                    records.push(cx.record());
+                    out.push(cx);
+                }
+            },
+            Err(ValidateError::Plan {
+                field: "scene" | "sites",
+                reason,
+            }) => records.push(SiteRecord::skipped(site, reason)),
+            Err(e) => return Err(e),
+        }
+    }
+    Ok((out, records))
 }
 
 /// Validate `plan.methods` for `design` on `scene`: where to look, the reference, then each
@@ -1709,19 +2113,40 @@ pub fn validate_against(
     reference: &Reference,
     mut progress: impl FnMut(&str),
 ) -> Result<Report, ValidateError> {
-    let cx = Context::new(design, scene, plan)?;
-    if cx.key() != reference.key {
+    let (contexts, sites) = contexts(design, scene, plan)?;
+    if contexts.len() != reference.sites.len()
+        || contexts
+            .iter()
+            .zip(&reference.sites)
+            .any(|(cx, r)| cx.key() != r.key)
+    {
         return Err(ValidateError::Plan {
             field: "reference",
             reason: "was made for other pixels, pupils, depths or wavelengths than this design's; align the crops (align_px) or make the reference for this design".into(),
         });
     }
+    let cx = &contexts[0];
     let mut methods = Vec::new();
     for method in &plan.methods {
-        let mut score = cx.candidate(method, reference)?;
+        // The centre first: its time, draws, pictures and budget are the method's.
+        let mut score = cx.candidate(method, &reference.sites[0], true)?;
         progress(&method.label());
         if plan.budget && method.kernel == crate::cgh::method::Kernel::LightField {
-            score.budget = cx.budget(method, reference, score.worst_psnr_db, &mut progress)?;
+            score.budget = cx.budget(
+                method,
+                &reference.sites[0],
+                score.worst_psnr_db,
+                &mut progress,
+            )?;
+        }
+        for (other, r) in contexts[1..].iter().zip(&reference.sites[1..]) {
+            let more = other.candidate(method, r, false)?;
+            progress(&format!(
+                "{} at the {} site",
+                method.label(),
+                other.site.name()
+            ));
+            score.join(more);
         }
         methods.push(score);
     }
@@ -1730,25 +2155,18 @@ pub fn validate_against(
         scene: scene.name.clone(),
         tolerance_psnr_db: plan.tolerance_psnr_db,
         comparison: cx.comparison(),
-        tiles: cx.tiles_text(),
+        tiles: tiles_text(&contexts),
         phases: cx.phases.name().to_string(),
         acuity_arcmin: plan.acuity_arcmin,
         passed: methods.iter().all(|m| m.passed),
-        sites: cx.sites(),
+        sites,
         reference: reference.record.clone(),
-        pictures: pictures::Pictures {
-            geometries: cx.grids[0]
-                .iter()
-                .map(|per_d| per_d.iter().map(|(g, _)| *g).collect())
-                .collect(),
-            wavelengths_m: design.wavelengths_m.clone(),
-            depths_m: cx.depths_m.clone(),
-            pupil_mm: [cx.pupils_m[0].0 * 1e3, cx.pupils_m[0].1 * 1e3],
-            reference: reference.stacks[0]
-                .iter()
-                .map(|s| s.slices().iter().map(|s| s.image.clone()).collect())
-                .collect(),
-        },
+        pictures: cx.pictures(&reference.sites[0]),
+        site_pictures: contexts[1..]
+            .iter()
+            .zip(&reference.sites[1..])
+            .map(|(cx, r)| (cx.site, cx.pictures(r)))
+            .collect(),
         methods,
     })
 }
@@ -1756,6 +2174,45 @@ pub fn validate_against(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Light where the reference is dark scores against the lit reference's peak, with the
+    /// gain fitted there; a hundredth of it is 40 dB; without a lit reference, 0 dB.
+    #[test]
+    fn light_where_the_reference_is_dark_scores_against_the_lit_peak() {
+        assert!((dark_score_db(Some((2.0, 0.5)), 0.04) - 40.0).abs() < 1e-9);
+        assert_eq!(dark_score_db(None, 1.0), 0.0);
+        assert_eq!(dark_score_db(Some((1.0, 0.0)), 1.0), 0.0);
+    }
+
+    /// Timing runs: at least the budget and three runs; one slow run is not repeated past ten
+    /// budgets; no budget, no repeat; the median, not the mean.
+    #[test]
+    fn timing_repeats_to_its_budget_and_takes_the_median() {
+        let mut n = 0;
+        let m = median_seconds(0.1, 1.0, || {
+            n += 1;
+            Ok(if n == 3 { 5.0 } else { 0.2 })
+        })
+        .unwrap();
+        // 0.1, 0.2, 0.2, 5.0: the budget is met at the fourth run; the median ignores 5 s.
+        assert_eq!(n, 3);
+        assert_eq!(m, 0.2);
+        let mut n = 0;
+        median_seconds(20.0, 1.0, || {
+            n += 1;
+            Ok(20.0)
+        })
+        .unwrap();
+        assert_eq!(n, 0);
+        let mut n = 0;
+        median_seconds(0.4, 1.0, || {
+            n += 1;
+            Ok(0.4)
+        })
+        .unwrap();
+        assert_eq!(n, 2);
+        assert_eq!(median_seconds(0.3, 0.0, || unreachable!()).unwrap(), 0.3);
+    }
 
     fn stack(w: usize, h: usize, f: impl Fn(usize, usize) -> f64) -> metrics::FocalStack {
         let image = metrics::Image::from_fn(w, h, f).unwrap();
