@@ -133,11 +133,35 @@ fn validate_passes_and_fails_with_the_tolerance() {
     // The reference converged well beyond the tolerance, and says what it is.
     assert!(report["reference"]["converged_db"].as_f64().unwrap() >= 20.0);
     assert_eq!(report["reference"]["id"].as_str().unwrap().len(), 16);
-    // The centre is compared; the other sites are named with the reason they were not.
+    // The centre is compared; the depth step's site is named with the reason it was not: on
+    // this small SLM the crop (the pupil's footprint) is the whole SLM, the centre's pixels.
     let sites = report["sites"].as_array().unwrap();
-    assert_eq!(sites.len(), 4);
+    assert_eq!(sites.len(), 2);
+    assert_eq!(sites[0]["site"], "centre");
     assert_eq!(sites[0]["compared"], true);
-    assert!(sites[1..].iter().all(|s| s["why_not"].is_string()));
+    assert_eq!(sites[1]["site"], "discontinuity");
+    assert_eq!(sites[1]["compared"], false);
+    assert!(
+        sites[1]["why_not"]
+            .as_str()
+            .unwrap()
+            .contains("same pixels as the centre")
+    );
+    // A site that does not exist is refused by name.
+    let out = holodesign()
+        .args([
+            "validate",
+            "--scene",
+            "occluders",
+            "--sites",
+            "centre,nowhere",
+            "-q",
+        ])
+        .args(DESIGN)
+        .output()
+        .unwrap();
+    assert!(!out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("sites: 'nowhere' is not centre"));
     // The occluders are deeper than one depth of field: near, middle and far.
     let depths = &method["tiles"][0]["depths"][0]["per_depth"];
     assert_eq!(depths.as_array().unwrap().len(), 3, "near, middle, far");
