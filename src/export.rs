@@ -12,7 +12,7 @@ use serde::{Deserialize, Serialize};
 use crate::cgh::{Method, PhaseModel};
 use crate::display::metrics::{LayoutReport, layout_report};
 use crate::display::{Design, DesignSpec, Illumination};
-use crate::validate::{Plan, Report, Request};
+use crate::validate::{Plan, Report, Request, Site};
 
 /// The schema version this tool writes and reads.
 pub const SCHEMA_VERSION: u32 = 1;
@@ -93,6 +93,14 @@ fn default_pupil_samples() -> u32 {
     Plan::default().pupil_samples
 }
 
+fn default_sites() -> Vec<String> {
+    vec![Site::Centre.name().to_string()]
+}
+
+fn default_true() -> bool {
+    true
+}
+
 /// What the validation found for the exported method.
 #[derive(Debug, Clone, Serialize, Deserialize)]
 pub struct ValidationRecord {
@@ -109,6 +117,17 @@ pub struct ValidationRecord {
     pub worst_ssim: f64,
     /// Focus depths used, mm (the first tile's).
     pub focus_mm: Vec<f64>,
+    /// Whether the focus depths were given (re-checked at `focus_mm`) or chosen per site from
+    /// the scene (re-chosen; absent in older files: given).
+    #[serde(default = "default_true")]
+    pub focus_given: bool,
+    /// The sites asked for, by name (absent in older files: the centre alone).
+    #[serde(default = "default_sites")]
+    pub sites: Vec<String>,
+    /// The hogel-corner period the crops were aligned to, SLM pixels (`None`: the method's own
+    /// grid).
+    #[serde(default)]
+    pub align_px: Option<[u32; 2]>,
     /// Tiles of this many hogels per side.
     pub tile_hogels: u32,
     /// Pupil diameter, mm.
@@ -206,16 +225,35 @@ impl RendererConfig {
                 format!("{d} must be a depth behind the SLM (> 0)"),
             ));
         }
+        let sites = v
+            .sites
+            .iter()
+            .enumerate()
+            .map(|(i, name)| {
+                name.parse::<Site>()
+                    .map_err(|why| bad("validation.sites", format!("item {i}: {why}")))
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        if let Some([x, y]) = v.align_px
+            && (x == 0 || y == 0)
+        {
+            return Err(bad(
+                "validation.align_px",
+                "a corner period is at least one pixel".to_string(),
+            ));
+        }
         Ok(Request {
             spec: self.design.clone(),
             scene: v.scene.clone(),
             fit: v.fit,
             plan: Plan {
                 methods: vec![method],
+                sites,
+                align_px: v.align_px.map(|[x, y]| (x, y)),
                 tolerance_psnr_db: v.tolerance_psnr_db,
                 tile_hogels: v.tile_hogels,
                 pupil_diameter_m: v.pupil_mm * 1e-3,
-                focus_depths_m: (!v.focus_mm.is_empty())
+                focus_depths_m: (v.focus_given && !v.focus_mm.is_empty())
                     .then(|| v.focus_mm.iter().map(|z| z * 1e-3).collect()),
                 seed: k.seed,
                 phases: Some(phases),
@@ -301,6 +339,9 @@ pub fn config(
                 .and_then(|t| t.depths.first())
                 .map(|w| w.per_depth.iter().map(|d| d.focus_depth_m * 1e3).collect())
                 .unwrap_or_default(),
+            focus_given: plan.focus_depths_m.is_some(),
+            sites: plan.sites.iter().map(|s| s.name().to_string()).collect(),
+            align_px: plan.align_px.map(|(x, y)| [x, y]),
             tile_hogels: plan.tile_hogels,
             pupil_mm: plan.pupil_diameter_m * 1e3,
             reference_px: plan.reference_px,

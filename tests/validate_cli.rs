@@ -208,6 +208,13 @@ fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
     assert!(errors.is_empty(), "{errors:#?}");
     assert_eq!(config["layout"]["hogels"].as_array().unwrap().len(), 4);
     assert_eq!(config["kernel"]["method"], "light-field/f32");
+    // What the re-check needs to compare where the export did: the sites asked for, and
+    // whether the focus depths were given or chosen per site.
+    assert_eq!(
+        config["validation"]["sites"],
+        serde_json::json!(["centre", "discontinuity"])
+    );
+    assert_eq!(config["validation"]["focus_given"], false);
     holodesign()
         .args(["validate", "-q", "--config"])
         .arg(&path)
