@@ -358,3 +358,36 @@ fn a_reference_too_coarse_for_the_tolerance_is_refused() {
     // The same sampling is enough for the default 30 dB tolerance.
     assert!(validate::reference(&design, &bunny, &plan).is_ok());
 }
+
+/// The discontinuity site finds the occluders' depth step and holds it in its crop. Fitted to
+/// the prototype, the near square's corner sits on the axis over the far square, so the eye-box
+/// centre sees the step through SLM pixel (1920, 1080), 120 px above the nearest 16x9 corner:
+/// the crop must hold that pixel and see both depths (near, middle and far focus), where the
+/// centre's crop sees the far square alone (one depth). The prototype at 515 nm, a 2 mm pupil
+/// (a 140-px crop), one pupil sampling of the default.
+#[test]
+fn the_discontinuity_site_holds_the_occluders_depth_step() {
+    let spec = DesignSpec {
+        wavelength_nm: Some(vec![515.0]),
+        ..DesignSpec::prototype()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let params = SceneParams::for_design(&design);
+    let occluders = scene::fit(&scene::builtin("occluders", &params).unwrap(), &params);
+    let plan = Plan {
+        pupil_diameter_m: 2e-3,
+        timing_s: 0.0,
+        ..Plan::default()
+    };
+    let report = validate::validate(&design, &occluders, &plan, |_| {}).unwrap();
+    let (centre, step) = (&report.sites[0], &report.sites[1]);
+    assert_eq!(step.site, Site::Discontinuity);
+    assert!(step.compared, "{:?}", step.why_not);
+    let p = &step.pixels;
+    assert!(
+        (p[0]..p[0] + p[2]).contains(&1920) && (p[1]..p[1] + p[3]).contains(&1080),
+        "{p:?}"
+    );
+    assert_eq!(centre.depths_mm.len(), 1);
+    assert_eq!(step.depths_mm.len(), 3);
+}
