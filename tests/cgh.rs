@@ -429,38 +429,50 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
             (CameraLayout::Offset, true, true),
             (CameraLayout::CenterCamera, false, true),
         ] {
-            let lf = lightfield::render(&scene, lightfield::views(&d, layout, None).unwrap());
-            let phases = PhaseModel::Random { seed };
-            let options = KernelOptions {
-                window,
-                angle_test,
-                ..KernelOptions::default()
-            };
-            let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options);
-            let peak = slow.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-            for &simd in &simds {
-                let fast = fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd);
-                let differences: Vec<f64> = fast
-                    .field
-                    .iter()
-                    .zip(&slow.field)
-                    .map(|(a, b)| (a - b).norm())
-                    .collect();
-                let over: Vec<f64> = differences
-                    .iter()
-                    .copied()
-                    // NaN counts as over.
-                    .filter(|&e| e.is_nan() || e > 2e-5 * peak)
-                    .collect();
-                let what = format!(
-                    "seed {seed}, {layout:?}, {simd:?}, window {window}, angle test {angle_test}"
-                );
-                assert!(
-                    over.is_empty(),
-                    "{what}: {} pixels over, worst {:e} of the peak",
-                    over.len(),
-                    differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
-                );
+            let whole = lightfield::render(&scene, lightfield::views(&d, layout, None).unwrap());
+            // Also every third column and second row of each elemental image alone, as a
+            // validation's sparse classes run the kernel: the packed points must skip the gaps.
+            let mut thinned = whole.clone();
+            let ex = whole.views.elemental_px.x as usize;
+            for s in 0..thinned.len() {
+                let k = s % whole.view_px();
+                if k % ex % 3 != 1 || k / ex % 2 != 0 {
+                    thinned.depth[s] = f64::INFINITY;
+                }
+            }
+            for (lf, thin) in [(whole, false), (thinned, true)] {
+                let phases = PhaseModel::Random { seed };
+                let options = KernelOptions {
+                    window,
+                    angle_test,
+                    ..KernelOptions::default()
+                };
+                let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options);
+                let peak = slow.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
+                for &simd in &simds {
+                    let fast = fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd);
+                    let differences: Vec<f64> = fast
+                        .field
+                        .iter()
+                        .zip(&slow.field)
+                        .map(|(a, b)| (a - b).norm())
+                        .collect();
+                    let over: Vec<f64> = differences
+                        .iter()
+                        .copied()
+                        // NaN counts as over.
+                        .filter(|&e| e.is_nan() || e > 2e-5 * peak)
+                        .collect();
+                    let what = format!(
+                        "seed {seed}, {layout:?}, {simd:?}, window {window}, angle test {angle_test}, thinned {thin}"
+                    );
+                    assert!(
+                        over.is_empty(),
+                        "{what}: {} pixels over, worst {:e} of the peak",
+                        over.len(),
+                        differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
+                    );
+                }
             }
         }
     }

@@ -113,9 +113,12 @@ struct HogelPoints {
     /// The point in f64 with its amplitude A and phase φ: for the rare pair whose cone test f32
     /// cannot decide.
     exact: Vec<(Point3<f64>, f64, f64)>,
-    /// Per elemental row, the columns [first, last + 1) that hold a point (empty: (0, 0)):
-    /// the loop skips the empty ends of a row, which add nothing.
+    /// Only the points that hit the scene are kept, packed row by row: per elemental row, the
+    /// range [start, end) of its points, and per point its elemental column. A window's part
+    /// of a row is then one contiguous run, and empty pixels (the sparse classes of a
+    /// validation keep every k-th column) cost nothing.
     rows: Vec<(u32, u32)>,
+    columns: Vec<u32>,
     /// [`EXACT`], [`SERIES_SHORT`] or [`SERIES_LONG`].
     series: u8,
 }
@@ -153,19 +156,28 @@ fn hogel_points(
     let channel = channel_for(wavelength_m);
     // Lanes past the last point stay at Δz = 1 m and zero amplitude: finite in every path
     // (at Δz = 0 the exact form's ρ²/(r + Δz) is 0/0 for the pixel at the hogel centre).
-    let mut data = vec![0.0f32; (per / BLOCK + 2) * BLOCK * FIELDS];
+    let hit = |s: usize| lf.depth[s].is_finite();
+    let ew = lf.views.elemental_px.x as usize;
+    let kept: Vec<usize> = (0..per).filter(|&k| hit(n * per + k)).collect();
+    let mut data = vec![0.0f32; (kept.len() / BLOCK + 2) * BLOCK * FIELDS];
     for block in data.chunks_exact_mut(BLOCK * FIELDS) {
         block[DZ * BLOCK..(DZ + 1) * BLOCK].fill(1.0);
     }
     let mut h = HogelPoints {
         data,
-        exact: Vec::with_capacity(per),
+        exact: Vec::with_capacity(kept.len()),
         rows: Vec::with_capacity(lf.views.elemental_px.y as usize),
+        columns: kept.iter().map(|&k| (k % ew) as u32).collect(),
         series: EXACT,
     };
+    let mut start = 0;
+    for y in 0..lf.views.elemental_px.y as usize {
+        let end = start + kept[start..].partition_point(|&k| k < (y + 1) * ew);
+        h.rows.push((start as u32, end as u32));
+        start = end;
+    }
     let centre = frame.centre;
     let e_max = frame.e_max;
-    let hit = |s: usize| lf.depth[s].is_finite();
     // Without the cone test every pair counts: the largest u is the farthest point's.
     let u_max = frame.u_max.unwrap_or_else(|| {
         (n * per..(n + 1) * per)
@@ -178,25 +190,17 @@ fn hogel_points(
             .fold(0.0, f64::max)
     });
     // Per point, in parallel (a tile may hold a single large hogel).
-    let reduced: Vec<Reduced> = (0..per)
-        .into_par_iter()
+    let reduced: Vec<Reduced> = kept
+        .par_iter()
         .with_min_len(1024)
-        .map(|k| {
+        .map(|&k| {
             let s = n * per + k;
-            let q = if hit(s) {
-                lf.position[s]
-            } else {
-                centre + Vector3::new(0.0, 0.0, -1.0)
-            };
+            let q = lf.position[s];
             let (x, y, dz) = (q.x - centre.x, q.y - centre.y, (q.z - centre.z).abs());
-            let (amplitude, phase) = if hit(s) {
-                (
-                    lf.colour[s][channel] as f64,
-                    phases.phase(lf.triangle[s], &q),
-                )
-            } else {
-                (0.0, 0.0)
-            };
+            let (amplitude, phase) = (
+                lf.colour[s][channel] as f64,
+                phases.phase(lf.triangle[s], &q),
+            );
             let turns = dz / wavelength_m + phase / std::f64::consts::TAU;
             let (dz2, lambda) = (dz * dz, wavelength_m);
             let limit = frame.tan2 * dz2;
@@ -259,16 +263,18 @@ fn hogel_points(
     } else {
         EXACT
     };
-    let ew = lf.views.elemental_px.x as usize;
-    for row in lf.depth[n * per..(n + 1) * per].chunks(ew) {
-        let first = row.iter().position(|d| d.is_finite());
-        let last = row.iter().rposition(|d| d.is_finite());
-        h.rows.push(match (first, last) {
-            (Some(a), Some(b)) => (a as u32, b as u32 + 1),
-            _ => (0, 0),
-        });
-    }
     h
+}
+
+impl HogelPoints {
+    /// The points of elemental row `y` in columns [lo, hi): a range of packed indices.
+    fn in_row(&self, y: u32, lo: u32, hi: u32) -> (u32, u32) {
+        let (start, end) = self.rows[y as usize];
+        let columns = &self.columns[start as usize..end as usize];
+        let first = columns.partition_point(|&c| c < lo);
+        let last = first + columns[first..].partition_point(|&c| c < hi);
+        (start + first as u32, start + last as u32)
+    }
 }
 
 /// Per-pixel constants of the loop, and the pixel in f64 for the rare exact decision.
@@ -688,9 +694,7 @@ pub fn light_field_fast_within(
     let simd = narrowest(simd, self::simd());
     let v = &lf.views;
     let walk = Walk::new(lf, options);
-    let Walk {
-        hw, hh, ew, ww, wh, ..
-    } = walk;
+    let Walk { hw, hh, ww, wh, .. } = walk;
     let cos = cos_max(wavelength_m, grid.pitch_m);
     let tan2 = (1.0 - cos * cos) / (cos * cos);
     let tilted = grid.focal_length_m.is_some();
@@ -764,19 +768,17 @@ pub fn light_field_fast_within(
                         p,
                         axis_f64: axis,
                     };
-                    // The window's rows, trimmed to their points; whole rows in a row join up.
+                    // The window's rows, as runs of packed points; runs that touch join up.
                     let (sx, sy) = walk.window_start(li, lj);
                     runs.clear();
                     for y in sy..sy + wh {
-                        let (first, end) = points.rows[y as usize];
-                        let (lo, hi) = (sx.max(first), (sx + ww).min(end));
+                        let (lo, hi) = points.in_row(y, sx, sx + ww);
                         if lo >= hi {
                             continue;
                         }
-                        let start = y * ew + lo;
                         match runs.last_mut() {
-                            Some((s, len)) if *s + *len == start => *len += hi - lo,
-                            _ => runs.push((start, hi - lo)),
+                            Some((s, len)) if *s + *len == lo => *len += hi - lo,
+                            _ => runs.push((lo, hi - lo)),
                         }
                     }
                     let job = Job {
