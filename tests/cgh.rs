@@ -436,7 +436,7 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
             let ex = whole.views.elemental_px.x as usize;
             for s in 0..thinned.len() {
                 let k = s % whole.view_px();
-                if k % ex % 3 != 1 || k / ex % 2 != 0 {
+                if k % ex % 3 != 1 || !(k / ex).is_multiple_of(2) {
                     thinned.depth[s] = f64::INFINITY;
                 }
             }
