@@ -20,7 +20,7 @@ use crate::cgh::method::{Kernel, Method};
 use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
 use crate::display::Design;
 use crate::display::design::Grid;
-use crate::lightfield::{self, HogelRect, LightField, Views};
+use crate::lightfield::{self, HogelRect, LightField, Views, radiometry};
 use crate::propagation::PropagationError;
 use crate::scene::Scene;
 
@@ -48,7 +48,8 @@ pub enum PipelineError {
 /// A method's light field and the time it took.
 #[derive(Debug, Clone)]
 pub struct Rendered {
-    /// The light field (the method's surface samples).
+    /// The light field (the method's surface samples), its colours replaced by the samples'
+    /// amplitudes ([`radiometry::weigh`]).
     pub light_field: LightField,
     /// Seconds spent rendering it.
     pub render_s: f64,
@@ -149,7 +150,8 @@ fn check_pixels(design: &Design, px: HogelRect) -> Result<(), PipelineError> {
     Ok(())
 }
 
-/// Render `method`'s light field of `scene` for `pixels` (`None`: the whole SLM).
+/// Render `method`'s light field of `scene` for `pixels` (`None`: the whole SLM), each sample's
+/// amplitude as the method's [`radiometry::Amplitude`] says.
 pub fn render(
     design: &Design,
     scene: &Scene,
@@ -158,7 +160,9 @@ pub fn render(
 ) -> Result<Rendered, PipelineError> {
     let views = views(design, method, pixels)?;
     let start = Instant::now();
-    let light_field = lightfield::render(scene, views);
+    let triangles = scene.triangles();
+    let mut light_field = lightfield::render_primitives(&triangles, &scene.points, views);
+    radiometry::weigh(&mut light_field, method.amplitude, triangles.len() as u32);
     Ok(Rendered {
         light_field,
         render_s: start.elapsed().as_secs_f64(),

@@ -391,3 +391,109 @@ fn the_discontinuity_site_holds_the_occluders_depth_step() {
     assert_eq!(centre.depths_mm.len(), 1);
     assert_eq!(step.depths_mm.len(), 3);
 }
+
+/// Radiometry (`shared/VALIDATION.md`, sec. 8): two planes of equal radiance, 300 and 600 mm
+/// behind the SLM, side by side as the eye-box centre sees them through the centre crop (the
+/// near one left of the crop's centre, the far one right of it). The ideal image shows them
+/// equally bright; so must the paper's kernel with each sample's |a|² the radiance times the
+/// projected area it covers, within 5 %. With the colour as the amplitude (Algorithm 1 as
+/// printed) the far plane is dimmer by about (r_near/r_far)², a quarter. Brightness is the
+/// mean over a sixth of the lit box's width on each side, a sixth in from its edges and from
+/// its centre (away from the crop's vignetted rim and the planes' common edge), focused between
+/// them at 450 mm (measured there: ideal 1.013, radiance 1.014, colour 0.305; focused at 300
+/// and 600 mm the same within 0.002). The prototype at 515 nm, a 2 mm pupil (a 128-px crop).
+#[test]
+fn two_planes_of_equal_radiance_look_equally_bright_at_any_depth() {
+    use holodesign::cgh::method::Method;
+    use holodesign::scene::{Colours, Mesh, Scene};
+    use nalgebra::{Matrix4, Vector3};
+    let spec = DesignSpec {
+        wavelength_nm: Some(vec![515.0]),
+        ..DesignSpec::prototype()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let f = SlmGrid::of(&design).focal_length_m.unwrap();
+    // A rectangle x0..x1 × −20..20 mm at depth z, x given as seen from the eye-box centre at
+    // the SLM (scaled by (f + z)/f to depth z).
+    let plane = |name: &str, z: f64, x0: f64, x1: f64| {
+        let s = (f + z) / f;
+        let (a, b) = (x0 * s, x1 * s);
+        Mesh {
+            name: name.into(),
+            vertices: vec![
+                Point3::new(a, -0.02, 0.0),
+                Point3::new(b, -0.02, 0.0),
+                Point3::new(b, 0.02, 0.0),
+                Point3::new(a, 0.02, 0.0),
+            ],
+            triangles: vec![[0, 1, 2], [0, 2, 3]],
+            colours: Colours::Uniform([0.5; 3]),
+            transform: Matrix4::new_translation(&Vector3::new(0.0, 0.0, -z)),
+        }
+    };
+    let scene = Scene {
+        name: "two planes".into(),
+        meshes: vec![
+            plane("near", 0.3, -0.01, -0.00002),
+            plane("far", 0.6, 0.00002, 0.01),
+        ],
+        points: Vec::new(),
+    };
+    let plan = Plan {
+        methods: vec![
+            Method::paper(),
+            "light-field/f32/amplitude:colour".parse().unwrap(),
+        ],
+        pupil_diameter_m: 2e-3,
+        sites: vec![Site::Centre],
+        // One focus depth between them: both planes defocused, which keeps their brightness.
+        focus_depths_m: Some(vec![0.45]),
+        timing_s: 0.0,
+        ..Plan::default()
+    };
+    let report = validate::validate(&design, &scene, &plan, |_| {}).unwrap();
+    let ideal = &report.pictures.reference[0];
+    // Far over near brightness of one image, in the columns the ideal image lights.
+    let ratio = |image: &metrics::Image, lit: &metrics::Image| {
+        let (w, h) = (lit.width(), lit.height());
+        let peak = lit.data().iter().cloned().fold(0.0, f64::max);
+        let on = |i: usize, j: usize| lit.data()[j * w + i] > 0.3 * peak;
+        let cols: Vec<usize> = (0..w).filter(|&i| (0..h).any(|j| on(i, j))).collect();
+        let rows: Vec<usize> = (0..h).filter(|&j| (0..w).any(|i| on(i, j))).collect();
+        let (c0, cw) = (cols[0], cols[cols.len() - 1] + 1 - cols[0]);
+        let (r0, rh) = (rows[0], rows[rows.len() - 1] + 1 - rows[0]);
+        let mean = |a: usize, b: usize| {
+            let mut sum = 0.0;
+            let mut n = 0;
+            for j in r0 + rh / 3..r0 + 2 * rh / 3 {
+                for i in c0 + a * cw / 6..c0 + b * cw / 6 {
+                    sum += image.data()[j * image.width() + i];
+                    n += 1;
+                }
+            }
+            sum / n as f64
+        };
+        mean(4, 5) / mean(1, 2)
+    };
+    for (d, lit) in ideal.iter().enumerate() {
+        let depth = report.pictures.depths_m[d] * 1e3;
+        let want = ratio(lit, lit);
+        assert!(
+            (want - 1.0).abs() < 0.05,
+            "ideal at {depth:.0} mm: {want:.3}"
+        );
+        let radiance = ratio(&report.methods[0].images[0][d], lit);
+        assert!(
+            (radiance / want - 1.0).abs() < 0.05,
+            "radiance amplitudes at {depth:.0} mm: far/near {radiance:.3}, ideal {want:.3}"
+        );
+        let colour = ratio(&report.methods[1].images[0][d], lit);
+        eprintln!(
+            "{depth:.0} mm: far/near ideal {want:.3}, radiance {radiance:.3}, colour {colour:.3}"
+        );
+        assert!(
+            colour / want < 0.5,
+            "colour amplitudes at {depth:.0} mm: far/near {colour:.3}, ideal {want:.3}"
+        );
+    }
+}

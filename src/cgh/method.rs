@@ -5,7 +5,9 @@
 //! `KERNEL[/SETTING]...`, the kernel one of `reference`, `light-field`, `center-camera`,
 //! `single-hogel`, `layer`, each setting one of `f32`, `f64`, `f32-naive`, `fresnel`,
 //! `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`, `quantized:BITS`,
-//! `double-phase`) or a number of depth planes (the layer kernel only). Settings not named
+//! `double-phase`), a sample's amplitude (`amplitude:radiance`, the default, or
+//! `amplitude:colour`, Algorithm 1 as printed: [`Amplitude`]) or a number of depth planes (the
+//! layer kernel only). Settings not named
 //! are the paper method's ([`Method::paper`]); the reference kernel is exact f64 unless told.
 //! [`Method`]'s `Display` writes the label back with only the settings that differ from those
 //! defaults (and always the precision, or the layer count), so `label.parse()` round-trips.
@@ -18,6 +20,7 @@ use serde::Serialize;
 use super::encode::Encoding;
 use super::{Distance, KernelOptions, Precision};
 use crate::lightfield::CameraLayout;
+use crate::lightfield::radiometry::Amplitude;
 
 /// The kernels a method can use.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
@@ -107,6 +110,9 @@ pub struct Method {
     pub encoding: Encoding,
     /// Depth planes of the layer kernel.
     pub layers: usize,
+    /// What a sample's amplitude is ([`Amplitude`]).
+    #[serde(serialize_with = "serialize_display")]
+    pub amplitude: Amplitude,
 }
 
 fn serialize_display<T: fmt::Display, S: serde::Serializer>(
@@ -128,6 +134,7 @@ impl Method {
             angle_test: true,
             encoding: Encoding::Complex,
             layers: 16,
+            amplitude: Amplitude::Radiance,
         }
     }
 
@@ -185,6 +192,9 @@ impl fmt::Display for Method {
         if self.encoding != Encoding::Complex {
             write!(f, "/{}", self.encoding)?;
         }
+        if self.amplitude != Amplitude::Radiance {
+            write!(f, "/amplitude:{}", self.amplitude.name())?;
+        }
         Ok(())
     }
 }
@@ -220,6 +230,16 @@ impl FromStr for Method {
                         m.precision = p;
                     } else if let Ok(e) = other.parse::<Encoding>() {
                         m.encoding = e;
+                    } else if let Some(name) = other.strip_prefix("amplitude:") {
+                        m.amplitude = Amplitude::NAMES
+                            .iter()
+                            .find(|(n, _)| *n == name)
+                            .map(|&(_, a)| a)
+                            .ok_or_else(|| {
+                                MethodError(format!(
+                                    "'{other}': the amplitude is radiance or colour"
+                                ))
+                            })?;
                     } else if other.starts_with("quantized:") {
                         return Err(MethodError(format!(
                             "'{other}': quantized takes 1 to 8 bits"
@@ -344,7 +364,10 @@ mod tests {
                     for (window, angle_test) in
                         [(true, true), (false, true), (true, false), (false, false)]
                     {
-                        for encoding in encodings {
+                        for (encoding, amplitude) in encodings
+                            .into_iter()
+                            .flat_map(|e| [(e, Amplitude::Radiance), (e, Amplitude::Colour)])
+                        {
                             let m = Method {
                                 kernel,
                                 // The layer kernel has no precision in its label.
@@ -358,6 +381,7 @@ mod tests {
                                 angle_test,
                                 encoding,
                                 layers: if kernel == Kernel::Layer { 7 } else { 16 },
+                                amplitude,
                             };
                             let label = m.to_string();
                             assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
@@ -367,13 +391,14 @@ mod tests {
                 }
             }
         }
-        assert_eq!(n, 5 * 3 * 2 * 4 * 5);
+        assert_eq!(n, 5 * 3 * 2 * 4 * 5 * 2);
         for label in [
             "light-field/f32",
             "reference/f64",
             "layer/16",
             "center-camera/f64/no-angle-test",
             "light-field/f32/fresnel/no-window/quantized:4",
+            "light-field/f32/amplitude:colour",
         ] {
             assert_eq!(label.parse::<Method>().unwrap().to_string(), label);
         }
@@ -404,6 +429,10 @@ mod tests {
         );
         assert!(err("light-field/4").contains("belongs to the layer kernel"));
         assert!(err("layer/0").contains("belongs to the layer kernel"));
+        assert_eq!(
+            err("light-field/amplitude:flat"),
+            "method: 'amplitude:flat': the amplitude is radiance or colour"
+        );
         assert_eq!(
             err("light-field/f16"),
             "method: 'f16' in 'light-field/f16' is not a method setting"

@@ -17,6 +17,7 @@
 //! that a candidate is validated on a tile. Frames as in [`crate::display::layout`].
 
 pub mod mosaic;
+pub mod radiometry;
 pub mod raster;
 
 use nalgebra::{Point3, Vector2};
