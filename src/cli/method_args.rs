@@ -14,8 +14,11 @@ pub struct MethodArgs {
     /// angular spectrum method) with `/`-separated settings: f32 (the fast vectorised kernel,
     /// the default), f64 (the slow exact one; the reference's default), f32-naive (shows the
     /// failure), fresnel, no-window, no-angle-test, an encoding (complex, phase-only,
-    /// quantized:BITS with 1 to 8 bits, double-phase), or a number of depth planes (layer,
-    /// default 16). E.g. light-field/f64/phase-only, layer/8. Default: light-field/f32.
+    /// quantized:BITS with 1 to 8 bits, double-phase), a sample's amplitude
+    /// (amplitude:radiance, the default: |a|² is the radiance times the area the sample
+    /// covers, so a surface is as bright at any depth; amplitude:colour: the colour itself, as
+    /// Algorithm 1 prints it), or a number of depth planes (layer, default 16). E.g.
+    /// light-field/f64/phase-only, layer/8. Default: light-field/f32.
     #[arg(
         long = "method",
         visible_alias = "methods",
