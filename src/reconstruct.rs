@@ -92,6 +92,9 @@ use crate::propagation::{
 /// The eye's pupil diameter used when none is given: 4 mm (a photopic pupil).
 pub const DEFAULT_PUPIL_DIAMETER_M: f64 = 4e-3;
 
+/// The farthest focus depth: 1000 km, optical infinity for any eye.
+pub const MAX_FOCUS_DEPTH_M: f64 = 1e6;
+
 /// The largest image side (pixels) a reconstruction will allocate.
 pub const MAX_IMAGE_PX: usize = 8192;
 
@@ -270,8 +273,8 @@ pub enum ReconstructError {
         x * 1e3, y * 1e3, eye_box_m * 1e3, eye_box_m * 0.5e3
     )]
     PupilOutsideEyeBox { x: f64, y: f64, eye_box_m: f64 },
-    /// A focus depth that is not finite.
-    #[error("focus_depth_m: {0} is not a finite depth")]
+    /// A focus depth that is not finite, or beyond [`MAX_FOCUS_DEPTH_M`].
+    #[error("focus_depth_m: {0:e} m is not a finite depth within 1000 km")]
     FocusDepth(f64),
     /// A focus plane at or beyond the pupil.
     #[error(
@@ -306,12 +309,12 @@ pub enum ReconstructError {
     Oversample,
     /// A grid or image that would be too large.
     #[error(
-        "{field}: the {what} would be {n} px across, above the {MAX_IMAGE_PX} px limit; use a smaller pupil, pupil offset or oversampling"
+        "{field}: the {what} would be {n:.0} px across, above the {MAX_IMAGE_PX} px limit; use a smaller pupil, pupil offset or oversampling"
     )]
     TooLarge {
         field: &'static str,
         what: &'static str,
-        n: usize,
+        n: f64,
     },
     /// Views whose depths or wavelengths do not line up for a composite.
     #[error("channels: {0}")]
@@ -389,9 +392,12 @@ fn pupil_support(
     let radius = eye.pupil_diameter_m / 2.0;
     let (cx, cy) = eye.pupil_centre_m;
     let du = pupil_plane.grid.pitch_m;
-    let np = fft_size(2 * (radius / du).ceil() as usize + 4);
-    too_large("pupil_diameter_m", "pupil box", np)?;
-    too_large(
+    let np = fft_side(
+        "pupil_diameter_m",
+        "pupil box",
+        2.0 * (radius / du).ceil() + 4.0,
+    )?;
+    too_large_px(
         "oversample",
         "image",
         np.saturating_mul(2).saturating_mul(oversample),
@@ -416,26 +422,67 @@ fn pupil_support(
     Ok((support, clipped))
 }
 
-/// The smallest even n' ≥ n whose only prime factors are 2, 3 and 5 (fast FFT sizes).
-fn fft_size(n: usize) -> usize {
-    let smooth = |mut m: usize| {
-        for p in [2, 3, 5] {
-            while m.is_multiple_of(p) {
-                m /= p;
+/// The smallest even n' ≥ n whose only prime factors are 2, 3 and 5 (fast FFT sizes),
+/// found among the products 2^a·3^b·5^c without counting up (the loops run at most
+/// 64·41·28 times, and no product overflows: each stops before passing `usize::MAX / 5`).
+/// `None` when no such size fits in a `usize`.
+fn fft_size(n: usize) -> Option<usize> {
+    let n = n.max(2);
+    let mut best: Option<usize> = None;
+    let mut p5 = 1usize;
+    loop {
+        let mut p35 = p5;
+        // The smallest 2^a·p35 ≥ n with a ≥ 1.
+        while let Some(mut m) = p35.checked_mul(2) {
+            while m < n {
+                match m.checked_mul(2) {
+                    Some(next) => m = next,
+                    None => break,
+                }
+            }
+            if m >= n {
+                best = Some(best.map_or(m, |b| b.min(m)));
+            }
+            match p35.checked_mul(3) {
+                Some(next) if next < n.saturating_mul(2) => p35 = next,
+                _ => break,
             }
         }
-        m == 1
-    };
-    let mut m = n.max(2);
-    while !m.is_multiple_of(2) || !smooth(m) {
-        m += 1;
+        match p5.checked_mul(5) {
+            Some(next) if next < n.saturating_mul(2) => p5 = next,
+            _ => break,
+        }
     }
-    m
+    best
 }
 
-fn too_large(field: &'static str, what: &'static str, n: usize) -> Result<(), ReconstructError> {
+/// The FFT size for at least `len_px` samples (a length computed in floating point), refused
+/// before any counting or allocation when it is not finite or above [`MAX_IMAGE_PX`].
+fn fft_side(
+    field: &'static str,
+    what: &'static str,
+    len_px: f64,
+) -> Result<usize, ReconstructError> {
+    let too_large = || ReconstructError::TooLarge {
+        field,
+        what,
+        n: len_px,
+    };
+    if !(len_px.is_finite() && len_px <= MAX_IMAGE_PX as f64) {
+        return Err(too_large());
+    }
+    let n = fft_size(len_px.max(0.0) as usize).ok_or_else(too_large)?;
+    too_large_px(field, what, n)?;
+    Ok(n)
+}
+
+fn too_large_px(field: &'static str, what: &'static str, n: usize) -> Result<(), ReconstructError> {
     if n > MAX_IMAGE_PX {
-        Err(ReconstructError::TooLarge { field, what, n })
+        Err(ReconstructError::TooLarge {
+            field,
+            what,
+            n: n as f64,
+        })
     } else {
         Ok(())
     }
@@ -596,14 +643,15 @@ impl PupilField {
                     .eye_relief_m
                     .ok_or(ReconstructError::EyeReliefMissing)?;
                 // A window of pitch Δp holding the SLM and the pupil.
-                let side = |n: usize, r: f64| fft_size(n.max(2 * (r / p).ceil() as usize + 4));
-                let wx = side(slm.grid.nx, reach(0, slm.origin.0));
-                let wy = side(slm.grid.ny, reach(1, slm.origin.1));
-                too_large(
-                    "pupil_diameter_m, pupil_centre_m",
-                    "pupil-plane window",
-                    wx.max(wy),
-                )?;
+                let side = |n: usize, r: f64| {
+                    fft_side(
+                        "pupil_diameter_m, pupil_centre_m",
+                        "pupil-plane window",
+                        (n as f64).max(2.0 * (r / p).ceil() + 4.0),
+                    )
+                };
+                let wx = side(slm.grid.nx, reach(0, slm.origin.0))?;
+                let wy = side(slm.grid.ny, reach(1, slm.origin.1))?;
                 let centre = ((slm.grid.nx / 2) as isize, (slm.grid.ny / 2) as isize);
                 let window = slm.window(centre, wx, wy);
                 // The band-limited angular spectrum at any eye relief: its band limit drops only
@@ -625,13 +673,11 @@ impl PupilField {
                 // Sample the pupil field's curvature exp(iπ|u|²/(λd_F)) below Nyquist at every
                 // pupil point: N·Δp > 2·max|u|.
                 let reach = reach(0, 0.0).max(reach(1, 0.0));
-                let n = fft_size(
-                    slm.grid
-                        .nx
-                        .max(slm.grid.ny)
-                        .max((2.0 * reach / p).ceil() as usize + 2),
-                );
-                too_large("pupil_diameter_m", "focal-plane grid", n)?;
+                let n = fft_side(
+                    "pupil_diameter_m, pupil_centre_m",
+                    "focal-plane grid",
+                    (slm.grid.nx.max(slm.grid.ny) as f64).max((2.0 * reach / p).ceil() + 2.0),
+                )?;
                 let centre = ((slm.grid.nx / 2) as isize, (slm.grid.ny / 2) as isize);
                 let mut window = slm.window(centre, n, n);
                 // H·R with R the paraxial converging wave exp(−iπ(x² + y²)/(λd_F)), about the
@@ -738,7 +784,8 @@ impl PupilField {
     }
 
     fn focus_step(&self, focus_depth_m: f64) -> Result<Propagation, ReconstructError> {
-        if !focus_depth_m.is_finite() {
+        // Beyond 1000 km the propagation's phases lose every digit (and at 1e308 overflow).
+        if !(focus_depth_m.is_finite() && focus_depth_m.abs() <= MAX_FOCUS_DEPTH_M) {
             return Err(ReconstructError::FocusDepth(focus_depth_m));
         }
         let z = self.pupil_distance_m + focus_depth_m;
@@ -1042,7 +1089,7 @@ pub fn rgb_composite(channels: [Option<&ViewStack>; 3]) -> Result<Vec<RgbImage>,
             }
             let width = ((right - left) / pitch).round() as usize + 1;
             let height = ((top - bottom) / pitch).round() as usize + 1;
-            too_large("channels", "composite", width.max(height))?;
+            too_large_px("channels", "composite", width.max(height))?;
             let geometry = ImageGeometry {
                 pitch_m: pitch,
                 x0_m: left,
@@ -1076,12 +1123,32 @@ mod tests {
 
     #[test]
     fn fft_sizes_are_even_and_smooth() {
-        assert_eq!(fft_size(1), 2);
-        assert_eq!(fft_size(7), 8);
-        assert_eq!(fft_size(318), 320);
-        assert_eq!(fft_size(1004), 1024);
-        assert_eq!(fft_size(252), 256);
-        assert_eq!(fft_size(241), 250);
+        assert_eq!(fft_size(1), Some(2));
+        assert_eq!(fft_size(7), Some(8));
+        assert_eq!(fft_size(318), Some(320));
+        assert_eq!(fft_size(1004), Some(1024));
+        assert_eq!(fft_size(252), Some(256));
+        assert_eq!(fft_size(241), Some(250));
+        // The slow definition agrees everywhere below 4096.
+        let slow = |n: usize| {
+            (n.max(2)..)
+                .find(|&m| {
+                    let mut r = m;
+                    for p in [2, 3, 5] {
+                        while r % p == 0 {
+                            r /= p;
+                        }
+                    }
+                    m % 2 == 0 && r == 1
+                })
+                .unwrap()
+        };
+        for n in 0..4096 {
+            assert_eq!(fft_size(n), Some(slow(n)), "{n}");
+        }
+        // No counting and no overflow at the top of the range.
+        assert_eq!(fft_size(usize::MAX), None);
+        assert!(fft_size(usize::MAX / 4).is_some());
     }
 
     /// The interpolation keeps the original samples and reproduces a band-limited cosine

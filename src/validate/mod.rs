@@ -600,6 +600,15 @@ impl<'a> Context<'a> {
         if plan.reference_px == Some(0) {
             return Err(bad("reference_px", "must be at least 1 pixel"));
         }
+        if !(plan.pupil_diameter_m > 0.0 && plan.pupil_diameter_m <= 0.1) {
+            return Err(bad(
+                "pupil_mm",
+                "must be an eye's pupil: above 0 and at most 100 mm",
+            ));
+        }
+        if !plan.tolerance_psnr_db.is_finite() {
+            return Err(bad("tolerance_db", "must be a number of dB"));
+        }
         if !(plan.timing_s.is_finite() && (0.0..=600.0).contains(&plan.timing_s)) {
             return Err(bad("timing_s", "must be from 0 to 600 s"));
         }
