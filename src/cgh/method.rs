@@ -105,9 +105,13 @@ pub struct Method {
     /// How the hologram is encoded for the SLM.
     #[serde(serialize_with = "serialize_display")]
     pub encoding: Encoding,
-    /// Depth planes of the layer kernel.
+    /// Depth planes of the layer kernel (1 to [`MAX_LAYERS`]).
     pub layers: usize,
 }
+
+/// The most depth planes the layer kernel takes: each is a full-SLM propagation, so the cap
+/// bounds its work before it starts.
+pub const MAX_LAYERS: usize = 1024;
 
 fn serialize_display<T: fmt::Display, S: serde::Serializer>(
     value: &T,
@@ -224,7 +228,17 @@ impl FromStr for Method {
                         return Err(MethodError(format!(
                             "'{other}': quantized takes 1 to 8 bits"
                         )));
-                    } else if let Ok(n) = other.parse::<usize>() {
+                    } else if let Some(n) = other
+                        .parse::<u128>()
+                        .ok()
+                        .filter(|_| other.bytes().all(|b| b.is_ascii_digit()))
+                    {
+                        if n > MAX_LAYERS as u128 && kernel == Kernel::Layer {
+                            return Err(MethodError(format!(
+                                "'{other}': layers must be from 1 to {MAX_LAYERS} (each is a propagation over the whole SLM)"
+                            )));
+                        }
+                        let n = n as usize;
                         if n == 0 || kernel != Kernel::Layer {
                             return Err(MethodError(format!(
                                 "'{other}': a number of layers (≥ 1) belongs to the layer kernel"
@@ -404,6 +418,9 @@ mod tests {
         );
         assert!(err("light-field/4").contains("belongs to the layer kernel"));
         assert!(err("layer/0").contains("belongs to the layer kernel"));
+        assert!(err("layer/1000000000").contains("layers must be from 1 to 1024"));
+        assert!(err("layer/99999999999999999999999").contains("layers must be from 1 to 1024"));
+        assert_eq!("layer/1024".parse::<Method>().unwrap().layers, MAX_LAYERS);
         assert_eq!(
             err("light-field/f16"),
             "method: 'f16' in 'light-field/f16' is not a method setting"
