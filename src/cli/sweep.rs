@@ -113,6 +113,9 @@ fn load(path: &Path, results: &Path) -> anyhow::Result<Loaded> {
     })
 }
 
+/// The most rows one run (or shard) computes: its rows are held until `data.csv` is written.
+const MAX_RUN_ROWS: usize = 10_000_000;
+
 fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
     let bad = || anyhow::anyhow!("shard: '{text}' is not K/N with 0 <= K < N");
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
@@ -300,6 +303,18 @@ fn write_outputs(
 fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyhow::Result<()> {
     let start = Instant::now();
     let loaded = load(path, &args.results)?;
+    let plan = &loaded.plan;
+    let (k, n) = shard.unwrap_or((0, 1));
+    // This run's share, counted before anything is allocated for it.
+    let share = plan.job_count().saturating_sub(k).div_ceil(n);
+    if share.saturating_mul(plan.rows_per_job()) > MAX_RUN_ROWS {
+        bail!(
+            "shard: this run would compute {} rows of {}, above the limit of {MAX_RUN_ROWS} rows per run; split the sweep with --shard K/N, N at least {}",
+            share.saturating_mul(plan.rows_per_job()),
+            plan.row_count(),
+            plan.row_count().div_ceil(MAX_RUN_ROWS)
+        );
+    }
     fs::create_dir_all(&loaded.dir)
         .with_context(|| format!("creating {}", loaded.dir.display()))?;
     let (partial, target) = match shard {
@@ -317,10 +332,7 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
     } else {
         resume(&partial, &loaded, args.quiet)?
     };
-    let plan = &loaded.plan;
-    let mine: Vec<usize> = (0..plan.job_count())
-        .filter(|j| shard.is_none_or(|(k, n)| j % n == k))
-        .collect();
+    let mine: Vec<usize> = (k..plan.job_count()).step_by(n).collect();
     let todo: Vec<usize> = mine
         .iter()
         .copied()

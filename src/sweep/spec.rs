@@ -427,6 +427,22 @@ impl Plan {
             fields.push(axis.field.clone());
             values.push(v);
         }
+        let per_point = validation.as_ref().map_or(Some(1), |v| {
+            v.scenes.len().checked_mul(v.plan.methods.len())
+        });
+        let rows = values
+            .iter()
+            .try_fold(per_point.unwrap_or(usize::MAX), |n, v| {
+                n.checked_mul(v.len())
+            });
+        if rows.is_none_or(|n| n > MAX_SWEEP_ROWS) {
+            return Err(err(
+                "axes",
+                format!(
+                    "the product of the axes' values is above the limit of {MAX_SWEEP_ROWS} rows in a sweep"
+                ),
+            ));
+        }
         for (i, r) in spec.record.iter().enumerate() {
             if fields.iter().any(|f| f == r.column())
                 || ["point", "unmet", "error"].contains(&r.column())
@@ -579,6 +595,13 @@ impl Plan {
     }
 }
 
+/// The most values one axis holds (they are expanded up front: at most some 24 MB).
+pub const MAX_AXIS_VALUES: usize = 1_000_000;
+
+/// The most rows a sweep has in all (points are computed from their index, so only this
+/// bound keeps the index space and its products within a `usize`).
+pub const MAX_SWEEP_ROWS: usize = 1_000_000_000_000;
+
 fn expand(axis: &Axis, base: &DesignSpec, catalogue: &[Slm]) -> Result<Vec<AxisValue>, String> {
     let field = axis.field.as_str();
     let range = match (axis.from, axis.to, axis.steps) {
@@ -602,6 +625,11 @@ fn expand(axis: &Axis, base: &DesignSpec, catalogue: &[Slm]) -> Result<Vec<AxisV
         }
         if n == 0 || (n == 1 && a != b) {
             return Err("steps must be at least 2 for a range (1 with from alone)".into());
+        }
+        if n > MAX_AXIS_VALUES {
+            return Err(format!(
+                "steps {n} is above the limit of {MAX_AXIS_VALUES} values per axis (each is held in memory); split the range or use more axes"
+            ));
         }
         let log = match axis.scale.as_deref().unwrap_or("linear") {
             "linear" => false,
