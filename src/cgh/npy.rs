@@ -59,8 +59,37 @@ pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -
 #[error("not a complex .npy matrix: {0}")]
 pub struct NpyError(pub String);
 
-/// Read a C-order complex128 or complex64 matrix: (values, rows, columns).
-pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
+/// The largest magnitude of a real or imaginary part a field may hold: beyond it |z|² and
+/// the sums of an FFT over up to 2^40 samples overflow to infinity.
+pub const MAX_SAMPLE_ABS: f64 = 1e140;
+
+/// What a `.npy` header says: the element type, rows, columns and where the data starts.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Header {
+    /// The element type.
+    pub kind: NpyType,
+    /// Rows (the first axis).
+    pub rows: usize,
+    /// Columns (the second axis).
+    pub columns: usize,
+    /// Byte offset of the first element.
+    pub data_start: usize,
+}
+
+impl Header {
+    /// Bytes of the data the header announces (`None` if that overflows).
+    pub fn data_len(&self) -> Option<usize> {
+        let size = if self.kind == NpyType::Complex128 {
+            16
+        } else {
+            8
+        };
+        self.rows.checked_mul(self.columns)?.checked_mul(size)
+    }
+}
+
+/// Parse the header at the start of `bytes` (the data need not follow yet).
+pub fn header(bytes: &[u8]) -> Result<Header, NpyError> {
     let bad = |m: &str| NpyError(m.to_string());
     if bytes.len() < 10 || &bytes[..6] != b"\x93NUMPY" {
         return Err(bad("no NUMPY magic"));
@@ -72,7 +101,8 @@ pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
     let header_len = if len_bytes == 2 {
         u16::from_le_bytes([bytes[8], bytes[9]]) as usize
     } else {
-        u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]) as usize
+        let b = bytes.get(8..12).ok_or_else(|| bad("short header"))?;
+        u32::from_le_bytes([b[0], b[1], b[2], b[3]]) as usize
     };
     let start = 8 + len_bytes;
     let header = std::str::from_utf8(
@@ -106,9 +136,27 @@ pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
     let [rows, columns] = shape[..] else {
         return Err(bad("not two-dimensional"));
     };
-    let data = &bytes[start + header_len..];
+    Ok(Header {
+        kind,
+        rows,
+        columns,
+        data_start: start + header_len,
+    })
+}
+
+/// Read a C-order complex128 or complex64 matrix: (values, rows, columns). Every sample must
+/// be finite and within [`MAX_SAMPLE_ABS`]; the first that is not is named by its index.
+pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
+    let bad = |m: &str| NpyError(m.to_string());
+    let Header {
+        kind,
+        rows,
+        columns,
+        data_start,
+    } = header(bytes)?;
+    let data = &bytes[data_start..];
     let size = if kind == NpyType::Complex128 { 16 } else { 8 };
-    if data.len() != rows * columns * size {
+    if Some(data.len()) != rows.checked_mul(columns).and_then(|n| n.checked_mul(size)) {
         return Err(bad("data length does not match the shape"));
     }
     let values = data
@@ -123,7 +171,25 @@ pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
                 f32::from_le_bytes(c[4..].try_into().expect("4 bytes")) as f64,
             ),
         })
-        .collect();
+        .collect::<Vec<_>>();
+    if let Some((k, z)) = values
+        .iter()
+        .enumerate()
+        .find(|(_, z)| !(z.re.abs() <= MAX_SAMPLE_ABS && z.im.abs() <= MAX_SAMPLE_ABS))
+    {
+        let what = if z.re.is_nan() || z.im.is_nan() {
+            "is NaN".to_string()
+        } else if z.re.is_infinite() || z.im.is_infinite() {
+            "is infinite".to_string()
+        } else {
+            format!("holds {z}, above the {MAX_SAMPLE_ABS:e} limit of each part")
+        };
+        return Err(NpyError(format!(
+            "sample {k} (row {}, column {}) {what}; every sample must be finite",
+            k / columns.max(1),
+            k % columns.max(1)
+        )));
+    }
     Ok((values, rows, columns))
 }
 

@@ -6,7 +6,7 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
-use holodesign::cgh::npy::{self, NpyType};
+use holodesign::cgh::npy;
 use holodesign::propagation::{self, AngularSpectrum, Grid, Padding, Propagation, Propagator};
 
 use super::Outcome;
@@ -77,33 +77,33 @@ fn numbers(args: &PropagateArgs) -> anyhow::Result<Numbers> {
     })
 }
 
-/// The element type of a `.npy` that `npy::read` accepted: its header names `<c8` or `<c16`.
-fn dtype(bytes: &[u8]) -> NpyType {
-    let header_end = bytes
-        .iter()
-        .position(|&b| b == b'\n')
-        .unwrap_or(bytes.len());
-    if bytes[..header_end].windows(5).any(|w| w == b"'<c8'") {
-        NpyType::Complex64
-    } else {
-        NpyType::Complex128
-    }
+/// The header of the `.npy` at `path`, read alone (a header is at most 4 GiB by the format,
+/// in practice a few hundred bytes: up to 64 KiB is read).
+fn read_header(path: &Path) -> anyhow::Result<npy::Header> {
+    use std::io::Read;
+    let mut head = Vec::new();
+    std::fs::File::open(path)
+        .and_then(|f| f.take(1 << 16).read_to_end(&mut head))
+        .with_context(|| format!("IN.npy {}", path.display()))?;
+    npy::header(&head).with_context(|| format!("IN.npy {}", path.display()))
 }
 
-fn read_field(path: &Path) -> anyhow::Result<(Vec<num_complex::Complex64>, usize, usize, NpyType)> {
+fn read_field(path: &Path) -> anyhow::Result<(Vec<num_complex::Complex64>, usize, usize)> {
     let bytes = std::fs::read(path).with_context(|| format!("IN.npy {}", path.display()))?;
     let (values, rows, columns) =
         npy::read(&bytes).with_context(|| format!("IN.npy {}", path.display()))?;
-    Ok((values, rows, columns, dtype(&bytes)))
+    Ok((values, rows, columns))
 }
 
 pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
     let n = numbers(&args)?;
-    let (mut field, rows, columns, kind) = read_field(&args.input)?;
+    // The size is checked from the header, before the data is read.
+    let header = read_header(&args.input)?;
+    let kind = header.kind;
     let setup = Propagation {
         grid: Grid {
-            nx: columns,
-            ny: rows,
+            nx: header.columns,
+            ny: header.rows,
             pitch_m: n.pitch_m,
         },
         wavelength_m: n.wavelength_m,
@@ -111,7 +111,19 @@ pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
     };
     let plan = AngularSpectrum::new(&setup, n.padding)
         .with_context(|| format!("IN.npy {}", args.input.display()))?;
+    let (mut field, rows, columns) = read_field(&args.input)?;
     plan.propagate_with_scratch(&mut field, &mut plan.scratch())?;
+    if let Some(k) = field
+        .iter()
+        .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
+        bail!(
+            "IN.npy {}: the propagated field overflowed at sample {k} (row {}, column {}); scale the field down",
+            args.input.display(),
+            k / columns,
+            k % columns
+        );
+    }
     write_atomic(&args.output, &npy::write(&field, rows, columns, kind))?;
     let padding = match n.padding {
         Padding::Double => "zero-padded x2",

@@ -10,7 +10,7 @@ use rayon::prelude::*;
 use rustfft::{Fft, FftPlanner};
 
 use super::fft2::{self, BLOCK, Part, STRIP};
-use super::{Padding, Propagation, PropagationError};
+use super::{Grid, MAX_BYTES, Padding, Propagation, PropagationError};
 
 /// Band-limited angular spectrum propagation over one distance, planned once.
 ///
@@ -81,6 +81,14 @@ impl AngularSpectrum {
     pub fn new(setup: &Propagation, padding: Padding) -> Result<Self, PropagationError> {
         setup.validate()?;
         let grid = setup.grid;
+        let bytes = Self::memory_bytes(&grid, padding);
+        if bytes > MAX_BYTES as f64 {
+            return Err(PropagationError::TooMuchMemory {
+                nx: grid.nx,
+                ny: grid.ny,
+                gib: bytes / (1u64 << 30) as f64,
+            });
+        }
         let (mx, my) = match padding {
             Padding::Double => (2 * grid.nx, 2 * grid.ny),
             Padding::None => (grid.nx, grid.ny),
@@ -139,6 +147,23 @@ impl AngularSpectrum {
             live,
             fft_scratch_len,
         })
+    }
+
+    /// The memory (bytes) a plan and one scratch take on `grid`, with the field itself: the
+    /// transfer function, the padded rows and the spectrum, 16 bytes a sample. Counted in
+    /// `f64` so that no size overflows.
+    pub fn memory_bytes(grid: &Grid, padding: Padding) -> f64 {
+        let (nx, ny) = (grid.nx as f64, grid.ny as f64);
+        let (mx, my) = match padding {
+            Padding::Double => (2.0 * nx, 2.0 * ny),
+            Padding::None => (nx, ny),
+        };
+        let rows = if padding == Padding::None {
+            0.0
+        } else {
+            ny * mx
+        };
+        16.0 * (nx * ny + rows + ny * mx + (mx / 2.0 + 1.0) * (my / 2.0 + 1.0))
     }
 
     /// The propagation this plan was built for.

@@ -132,6 +132,10 @@ impl Propagation {
     }
 }
 
+/// The most memory one angular-spectrum plan, its scratch and its field may take: 8 GiB,
+/// checked before anything is allocated.
+pub const MAX_BYTES: u64 = 8 << 30;
+
 /// How the padding of the angular spectrum method is chosen.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Padding {
@@ -229,6 +233,11 @@ pub enum PropagationError {
     /// A grid too large to pad.
     #[error("nx, ny: a {nx}x{ny} grid is too large to zero-pad to twice its size")]
     GridTooLarge { nx: usize, ny: usize },
+    /// A propagation whose buffers would take more than [`MAX_BYTES`].
+    #[error(
+        "nx, ny: propagating a {nx}x{ny} field would take {gib:.1} GiB, above the 8 GiB limit; crop or downsample the field (or propagate without padding)"
+    )]
+    TooMuchMemory { nx: usize, ny: usize, gib: f64 },
     /// A pitch that is zero, negative or not finite.
     #[error("pitch_m: {0} m is not a positive pitch; give the sample spacing in metres")]
     Pitch(f64),
