@@ -10,8 +10,8 @@ use clap::Args;
 use holodesign::catalogue::{self, Slm};
 use holodesign::format;
 use holodesign::optimize::{
-    ConstraintStatus, Focal, Limit, Objective, ParetoError, Problem, ProblemSpec, Sense, SlmSpace,
-    Solution, pareto_front, solve,
+    ConstraintStatus, Focal, Limit, MAX_PARETO_SAMPLES, Objective, ParetoError, Problem,
+    ProblemSpec, Sense, SlmSpace, Solution, pareto_front, solve,
 };
 
 use super::Outcome;
@@ -86,10 +86,15 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
             .with_context(|| format!("slm_file: reading {}", path.display()))?;
         // The catalogue format (catalogue/slms.toml), of which name, pitch and resolution
         // are enough.
-        slms.extend(
-            catalogue::parse(&text)
-                .with_context(|| format!("slm_file: catalogue {}", path.display()))?,
-        );
+        let listed = catalogue::parse(&text)
+            .with_context(|| format!("slm_file: catalogue {}", path.display()))?;
+        if listed.is_empty() {
+            bail!(
+                "slm_file: {} lists no SLM; give [[slm]] tables with name, pitch_um and resolution (as catalogue/slms.toml)",
+                path.display()
+            );
+        }
+        slms.extend(listed);
     }
     for text in &args.slm {
         if text.contains(',') {
@@ -127,6 +132,12 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
             }
             problem.with_objective(a)?;
             problem.with_objective(b)?;
+            if !(2..=MAX_PARETO_SAMPLES).contains(&args.pareto_samples) {
+                bail!(
+                    "pareto_samples: {} is not from 2 to {MAX_PARETO_SAMPLES} samples per variable (a front samples up to its square per pitch interval)",
+                    args.pareto_samples
+                );
+            }
             Some([a, b])
         }
         Some(v) => bail!("pareto: needs two objectives A,B, got {}", v.len()),

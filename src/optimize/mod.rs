@@ -74,7 +74,9 @@ use crate::display::design::{Grid, divisors, parse_grid};
 use crate::display::{Design, DesignSpec, Illumination, InputError, Report};
 
 pub use constraints::{ConstraintStatus, Infeasible, Limit, Violation};
-pub use pareto::{ParetoError, ParetoFront, ParetoPoint, non_dominated, pareto_front};
+pub use pareto::{
+    MAX_PARETO_SAMPLES, ParetoError, ParetoFront, ParetoPoint, non_dominated, pareto_front,
+};
 pub use search::{Candidate, ContinuousOptimum, Solution, solve};
 
 /// What to optimize.

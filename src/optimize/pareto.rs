@@ -105,8 +105,12 @@ impl ParetoFront {
     }
 }
 
+/// The most samples per continuous variable of a Pareto front: two variables sample
+/// `samples²` designs per pitch interval, so the cap bounds the work before it starts.
+pub const MAX_PARETO_SAMPLES: usize = 256;
+
 /// The Pareto front of `problem`'s constraints between two objectives, sampling each
-/// continuous variable at `samples` points (at least 2).
+/// continuous variable at `samples` points (2 to [`MAX_PARETO_SAMPLES`]).
 pub fn pareto_front(
     problem: &Problem,
     axes: [Objective; 2],
@@ -122,11 +126,19 @@ pub fn pareto_front(
         )
         .into());
     }
+    if !(2..=MAX_PARETO_SAMPLES).contains(&samples) {
+        return Err(InputError::new(
+            "pareto_samples",
+            format!(
+                "{samples} is not from 2 to {MAX_PARETO_SAMPLES} samples per variable (a front samples up to its square per pitch interval)"
+            ),
+        )
+        .into());
+    }
     let problems = [
         problem.with_objective(axes[0])?,
         problem.with_objective(axes[1])?,
     ];
-    let samples = samples.max(2);
     let searcher = Searcher::new(&problems[0]);
     let mut points: Vec<ParetoPoint> = Vec::new();
     let values = |c: &Candidate| -> Option<[f64; 2]> {
