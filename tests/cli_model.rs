@@ -1709,7 +1709,7 @@ fn point_resolution_is_never_infinite() {
         "--point-depth-mm",
         "10",
     ]);
-    // A point very far behind a short focus.
+    // A point very far behind a short focus (1e9 mm: the farthest a design accepts).
     assert_all_finite(&refs(&with(
         PLANE_8UM,
         &[
@@ -1718,7 +1718,7 @@ fn point_resolution_is_never_infinite() {
             "--focal-length-mm",
             "2",
             "--point-depth-mm",
-            "1e20",
+            "1e9",
         ],
     )));
 }

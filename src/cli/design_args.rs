@@ -148,6 +148,12 @@ fn load(name_or_path: &str) -> anyhow::Result<DesignSpec> {
     }
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("design: reading {}", path.display()))?;
+    if text.trim().is_empty() {
+        anyhow::bail!(
+            "design: {} is empty; a design file sets at least pitch_um and resolution (see designs/)",
+            path.display()
+        );
+    }
     let mut spec =
         DesignSpec::from_toml(&text).with_context(|| format!("design file {}", path.display()))?;
     if spec.name.is_none() {

@@ -423,6 +423,20 @@ fn wavelengths_m(spec: &DesignSpec, slm: &Slm) -> Result<Vec<f64>, InputError> {
                 ),
             ));
         }
+        // Files, CSV columns and report keys name a wavelength in whole nm.
+        if let Some(other) = wavelengths_nm
+            .iter()
+            .take(wavelengths_m.len())
+            .find(|&&o| o.round() == nm.round())
+        {
+            return Err(InputError::new(
+                "wavelength_nm",
+                format!(
+                    "{other} and {nm} nm are both {} nm (files and reports name a wavelength in whole nm); give distinct wavelengths",
+                    nm.round()
+                ),
+            ));
+        }
         wavelengths_m.push(m);
     }
     Ok(wavelengths_m)
@@ -688,14 +702,25 @@ pub fn parse_grid(field: &'static str, text: &str) -> Result<Grid, InputError> {
     Ok(Grid { x, y })
 }
 
+/// The largest magnitude of any number in a design, in its own unit (um, nm, mm, deg, px/deg):
+/// beyond it the model's products and squares could overflow to infinity.
+pub const MAX_INPUT_ABS: f64 = 1e9;
+
 fn finite(field: &'static str, value: f64) -> Result<f64, InputError> {
-    if value.is_finite() {
-        Ok(value)
-    } else {
+    if !value.is_finite() {
         Err(InputError::new(
             field,
             format!("{value} is not a finite number"),
         ))
+    } else if value.abs() > MAX_INPUT_ABS {
+        Err(InputError::new(
+            field,
+            format!(
+                "{value:e} is out of range: a design's numbers are at most {MAX_INPUT_ABS:e} in their unit"
+            ),
+        ))
+    } else {
+        Ok(value)
     }
 }
 
