@@ -7,6 +7,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::Args;
 use holodesign::display::{Design, DesignSpec, evaluate};
 use holodesign::export;
@@ -51,6 +52,18 @@ pub struct HogelStudyArgs {
 }
 
 impl HogelStudyArgs {
+    /// The flags' own checks, before any work (the study would otherwise run for half a
+    /// minute before its plan refused them).
+    pub fn check(&self) -> anyhow::Result<()> {
+        if !self.tolerance_db.is_finite() {
+            anyhow::bail!("tolerance_db: {} is not a number of dB", self.tolerance_db);
+        }
+        if self.reference_px == Some(0) {
+            anyhow::bail!("reference_px: must be at least 1 pixel");
+        }
+        Ok(())
+    }
+
     /// The study of `grids` on the design `spec` (made into `design`), the scene fitted to it.
     pub fn study(
         &self,
@@ -72,7 +85,8 @@ impl HogelStudyArgs {
 /// Run `explore`.
 pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
     let out = &args.output;
-    std::fs::create_dir_all(out)?;
+    args.study.check()?;
+    std::fs::create_dir_all(out).with_context(|| format!("output: creating {}", out.display()))?;
     let base = DesignSpec::prototype();
     let design = Design::from_spec(&base)?;
     let report = evaluate(&design);

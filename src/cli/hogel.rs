@@ -7,6 +7,7 @@
 use std::fmt::Write as _;
 use std::path::PathBuf;
 
+use anyhow::Context;
 use clap::Args;
 use holodesign::display::design::divisors;
 
@@ -29,6 +30,7 @@ pub struct HogelArgs {
 
 /// Run `hogel`.
 pub fn run(args: HogelArgs) -> anyhow::Result<Outcome> {
+    args.study.check()?;
     let spec = args.design.spec()?;
     let design = holodesign::display::Design::from_spec(&spec)?;
     let eff = design
@@ -56,7 +58,8 @@ pub fn run(args: HogelArgs) -> anyhow::Result<Outcome> {
     }
     let mut grids: Vec<(u32, u32)> = grids.into_iter().map(|(x, y, _)| (x, y)).collect();
     grids.sort();
-    std::fs::create_dir_all(&args.output)?;
+    std::fs::create_dir_all(&args.output)
+        .with_context(|| format!("output: creating {}", args.output.display()))?;
     let mut summary = String::new();
     writeln!(summary, "# holodesign hogel: {}\n", design.name)?;
     let study = args.study.study(spec, &design, grids)?;
