@@ -166,6 +166,20 @@ pub enum ExportError {
     /// The report does not hold the method.
     #[error("method: the validation record has no '{0}'")]
     Missing(String),
+    /// A field that differs from what the recorded design, kernel or validation give.
+    #[error(
+        "{field}: the file has {found}, but {source_of_truth} gives {expected}; the configuration was edited (export it again)"
+    )]
+    Differs {
+        /// The field's path in the file (`layout.hogels[3].camera_mm[2]`).
+        field: String,
+        /// What the file holds.
+        found: String,
+        /// What it should hold.
+        expected: String,
+        /// What gave the expected value.
+        source_of_truth: &'static str,
+    },
     /// A configuration that cannot be validated again.
     #[error("{field}: {reason}")]
     Field {
@@ -266,36 +280,22 @@ impl RendererConfig {
     }
 }
 
-/// The configuration for `method` of a passed `report` of `request` on `design`.
-pub fn config(
-    request: &Request,
-    design: &Design,
-    report: &Report,
-    method: &Method,
-) -> Result<RendererConfig, ExportError> {
-    let plan = &request.plan;
-    let label = method.label();
-    let score = report
-        .methods
-        .iter()
-        .find(|m| m.label == label)
-        .ok_or_else(|| ExportError::Missing(label.clone()))?;
-    if !score.passed {
-        return Err(ExportError::NotValidated {
-            method: label,
-            worst_psnr_db: score.worst_psnr_db,
-            tolerance_db: report.tolerance_psnr_db,
-        });
-    }
+/// The fields a renderer consumes, as the design, the method and the plan give them.
+struct Derived {
+    slm: Slm,
+    illumination: IlluminationConfig,
+    wavelengths_nm: Vec<f64>,
+    layout: LayoutReport,
+    kernel: KernelConfig,
+}
+
+fn derived(design: &Design, method: &Method, plan: &Plan) -> Derived {
     let eff = design
         .effective()
         .expect("a validated design has an effective SLM");
     let method_json = serde_json::to_value(method).unwrap_or_default();
     let text = |k: &str| method_json[k].as_str().unwrap_or_default().to_string();
-    Ok(RendererConfig {
-        schema_version: SCHEMA_VERSION,
-        tool: format!("holodesign {}", env!("CARGO_PKG_VERSION")),
-        design: request.spec.clone(),
+    Derived {
         slm: Slm {
             pitch_um: eff.pitch_m * 1e6,
             resolution: [eff.pixels.x, eff.pixels.y],
@@ -317,7 +317,7 @@ pub fn config(
         wavelengths_nm: design.wavelengths_m.iter().map(|l| l * 1e9).collect(),
         layout: layout_report(design),
         kernel: KernelConfig {
-            method: label,
+            method: method.label(),
             kernel: text("kernel"),
             precision: text("precision"),
             distance: text("distance"),
@@ -327,6 +327,189 @@ pub fn config(
             phases: plan.phases().name().into(),
             seed: plan.seed,
         },
+    }
+}
+
+/// The first place two JSON values differ, as (path, found, expected). Numbers agree within
+/// a relative 1e-9 (the same computation on another CPU may round its last bits otherwise);
+/// keys for which `skip` holds are not compared.
+fn first_difference(
+    path: &str,
+    found: &serde_json::Value,
+    expected: &serde_json::Value,
+    skip: &dyn Fn(&str) -> bool,
+) -> Option<(String, String, String)> {
+    use serde_json::Value;
+    let show = |v: Option<&Value>| v.map_or_else(|| "nothing".to_string(), Value::to_string);
+    match (found, expected) {
+        (Value::Object(a), Value::Object(b)) => {
+            let mut keys: Vec<&String> = a.keys().chain(b.keys()).collect();
+            keys.sort();
+            keys.dedup();
+            keys.into_iter().filter(|k| !skip(k)).find_map(|k| {
+                let sub = format!("{path}.{k}");
+                match (a.get(k), b.get(k)) {
+                    (Some(x), Some(y)) => first_difference(&sub, x, y, skip),
+                    (x, y) => Some((sub, show(x), show(y))),
+                }
+            })
+        }
+        (Value::Array(a), Value::Array(b)) if a.len() != b.len() => Some((
+            path.to_string(),
+            format!("{} items", a.len()),
+            format!("{} items", b.len()),
+        )),
+        (Value::Array(a), Value::Array(b)) => a
+            .iter()
+            .zip(b)
+            .enumerate()
+            .find_map(|(i, (x, y))| first_difference(&format!("{path}[{i}]"), x, y, skip)),
+        (Value::Number(a), Value::Number(b)) => {
+            let (x, y) = (a.as_f64()?, b.as_f64()?);
+            let close = (x - y).abs() <= 1e-9 * x.abs().max(y.abs()) || (a == b);
+            (!close).then(|| (path.to_string(), a.to_string(), b.to_string()))
+        }
+        (a, b) if a == b => None,
+        (a, b) => Some((path.to_string(), a.to_string(), b.to_string())),
+    }
+}
+
+impl RendererConfig {
+    /// Check every field a renderer consumes (SLM, illumination, wavelengths, every hogel's
+    /// camera and projection, elemental and window sizes, kernel settings and encoding)
+    /// against what the recorded design and method give: the first that differs is refused
+    /// by its path.
+    pub fn check_derived(&self) -> Result<(), ExportError> {
+        let request = self.request()?;
+        let design = Design::from_spec(&self.design).map_err(|e| ExportError::Field {
+            field: "design",
+            reason: e.to_string(),
+        })?;
+        let d = derived(&design, &request.plan.methods[0], &request.plan);
+        let json = |v: serde_json::Result<serde_json::Value>| v.unwrap_or_default();
+        let pairs = [
+            (
+                "slm",
+                json(serde_json::to_value(&self.slm)),
+                json(serde_json::to_value(&d.slm)),
+            ),
+            (
+                "illumination",
+                json(serde_json::to_value(&self.illumination)),
+                json(serde_json::to_value(&d.illumination)),
+            ),
+            (
+                "wavelengths_nm",
+                json(serde_json::to_value(&self.wavelengths_nm)),
+                json(serde_json::to_value(&d.wavelengths_nm)),
+            ),
+            (
+                "layout",
+                json(serde_json::to_value(&self.layout)),
+                json(serde_json::to_value(&d.layout)),
+            ),
+            (
+                "kernel",
+                json(serde_json::to_value(&self.kernel)),
+                json(serde_json::to_value(&d.kernel)),
+            ),
+        ];
+        for (name, found, expected) in pairs {
+            if let Some((field, found, expected)) =
+                first_difference(name, &found, &expected, &|_| false)
+            {
+                return Err(ExportError::Differs {
+                    field,
+                    found,
+                    expected,
+                    source_of_truth: "the recorded design and kernel.method",
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// Check the validation record against `report`, the validation run again from this
+    /// file: the worst PSNR and SSIM, whether it passed, and the whole recorded report
+    /// outside its timings and pictures. The first difference is refused by its path.
+    pub fn check_record(&self, report: &Report) -> Result<(), ExportError> {
+        let v = &self.validation;
+        let label = &self.kernel.method;
+        let score = report
+            .methods
+            .iter()
+            .find(|m| &m.label == label)
+            .ok_or_else(|| ExportError::Missing(label.clone()))?;
+        let differs = |field: &str, found: String, expected: String| ExportError::Differs {
+            field: field.to_string(),
+            found,
+            expected,
+            source_of_truth: "the validation run again",
+        };
+        // Measurements agree to a hundredth of a dB (parallel sums may round differently).
+        let db_close = |a: f64, b: f64| a == b || (a - b).abs() <= 0.01;
+        if !db_close(v.worst_psnr_db, score.worst_psnr_db) {
+            return Err(differs(
+                "validation.worst_psnr_db",
+                format!("{} dB", v.worst_psnr_db),
+                format!("{} dB", score.worst_psnr_db),
+            ));
+        }
+        if !(v.worst_ssim == score.worst_ssim || (v.worst_ssim - score.worst_ssim).abs() <= 1e-4) {
+            return Err(differs(
+                "validation.worst_ssim",
+                v.worst_ssim.to_string(),
+                score.worst_ssim.to_string(),
+            ));
+        }
+        let fresh = serde_json::to_value(report).unwrap_or_default();
+        // Timings move between runs and machines; everything else is measured again the same
+        // way, and agrees within the relative 1e-9 of `first_difference`.
+        let timing = |k: &str| {
+            k.ends_with("_s")
+                || k.contains("per_s")
+                || ["seconds", "times", "pictures", "site_pictures"].contains(&k)
+        };
+        if let Some((field, found, expected)) =
+            first_difference("validation.report", &v.report, &fresh, &timing)
+        {
+            return Err(differs(&field, found, expected));
+        }
+        Ok(())
+    }
+}
+
+/// The configuration for `method` of a passed `report` of `request` on `design`.
+pub fn config(
+    request: &Request,
+    design: &Design,
+    report: &Report,
+    method: &Method,
+) -> Result<RendererConfig, ExportError> {
+    let plan = &request.plan;
+    let label = method.label();
+    let score = report
+        .methods
+        .iter()
+        .find(|m| m.label == label)
+        .ok_or_else(|| ExportError::Missing(label.clone()))?;
+    if !score.passed {
+        return Err(ExportError::NotValidated {
+            method: label,
+            worst_psnr_db: score.worst_psnr_db,
+            tolerance_db: report.tolerance_psnr_db,
+        });
+    }
+    let d = derived(design, method, plan);
+    Ok(RendererConfig {
+        schema_version: SCHEMA_VERSION,
+        tool: format!("holodesign {}", env!("CARGO_PKG_VERSION")),
+        design: request.spec.clone(),
+        slm: d.slm,
+        illumination: d.illumination,
+        wavelengths_nm: d.wavelengths_nm,
+        layout: d.layout,
+        kernel: d.kernel,
         validation: ValidationRecord {
             scene: request.scene.clone(),
             fit: request.fit,

@@ -320,25 +320,42 @@ pub fn validated(request: Request, quiet: bool) -> anyhow::Result<Validated> {
     })
 }
 
-/// The validation an exported configuration records.
-fn from_config(path: &std::path::Path) -> anyhow::Result<Request> {
+/// An exported configuration and the validation it records.
+fn from_config(path: &std::path::Path) -> anyhow::Result<(RendererConfig, Request)> {
     use anyhow::Context;
     let text = std::fs::read_to_string(path)
         .with_context(|| format!("config: reading {}", path.display()))?;
     let config: RendererConfig = serde_json::from_str(&text)
         .with_context(|| format!("config: {} is not a renderer configuration", path.display()))?;
-    config
+    let request = config
         .request()
-        .with_context(|| format!("config: {}", path.display()))
+        .with_context(|| format!("config: {}", path.display()))?;
+    Ok((config, request))
 }
 
 /// Run `validate`.
 pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
-    let request = match &args.config {
-        Some(path) => from_config(path)?,
-        None => request(&args)?,
+    let (config, request) = match &args.config {
+        Some(path) => {
+            let (config, request) = from_config(path)?;
+            // What a renderer consumes is derived from the design: refuse an edited field
+            // before the validation runs.
+            if let Err(e) = config.check_derived() {
+                eprintln!("error: config: {}: {e}", path.display());
+                return Ok(Outcome::CheckFailed);
+            }
+            (Some(config), request)
+        }
+        None => (None, request(&args)?),
     };
     let Validated { report, .. } = validated(request, args.quiet)?;
+    // The record is measured again, not trusted.
+    if let (Some(config), Some(path)) = (&config, &args.config)
+        && let Err(e) = config.check_record(&report)
+    {
+        eprintln!("error: config: {}: {e}", path.display());
+        return Ok(Outcome::CheckFailed);
+    }
     let json = serde_json::to_string_pretty(&report)?;
     if let Some(path) = &args.output {
         write_atomic(path, json.as_bytes())?;
