@@ -2,7 +2,7 @@
 //! the library's one encoder, CSV tables from serializable rows, and the progress bar on
 //! stderr.
 
-use std::fs::{self, File};
+use std::fs;
 use std::io::{IsTerminal, Write};
 use std::path::Path;
 
@@ -17,9 +17,30 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         _ => Path::new("."),
     };
     let file_name = path.file_name().context("a file name")?.to_string_lossy();
-    let tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    // A fresh name, opened with O_EXCL: never a file (or a symlink) planted under it.
+    let mut tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+    let mut attempt = 0u32;
+    let opened = loop {
+        match fs::OpenOptions::new()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 64 => {
+                attempt += 1;
+                let nanos = std::time::SystemTime::now()
+                    .duration_since(std::time::UNIX_EPOCH)
+                    .map_or(0, |d| d.subsec_nanos());
+                tmp = dir.join(format!(
+                    ".{file_name}.tmp-{}-{attempt}-{nanos}",
+                    std::process::id()
+                ));
+            }
+            other => break other,
+        }
+    };
+    let mut f = opened.with_context(|| format!("writing {}", path.display()))?;
     let result = (|| -> std::io::Result<()> {
-        let mut f = File::create(&tmp)?;
         f.write_all(bytes)?;
         f.sync_all()?;
         fs::rename(&tmp, path)
@@ -28,6 +49,33 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
         let _ = fs::remove_file(&tmp);
     }
     result.with_context(|| format!("writing {}", path.display()))
+}
+
+/// Refuse, before any work, an output file that could not be written: a folder that does not
+/// exist or cannot be written, or a path that is a folder (`field` names the flag).
+pub fn check_output_file(field: &str, path: &Path) -> anyhow::Result<()> {
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    if path.is_dir() {
+        anyhow::bail!("{field}: {} is a folder; name a file", path.display());
+    }
+    if !dir.is_dir() {
+        anyhow::bail!(
+            "{field}: the folder {} of {} does not exist",
+            dir.display(),
+            path.display()
+        );
+    }
+    let probe = dir.join(format!(".holodesign-probe-{}", std::process::id()));
+    fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+        .with_context(|| format!("{field}: cannot write into {}", dir.display()))?;
+    let _ = fs::remove_file(&probe);
+    Ok(())
 }
 
 /// Write `image` to `path` as a PNG ([`holodesign::plot::encode_png`]), atomically.
@@ -81,4 +129,33 @@ pub fn progress_bar(steps: u64, unit: &str, quiet: bool) -> ProgressBar {
         bar.set_style(style.progress_chars("=> "));
     }
     bar
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Item 6 of issue 15: a symlink planted at the temporary name (which holds the pid)
+    /// made the write go through it and overwrite another file.
+    #[cfg(unix)]
+    #[test]
+    fn a_planted_symlink_at_the_temporary_name_is_not_followed() {
+        let dir = tempfile::tempdir().unwrap();
+        let victim = dir.path().join("victim.txt");
+        fs::write(&victim, b"keep me").unwrap();
+        let planted = dir
+            .path()
+            .join(format!(".out.json.tmp-{}", std::process::id()));
+        std::os::unix::fs::symlink(&victim, &planted).unwrap();
+        let target = dir.path().join("out.json");
+        write_atomic(&target, b"new").unwrap();
+        assert_eq!(fs::read(&victim).unwrap(), b"keep me");
+        assert_eq!(fs::read(&target).unwrap(), b"new");
+        assert!(
+            !fs::symlink_metadata(&target)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+    }
 }
