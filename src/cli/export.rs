@@ -6,7 +6,7 @@ use clap::Args;
 use holodesign::export;
 
 use super::Outcome;
-use super::output::write_atomic;
+use super::output::{check_output_file, write_atomic};
 use super::validate::{ValidateArgs, Validated, print_report, request, validated};
 
 /// Arguments of `export`.
@@ -29,6 +29,7 @@ pub fn run(args: ExportArgs) -> anyhow::Result<Outcome> {
             "config: export validates a design; re-check an exported file with `validate --config`"
         );
     }
+    check_output_file("output", &path)?;
     v.method.methods.truncate(1);
     let Validated {
         request,

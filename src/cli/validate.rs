@@ -12,7 +12,7 @@ use holodesign::validate::{self, Plan, Report, Request, Site};
 use super::Outcome;
 use super::design_args::DesignArgs;
 use super::method_args::MethodArgs;
-use super::output::{progress_bar, write_atomic, write_pictures};
+use super::output::{check_output_file, progress_bar, write_atomic, write_pictures};
 use super::render::{SceneArgs, load_scene};
 
 /// Arguments of `validate`.
@@ -335,6 +335,9 @@ fn from_config(path: &std::path::Path) -> anyhow::Result<(RendererConfig, Reques
 
 /// Run `validate`.
 pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
+    if let Some(path) = &args.output {
+        check_output_file("output", path)?;
+    }
     let (config, request) = match &args.config {
         Some(path) => {
             let (config, request) = from_config(path)?;
