@@ -263,27 +263,16 @@ fn bad_shards_and_specs_are_refused_naming_the_part() {
             SPEC.replace("kind = \"heatmap\"", "kind = \"pie\""),
             "kind 'pie'",
         ),
+        // A recorded key the report lacks: refused before the sweep (it made every row's
+        // metrics empty, with exit 0).
         (
             SPEC.replace("\"regime\", ", "\"regime\", \"nonsense_key\", "),
-            "",
+            "record[3]: 'nonsense_key' is not a key",
         ),
     ];
     for (text, needle) in cases {
         write_spec(dir.path(), &text);
-        let out = sweep(dir.path(), &["--quiet"]);
-        let out = if needle.is_empty() {
-            // A recorded key the report lacks: every row says so in its error column.
-            out.success();
-            let text = String::from_utf8(data(dir.path())).unwrap();
-            assert!(
-                text.lines()
-                    .skip(1)
-                    .all(|l| l.ends_with("record 'nonsense_key': no such key"))
-            );
-            continue;
-        } else {
-            out.code(2)
-        };
+        let out = sweep(dir.path(), &["--quiet"]).code(2);
         let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
         assert!(stderr.contains(needle), "expected '{needle}' in: {stderr}");
         assert!(!stderr.contains("panicked"));

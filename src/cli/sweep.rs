@@ -113,6 +113,25 @@ fn load(path: &Path, results: &Path) -> anyhow::Result<Loaded> {
     })
 }
 
+/// Refuse a recorded path whose first key the model's report does not have (it made every
+/// row's metrics empty, with exit 0). The report's top-level keys are the same for every
+/// design, so the prototype's stand for all.
+fn check_record_keys(plan: &Plan) -> anyhow::Result<()> {
+    use holodesign::display::{Design, DesignSpec, evaluate};
+    let design = Design::from_spec(&DesignSpec::prototype())?;
+    let report = serde_json::to_value(evaluate(&design))?;
+    for (i, r) in plan.spec.record.iter().enumerate() {
+        let first = r.path().split('.').next().unwrap_or_default();
+        if report.get(first).is_none() {
+            bail!(
+                "record[{i}]: '{}' is not a key of the model's report (the README's JSON keys list them)",
+                r.path()
+            );
+        }
+    }
+    Ok(())
+}
+
 /// The most rows one run (or shard) computes: its rows are held until `data.csv` is written.
 const MAX_RUN_ROWS: usize = 10_000_000;
 
@@ -315,6 +334,7 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
             plan.row_count().div_ceil(MAX_RUN_ROWS)
         );
     }
+    check_record_keys(plan)?;
     fs::create_dir_all(&loaded.dir)
         .with_context(|| format!("creating {}", loaded.dir.display()))?;
     let (partial, target) = match shard {
