@@ -607,3 +607,20 @@ fn an_unknown_record_path_is_refused_before_the_sweep() {
     refused(dir.path(), &args, 2, &["record[1]", "no_such_metric"]);
     assert!(!dir.path().join("out/t/data.csv").exists());
 }
+
+/// Item 2: `--reference-px 0` divided by zero (exit 101) in validate, export, hogel and
+/// explore; it is refused by name in all four, before any work or output folder.
+#[test]
+fn a_zero_pixel_crop_is_refused_everywhere() {
+    let dir = tempfile::tempdir().unwrap();
+    for command in ["validate", "export", "hogel", "explore"] {
+        let mut args = vec![command, "--reference-px", "0", "-q"];
+        args.extend(match command {
+            "export" => ["-o", "out.json"],
+            "validate" => ["--scene", "plane"],
+            _ => ["-o", "out"],
+        });
+        refused(dir.path(), &args, 2, &["reference_px", "at least 1 pixel"]);
+        assert!(!dir.path().join("out").exists() && !dir.path().join("out.json").exists());
+    }
+}
