@@ -180,7 +180,7 @@ pub fn run(args: OptimizeArgs) -> anyhow::Result<Outcome> {
 
 /// The front as a chart: the non-dominated designs joined in order, each marked.
 fn pareto_figure(front: &holodesign::optimize::ParetoFront) -> holodesign::plot::Figure {
-    use holodesign::plot::{Curve, Figure, Lines, Marker, Panel};
+    use holodesign::plot::{Curve, Figure, Lines, Marker, Panel, PanelAxes};
     let [a, b] = front.axes;
     let axis = |o: Objective| {
         let sense = goal(o).split(' ').next().unwrap_or("").to_string();
@@ -227,16 +227,18 @@ fn pareto_figure(front: &holodesign::optimize::ParetoFront) -> holodesign::plot:
     Figure {
         title: String::new(),
         panels: vec![Panel::Lines(Lines {
-            title: format!(
-                "Pareto front: {} against {} ({} designs)",
-                a.key(),
-                b.key(),
-                front.points.len()
-            ),
-            x_label: axis(a),
-            y_label: axis(b),
-            log_x: spread(0),
-            log_y: spread(1),
+            axes: PanelAxes::new(
+                format!(
+                    "Pareto front: {} against {} ({} designs)",
+                    a.key(),
+                    b.key(),
+                    front.points.len()
+                ),
+                axis(a),
+                axis(b),
+            )
+            .log_x(spread(0))
+            .log_y(spread(1)),
             curves: vec![Curve {
                 label: "non-dominated designs".into(),
                 points: front

@@ -297,6 +297,26 @@ pub(crate) struct Pen {
     pub halo: bool,
 }
 
+/// One 2 px pen per curve, dashed where the curve is, coloured in turn from `palette`; with a
+/// white halo when `halo` (curves over a heatmap's cells).
+pub(crate) fn curve_pens(
+    curves: &[Curve],
+    palette: &[RGBColor],
+    halo: bool,
+    sizes: &Sizes,
+) -> Vec<Pen> {
+    curves
+        .iter()
+        .enumerate()
+        .map(|(k, c)| Pen {
+            color: palette[k % palette.len()],
+            width: sizes.px(2.0) as u32,
+            dashed: c.dashed,
+            halo,
+        })
+        .collect()
+}
+
 /// Draws pixel runs with `pen`.
 pub(crate) fn draw_runs(
     area: &Area,
@@ -706,6 +726,15 @@ impl Legend {
     /// Adds a row.
     pub fn push(&mut self, swatch: Swatch, text: &str) {
         self.rows.push((swatch, text.to_string()));
+    }
+
+    /// Adds a row for each labelled curve, drawn with its pen (`pens[k]` for `curves[k]`).
+    pub fn push_curves(&mut self, curves: &[Curve], pens: &[Pen]) {
+        for (c, pen) in curves.iter().zip(pens) {
+            if !c.label.is_empty() {
+                self.push(Swatch::Line(*pen), &c.label);
+            }
+        }
     }
 
     /// Whether there is nothing to show.

@@ -13,7 +13,7 @@ use super::draw::{
     self, Area, DrawError, Frame, INK, Label, Legend, MISSING, Pen, Placer, PxBox, Swatch, backend,
 };
 use super::font::{self, Sizes};
-use super::layout::{Layout, tick_label_y, titled, vertical_text};
+use super::layout::{Layout, tick_label_y, titled, vertical_text, vertical_ticks, widest_label};
 use super::{Heatmap, PlotError};
 
 /// Colours of curves drawn over the field: bright, each with a dark halo.
@@ -28,8 +28,8 @@ const OVERLAY: [RGBColor; 6] = [
 
 /// Why `h` cannot be drawn, if it cannot.
 pub(crate) fn check(h: &Heatmap) -> Result<(), String> {
-    check_grid("x", &h.x, h.log_x)?;
-    check_grid("y", &h.y, h.log_y)?;
+    check_grid("x", &h.x, h.axes.log_x)?;
+    check_grid("y", &h.y, h.axes.log_y)?;
     if h.z.len() != h.y.len() {
         return Err(format!(
             "z has {} rows but y has {} values: z[row][column] needs one row per y",
@@ -57,10 +57,10 @@ pub(crate) fn check(h: &Heatmap) -> Result<(), String> {
         return Err(format!("contour level {level} is not a finite number"));
     }
     for c in &h.curves {
-        draw::check_curve(c, h.log_x, h.log_y)?;
+        draw::check_curve(c, h.axes.log_x, h.axes.log_y)?;
     }
     for m in &h.markers {
-        draw::check_marker("marker", m, h.log_x, Some(h.log_y))?;
+        draw::check_marker("marker", m, h.axes.log_x, Some(h.axes.log_y))?;
     }
     Ok(())
 }
@@ -224,13 +224,8 @@ impl ColourBar {
     fn fit(x_axis: &Axis, y_axis: &Axis, z_axis: Axis, body: (u32, u32), sizes: &Sizes) -> Self {
         let probe = Layout::new(x_axis, y_axis, body, sizes);
         let plot_h = body.1 as i32 - probe.top - probe.x_area;
-        let ticks = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
-        let z_labels_w = z_axis
-            .major_ticks(ticks)
-            .iter()
-            .map(|&v| font::width(&z_axis.label(v), sizes.tick))
-            .max()
-            .unwrap_or(0);
+        let ticks = vertical_ticks(plot_h, sizes);
+        let z_labels_w = widest_label(&z_axis, &z_axis.major_ticks(ticks), sizes);
         let gap = sizes.px(12.0);
         let bar_w = sizes.px(22.0);
         let z_tick_area = probe.tick + probe.gap + z_labels_w + sizes.px(8.0);
@@ -248,13 +243,13 @@ impl ColourBar {
 
 /// Draws a checked heatmap on `area`.
 pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotError> {
-    let be = backend(&h.title);
-    let body = titled(area, &h.title, sizes.title, sizes).map_err(&be)?;
+    let be = backend(&h.axes.title);
+    let body = titled(area, &h.axes.title, sizes.title, sizes).map_err(&be)?;
 
-    let xe = edges(&h.x, h.log_x);
-    let ye = edges(&h.y, h.log_y);
-    let x_axis = edge_axis(&xe, h.log_x);
-    let y_axis = edge_axis(&ye, h.log_y);
+    let xe = edges(&h.x, h.axes.log_x);
+    let ye = edges(&h.y, h.axes.log_y);
+    let x_axis = edge_axis(&xe, h.axes.log_x);
+    let y_axis = edge_axis(&ye, h.axes.log_y);
     let scale = z_scale(h);
     let z_axis = Axis::new(scale.lo, scale.hi, h.log_z);
 
@@ -270,7 +265,13 @@ pub(crate) fn draw(area: &Area, h: &Heatmap, sizes: &Sizes) -> Result<(), PlotEr
     draw_cells(&plot, h, &frame, &xe, &ye, &scale).map_err(&be)?;
     layout
         .draw_axes(
-            &mut chart, &main, &frame, &h.x_label, &h.y_label, false, sizes,
+            &mut chart,
+            &main,
+            &frame,
+            &h.axes.x_label,
+            &h.axes.y_label,
+            false,
+            sizes,
         )
         .map_err(&be)?;
     draw_overlays(&plot, h, &frame, &scale, sizes).map_err(&be)?;
@@ -291,7 +292,7 @@ fn draw_overlays(
         .iter()
         .map(|c| frame.curve_runs(&c.points))
         .collect();
-    let pens = curve_pens(h, sizes);
+    let pens = draw::curve_pens(&h.curves, &OVERLAY, true, sizes);
     let legend = legend(h, &pens, sizes);
     let mut placer = Placer::new(frame.bounds());
     let legend_box = (!legend.is_empty())
@@ -318,28 +319,10 @@ fn draw_overlays(
     Ok(())
 }
 
-/// One bright, haloed pen per curve, in turn from [`OVERLAY`].
-fn curve_pens(h: &Heatmap, sizes: &Sizes) -> Vec<Pen> {
-    h.curves
-        .iter()
-        .enumerate()
-        .map(|(k, c)| Pen {
-            color: OVERLAY[k % OVERLAY.len()],
-            width: sizes.px(2.0) as u32,
-            dashed: c.dashed,
-            halo: true,
-        })
-        .collect()
-}
-
 /// The labelled curves, and the missing-value swatch when a cell has no value.
 fn legend(h: &Heatmap, pens: &[Pen], sizes: &Sizes) -> Legend {
     let mut legend = Legend::new(sizes);
-    for (c, pen) in h.curves.iter().zip(pens) {
-        if !c.label.is_empty() {
-            legend.push(Swatch::Line(*pen), &c.label);
-        }
-    }
+    legend.push_curves(&h.curves, pens);
     if h.z.iter().flatten().any(|v| !v.is_some_and(f64::is_finite)) {
         legend.push(Swatch::Fill(MISSING), "no value");
     }
@@ -453,11 +436,11 @@ fn draw_cells(
 ) -> Result<(), DrawError> {
     let mut x_px: Vec<i32> = xe
         .iter()
-        .map(|&e| frame.px_x(unscale(e, h.log_x)).round() as i32)
+        .map(|&e| frame.px_x(unscale(e, h.axes.log_x)).round() as i32)
         .collect();
     let mut y_px: Vec<i32> = ye
         .iter()
-        .map(|&e| frame.px_y(unscale(e, h.log_y)).round() as i32)
+        .map(|&e| frame.px_y(unscale(e, h.axes.log_y)).round() as i32)
         .collect();
     // The outer edges map to the last pixel row and column, which a fill (exclusive of its
     // bottom-right corner) would leave out.

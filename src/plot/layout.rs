@@ -5,10 +5,10 @@
 use plotters::coord::cartesian::Cartesian2d;
 use plotters::prelude::*;
 
-use super::PlotError;
 use super::axis::Axis;
 use super::draw::{Area, DrawError, Frame, INK, backend};
 use super::font::{self, Direction, Sizes};
+use super::{PanelAxes, PlotError};
 
 /// A chart on the bitmap with [`Axis`] coordinates.
 pub(crate) type Chart<'a, 'b> = ChartContext<'a, BitMapBackend<'b>, Cartesian2d<Axis, Axis>>;
@@ -88,37 +88,28 @@ impl Extent {
     }
 }
 
-/// A panel with axes, as [`open_panel`] draws it: its title, axis labels and scales, and the
-/// margins left around the data (fractions of the extent along each axis).
-pub(crate) struct Axes<'a> {
-    /// Panel title (may be empty).
-    pub title: &'a str,
-    /// Axis label along x.
-    pub x_label: &'a str,
-    /// Axis label along y.
-    pub y_label: &'a str,
-    /// Logarithmic x.
-    pub log_x: bool,
-    /// Logarithmic y.
-    pub log_y: bool,
-    /// Margin along x.
-    pub pad_x: f64,
-    /// Margin along y.
-    pub pad_y: f64,
+/// The margins [`open_panel`] leaves around the data, as fractions of the extent along each
+/// axis.
+pub(crate) struct Margins {
+    /// Along x.
+    pub x: f64,
+    /// Along y.
+    pub y: f64,
 }
 
 /// Draws a panel's title, then its axes (lines, ticks, grid and labels) around `extent` on
 /// `area`; returns the plotting area inside the axes and its frame, for the data.
 pub(crate) fn open_panel<'b>(
     area: &Area<'b>,
-    axes: &Axes,
+    axes: &PanelAxes,
+    margins: Margins,
     extent: Extent,
     sizes: &Sizes,
 ) -> Result<(Area<'b>, Frame), PlotError> {
-    let be = backend(axes.title);
-    let body = titled(area, axes.title, sizes.title, sizes).map_err(&be)?;
-    let x_axis = Axis::padded(extent.x0, extent.x1, axes.log_x, axes.pad_x);
-    let y_axis = Axis::padded(extent.y0, extent.y1, axes.log_y, axes.pad_y);
+    let be = backend(&axes.title);
+    let body = titled(area, &axes.title, sizes.title, sizes).map_err(&be)?;
+    let x_axis = Axis::padded(extent.x0, extent.x1, axes.log_x, margins.x);
+    let y_axis = Axis::padded(extent.y0, extent.y1, axes.log_y, margins.y);
     let layout = Layout::new(&x_axis, &y_axis, body.dim_in_pixel(), sizes);
     let mut chart = layout.build(&body, x_axis, y_axis).map_err(&be)?;
     let plot = chart.plotting_area().strip_coord_spec();
@@ -128,13 +119,27 @@ pub(crate) fn open_panel<'b>(
             &mut chart,
             &body,
             &frame,
-            axes.x_label,
-            axes.y_label,
+            &axes.x_label,
+            &axes.y_label,
             true,
             sizes,
         )
         .map_err(&be)?;
     Ok((plot, frame))
+}
+
+/// How many major ticks a vertical axis `plot_h` pixels long has room for.
+pub(crate) fn vertical_ticks(plot_h: i32, sizes: &Sizes) -> usize {
+    ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10)
+}
+
+/// The width of the widest of `axis`'s labels for `ticks`, pixels (0 without ticks).
+pub(crate) fn widest_label(axis: &Axis, ticks: &[f64], sizes: &Sizes) -> i32 {
+    ticks
+        .iter()
+        .map(|&v| font::width(&axis.label(v), sizes.tick))
+        .max()
+        .unwrap_or(0)
 }
 
 /// Label-area sizes, margins and tick counts for a chart on an area.
@@ -175,24 +180,15 @@ impl Layout {
             + font::ink_height(sizes.label)
             + sizes.px(3.0);
         let plot_h = h as i32 - top - x_area;
-        let ny = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
-        let y_labels_w = y
-            .major_ticks(ny)
-            .iter()
-            .map(|&v| font::width(&y.label(v), sizes.tick))
-            .max()
-            .unwrap_or(0);
+        let ny = vertical_ticks(plot_h, sizes);
+        let y_labels_w = widest_label(y, &y.major_ticks(ny), sizes);
         let y_area = tick + gap + y_labels_w + 2 * gap + font::ink_height(sizes.label);
         let plot_w = w as i32 - left - y_area - right;
         let mut nx = ((f64::from(plot_w) / (5.0 * sizes.tick)) as usize).clamp(2, 12);
         // Fewer ticks until their labels have room between them.
         while nx > 2 {
             let ticks = x.major_ticks(nx);
-            let widest = ticks
-                .iter()
-                .map(|&v| font::width(&x.label(v), sizes.tick))
-                .max()
-                .unwrap_or(0);
+            let widest = widest_label(x, &ticks, sizes);
             let spacing = if ticks.len() > 1 {
                 f64::from(plot_w) * (x.frac(ticks[1]) - x.frac(ticks[0])).abs()
             } else {

@@ -5,9 +5,9 @@
 
 use plotters::prelude::*;
 
-use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, Swatch, backend};
+use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, backend};
 use super::font::Sizes;
-use super::layout::{Axes, Extent, open_panel};
+use super::layout::{Extent, Margins, open_panel};
 use super::{Lines, PlotError};
 
 /// Curve colours: Tableau 10, then black and goldenrod; distinguishable up to twelve.
@@ -35,13 +35,13 @@ pub(crate) fn check(l: &Lines) -> Result<(), String> {
         return Err("there are no curves to draw".into());
     }
     for c in &l.curves {
-        draw::check_curve(c, l.log_x, l.log_y)?;
+        draw::check_curve(c, l.axes.log_x, l.axes.log_y)?;
     }
     for m in &l.markers {
-        draw::check_marker("marker", m, l.log_x, Some(l.log_y))?;
+        draw::check_marker("marker", m, l.axes.log_x, Some(l.axes.log_y))?;
     }
     for v in &l.vlines {
-        draw::check_marker("vertical line", v, l.log_x, None)?;
+        draw::check_marker("vertical line", v, l.axes.log_x, None)?;
     }
     if ranges(l).is_none() {
         return Err("no curve has a point with finite x and y: there is nothing to draw".into());
@@ -65,40 +65,22 @@ fn ranges(l: &Lines) -> Option<Extent> {
 
 /// Draws a checked line chart on `area`.
 pub(crate) fn draw(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), PlotError> {
-    let be = backend(&l.title);
+    let be = backend(&l.axes.title);
     let Some(extent) = ranges(l) else {
         return Err(PlotError::Data {
-            chart: l.title.clone(),
+            chart: l.axes.title.clone(),
             reason: "no curve has a point with finite x and y".into(),
         });
     };
-    let axes = Axes {
-        title: &l.title,
-        x_label: &l.x_label,
-        y_label: &l.y_label,
-        log_x: l.log_x,
-        log_y: l.log_y,
-        pad_x: 0.03,
-        pad_y: 0.05,
-    };
-    let (plot, frame) = open_panel(area, &axes, extent, sizes)?;
+    let margins = Margins { x: 0.03, y: 0.05 };
+    let (plot, frame) = open_panel(area, &l.axes, margins, extent, sizes)?;
 
     let runs: Vec<_> = l
         .curves
         .iter()
         .map(|c| frame.curve_runs(&c.points))
         .collect();
-    let pens: Vec<Pen> = l
-        .curves
-        .iter()
-        .enumerate()
-        .map(|(k, c)| Pen {
-            color: PALETTE[k % PALETTE.len()],
-            width: sizes.px(2.0) as u32,
-            dashed: c.dashed,
-            halo: false,
-        })
-        .collect();
+    let pens = draw::curve_pens(&l.curves, &PALETTE, false, sizes);
     let vline_px: Vec<f64> = l.vlines.iter().map(|v| frame.px_x(v.x)).collect();
     let vline_runs: Vec<Vec<(f64, f64)>> = vline_px
         .iter()
@@ -107,11 +89,7 @@ pub(crate) fn draw(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), PlotErro
         .collect();
 
     let mut legend = Legend::new(sizes);
-    for (c, pen) in l.curves.iter().zip(&pens) {
-        if !c.label.is_empty() {
-            legend.push(Swatch::Line(*pen), &c.label);
-        }
-    }
+    legend.push_curves(&l.curves, &pens);
     let mut placer = Placer::new(frame.bounds());
     let legend_box = if legend.is_empty() {
         None

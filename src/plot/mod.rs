@@ -87,9 +87,9 @@ fn check_figure(figure: &Figure) -> Result<(u32, u32), PlotError> {
         })?;
     for (k, panel) in figure.panels.iter().enumerate() {
         let (title, result) = match panel {
-            Panel::Heatmap(h) => (&h.title, heatmap::check(h)),
-            Panel::Lines(l) => (&l.title, lines::check(l)),
-            Panel::Scatter(s) => (&s.title, scatter::check(s)),
+            Panel::Heatmap(h) => (&h.axes.title, heatmap::check(h)),
+            Panel::Lines(l) => (&l.axes.title, lines::check(l)),
+            Panel::Scatter(s) => (&s.axes.title, scatter::check(s)),
         };
         result.map_err(|reason| PlotError::Data {
             chart: match (title.is_empty(), figure.title.is_empty()) {
@@ -146,20 +146,54 @@ pub enum Panel {
     Scatter(Scatter),
 }
 
+/// What every panel has: a title, axis labels and the scale of each axis.
+#[derive(Debug, Clone, Default, PartialEq)]
+pub struct PanelAxes {
+    /// Panel title (may be empty).
+    pub title: String,
+    /// Axis label along x, with units.
+    pub x_label: String,
+    /// Axis label along y, with units.
+    pub y_label: String,
+    /// Logarithmic x axis.
+    pub log_x: bool,
+    /// Logarithmic y axis.
+    pub log_y: bool,
+}
+
+impl PanelAxes {
+    /// A panel titled `title` with linear axes labelled `x_label` and `y_label`.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> PanelAxes {
+        PanelAxes {
+            title: title.into(),
+            x_label: x_label.into(),
+            y_label: y_label.into(),
+            log_x: false,
+            log_y: false,
+        }
+    }
+
+    /// The same panel with a logarithmic x axis when `log`.
+    pub fn log_x(self, log: bool) -> PanelAxes {
+        PanelAxes { log_x: log, ..self }
+    }
+
+    /// The same panel with a logarithmic y axis when `log`.
+    pub fn log_y(self, log: bool) -> PanelAxes {
+        PanelAxes { log_y: log, ..self }
+    }
+}
+
 /// Points in series (each its own colour and shape, in the legend), curves drawn over them
 /// (for example a Pareto front) and labelled, highlighted points.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scatter {
-    /// Panel title.
-    pub title: String,
-    /// Axis labels, with units.
-    pub x_label: String,
-    /// Axis labels, with units.
-    pub y_label: String,
-    /// Logarithmic axes.
-    pub log_x: bool,
-    /// Logarithmic axes.
-    pub log_y: bool,
+    /// Title, axis labels and axis scales.
+    pub axes: PanelAxes,
     /// The series of points; a point with a non-finite coordinate is left out.
     pub series: Vec<Series>,
     /// Curves over the points, in the legend (black, dashed or solid).
@@ -182,14 +216,10 @@ pub struct Series {
 
 /// A scalar field z(x, y) on a grid, drawn as coloured cells with a colour bar, optional
 /// contour lines, overlaid curves and labelled markers.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Heatmap {
-    /// Panel title.
-    pub title: String,
-    /// Axis labels, with units.
-    pub x_label: String,
-    /// Axis labels, with units.
-    pub y_label: String,
+    /// Title, axis labels and axis scales.
+    pub axes: PanelAxes,
     /// Colour bar label, with units.
     pub z_label: String,
     /// Grid coordinates along x (increasing), one per column.
@@ -199,10 +229,6 @@ pub struct Heatmap {
     /// z[row][column]; `None` where the value does not exist (drawn as a neutral grey and
     /// said so in the legend).
     pub z: Vec<Vec<Option<f64>>>,
-    /// Logarithmic axes.
-    pub log_x: bool,
-    /// Logarithmic axes.
-    pub log_y: bool,
     /// Logarithmic colour scale (cells with z ≤ 0 are then drawn as missing).
     pub log_z: bool,
     /// Contour levels to draw and label (empty: none).
@@ -214,18 +240,10 @@ pub struct Heatmap {
 }
 
 /// Curves y(x) with a legend.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, Default, PartialEq)]
 pub struct Lines {
-    /// Panel title.
-    pub title: String,
-    /// Axis labels, with units.
-    pub x_label: String,
-    /// Axis labels, with units.
-    pub y_label: String,
-    /// Logarithmic axes.
-    pub log_x: bool,
-    /// Logarithmic axes.
-    pub log_y: bool,
+    /// Title, axis labels and axis scales.
+    pub axes: PanelAxes,
     /// The curves; each gets its own colour and a legend entry.
     pub curves: Vec<Curve>,
     /// Vertical reference lines at x, labelled (for example a depth of field).
@@ -332,15 +350,16 @@ mod tests {
             y,
         };
         Heatmap {
-            title: "Field of view of an SLM at its eye-box distance".into(),
-            x_label: "pixel pitch (um)".into(),
-            y_label: "SLM width (mm)".into(),
+            axes: PanelAxes::new(
+                "Field of view of an SLM at its eye-box distance",
+                "pixel pitch (um)",
+                "SLM width (mm)",
+            )
+            .log_x(log_x),
             z_label: "field of view (deg)".into(),
             x,
             y,
             z,
-            log_x,
-            log_y: false,
             log_z: false,
             contours: (1..=14).map(|k| 10.0 * f64::from(k)).collect(),
             curves: vec![divider],
@@ -382,11 +401,13 @@ mod tests {
             })
             .collect();
         Lines {
-            title: "Spot size against focus depth".into(),
-            x_label: "focus depth (m)".into(),
-            y_label: "spot size (mm)".into(),
-            log_x: true,
-            log_y: true,
+            axes: PanelAxes::new(
+                "Spot size against focus depth",
+                "focus depth (m)",
+                "spot size (mm)",
+            )
+            .log_x(true)
+            .log_y(true),
             curves,
             vlines: vec![
                 Marker {
@@ -419,19 +440,23 @@ mod tests {
             .iter()
             .map(|&w| x.iter().map(|&p| fov_deg(p, w)).collect())
             .collect();
+        let base = fig16(2, false);
         Heatmap {
-            title: "Field of view, pitch below λ/2 has none".into(),
+            axes: PanelAxes {
+                title: "Field of view, pitch below λ/2 has none".into(),
+                log_x: true,
+                ..base.axes
+            },
             x,
             y,
             z,
-            log_x: true,
             markers: vec![Marker {
                 label: "edge marker 9.9 um".into(),
                 x: 9.9,
                 y: 60.0,
             }],
             curves: vec![],
-            ..fig16(2, false)
+            ..base
         }
     }
 
@@ -439,11 +464,7 @@ mod tests {
     fn twelve() -> Lines {
         let x = linspace(0.0, 10.0, 50);
         Lines {
-            title: "Twelve curves".into(),
-            x_label: "eye relief (mm)".into(),
-            y_label: "eye box (mm)".into(),
-            log_x: false,
-            log_y: false,
+            axes: PanelAxes::new("Twelve curves", "eye relief (mm)", "eye box (mm)"),
             curves: (0..12)
                 .map(|k| Curve {
                     label: format!("design {k}"),
@@ -549,7 +570,7 @@ mod tests {
         assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("no finite value"));
 
         let mut h = fig16(10, false);
-        h.log_y = true;
+        h.axes.log_y = true;
         h.y[0] = 0.0;
         assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("logarithmic"));
 
@@ -580,7 +601,7 @@ mod tests {
         assert!(data_error(&figure(vec![Panel::Lines(l)])).contains("too large"));
 
         let mut h = fig16(10, false);
-        h.title.clear();
+        h.axes.title.clear();
         h.x.reverse();
         match render_png(&figure(vec![Panel::Lines(loglog()), Panel::Heatmap(h)])) {
             Err(PlotError::Data { chart, reason }) => {
@@ -599,26 +620,18 @@ mod tests {
     fn degenerate_but_valid_data_renders() {
         // One cell, a constant field, one point per curve.
         let h = Heatmap {
-            title: String::new(),
-            x_label: "x".into(),
-            y_label: "y".into(),
+            axes: PanelAxes::new("", "x", "y").log_x(true),
             z_label: "z".into(),
             x: vec![1.0],
             y: vec![2.0],
             z: vec![vec![Some(3.0)]],
-            log_x: true,
-            log_y: false,
             log_z: false,
             contours: vec![3.0],
             curves: vec![],
             markers: vec![],
         };
         let l = Lines {
-            title: "flat".into(),
-            x_label: "x".into(),
-            y_label: "y".into(),
-            log_x: false,
-            log_y: false,
+            axes: PanelAxes::new("flat", "x", "y"),
             curves: vec![Curve {
                 label: "one point".into(),
                 points: vec![(1.0, 1.0)],
@@ -649,9 +662,10 @@ mod tests {
                 "large_logy",
                 Figure {
                     title: String::new(),
-                    panels: vec![Panel::Heatmap(Heatmap {
-                        log_y: true,
-                        ..fig16(120, true)
+                    panels: vec![Panel::Heatmap({
+                        let mut h = fig16(120, true);
+                        h.axes.log_y = true;
+                        h
                     })],
                     panel_width: 1600,
                     height: 1200,

@@ -9,7 +9,7 @@ use plotters::prelude::*;
 
 use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, Shape, Swatch, backend};
 use super::font::Sizes;
-use super::layout::{Axes, Extent, open_panel};
+use super::layout::{Extent, Margins, open_panel};
 use super::lines::PALETTE;
 use super::{PlotError, Scatter};
 
@@ -35,16 +35,16 @@ pub(crate) fn check(s: &Scatter) -> Result<(), String> {
             draw::check_marker(
                 &format!("series '{}'", series.label),
                 &m,
-                s.log_x,
-                Some(s.log_y),
+                s.axes.log_x,
+                Some(s.axes.log_y),
             )?;
         }
     }
     for c in &s.curves {
-        draw::check_curve(c, s.log_x, s.log_y)?;
+        draw::check_curve(c, s.axes.log_x, s.axes.log_y)?;
     }
     for m in s.markers.iter().chain(&s.highlights) {
-        draw::check_marker("marker", m, s.log_x, Some(s.log_y))?;
+        draw::check_marker("marker", m, s.axes.log_x, Some(s.axes.log_y))?;
     }
     if ranges(s).is_none() {
         return Err("no series has a point with finite x and y: there is nothing to draw".into());
@@ -75,24 +75,16 @@ fn ranges(s: &Scatter) -> Option<Extent> {
 
 /// Draws a checked scatter panel on `area`.
 pub(crate) fn draw(area: &Area, s: &Scatter, sizes: &Sizes) -> Result<(), PlotError> {
-    let be = backend(&s.title);
+    let be = backend(&s.axes.title);
     let Some(extent) = ranges(s) else {
         return Err(PlotError::Data {
-            chart: s.title.clone(),
+            chart: s.axes.title.clone(),
             reason: "no series has a point with finite x and y".into(),
         });
     };
     // Room around the points for their labels.
-    let axes = Axes {
-        title: &s.title,
-        x_label: &s.x_label,
-        y_label: &s.y_label,
-        log_x: s.log_x,
-        log_y: s.log_y,
-        pad_x: 0.06,
-        pad_y: 0.08,
-    };
-    let (plot, frame) = open_panel(area, &axes, extent, sizes)?;
+    let margins = Margins { x: 0.06, y: 0.08 };
+    let (plot, frame) = open_panel(area, &s.axes, margins, extent, sizes)?;
 
     let r = draw::marker_radius(sizes);
     let style = |k: usize| {
@@ -134,11 +126,7 @@ pub(crate) fn draw(area: &Area, s: &Scatter, sizes: &Sizes) -> Result<(), PlotEr
         let (color, shape) = style(k);
         legend.push(Swatch::Point(color, shape), &c.label);
     }
-    for (c, pen) in s.curves.iter().zip(&pens) {
-        if !c.label.is_empty() {
-            legend.push(Swatch::Line(*pen), &c.label);
-        }
-    }
+    legend.push_curves(&s.curves, &pens);
     let mut placer = Placer::new(frame.bounds());
     let mut obstacles: Vec<(f64, f64)> = dots
         .iter()

@@ -1,22 +1,7 @@
-//! Building blocks of the studies' charts: a line panel with plain axes, solid and dashed
-//! curves, horizontal levels, labelled points and the series of rows.
+//! Building blocks of the studies' charts: solid and dashed curves, horizontal levels,
+//! labelled points and the series of rows.
 
-use crate::plot::{Curve, Lines, Marker};
-
-/// A line panel titled `title` with linear axes and no curves, reference lines or markers;
-/// the caller fills in the rest with struct update syntax.
-pub(super) fn lines(title: impl Into<String>, x_label: &str, y_label: &str) -> Lines {
-    Lines {
-        title: title.into(),
-        x_label: x_label.into(),
-        y_label: y_label.into(),
-        log_x: false,
-        log_y: false,
-        curves: vec![],
-        vlines: vec![],
-        markers: vec![],
-    }
-}
+use crate::plot::{Curve, Marker};
 
 /// A solid curve.
 pub(super) fn solid(label: impl Into<String>, points: Vec<(f64, f64)>) -> Curve {

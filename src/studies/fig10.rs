@@ -5,13 +5,13 @@
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::chart::{level, lines, marker, solid};
+use super::chart::{level, marker, solid};
 use super::scene::{SceneConfig, score};
 use super::{Study, StudyError};
 use crate::cgh::Hologram;
 use crate::cgh::encode::{Encoding, encode};
 use crate::metrics::capped_db;
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 
 /// Fig. 10's configuration: the scene it encodes.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -116,7 +116,8 @@ impl Study for Fig10Config {
                 curves.push(level("phase-only", value(p), (1.0, 8.0)));
             }
             Panel::Lines(Lines {
-                log_x: true,
+                axes: PanelAxes::new(title, "amplitude block (px; 1 = complex)", y_label)
+                    .log_x(true),
                 curves,
                 markers: blocks
                     .iter()
@@ -129,7 +130,7 @@ impl Study for Fig10Config {
                         marker(label, point(r))
                     })
                     .collect(),
-                ..lines(title, "amplitude block (px; 1 = complex)", y_label)
+                ..Lines::default()
             })
         };
         Figure {

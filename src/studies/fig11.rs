@@ -31,13 +31,13 @@ use nalgebra::{Point3, Vector4};
 use rayon::prelude::*;
 use serde::Serialize;
 
-use super::chart::{dashed, lines, runs, series, solid, vline};
+use super::chart::{dashed, runs, series, solid, vline};
 use super::{PlaneWaveCrop, Study, StudyError, check_pitch, check_positive, config, span};
 use crate::cgh::{Kernel, KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, Grid, hogel_layout, optics};
 use crate::lightfield::{self, CameraLayout, LightField};
-use crate::plot::{Curve, Figure, Lines, Panel};
+use crate::plot::{Curve, Figure, Lines, Panel, PanelAxes};
 use crate::scene::Triangle;
 
 /// Fig. 11's configuration.
@@ -499,12 +499,13 @@ impl Study for Fig11Config {
                 ));
             }
             Panel::Lines(Lines {
+                axes: PanelAxes::new(title, "plane depth from the SLM (mm)", y_label),
                 curves,
                 vlines: vec![vline(
                     format!("d_min = {:.1} mm (eq. 10)", d_min / 1e-3),
                     d_min / 1e-3,
                 )],
-                ..lines(title, "plane depth from the SLM (mm)", y_label)
+                ..Lines::default()
             })
         };
         let n = self.hogels * self.hogel_px;

@@ -9,13 +9,13 @@
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::chart::{dashed, lines, runs, solid, vline};
+use super::chart::{dashed, runs, solid, vline};
 use super::{Study, StudyError, WAVELENGTH_M, check_depths, config, log_space};
 use super::{whole, width_eye_relief_m};
 use crate::cgh::{self, Emitter, SlmGrid};
 use crate::display::Grid;
 use crate::metrics;
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 use crate::reconstruct::{self, Eye, Setup};
 
 /// Fig. 14's configuration.
@@ -189,15 +189,16 @@ impl Study for Fig14Config {
                 "Fig. 14: a point's spot over depth, 532 nm, plane wave (SLMs and depths cropped ÷{crop:.0})"
             ),
             panels: vec![Panel::Lines(Lines {
-                log_x: true,
-                log_y: true,
-                curves,
-                vlines,
-                ..lines(
+                axes: PanelAxes::new(
                     "main lobe, peak to first null, along x",
                     "point depth (m, paper scale)",
                     "spot size (um)",
                 )
+                .log_x(true)
+                .log_y(true),
+                curves,
+                vlines,
+                ..Lines::default()
             })],
             panel_width: 900,
             height: 600,

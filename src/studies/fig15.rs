@@ -38,7 +38,7 @@
 
 use serde::Serialize;
 
-use super::chart::{dashed, level, lines, marker, solid, vline};
+use super::chart::{dashed, level, marker, solid, vline};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depth_range, check_pitch, check_positive};
 use crate::cgh::{Method, PhaseModel, SlmGrid};
@@ -46,7 +46,7 @@ use crate::display::metrics::{hogel_layout, layout_wavelength};
 use crate::display::{Design, Grid, optics};
 use crate::metrics::Image;
 use crate::pipeline;
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Colours, Mesh, Scene};
 use nalgebra::{Matrix4, Point3};
@@ -494,6 +494,11 @@ impl Study for Fig15Config {
             (r.plane_depth_mm, r.camera_distance_mm, r.eye_relief_mm)
         });
         let grid = Lines {
+            axes: PanelAxes::new(
+                "the grid in the reconstruction (central half of the SLM's area)",
+                "angular sampling (px/deg)",
+                "contrast std/mean; modulation 2|F|/F(0)",
+            ),
             curves: vec![
                 solid("contrast std/mean", by(|r| r.contrast)),
                 solid(
@@ -515,14 +520,14 @@ impl Study for Fig15Config {
                     marker(label, (r.sampling_ppd, r.contrast))
                 })
                 .collect(),
-            ..lines(
-                "the grid in the reconstruction (central half of the SLM's area)",
-                "angular sampling (px/deg)",
-                "contrast std/mean; modulation 2|F|/F(0)",
-            )
         };
         let period = Lines {
-            log_y: true,
+            axes: PanelAxes::new(
+                "coarsest visible period of the grid (modulation ≥ 3 %)",
+                "angular sampling (px/deg)",
+                "period (arcmin)",
+            )
+            .log_y(true),
             curves: vec![
                 solid(
                     "seen from the camera (the coarsest any eye at d_e ≥ d_cz sees)",
@@ -551,11 +556,6 @@ impl Study for Fig15Config {
                         .map(|y| marker("s < 2Δp: the alias 1/Δp − 1/s", (r.sampling_ppd, y)))
                 })
                 .collect(),
-            ..lines(
-                "coarsest visible period of the grid (modulation ≥ 3 %)",
-                "angular sampling (px/deg)",
-                "period (arcmin)",
-            )
         };
         Figure {
             title: format!(

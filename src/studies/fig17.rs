@@ -22,7 +22,7 @@
 use nalgebra::Point3;
 use serde::Serialize;
 
-use super::chart::{dashed, lines, marker, series, solid};
+use super::chart::{dashed, marker, series, solid};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depths, check_pitch, check_positive};
 use crate::cgh::{self, Kernel, KernelOptions, PhaseModel, SlmGrid, Walk};
@@ -30,7 +30,7 @@ use crate::display::metrics::layout_wavelength;
 use crate::display::{Design, Grid, optics};
 use crate::lightfield::{self, CameraLayout, LightField};
 use crate::metrics::{self, PixelRect};
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 use crate::reconstruct::{self, Eye, Setup, View};
 use crate::scene::PointSource;
 
@@ -421,31 +421,34 @@ impl Study for Fig17Config {
             ),
             panels: vec![
                 Panel::Lines(Lines {
-                    log_x: true,
-                    curves: energy,
-                    ..lines(
+                    axes: PanelAxes::new(
                         "energy in aliased copies (outside ±Δs/2 of the point)",
                         "hogel width = light field's reach beyond the cone (um)",
                         "fraction of the image's energy",
                     )
+                    .log_x(true),
+                    curves: energy,
+                    ..Lines::default()
                 }),
                 Panel::Lines(Lines {
-                    curves: reach,
-                    markers: clean,
-                    ..lines(
+                    axes: PanelAxes::new(
                         "copy energy against the sum's reach outside the cone",
                         "fraction of the pixels summing the point that lie outside its cone",
                         "fraction of the image's energy",
-                    )
+                    ),
+                    curves: reach,
+                    markers: clean,
+                    ..Lines::default()
                 }),
                 Panel::Lines(Lines {
-                    curves: spacing,
-                    markers: counts,
-                    ..lines(
+                    axes: PanelAxes::new(
                         "spacing of the copies along the point's row",
                         "point depth z0 (mm)",
                         "spacing (mm)",
-                    )
+                    ),
+                    curves: spacing,
+                    markers: counts,
+                    ..Lines::default()
                 }),
             ],
             panel_width: 620,

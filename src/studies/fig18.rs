@@ -4,11 +4,11 @@
 
 use serde::Serialize;
 
-use super::chart::{dashed, lines, solid};
+use super::chart::{dashed, solid};
 use super::scene::{SceneConfig, score};
 use super::{Study, StudyError};
 use crate::cgh::encode::{Encoding, encode};
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 
 /// Fig. 18's configuration: the scene it encodes.
 #[derive(Debug, Clone, PartialEq, Default)]
@@ -65,11 +65,12 @@ impl Study for Fig18Config {
         };
         let panel = |title: &str, y_label: &str, vs: [fn(&BitsRow) -> f64; 2]| {
             Panel::Lines(Lines {
+                axes: PanelAxes::new(title, "phase bits", y_label),
                 curves: vec![
                     solid("vs unquantized phase-only", bits(vs[0])),
                     dashed("vs complex", bits(vs[1])),
                 ],
-                ..lines(title, "phase bits", y_label)
+                ..Lines::default()
             })
         };
         Figure {

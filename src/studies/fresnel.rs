@@ -46,13 +46,13 @@ use nalgebra::{Matrix4, Point3};
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::chart::{dashed, level, lines, marker, runs, solid, vline};
+use super::chart::{dashed, level, marker, runs, solid, vline};
 use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, square_slm, whole};
 use super::{check_depths, check_field_error, check_pitch, check_tile_px};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
 use crate::display::{Grid, optics};
 use crate::lightfield::{CameraLayout, HogelRect, LightField, View, Views};
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 
 /// The Fresnel study's configuration.
 #[derive(Debug, Clone, PartialEq)]
@@ -335,16 +335,13 @@ impl Study for FresnelConfig {
                 self.pitch_m / 1e-6
             ),
             panels: vec![Panel::Lines(Lines {
-                log_y: true,
+                axes: PanelAxes::new("relative RMS field error of the tile against eq. 1 (markers: measured crossing)",
+                    "off-axis angle θ of the point (deg)",
+                    "relative RMS field error").log_y(true),
                 curves,
                 vlines,
                 markers,
-                ..lines(
-                    "relative RMS field error of the tile against eq. 1 (markers: measured crossing)",
-                    "off-axis angle θ of the point (deg)",
-                    "relative RMS field error",
-                )
-            })],
+})],
             panel_width: 1100,
             height: 700,
         }

@@ -11,7 +11,7 @@ use serde::Serialize;
 use super::{Study, StudyError};
 use crate::cgh::Method;
 use crate::display::{Design, DesignSpec, evaluate};
-use crate::plot::{Curve, Figure, Lines, Marker, Panel};
+use crate::plot::{Curve, Figure, Lines, Marker, Panel, PanelAxes};
 use crate::scene::{self, Scene, SceneParams};
 use crate::validate::{self, Plan, Report, Request, Site};
 
@@ -221,11 +221,9 @@ impl Study for HogelStudy {
         };
         let panel = |title: &str, y_label: &str, log_y: bool, curves: Vec<Curve>| {
             Panel::Lines(Lines {
-                title: title.into(),
-                x_label: "hogel size (mm, virtual SLM)".into(),
-                y_label: y_label.into(),
-                log_x: true,
-                log_y,
+                axes: PanelAxes::new(title, "hogel size (mm, virtual SLM)", y_label)
+                    .log_x(true)
+                    .log_y(log_y),
                 curves,
                 vlines: Vec::new(),
                 markers: Vec::new(),

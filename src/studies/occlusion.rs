@@ -48,14 +48,14 @@ use std::collections::hash_map::Entry;
 use nalgebra::{Point3, Vector3, Vector4};
 use serde::Serialize;
 
-use super::chart::{dashed, lines, solid};
+use super::chart::{dashed, solid};
 use super::{PlaneWaveCrop, Study, StudyError, check_depth_range, check_pitch, check_positive};
 use super::{config, span};
 use crate::cgh::{KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::{hogel_layout, layout_wavelength};
 use crate::display::{Design, Grid, optics};
 use crate::lightfield::{self, CameraLayout, HogelRect, LightField, View};
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 use crate::scene::{Scene, SceneParams, Triangle, occluders};
 
 /// The occlusion study's configuration.
@@ -467,8 +467,9 @@ impl Study for OcclusionConfig {
                 self.pixels
             ),
             panels: vec![Panel::Lines(Lines {
-                log_x: true,
-                log_y: true,
+                axes: PanelAxes::new(title, "hogel width w_h (mm)", "fraction")
+                    .log_x(true)
+                    .log_y(true),
                 curves: vec![
                     solid(
                         "measured occlusion error (holes + leaks)",
@@ -495,7 +496,7 @@ impl Study for OcclusionConfig {
                         by(&|r| r.eq16_ambiguous_2d),
                     ),
                 ],
-                ..lines(title, "hogel width w_h (mm)", "fraction")
+                ..Lines::default()
             })],
             panel_width: 1100,
             height: 680,

@@ -47,14 +47,14 @@ use nalgebra::Point3;
 use num_complex::Complex64;
 use serde::Serialize;
 
-use super::chart::{dashed, level, lines, marker, solid, vline};
+use super::chart::{dashed, level, marker, solid, vline};
 use super::fresnel::points_light_field;
 use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, square_slm, whole};
 use super::{check_field_error, check_pitch, check_tile_px};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
 use crate::display::optics;
 use crate::lightfield::LightField;
-use crate::plot::{Curve, Figure, Lines, Marker, Panel};
+use crate::plot::{Curve, Figure, Lines, Marker, Panel, PanelAxes};
 
 /// u = 2⁻²⁴: half an ulp of f32 at 1, the bound on its relative rounding.
 pub const F32_UNIT_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
@@ -342,19 +342,19 @@ impl Study for PrecisionConfig {
                     format!("point {angle:.2}° off axis ({fraction} of the cone)")
                 };
                 Panel::Lines(Lines {
-                    log_x: true,
-                    log_y: true,
+                    axes: PanelAxes::new(
+                        title,
+                        "distance of the point from the tile (m)",
+                        "max |E − E64| / rms |E64|",
+                    )
+                    .log_x(true)
+                    .log_y(true),
                     curves,
                     vlines: vec![vline(
                         format!("naive closed form r* = {}", distance(crossing)),
                         crossing,
                     )],
                     markers,
-                    ..lines(
-                        title,
-                        "distance of the point from the tile (m)",
-                        "max |E − E64| / rms |E64|",
-                    )
                 })
             })
             .collect();

@@ -7,7 +7,7 @@ use super::spec::{FigureSpec, PanelSpec, Plan};
 use super::table::Row;
 use crate::format;
 use crate::optimize::non_dominated;
-use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel, Scatter, Series};
+use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel, PanelAxes, Scatter, Series};
 
 /// The columns of a table, by name.
 struct Columns<'a> {
@@ -109,20 +109,27 @@ fn heatmap(plan: &Plan, panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Hea
         }
     }
     Heatmap {
-        title: panel.title.clone(),
-        x_label: label(&panel.x_label, &panel.x),
-        y_label: label(&panel.y_label, &panel.y),
+        axes: axes(panel),
         z_label: label(&panel.z_label, panel.z.as_deref().unwrap_or_default()),
         x,
         y,
         z,
-        log_x: panel.log_x,
-        log_y: panel.log_y,
         log_z: panel.log_z,
         contours: panel.contours.clone(),
         curves,
         markers,
     }
+}
+
+/// The panel's title, axis labels (default: the column names) and scales.
+fn axes(panel: &PanelSpec) -> PanelAxes {
+    PanelAxes::new(
+        panel.title.clone(),
+        label(&panel.x_label, &panel.x),
+        label(&panel.y_label, &panel.y),
+    )
+    .log_x(panel.log_x)
+    .log_y(panel.log_y)
 }
 
 fn lines(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Lines {
@@ -189,11 +196,7 @@ fn lines(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Lines {
         }
     }
     Lines {
-        title: panel.title.clone(),
-        x_label: label(&panel.x_label, &panel.x),
-        y_label: label(&panel.y_label, &panel.y),
-        log_x: panel.log_x,
-        log_y: panel.log_y,
+        axes: axes(panel),
         curves,
         vlines,
         markers: Vec::new(),
@@ -379,11 +382,7 @@ fn scatter(panel: &PanelSpec, cols: &Columns, rows: &[&Row]) -> Scatter {
         }
     }
     Scatter {
-        title: panel.title.clone(),
-        x_label: label(&panel.x_label, &panel.x),
-        y_label: label(&panel.y_label, &panel.y),
-        log_x: panel.log_x,
-        log_y: panel.log_y,
+        axes: axes(panel),
         series,
         curves,
         markers,
