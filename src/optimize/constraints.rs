@@ -5,7 +5,7 @@ use crate::display::metrics::{Regime, ZoneStatus};
 use crate::display::{Design, EffectiveSlm, Report, optics};
 use crate::format;
 
-use super::{Focal, Problem};
+use super::{Focal, Problem, Span};
 
 /// Which side of its bound a constraint keeps a value on.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -397,50 +397,48 @@ impl Bounded {
 
 /// The ranges the problem searches or filters: focal length, pitch, SLM width, hogels along x.
 fn ranges(problem: &Problem, design: &Design, report: &Report, width_tol: f64) -> Vec<Bounded> {
-    let mut ranges = Vec::new();
-    if let Focal::Range(r) = problem.focal
-        && let Some(f) = report.first.focal_length_mm
-    {
-        ranges.push(Bounded {
-            keys: ["focal_length_min", "focal_length_max"],
-            what: "focal length",
-            value: f,
-            ends: [r.lo_user, r.hi_user],
-            unit: "mm",
-            active_tol: 0.0,
-        });
-    }
-    if let Some(r) = problem.pitch_range {
-        ranges.push(Bounded {
-            keys: ["pitch_min", "pitch_max"],
-            what: "pitch",
-            value: design.pitch_m * 1e6,
-            ends: [r.lo_user, r.hi_user],
-            unit: "um",
-            active_tol: 0.0,
-        });
-    }
-    if let Some(r) = problem.width_range {
-        ranges.push(Bounded {
-            keys: ["width_min", "width_max"],
-            what: "SLM width",
-            value: (design.panel.x as f64 * design.tiles.x as f64) * design.pitch_m * 1e3,
-            ends: [r.lo_user, r.hi_user],
-            unit: "mm",
+    let range = |keys, what, value, ends, unit| Bounded {
+        keys,
+        what,
+        value,
+        ends,
+        unit,
+        active_tol: 0.0,
+    };
+    let user = |r: Span| [r.lo_user, r.hi_user];
+    let focal = match problem.focal {
+        Focal::Range(r) => report.first.focal_length_mm.map(|f| {
+            let keys = ["focal_length_min", "focal_length_max"];
+            range(keys, "focal length", f, user(r), "mm")
+        }),
+        _ => None,
+    };
+    let pitch = problem.pitch_range.map(|r| {
+        let keys = ["pitch_min", "pitch_max"];
+        range(keys, "pitch", design.pitch_m * 1e6, user(r), "um")
+    });
+    let width = problem.width_range.map(|r| {
+        let width_mm = (design.panel.x as f64 * design.tiles.x as f64) * design.pitch_m * 1e3;
+        Bounded {
             active_tol: width_tol,
-        });
-    }
-    if let Some([lo, hi]) = problem.hogels_range {
-        ranges.push(Bounded {
-            keys: ["hogels_min", "hogels_max"],
-            what: "hogels along x",
-            value: design.hogels.x as f64,
-            ends: [lo as f64, hi as f64],
-            unit: "",
-            active_tol: 0.0,
-        });
-    }
-    ranges
+            ..range(
+                ["width_min", "width_max"],
+                "SLM width",
+                width_mm,
+                user(r),
+                "mm",
+            )
+        }
+    });
+    let hogels = problem.hogels_range.map(|[lo, hi]| {
+        let keys = ["hogels_min", "hogels_max"];
+        let ends = [f64::from(lo), f64::from(hi)];
+        range(keys, "hogels along x", design.hogels.x as f64, ends, "")
+    });
+    [focal, pitch, width, hogels]
+        .into_iter()
+        .flatten()
+        .collect()
 }
 
 #[cfg(test)]
