@@ -412,26 +412,12 @@ pub fn light_field(
                                     {
                                         continue;
                                     }
-                                    match precision {
-                                        Precision::F32 => term_f32(
-                                            &p,
-                                            &centre,
-                                            q,
-                                            amplitude,
-                                            phase,
-                                            wavelength_m,
-                                            distance,
-                                        ),
-                                        _ => term_with(
-                                            &p,
-                                            q,
-                                            amplitude,
-                                            phase,
-                                            wavelength_m,
-                                            distance,
-                                            precision,
-                                        ),
-                                    }
+                                    let e = Emitter {
+                                        position: *q,
+                                        amplitude,
+                                        phase,
+                                    };
+                                    term_with(&p, &centre, &e, wavelength_m, distance, precision)
                                 }
                             };
                         }
@@ -478,18 +464,24 @@ pub enum Distance {
     Fresnel,
 }
 
-/// One point's contribution at one pixel with a chosen distance and precision, no cone test.
-/// The slow model of every variant: the fast kernels are checked against it.
+/// One point's contribution at one pixel `p` with a chosen distance and precision, no cone
+/// test. The slow model of every variant: the fast kernels are checked against it. In
+/// [`Precision::F32`] the distance to `reference` (a pixel near `p`: its hogel's or its
+/// rectangle's centre) is taken in f64 ([`term_f32`]); the other precisions ignore it.
 pub fn term_with(
     p: &Point3<f64>,
-    q: &Point3<f64>,
-    amplitude: f64,
-    phase: f64,
+    reference: &Point3<f64>,
+    e: &Emitter,
     wavelength_m: f64,
     distance: Distance,
     precision: Precision,
 ) -> Complex64 {
     let tau = std::f64::consts::TAU;
+    let Emitter {
+        position: q,
+        amplitude,
+        phase,
+    } = *e;
     let dz = (q.z - p.z).abs();
     match precision {
         Precision::F64 => {
@@ -500,7 +492,7 @@ pub fn term_with(
             };
             Complex64::from_polar(amplitude / r, tau * r / wavelength_m + phase)
         }
-        Precision::F32 => term_f32(p, p, q, amplitude, phase, wavelength_m, distance),
+        Precision::F32 => term_f32(p, reference, e, wavelength_m, distance),
         Precision::F32Naive => {
             let (dx, dy, dzf) = ((q.x - p.x) as f32, (q.y - p.y) as f32, dz as f32);
             let rho2 = dx * dx + dy * dy;
@@ -520,12 +512,15 @@ pub fn term_with(
 pub fn term_f32(
     p: &Point3<f64>,
     reference: &Point3<f64>,
-    q: &Point3<f64>,
-    amplitude: f64,
-    phase: f64,
+    e: &Emitter,
     wavelength_m: f64,
     distance: Distance,
 ) -> Complex64 {
+    let Emitter {
+        position: q,
+        amplitude,
+        phase,
+    } = *e;
     // Once per point and reference, in f64: the reference distance in turns, reduced.
     let (cx, cy, dz) = (
         q.x - reference.x,
@@ -573,26 +568,7 @@ pub fn direct_with(
             let p = grid.pixel_center(i, j);
             let sum: Complex64 = emitters
                 .iter()
-                .map(|e| match precision {
-                    Precision::F32 => term_f32(
-                        &p,
-                        &centre,
-                        &e.position,
-                        e.amplitude,
-                        e.phase,
-                        wavelength_m,
-                        distance,
-                    ),
-                    _ => term_with(
-                        &p,
-                        &e.position,
-                        e.amplitude,
-                        e.phase,
-                        wavelength_m,
-                        distance,
-                        precision,
-                    ),
-                })
+                .map(|e| term_with(&p, &centre, e, wavelength_m, distance, precision))
                 .sum();
             field.push(sum * grid.conjugate_reference(&p, wavelength_m));
         }
