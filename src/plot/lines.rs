@@ -66,12 +66,7 @@ fn ranges(l: &Lines) -> Option<Extent> {
 /// Draws a checked line chart on `area`.
 pub(crate) fn draw(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), PlotError> {
     let be = backend(&l.axes.title);
-    let Some(extent) = ranges(l) else {
-        return Err(PlotError::Data {
-            chart: l.axes.title.clone(),
-            reason: "no curve has a point with finite x and y".into(),
-        });
-    };
+    let extent = ranges(l).expect("a checked chart has a point with finite x and y");
     let margins = Margins { x: 0.03, y: 0.05 };
     let (plot, frame) = open_panel(area, &l.axes, margins, extent, sizes)?;
 

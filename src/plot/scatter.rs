@@ -76,12 +76,7 @@ fn ranges(s: &Scatter) -> Option<Extent> {
 /// Draws a checked scatter panel on `area`.
 pub(crate) fn draw(area: &Area, s: &Scatter, sizes: &Sizes) -> Result<(), PlotError> {
     let be = backend(&s.axes.title);
-    let Some(extent) = ranges(s) else {
-        return Err(PlotError::Data {
-            chart: s.axes.title.clone(),
-            reason: "no series has a point with finite x and y".into(),
-        });
-    };
+    let extent = ranges(s).expect("a checked chart has a point with finite x and y");
     // Room around the points for their labels.
     let margins = Margins { x: 0.06, y: 0.08 };
     let (plot, frame) = open_panel(area, &s.axes, margins, extent, sizes)?;
