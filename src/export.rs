@@ -287,9 +287,7 @@ pub fn config(
             tolerance_db: report.tolerance_psnr_db,
         });
     }
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     let method_json = serde_json::to_value(method).unwrap_or_default();
     let text = |k: &str| method_json[k].as_str().unwrap_or_default().to_string();
     Ok(RendererConfig {

@@ -47,9 +47,7 @@ pub struct SlmGrid {
 impl SlmGrid {
     /// The grid of a design's effective SLM.
     pub fn of(design: &Design) -> SlmGrid {
-        let eff = design
-            .effective()
-            .expect("a validated design has an effective SLM");
+        let eff = design.effective_slm();
         SlmGrid {
             pitch_m: eff.pitch_m,
             pixels: eff.pixels,

@@ -31,9 +31,7 @@ pub struct HogelArgs {
 pub fn run(args: HogelArgs) -> anyhow::Result<Outcome> {
     let spec = args.design.spec()?;
     let design = holodesign::display::Design::from_spec(&spec)?;
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     let (px, py) = (eff.pixels.x, eff.pixels.y);
     // Hogels of n px across, the grid's other side the divisor that keeps them most square.
     let mut grids: Vec<(u32, u32, f64)> = divisors(px)

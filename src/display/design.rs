@@ -309,6 +309,13 @@ impl Design {
         Ok(design)
     }
 
+    /// [`Design::effective`] of a design [`Design::from_spec`] built, which checked that it
+    /// has one.
+    pub fn effective_slm(&self) -> EffectiveSlm {
+        self.effective()
+            .expect("a validated design has an effective SLM")
+    }
+
     /// The display the eye sees. Without an eyepiece, the SLM itself. With one, the SLM's
     /// virtual image: at v = s·f/(f − s) behind the lens, magnified f/(f − s); the wave leaving
     /// the lens converges at b with 1/b = 1/f + 1/a, where a is the distance past the lens at

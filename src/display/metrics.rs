@@ -307,9 +307,7 @@ pub fn layout_inputs(design: &Design, eff: &EffectiveSlm, wavelength_m: f64) -> 
 
 /// The hogel layout at one wavelength.
 pub fn hogel_layout(design: &Design, wavelength_m: f64) -> HogelLayout {
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     HogelLayout::new(layout_inputs(design, &eff, wavelength_m))
 }
 
@@ -461,9 +459,7 @@ fn metrics_at(design: &Design, eff: &EffectiveSlm, l: f64) -> WavelengthMetrics 
 
 /// Evaluate a validated design.
 pub fn evaluate(design: &Design) -> Report {
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     let per: Vec<WavelengthMetrics> = design
         .wavelengths_m
         .iter()

@@ -135,9 +135,7 @@ pub fn views(
     layout: CameraLayout,
     rect: Option<HogelRect>,
 ) -> Result<Views, RenderError> {
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     let l = layout_wavelength(design);
     let mut inputs = layout_inputs(design, &eff, l);
     match layout {

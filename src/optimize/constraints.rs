@@ -195,9 +195,7 @@ pub(crate) fn statuses(
     design: &Design,
     report: &Report,
 ) -> Vec<ConstraintStatus> {
-    let eff = design
-        .effective()
-        .expect("a validated design has an effective SLM");
+    let eff = design.effective_slm();
     let pixel_mm = design.pitch_m * 1e3;
     let width_tol = if problem.width_is_continuous() {
         pixel_mm

@@ -35,9 +35,7 @@ impl SceneParams {
     /// The parameters of a design: its depth range, its effective SLM (the virtual SLM behind
     /// an eyepiece), and eq. 10 for the hogel width of the layout at the longest wavelength.
     pub fn for_design(design: &Design) -> SceneParams {
-        let eff = design
-            .effective()
-            .expect("a validated design has an effective SLM");
+        let eff = design.effective_slm();
         let wavelength_m = layout_wavelength(design);
         let layout = hogel_layout(design, wavelength_m);
         SceneParams {
