@@ -117,6 +117,14 @@ impl Eye {
         }
     }
 
+    /// The same eye with a pupil `pupil_diameter_m` across.
+    pub fn with_pupil_diameter(self, pupil_diameter_m: f64) -> Eye {
+        Eye {
+            pupil_diameter_m,
+            ..self
+        }
+    }
+
     /// The same pupil, focused at `focus_depth_m`.
     pub fn refocused(self, focus_depth_m: f64) -> Eye {
         Eye {

@@ -46,11 +46,7 @@ fn a_point_reconstructs_as_the_ideal_image_says_and_in_focus_where_it_is() {
         phase: 0.0,
     };
     let hologram = cgh::direct(&[emitter], &grid, all, l, true);
-    let eye = Eye {
-        pupil_diameter_m: 4e-3,
-        pupil_centre_m: (0.0, 0.0),
-        focus_depth_m: 0.3,
-    };
+    let eye = Eye::focused_at(0.3).with_pupil_diameter(4e-3);
     let setup = Setup::new(grid, None);
     let field = PupilField::new(&hologram, &setup, &eye).unwrap();
     let focused = field.focus(0.3).unwrap();

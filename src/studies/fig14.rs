@@ -126,11 +126,7 @@ impl Study for Fig14Config {
                     WAVELENGTH_M,
                     true,
                 );
-                let eye = Eye {
-                    pupil_diameter_m: self.pupil_diameter_m,
-                    pupil_centre_m: (0.0, 0.0),
-                    focus_depth_m: z0,
-                };
+                let eye = Eye::focused_at(z0).with_pupil_diameter(self.pupil_diameter_m);
                 let setup = Setup {
                     slm,
                     eye_relief_m: Some(eye_relief_m),

@@ -391,11 +391,7 @@ impl Study for Fig15Config {
                 eye_relief_m: Some(eye_relief_m),
                 oversample: self.oversample,
             };
-            let eye = Eye {
-                pupil_diameter_m: self.pupil_diameter_m,
-                pupil_centre_m: (0.0, 0.0),
-                focus_depth_m: z,
-            };
+            let eye = Eye::focused_at(z).with_pupil_diameter(self.pupil_diameter_m);
             let view = reconstruct::reconstruct(&h, &setup, &eye)?;
             let r = region(&view.image, &view.geometry, w_s / 4.0);
             // The grid: the frustum's width at camera distance z + d_cz over P_w1 samples.

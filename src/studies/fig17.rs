@@ -303,11 +303,7 @@ impl Study for Fig17Config {
                 for (name, options) in methods() {
                     let (summing, outside) = pixels_summing(&lf, &grid, &q, cos_max, options);
                     let h = cgh::light_field(&lf, &grid, WAVELENGTH_M, PhaseModel::Zero, options);
-                    let eye = Eye {
-                        pupil_diameter_m: self.pupil_diameter_m,
-                        pupil_centre_m: (0.0, 0.0),
-                        focus_depth_m: z0,
-                    };
+                    let eye = Eye::focused_at(z0).with_pupil_diameter(self.pupil_diameter_m);
                     let view = reconstruct::reconstruct(&h, &setup, &eye)?;
                     let (copy_energy, xs) = copies(&view, &q, spacing, self.peak_threshold)?;
                     rows.push(Fig17Row {

@@ -115,11 +115,7 @@ impl SceneConfig {
     pub fn focal_stack(&self, h: &Hologram) -> Result<FocalStack, StudyError> {
         let slm = self.slm();
         let setup = Setup::new(slm, Some(width_eye_relief_m(&slm)));
-        let eye = Eye {
-            pupil_diameter_m: self.pupil_diameter_m,
-            pupil_centre_m: (0.0, 0.0),
-            focus_depth_m: self.depths_m[0],
-        };
+        let eye = Eye::focused_at(self.depths_m[0]).with_pupil_diameter(self.pupil_diameter_m);
         Ok(reconstruct::focal_stack(h, &setup, &eye, &self.depths_m)?)
     }
 }
