@@ -13,12 +13,15 @@
 
 use holodesign::studies::Study;
 use holodesign::studies::fresnel::{self, FresnelConfig, FresnelRow};
-use holodesign::studies::log_space;
 use holodesign::studies::precision::{self, Path, PrecisionConfig, PrecisionRow};
+use holodesign::studies::{Tile, log_space};
 
 fn small_fresnel() -> FresnelConfig {
     FresnelConfig {
-        tile_px: 8,
+        tile: Tile {
+            side_px: 8,
+            ..FresnelConfig::default().tile
+        },
         depths_m: vec![1e-3, 10e-3],
         angles: 61,
         ..FresnelConfig::default()
@@ -73,7 +76,7 @@ fn fresnel_error_follows_the_fourth_power_of_tan_theta() {
     let rows = cfg.run(&mut |_| {}).unwrap();
     let mut checked = 0;
     for r in &rows {
-        let far_off_axis = r.offset_um > 10.0 * 8.0 * cfg.pitch_m / 1e-6;
+        let far_off_axis = r.offset_um > 10.0 * 8.0 * cfg.tile.pitch_m / 1e-6;
         // Below 1.5·θ*, δ ≤ 1.5⁴·δ* ≈ 0.16 rad: no wrap.
         if far_off_axis && r.angle_deg < 1.5 * r.closed_form_crossing_deg {
             let ratio = r.fresnel_error / r.closed_form_error;
@@ -94,7 +97,10 @@ fn fresnel_refuses_a_tile_wider_than_the_cone_naming_the_field() {
     .unwrap_err();
     assert!(e.to_string().contains("depths_m"), "{e}");
     let e = FresnelConfig {
-        pitch_m: 0.2e-6,
+        tile: Tile {
+            pitch_m: 0.2e-6,
+            side_px: 16,
+        },
         ..FresnelConfig::default()
     }
     .run(&mut |_| {})
@@ -104,7 +110,10 @@ fn fresnel_refuses_a_tile_wider_than_the_cone_naming_the_field() {
 
 fn small_precision() -> PrecisionConfig {
     PrecisionConfig {
-        tile_px: 8,
+        tile: Tile {
+            side_px: 8,
+            ..PrecisionConfig::default().tile
+        },
         distances_m: log_space(1e-3, 10.0, 9),
         ..PrecisionConfig::default()
     }

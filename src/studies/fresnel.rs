@@ -47,8 +47,8 @@ use num_complex::Complex64;
 use serde::Serialize;
 
 use super::chart::{dashed, level, marker, runs, solid, vline};
-use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, square_slm, whole};
-use super::{check_depths, check_field_error, check_pitch, check_tile_px};
+use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, whole};
+use super::{Tile, check_depths, check_field_error};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
 use crate::display::{Grid, optics};
 use crate::lightfield::{CameraLayout, HogelRect, LightField, View, Views};
@@ -57,10 +57,9 @@ use crate::plot::{Figure, Lines, Panel, PanelAxes};
 /// The Fresnel study's configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FresnelConfig {
-    /// Pixel pitch (m); small, so that the diffraction cone reaches beyond the paraxial region.
-    pub pitch_m: f64,
-    /// Pixels per side of the square tile.
-    pub tile_px: u32,
+    /// The tile; of a small pitch, so that the diffraction cone reaches beyond the paraxial
+    /// region.
+    pub tile: Tile,
     /// Point depths behind the SLM (m).
     pub depths_m: Vec<f64>,
     /// Angles per depth, evenly spaced from 0 to the tile's cone limit, both included.
@@ -74,8 +73,10 @@ impl Default for FresnelConfig {
     /// 121 angles, tolerance 0.0316 (a 30 dB field signal-to-error ratio).
     fn default() -> Self {
         FresnelConfig {
-            pitch_m: 1e-6,
-            tile_px: 16,
+            tile: Tile {
+                pitch_m: 1e-6,
+                side_px: 16,
+            },
             depths_m: vec![1e-3, 10e-3, 100e-3],
             angles: 121,
             tolerance: 10f64.powf(-30.0 / 20.0),
@@ -85,8 +86,7 @@ impl Default for FresnelConfig {
 
 impl FresnelConfig {
     fn check(&self) -> Result<(), StudyError> {
-        check_pitch(self.pitch_m)?;
-        check_tile_px(self.tile_px)?;
+        self.tile.check()?;
         check_depths("depths_m", &self.depths_m)?;
         if self.angles < 2 {
             return Err(config(
@@ -101,7 +101,7 @@ impl FresnelConfig {
                     "depths_m",
                     format!(
                         "at {z} m the {} um tile is wider than the diffraction cone; use deeper points or a smaller tile",
-                        self.tile_px as f64 * self.pitch_m / 1e-6
+                        self.tile.width_m() / 1e-6
                     ),
                 ));
             }
@@ -114,8 +114,9 @@ impl FresnelConfig {
 /// (offset along x) inside its cone: (x₀ + w/2)² + (w/2)² ≤ z²·tan²θ_max, with w the extent
 /// between the outer pixel centres. `None` when not even the axis fits.
 fn angle_limit_rad(cfg: &FresnelConfig, z: f64) -> Option<f64> {
-    let half = (cfg.tile_px - 1) as f64 * cfg.pitch_m / 2.0;
-    let reach = z * optics::tan_max_deflection(WAVELENGTH_M, cfg.pitch_m);
+    let Tile { pitch_m, side_px } = cfg.tile;
+    let half = (side_px - 1) as f64 * pitch_m / 2.0;
+    let reach = z * optics::tan_max_deflection(WAVELENGTH_M, pitch_m);
     let x0 = (reach * reach - half * half).sqrt() - half;
     // A hair inside, so that rounding cannot put the farthest pixel on the boundary.
     (x0 > 0.0).then(|| (x0 / z).atan() * (1.0 - 1e-9))
@@ -210,10 +211,10 @@ impl Study for FresnelConfig {
     /// per depth the crossing angles; a note after each depth.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<FresnelRow>, StudyError> {
         self.check()?;
-        let slm = square_slm(self.pitch_m, self.tile_px);
+        let slm = self.tile.slm();
         let rect = whole(&slm);
         let k = std::f64::consts::TAU / WAVELENGTH_M;
-        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.pitch_m);
+        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.tile.pitch_m);
         let options = |distance| KernelOptions {
             window: false,
             angle_test: true,
@@ -232,8 +233,9 @@ impl Study for FresnelConfig {
                     cgh::light_field(&lf, &slm, WAVELENGTH_M, PhaseModel::Zero, options(distance))
                 };
                 // Eq. 1 itself, pixel by pixel, in f64.
-                let truth: Vec<Complex64> = (0..self.tile_px)
-                    .flat_map(|j| (0..self.tile_px).map(move |i| (i, j)))
+                let truth: Vec<Complex64> = self
+                    .tile
+                    .pixels()
                     .map(|(i, j)| {
                         // Written apart from the kernel's `norm()`, so that its error shows
                         // as f64 rounding rather than as zero.
@@ -330,9 +332,8 @@ impl Study for FresnelConfig {
         let cone = rows.first().map_or(0.0, |r| r.cone_half_angle_deg);
         Figure {
             title: format!(
-                "Fresnel vs exact distance: one point, {0}×{0} tile of {1} um pixels (cone ±{cone:.1}°), 532 nm",
-                self.tile_px,
-                self.pitch_m / 1e-6
+                "Fresnel vs exact distance: one point, {} (cone ±{cone:.1}°), 532 nm",
+                self.tile
             ),
             panels: vec![Panel::Lines(Lines {
                 axes: PanelAxes::new("relative RMS field error of the tile against eq. 1 (markers: measured crossing)",

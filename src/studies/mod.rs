@@ -127,6 +127,58 @@ fn square_slm(pitch_m: f64, pixels: u32) -> SlmGrid {
     }
 }
 
+/// A square tile of SLM pixels under a plane wave: where the Fresnel and precision studies
+/// compare one point's field.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Tile {
+    /// Pixel pitch (m).
+    pub pitch_m: f64,
+    /// Pixels per side.
+    pub side_px: u32,
+}
+
+impl Tile {
+    /// A pitch above half the wavelength and 2 to 256 pixels a side.
+    fn check(&self) -> Result<(), StudyError> {
+        check_pitch(self.pitch_m)?;
+        if !(2..=256).contains(&self.side_px) {
+            return Err(config(
+                "side_px",
+                format!("is {}; use 2 to 256 pixels", self.side_px),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The tile as an SLM.
+    fn slm(&self) -> SlmGrid {
+        square_slm(self.pitch_m, self.side_px)
+    }
+
+    /// Its pixels' indices (i, j), row by row.
+    fn pixels(&self) -> impl Iterator<Item = (u32, u32)> + use<> {
+        let n = self.side_px;
+        (0..n).flat_map(move |j| (0..n).map(move |i| (i, j)))
+    }
+
+    /// Its width (m).
+    fn width_m(&self) -> f64 {
+        self.side_px as f64 * self.pitch_m
+    }
+}
+
+impl std::fmt::Display for Tile {
+    /// "16×16 tile of 8 um pixels".
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(
+            f,
+            "{0}×{0} tile of {1} um pixels",
+            self.side_px,
+            self.pitch_m / 1e-6
+        )
+    }
+}
+
 /// The SLM's whole area as a hogel rectangle.
 fn whole(slm: &SlmGrid) -> HogelRect {
     HogelRect {
@@ -242,17 +294,6 @@ impl PlaneWaveCrop {
         })
         .map_err(|e| config(e.field, e.reason))
     }
-}
-
-/// A square tile of 2 to 256 pixels per side.
-fn check_tile_px(tile_px: u32) -> Result<(), StudyError> {
-    if !(2..=256).contains(&tile_px) {
-        return Err(config(
-            "tile_px",
-            format!("is {tile_px}; use 2 to 256 pixels"),
-        ));
-    }
-    Ok(())
 }
 
 /// A tolerance on a relative field error, which lies in (0, 2).

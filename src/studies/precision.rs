@@ -49,8 +49,8 @@ use serde::Serialize;
 
 use super::chart::{dashed, level, marker, solid, vline};
 use super::fresnel::points_light_field;
-use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, square_slm, whole};
-use super::{check_field_error, check_pitch, check_tile_px};
+use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, whole};
+use super::{Tile, check_field_error};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
 use crate::display::optics;
 use crate::lightfield::LightField;
@@ -62,10 +62,8 @@ pub const F32_UNIT_ROUNDOFF: f64 = f32::EPSILON as f64 / 2.0;
 /// The precision study's configuration.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PrecisionConfig {
-    /// Pixel pitch (m).
-    pub pitch_m: f64,
-    /// Pixels per side of the square tile.
-    pub tile_px: u32,
+    /// The tile.
+    pub tile: Tile,
     /// Distances from the point to the tile's centre (m).
     pub distances_m: Vec<f64>,
     /// Off-axis angles as fractions of the cone's half-angle asin(λ/2Δp), in [0, 1].
@@ -82,8 +80,10 @@ impl Default for PrecisionConfig {
     /// and at 0.9 of the cone, tolerances 10⁻² and 10⁻⁴.
     fn default() -> Self {
         PrecisionConfig {
-            pitch_m: 8e-6,
-            tile_px: 16,
+            tile: Tile {
+                pitch_m: 8e-6,
+                side_px: 16,
+            },
             distances_m: super::log_space(1e-3, 10.0, 17),
             cone_fractions: vec![0.0, 0.9],
             fail_tolerance: 1e-2,
@@ -94,9 +94,8 @@ impl Default for PrecisionConfig {
 
 impl PrecisionConfig {
     fn check(&self) -> Result<(), StudyError> {
-        check_pitch(self.pitch_m)?;
-        check_tile_px(self.tile_px)?;
-        let extent = self.tile_px as f64 * self.pitch_m;
+        self.tile.check()?;
+        let extent = self.tile.width_m();
         if self.distances_m.is_empty()
             || self
                 .distances_m
@@ -226,15 +225,16 @@ impl Study for PrecisionConfig {
     /// sum, with the closed form; a note after each distance.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<PrecisionRow>, StudyError> {
         self.check()?;
-        let slm = square_slm(self.pitch_m, self.tile_px);
+        let slm = self.tile.slm();
         let rect = whole(&slm);
-        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.pitch_m);
-        let pixels: Vec<Point3<f64>> = (0..self.tile_px)
-            .flat_map(|j| (0..self.tile_px).map(move |i| (i, j)))
+        let cone = optics::max_deflection_half_angle(WAVELENGTH_M, self.tile.pitch_m);
+        let pixels: Vec<Point3<f64>> = self
+            .tile
+            .pixels()
             .map(|(i, j)| slm.pixel_center(i, j))
             .collect();
         // The slow kernel's reference pixel: its hogel's centre pixel.
-        let centre = slm.pixel_center(self.tile_px / 2, self.tile_px / 2);
+        let centre = slm.pixel_center(self.tile.side_px / 2, self.tile.side_px / 2);
         let mut rows = Vec::new();
         for &fraction in &self.cone_fractions {
             let theta = fraction * cone;
@@ -360,9 +360,8 @@ impl Study for PrecisionConfig {
             .collect();
         Figure {
             title: format!(
-                "f32 vs f64 phase over distance: one point, {0}×{0} tile of {1} um pixels, 532 nm; u = 2⁻²⁴, T = turns held in f32",
-                self.tile_px,
-                self.pitch_m / 1e-6
+                "f32 vs f64 phase over distance: one point, {}, 532 nm; u = 2⁻²⁴, T = turns held in f32",
+                self.tile
             ),
             panels,
             panel_width: 760,
