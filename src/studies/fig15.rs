@@ -38,7 +38,7 @@
 
 use serde::Serialize;
 
-use super::chart::{dashed, level, lines, marker, solid, vline};
+use super::chart::{dashed, level, marker, solid, vline};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depth_range, check_pitch, check_positive};
 use crate::cgh::{Method, PhaseModel, SlmGrid};
@@ -46,7 +46,7 @@ use crate::display::metrics::{hogel_layout, layout_wavelength};
 use crate::display::{Design, Grid, optics};
 use crate::metrics::Image;
 use crate::pipeline;
-use crate::plot::{Figure, Lines, Panel};
+use crate::plot::{Figure, Lines, Panel, PanelAxes};
 use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Colours, Mesh, Scene};
 use nalgebra::{Matrix4, Point3};
@@ -391,11 +391,7 @@ impl Study for Fig15Config {
                 eye_relief_m: Some(eye_relief_m),
                 oversample: self.oversample,
             };
-            let eye = Eye {
-                pupil_diameter_m: self.pupil_diameter_m,
-                pupil_centre_m: (0.0, 0.0),
-                focus_depth_m: z,
-            };
+            let eye = Eye::focused_at(z).with_pupil_diameter(self.pupil_diameter_m);
             let view = reconstruct::reconstruct(&h, &setup, &eye)?;
             let r = region(&view.image, &view.geometry, w_s / 4.0);
             // The grid: the frustum's width at camera distance z + d_cz over P_w1 samples.
@@ -494,6 +490,11 @@ impl Study for Fig15Config {
             (r.plane_depth_mm, r.camera_distance_mm, r.eye_relief_mm)
         });
         let grid = Lines {
+            axes: PanelAxes::new(
+                "the grid in the reconstruction (central half of the SLM's area)",
+                "angular sampling (px/deg)",
+                "contrast std/mean; modulation 2|F|/F(0)",
+            ),
             curves: vec![
                 solid("contrast std/mean", by(|r| r.contrast)),
                 solid(
@@ -515,14 +516,14 @@ impl Study for Fig15Config {
                     marker(label, (r.sampling_ppd, r.contrast))
                 })
                 .collect(),
-            ..lines(
-                "the grid in the reconstruction (central half of the SLM's area)",
-                "angular sampling (px/deg)",
-                "contrast std/mean; modulation 2|F|/F(0)",
-            )
         };
         let period = Lines {
-            log_y: true,
+            axes: PanelAxes::new(
+                "coarsest visible period of the grid (modulation ≥ 3 %)",
+                "angular sampling (px/deg)",
+                "period (arcmin)",
+            )
+            .log_y(true),
             curves: vec![
                 solid(
                     "seen from the camera (the coarsest any eye at d_e ≥ d_cz sees)",
@@ -551,11 +552,6 @@ impl Study for Fig15Config {
                         .map(|y| marker("s < 2Δp: the alias 1/Δp − 1/s", (r.sampling_ppd, y)))
                 })
                 .collect(),
-            ..lines(
-                "coarsest visible period of the grid (modulation ≥ 3 %)",
-                "angular sampling (px/deg)",
-                "period (arcmin)",
-            )
         };
         Figure {
             title: format!(
