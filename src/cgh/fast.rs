@@ -268,12 +268,22 @@ fn hogel_points(
 
 impl HogelPoints {
     /// The points of elemental row `y` in columns [lo, hi): a range of packed indices.
+    #[inline]
     fn in_row(&self, y: u32, lo: u32, hi: u32) -> (u32, u32) {
         let (start, end) = self.rows[y as usize];
+        if start == end {
+            return (start, start);
+        }
         let columns = &self.columns[start as usize..end as usize];
-        let first = columns.partition_point(|&c| c < lo);
-        let last = first + columns[first..].partition_point(|&c| c < hi);
-        (start + first as u32, start + last as u32)
+        let (first, last) = (columns[0], columns[columns.len() - 1]);
+        // A row without gaps (most of a whole light field's): its columns are first..=last.
+        if last - first + 1 == end - start {
+            let at = |c: u32| start + c.clamp(first, last + 1) - first;
+            return (at(lo), at(hi));
+        }
+        let a = columns.partition_point(|&c| c < lo);
+        let b = a + columns[a..].partition_point(|&c| c < hi);
+        (start + a as u32, start + b as u32)
     }
 }
 
