@@ -386,6 +386,18 @@ fn the_discontinuity_site_holds_the_occluders_depth_step() {
     );
     assert_eq!(centre.depths_mm.len(), 1);
     assert_eq!(step.depths_mm.len(), 3);
+    // The step's three focus depths are fitted with one gain, so the candidate's images must
+    // keep their brightness from depth to depth as the ideal image does: measured 29.3 dB
+    // there (33.7 at the centre). Compared as focused irradiance, which falls as the focus
+    // distance squared while the ideal image's radiance does not, it scored 13.4 dB, and the
+    // far plane alone, focused at the same three depths at the centre, 13.4 against 33.7.
+    let worst = report.methods[0]
+        .tiles
+        .iter()
+        .filter(|t| t.site == Site::Discontinuity)
+        .map(|t| t.worst_psnr_db)
+        .fold(f64::INFINITY, f64::min);
+    assert!(worst > 25.0, "the depth step scores {worst:.1} dB");
 }
 
 /// Radiometry (`shared/VALIDATION.md`, sec. 8): two planes of equal radiance, 300 and 600 mm

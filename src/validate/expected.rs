@@ -209,7 +209,12 @@ pub fn expected(
     })
 }
 
-/// The images of one hologram (on the crop) through each of `look`'s eyes at its depths.
+/// The images of one hologram (on the crop) through each of `look`'s eyes at its depths, as
+/// power per image pixel (the focused irradiance times the pixel's area, in µm²). The image
+/// pixels subtend one angle from the pupil at every depth (their pitch grows as the focus
+/// distance), so power per pixel is what a radiance maps to, as in the ideal image; the
+/// irradiance itself falls as the focus distance squared, and a uniform plane seen at three
+/// focus depths differed from the ideal image by up to 3.6× between them.
 pub fn views(h: &Hologram, look: &Look) -> Result<Vec<Vec<Image>>, ValidateError> {
     let local = local(h);
     PupilField::for_eyes_within(&local, &look.setup, look.eyes, look.reach_m)?
@@ -218,7 +223,11 @@ pub fn views(h: &Hologram, look: &Look) -> Result<Vec<Vec<Image>>, ValidateError
         .map(|field| {
             look.depths
                 .iter()
-                .map(|&d| Ok(field.focus(d)?.image))
+                .map(|&d| {
+                    let view = field.focus(d)?;
+                    let area_um2 = (view.geometry.pitch_m * 1e6).powi(2);
+                    Ok(view.image.scaled(area_um2)?)
+                })
                 .collect()
         })
         .collect()
