@@ -384,33 +384,23 @@ impl RendererConfig {
             reason: e.to_string(),
         })?;
         let d = derived(&design, &request.plan.methods[0], &request.plan);
-        let json = |v: serde_json::Result<serde_json::Value>| v.unwrap_or_default();
+        fn value<T: Serialize>(v: &T) -> serde_json::Value {
+            serde_json::to_value(v).unwrap_or_default()
+        }
         let pairs = [
-            (
-                "slm",
-                json(serde_json::to_value(&self.slm)),
-                json(serde_json::to_value(&d.slm)),
-            ),
+            ("slm", value(&self.slm), value(&d.slm)),
             (
                 "illumination",
-                json(serde_json::to_value(&self.illumination)),
-                json(serde_json::to_value(&d.illumination)),
+                value(&self.illumination),
+                value(&d.illumination),
             ),
             (
                 "wavelengths_nm",
-                json(serde_json::to_value(&self.wavelengths_nm)),
-                json(serde_json::to_value(&d.wavelengths_nm)),
+                value(&self.wavelengths_nm),
+                value(&d.wavelengths_nm),
             ),
-            (
-                "layout",
-                json(serde_json::to_value(&self.layout)),
-                json(serde_json::to_value(&d.layout)),
-            ),
-            (
-                "kernel",
-                json(serde_json::to_value(&self.kernel)),
-                json(serde_json::to_value(&d.kernel)),
-            ),
+            ("layout", value(&self.layout), value(&d.layout)),
+            ("kernel", value(&self.kernel), value(&d.kernel)),
         ];
         for (name, found, expected) in pairs {
             if let Some((field, found, expected)) =
