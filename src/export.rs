@@ -6,8 +6,17 @@
 //!
 //! The design spec it was made from travels with it, so that `holodesign validate --config`
 //! rebuilds the same design and checks the record again.
+//!
+//! **Reproducible.** Everything a run measures in seconds (the frame time, pairs per second
+//! and the report's timings) sits in one `timing` object; the rest of the file is the same,
+//! byte for byte, for every export of the same design, scene and settings, and carries its
+//! own SHA-256 (`content_sha256`, over the compact JSON of the file without `timing` and
+//! the hash, keys sorted). Every object is closed: an unknown key is refused.
+
+use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
+use sha2::{Digest, Sha256};
 
 use crate::cgh::{Method, PhaseModel};
 use crate::display::metrics::{LayoutReport, layout_report};
@@ -15,10 +24,11 @@ use crate::display::{Design, DesignSpec, Illumination};
 use crate::validate::{Plan, Report, Request, Site};
 
 /// The schema version this tool writes and reads.
-pub const SCHEMA_VERSION: u32 = 1;
+pub const SCHEMA_VERSION: u32 = 2;
 
 /// The renderer configuration.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct RendererConfig {
     /// [`SCHEMA_VERSION`].
     pub schema_version: u32,
@@ -38,10 +48,69 @@ pub struct RendererConfig {
     pub kernel: KernelConfig,
     /// The validation that qualified this configuration.
     pub validation: ValidationRecord,
+    /// What the run measured in seconds: outside [`RendererConfig::content_sha256`].
+    pub timing: Timing,
+    /// SHA-256 (hex) of everything else ([`RendererConfig::content_hash`]).
+    pub content_sha256: String,
+}
+
+/// The measured timings of the validation that qualified a configuration: what differs
+/// between two runs of the same export.
+#[derive(Debug, Clone, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Timing {
+    /// Extrapolated seconds per RGB frame of the whole SLM.
+    pub frame_s: f64,
+    /// Hologram pairs per second measured.
+    pub pairs_per_s: f64,
+    /// The validation report's timings, by their path in `validation.report`
+    /// (`methods[0].tiles[0].times`).
+    pub report: BTreeMap<String, serde_json::Value>,
+}
+
+/// A key of a validation report that holds a timing.
+fn is_timing(key: &str) -> bool {
+    key.ends_with("_s") || key.contains("per_s") || ["seconds", "times"].contains(&key)
+}
+
+/// Take every timing out of `value` (at `path`) into `out`, by path.
+fn take_timings(
+    value: &mut serde_json::Value,
+    path: &str,
+    out: &mut BTreeMap<String, serde_json::Value>,
+) {
+    use serde_json::Value;
+    let join = |k: &str| {
+        if path.is_empty() {
+            k.to_string()
+        } else {
+            format!("{path}.{k}")
+        }
+    };
+    match value {
+        Value::Object(map) => {
+            let keys: Vec<String> = map.keys().filter(|k| is_timing(k)).cloned().collect();
+            for k in keys {
+                if let Some(v) = map.remove(&k) {
+                    out.insert(join(&k), v);
+                }
+            }
+            for (k, v) in map.iter_mut() {
+                take_timings(v, &join(k), out);
+            }
+        }
+        Value::Array(items) => {
+            for (i, v) in items.iter_mut().enumerate() {
+                take_timings(v, &format!("{path}[{i}]"), out);
+            }
+        }
+        _ => {}
+    }
 }
 
 /// The SLM as the kernel sees it.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct Slm {
     /// Pixel pitch, um (of the virtual SLM behind an eyepiece).
     pub pitch_um: f64,
@@ -55,6 +124,7 @@ pub struct Slm {
 
 /// The illumination.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct IlluminationConfig {
     /// `plane` or `spherical`.
     pub kind: String,
@@ -64,6 +134,7 @@ pub struct IlluminationConfig {
 
 /// The kernel settings the validation used.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct KernelConfig {
     /// The method's label (`light-field/f32` …), which `validate --methods` reads.
     pub method: String,
@@ -103,6 +174,7 @@ fn default_true() -> bool {
 
 /// What the validation found for the exported method.
 #[derive(Debug, Clone, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct ValidationRecord {
     /// The scene (a built-in name or an OBJ path) and whether it was fitted.
     pub scene: String,
@@ -140,11 +212,8 @@ pub struct ValidationRecord {
     /// The reference's pupil cells across (absent in older files: the default).
     #[serde(default = "default_pupil_samples")]
     pub pupil_samples: u32,
-    /// Extrapolated seconds per RGB frame of the whole SLM.
-    pub frame_s: f64,
-    /// Hologram pairs per second measured.
-    pub pairs_per_s: f64,
-    /// The whole validation record, as `validate --json` prints it.
+    /// The whole validation record, as `validate --json` prints it, its timings moved to
+    /// [`Timing::report`].
     pub report: serde_json::Value,
 }
 
@@ -373,6 +442,35 @@ fn first_difference(
 }
 
 impl RendererConfig {
+    /// SHA-256 (hex) of the file without `timing` and `content_sha256`: its compact JSON,
+    /// keys sorted, numbers as the shortest text that reads back to the same value.
+    pub fn content_hash(&self) -> String {
+        let mut v = serde_json::to_value(self).unwrap_or_default();
+        if let Some(map) = v.as_object_mut() {
+            map.remove("timing");
+            map.remove("content_sha256");
+        }
+        Sha256::digest(v.to_string().as_bytes())
+            .iter()
+            .map(|b| format!("{b:02x}"))
+            .collect()
+    }
+
+    /// Refuse a file whose content is not what its `content_sha256` says: something outside
+    /// `timing` was edited.
+    pub fn check_content(&self) -> Result<(), ExportError> {
+        let hash = self.content_hash();
+        if hash == self.content_sha256 {
+            return Ok(());
+        }
+        Err(ExportError::Differs {
+            field: "content_sha256".into(),
+            found: self.content_sha256.clone(),
+            expected: hash,
+            source_of_truth: "the hash of the file's content outside `timing`",
+        })
+    }
+
     /// Check every field a renderer consumes (SLM, illumination, wavelengths, every hogel's
     /// camera and projection, elemental and window sizes, kernel settings and encoding)
     /// against what the recorded design and method give: the first that differs is refused
@@ -453,11 +551,7 @@ impl RendererConfig {
         let fresh = serde_json::to_value(report).unwrap_or_default();
         // Timings move between runs and machines; everything else is measured again the same
         // way, and agrees within the relative 1e-9 of `first_difference`.
-        let timing = |k: &str| {
-            k.ends_with("_s")
-                || k.contains("per_s")
-                || ["seconds", "times", "pictures", "site_pictures"].contains(&k)
-        };
+        let timing = |k: &str| is_timing(k) || ["pictures", "site_pictures"].contains(&k);
         if let Some((field, found, expected)) =
             first_difference("validation.report", &v.report, &fresh, &timing)
         {
@@ -489,7 +583,10 @@ pub fn config(
         });
     }
     let d = derived(design, method, plan);
-    Ok(RendererConfig {
+    let mut record = serde_json::to_value(report).unwrap_or_default();
+    let mut timings = BTreeMap::new();
+    take_timings(&mut record, "", &mut timings);
+    let mut config = RendererConfig {
         schema_version: SCHEMA_VERSION,
         tool: format!("holodesign {}", env!("CARGO_PKG_VERSION")),
         design: request.spec.clone(),
@@ -518,9 +615,15 @@ pub fn config(
             reference_px: plan.reference_px,
             acuity_arcmin: plan.acuity_arcmin,
             pupil_samples: plan.pupil_samples,
+            report: record,
+        },
+        timing: Timing {
             frame_s: score.frame_s,
             pairs_per_s: score.pairs_per_s,
-            report: serde_json::to_value(report).unwrap_or_default(),
+            report: timings,
         },
-    })
+        content_sha256: String::new(),
+    };
+    config.content_sha256 = config.content_hash();
+    Ok(config)
 }

@@ -528,6 +528,64 @@ fn an_edited_renderer_config_is_refused_by_field() {
     }
 }
 
+/// Item 10: ten timing keys differed between two runs of the same export. They now sit in
+/// `timing`; the rest of the file is byte-identical between runs, and its `content_sha256`
+/// catches an edit no other check names (here the `tool`), while an unknown key is refused
+/// as the file is read.
+#[test]
+fn two_exports_differ_only_in_timing_and_carry_their_hash() {
+    use serde_json::{Value, json};
+    let dir = tempfile::tempdir().unwrap();
+    let read = |name: &str| -> Value {
+        serde_json::from_str(&std::fs::read_to_string(dir.path().join(name)).unwrap()).unwrap()
+    };
+    for out in ["a.json", "b.json"] {
+        let mut args = vec!["export", "--scene", "occluders", "--fit", "-q", "-o", out];
+        args.extend(EXPORTED);
+        let r = run(dir.path(), &args);
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+    }
+    let (mut a, mut b) = (read("a.json"), read("b.json"));
+    assert_ne!(a["timing"], Value::Null);
+    let timings = a["timing"]["report"].as_object().unwrap();
+    for key in [
+        "reference.seconds",
+        "methods[0].frame_s",
+        "methods[0].tiles[0].times",
+    ] {
+        assert!(timings.contains_key(key), "{key} in {timings:?}");
+    }
+    assert!(
+        !a["validation"]["report"].to_string().contains("_s\""),
+        "no timing left in the record"
+    );
+    assert_eq!(a["content_sha256"], b["content_sha256"]);
+    for v in [&mut a, &mut b] {
+        v.as_object_mut().unwrap().remove("timing");
+    }
+    assert_eq!(a.to_string(), b.to_string(), "equal outside timing");
+    // An unknown key: refused as the file is read, naming it.
+    let mut unknown = read("a.json");
+    unknown["kernel"]["gamma"] = json!(2.2);
+    std::fs::write(dir.path().join("c.json"), unknown.to_string()).unwrap();
+    refused(
+        dir.path(),
+        &["validate", "-q", "--config", "c.json"],
+        2,
+        &["unknown field `gamma`"],
+    );
+    // A field no derivation or measurement covers: the hash refuses it.
+    let mut tool = read("a.json");
+    tool["tool"] = json!("holodesign 9.9.9");
+    std::fs::write(dir.path().join("d.json"), tool.to_string()).unwrap();
+    refused(
+        dir.path(),
+        &["validate", "-q", "--config", "d.json"],
+        1,
+        &["content_sha256: the file has", "was edited"],
+    );
+}
+
 /// Item 9: `--focus-mm 1e308` reported "pixel (0, 0) is NaN"; the depth is now refused by
 /// its flag, with the range.
 #[test]
@@ -606,6 +664,28 @@ fn an_unknown_record_path_is_refused_before_the_sweep() {
     let args = ["sweep", "t.toml", "--results", "out", "--no-charts", "-q"];
     refused(dir.path(), &args, 2, &["record[1]", "no_such_metric"]);
     assert!(!dir.path().join("out/t/data.csv").exists());
+}
+
+/// Item 8: a figure too large to draw failed after the sweep had run and written
+/// `data.csv`, leaving a stale `.data.csv.partial`; its size is now refused with the spec.
+#[test]
+fn a_figure_too_large_is_refused_before_the_sweep() {
+    let dir = tempfile::tempdir().unwrap();
+    let text = format!(
+        "{SWEEP_HEAD}[[axes]]\nfield = \"pitch_um\"\nfrom = 1.0\nto = 10.0\nsteps = 3\n\n\
+         [[figures]]\nfile = \"big.png\"\npanel_width = 9000\n\n\
+         [[figures.panels]]\nkind = \"lines\"\nx = \"pitch_um\"\ny = \"fov_max_deg\"\n\n\
+         [[figures.panels]]\nkind = \"lines\"\nx = \"pitch_um\"\ny = \"fov_max_deg\"\n"
+    );
+    std::fs::write(dir.path().join("t.toml"), text).unwrap();
+    let args = ["sweep", "t.toml", "--results", "out", "-q"];
+    refused(
+        dir.path(),
+        &args,
+        2,
+        &["figures[0]", "2 panels of 9000 x 650 px exceed"],
+    );
+    assert!(!dir.path().join("out/t").exists(), "nothing written");
 }
 
 /// Item 2: `--reference-px 0` divided by zero (exit 101) in validate, export, hogel and

@@ -144,15 +144,26 @@ fn a_killed_sweep_resumes_without_losing_or_duplicating_rows() {
         "no data file from an unfinished run"
     );
 
-    // A write cut off mid-line by the kill is dropped, not kept or duplicated.
-    let mut bytes = fs::read(&partial).unwrap();
+    // A write cut off mid-line by the kill is dropped, not kept or duplicated; a whole row
+    // edited by hand (still well-formed: its field of view raised) no longer matches its
+    // seal and is computed again rather than carried into data.csv.
+    let text = fs::read_to_string(&partial).unwrap();
+    let mut rows: Vec<String> = text.lines().map(String::from).collect();
+    let mut cells: Vec<String> = rows[7].split(',').map(String::from).collect();
+    cells[3] = "99.5".into();
+    rows[7] = cells.join(",");
+    let mut bytes = (rows.join("\n") + "\n").into_bytes();
     bytes.extend_from_slice(b"999,4.3,12");
     fs::write(&partial, bytes).unwrap();
 
     let out = sweep(dir.path(), &[]).success();
     let stderr = String::from_utf8_lossy(&out.get_output().stderr).into_owned();
-    assert!(stderr.contains("120 finished points kept"), "{stderr}");
-    assert!(stderr.contains("180 computed, 120 resumed"), "{stderr}");
+    assert!(stderr.contains("119 finished points kept"), "{stderr}");
+    assert!(
+        stderr.contains("1 points of the interrupted run do not match their seal"),
+        "{stderr}"
+    );
+    assert!(stderr.contains("181 computed, 119 resumed"), "{stderr}");
     assert_eq!(
         data(dir.path()),
         expected,
@@ -170,10 +181,10 @@ fn a_partial_file_of_another_spec_is_not_resumed() {
     let dir = tempfile::tempdir().unwrap();
     write_spec(dir.path(), SPEC);
     fs::create_dir_all(dir.path().join("out/t")).unwrap();
-    let header = "point,pitch_um,width_mm,fov_max_deg,eye_relief_min_mm,regime,pitch_bound_width_mm,unmet,error\n";
+    let header = "point,pitch_um,width_mm,fov_max_deg,eye_relief_min_mm,regime,pitch_bound_width_mm,unmet,error,row_sha256\n";
     fs::write(
         dir.path().join("out/t/.data.csv.partial"),
-        format!("# spec 0000000000000000\n{header}0,1,5,999,999,lens,1,,\n"),
+        format!("# spec 0000000000000000\n{header}0,1,5,999,999,lens,1,,,0\n"),
     )
     .unwrap();
     let out = sweep(dir.path(), &[]).success();

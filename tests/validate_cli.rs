@@ -30,85 +30,25 @@ fn holodesign() -> Command {
     Command::cargo_bin("holodesign").unwrap()
 }
 
-/// A tiny JSON Schema checker for the keywords `schema/renderer.schema.json` uses: type,
-/// required, properties, items, enum, minItems, maxItems, minimum, exclusiveMinimum, pattern
-/// (the one pattern there is an alternation of literals and `quantized:[1-8]`).
-fn check(schema: &Value, value: &Value, path: &str, errors: &mut Vec<String>) {
-    let type_ok = |t: &str| match t {
-        "object" => value.is_object(),
-        "array" => value.is_array(),
-        "string" => value.is_string(),
-        "number" => value.is_number(),
-        "integer" => value.is_u64() || value.is_i64(),
-        "boolean" => value.is_boolean(),
-        "null" => value.is_null(),
-        _ => false,
-    };
-    match &schema["type"] {
-        Value::String(t) if !type_ok(t) => errors.push(format!("{path}: not {t}")),
-        Value::Array(ts) if !ts.iter().any(|t| type_ok(t.as_str().unwrap())) => {
-            errors.push(format!("{path}: none of {ts:?}"))
-        }
-        _ => {}
+/// Every error `value` has against `schema/renderer.schema.json`, after checking the schema
+/// itself against the JSON Schema 2020-12 meta-schema (the `jsonschema` crate).
+fn schema_errors(value: &Value) -> Vec<String> {
+    let schema: Value = serde_json::from_str(
+        &std::fs::read_to_string(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/schema/renderer.schema.json"
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    if let Err(e) = jsonschema::draft202012::meta::validate(&schema) {
+        panic!("the schema is not a 2020-12 schema: {e}");
     }
-    if let Some(options) = schema["enum"].as_array()
-        && !options.contains(value)
-    {
-        errors.push(format!("{path}: {value} not in {options:?}"));
-    }
-    if let (Some(min), Some(x)) = (schema["minimum"].as_f64(), value.as_f64())
-        && x < min
-    {
-        errors.push(format!("{path}: {x} < {min}"));
-    }
-    if let (Some(min), Some(x)) = (schema["exclusiveMinimum"].as_f64(), value.as_f64())
-        && x <= min
-    {
-        errors.push(format!("{path}: {x} <= {min}"));
-    }
-    if let (Some(pattern), Some(s)) = (schema["pattern"].as_str(), value.as_str()) {
-        let ok = ["complex", "phase-only", "double-phase"].contains(&s)
-            || s.strip_prefix("quantized:")
-                .is_some_and(|b| b.len() == 1 && ('1'..='8').contains(&b.chars().next().unwrap()));
-        assert!(
-            pattern.contains("quantized"),
-            "the checker knows one pattern"
-        );
-        if !ok {
-            errors.push(format!("{path}: '{s}' does not match {pattern}"));
-        }
-    }
-    if let Some(object) = value.as_object() {
-        for key in schema["required"].as_array().into_iter().flatten() {
-            if !object.contains_key(key.as_str().unwrap()) {
-                errors.push(format!("{path}: missing {key}"));
-            }
-        }
-        if let Some(props) = schema["properties"].as_object() {
-            for (k, sub) in props {
-                if let Some(v) = object.get(k) {
-                    check(sub, v, &format!("{path}.{k}"), errors);
-                }
-            }
-        }
-    }
-    if let Some(items) = value.as_array() {
-        if let Some(n) = schema["minItems"].as_u64()
-            && (items.len() as u64) < n
-        {
-            errors.push(format!("{path}: fewer than {n} items"));
-        }
-        if let Some(n) = schema["maxItems"].as_u64()
-            && (items.len() as u64) > n
-        {
-            errors.push(format!("{path}: more than {n} items"));
-        }
-        if schema["items"].is_object() {
-            for (i, v) in items.iter().enumerate() {
-                check(&schema["items"], v, &format!("{path}[{i}]"), errors);
-            }
-        }
-    }
+    let validator = jsonschema::draft202012::new(&schema).unwrap();
+    validator
+        .iter_errors(value)
+        .map(|e| format!("{}: {e}", e.instance_path()))
+        .collect()
 }
 
 #[test]
@@ -194,18 +134,16 @@ fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
         .args(TOLERANCE)
         .assert()
         .success();
-    let config: Value = serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
-    let schema: Value = serde_json::from_str(
-        &std::fs::read_to_string(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/schema/renderer.schema.json"
-        ))
-        .unwrap(),
-    )
-    .unwrap();
-    let mut errors = Vec::new();
-    check(&schema, &config, "$", &mut errors);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let config: Value = serde_json::from_str(&text).unwrap();
+    let errors = schema_errors(&config);
     assert!(errors.is_empty(), "{errors:#?}");
+    // The schema can fail: an unknown key and a missing hash are each an error.
+    let mut extra = config.clone();
+    extra["slm"]["gamma"] = 2.2.into();
+    extra.as_object_mut().unwrap().remove("content_sha256");
+    let errors = schema_errors(&extra);
+    assert_eq!(errors.len(), 2, "{errors:#?}");
     assert_eq!(config["layout"]["hogels"].as_array().unwrap().len(), 4);
     assert_eq!(config["kernel"]["method"], "light-field/f32");
     // What the re-check needs to compare where the export did: the sites asked for, and
@@ -222,7 +160,7 @@ fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
         .success();
     // A config from another schema version is refused, naming the field.
     let mut other = config.clone();
-    other["schema_version"] = 2.into();
+    other["schema_version"] = 1.into();
     let bad = dir.path().join("other.json");
     std::fs::write(&bad, other.to_string()).unwrap();
     let out = holodesign()

@@ -157,23 +157,26 @@ fn halt_after() -> Option<usize> {
         .ok()
 }
 
-/// The spec hash beside a validating sweep's `data.csv`.
+/// Beside a validating sweep's `data.csv`: the spec hash and the SHA-256 of the `data.csv`
+/// written, so that an edited `data.csv` is not resumed from.
 fn data_spec_path(dir: &Path) -> PathBuf {
     dir.join(".data.csv.spec")
 }
 
-/// Rows of a finished validating run of the same spec and version (its `data.csv`), or none.
+/// Rows of a finished validating run of the same spec and version (its `data.csv`, as it was
+/// written), or none.
 fn finished_rows(loaded: &Loaded) -> BTreeMap<usize, Row> {
     if loaded.plan.validation.is_none() {
         return BTreeMap::new();
     }
-    let hash = fs::read_to_string(data_spec_path(&loaded.dir)).unwrap_or_default();
-    if hash.trim() != loaded.hash {
+    let recorded = fs::read_to_string(data_spec_path(&loaded.dir)).unwrap_or_default();
+    let Ok(bytes) = fs::read(loaded.dir.join("data.csv")) else {
+        return BTreeMap::new();
+    };
+    if recorded.trim() != format!("{} {}", loaded.hash, table::sha256_hex(&bytes)) {
         return BTreeMap::new();
     }
-    fs::read(loaded.dir.join("data.csv"))
-        .ok()
-        .and_then(|bytes| table::read_rows(&bytes, &loaded.columns).ok())
+    table::read_rows(&bytes, &loaded.columns)
         .map(|back| back.rows)
         .unwrap_or_default()
 }
@@ -209,6 +212,14 @@ fn resume(partial: &Path, loaded: &Loaded, quiet: bool) -> anyhow::Result<BTreeM
                     } else {
                         String::new()
                     }
+                ));
+            }
+            if back.edited > 0 {
+                say(format!(
+                    "{}: {} {} of the interrupted run do not match their seal (edited); computing them again",
+                    loaded.name,
+                    back.edited,
+                    unit(loaded)
                 ));
             }
             Ok(back.rows)
@@ -256,7 +267,7 @@ fn compute(
         });
         let mut lines = Vec::new();
         for r in &rows {
-            lines.extend(table::row_line(r));
+            lines.extend(table::sealed_row_line(r, &loaded.hash));
         }
         let mut guard = sink.lock().expect("no writer panics");
         let (file, written, error) = &mut *guard;
@@ -297,12 +308,13 @@ fn write_outputs(
 ) -> anyhow::Result<Vec<PathBuf>> {
     let mut written = Vec::new();
     let data = loaded.dir.join("data.csv");
-    write_atomic(&data, &table::data_file(&loaded.columns, rows.values()))?;
+    let bytes = table::data_file(&loaded.columns, rows.values());
+    write_atomic(&data, &bytes)?;
     written.push(data);
     if loaded.plan.validation.is_some() {
         write_atomic(
             &data_spec_path(&loaded.dir),
-            format!("{}\n", loaded.hash).as_bytes(),
+            format!("{} {}\n", loaded.hash, table::sha256_hex(&bytes)).as_bytes(),
         )?;
     }
     if charts {
@@ -369,12 +381,10 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
 
     // Start the partial file afresh with the rows kept, so that a cut-off line never sits in
     // the middle of it.
-    let mut head = table::spec_line(&loaded.hash);
-    head.extend(table::header_line(&loaded.columns));
-    for r in rows.values() {
-        head.extend(table::row_line(r));
-    }
-    write_atomic(&partial, &head)?;
+    write_atomic(
+        &partial,
+        &table::sealed_file(&loaded.hash, &loaded.columns, rows.values()),
+    )?;
     let mut file = OpenOptions::new()
         .append(true)
         .open(&partial)
@@ -394,8 +404,7 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
     let written = match shard {
         None => write_outputs(&loaded, &rows, !args.no_charts)?,
         Some(_) => {
-            let mut bytes = table::spec_line(&loaded.hash);
-            bytes.extend(table::data_file(&loaded.columns, rows.values()));
+            let bytes = table::sealed_file(&loaded.hash, &loaded.columns, rows.values());
             write_atomic(&target, &bytes)?;
             vec![target]
         }
@@ -494,6 +503,7 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
             );
         }
         if back.dropped > 0
+            || back.edited > 0
             || back
                 .rows
                 .keys()

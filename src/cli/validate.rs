@@ -353,8 +353,12 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
     };
     let Validated { report, .. } = validated(request, args.quiet)?;
     // The record is measured again, not trusted.
+    // Then anything else edited (the tool, the design's name, a setting that changes nothing
+    // measured): the file no longer matches its own hash.
     if let (Some(config), Some(path)) = (&config, &args.config)
-        && let Err(e) = config.check_record(&report)
+        && let Err(e) = config
+            .check_record(&report)
+            .and_then(|()| config.check_content())
     {
         eprintln!("error: config: {}: {e}", path.display());
         return Ok(Outcome::CheckFailed);

@@ -186,6 +186,7 @@ pub struct SlmReport {
 
 /// One hogel's camera, for renderers (`model --layout`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct HogelReport {
     /// Column from −x, row from +y.
     pub index: [u32; 2],
@@ -201,6 +202,7 @@ pub struct HogelReport {
 
 /// The hogel layout of the shared light field (`model --layout`).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LayoutReport {
     /// The wavelength it is laid out for (the widest cones).
     pub wavelength_nm: f64,

@@ -25,9 +25,9 @@ use self::font::Sizes;
 pub use self::sheet::{SheetRow, contact_sheet};
 
 /// Smallest panel that leaves room for titles, tick labels and axis labels, pixels.
-const MIN_PANEL: (u32, u32) = (240, 180);
+pub const MIN_PANEL: (u32, u32) = (240, 180);
 /// Largest figure side, pixels (keeps the RGB buffer below a gigabyte).
-const MAX_SIDE: u32 = 16_384;
+pub const MAX_SIDE: u32 = 16_384;
 
 /// Draws `figure` and returns it encoded as PNG.
 pub fn render_png(figure: &Figure) -> Result<Vec<u8>, PlotError> {

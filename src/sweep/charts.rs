@@ -9,6 +9,9 @@ use crate::format;
 use crate::optimize::non_dominated;
 use crate::plot::{Curve, Figure, Heatmap, Lines, Marker, Panel, PanelAxes, Scatter, Series};
 
+/// A panel's pixel size (width, height) when the spec gives none.
+pub const PANEL_PX: (u32, u32) = (800, 650);
+
 /// The columns of a table, by name.
 struct Columns<'a> {
     names: &'a [String],
@@ -222,8 +225,8 @@ pub fn figure(plan: &Plan, spec: &FigureSpec, rows: &[Row]) -> Figure {
     Figure {
         title: spec.title.clone(),
         panels,
-        panel_width: spec.panel_width.unwrap_or(800),
-        height: spec.height.unwrap_or(650),
+        panel_width: spec.panel_width.unwrap_or(PANEL_PX.0),
+        height: spec.height.unwrap_or(PANEL_PX.1),
     }
 }
 

@@ -469,6 +469,31 @@ impl Plan {
             if fig.panels.is_empty() {
                 return Err(err(format!("figures[{f}]"), "has no panels"));
             }
+            // The size, before any point is computed (a figure too large to draw would
+            // otherwise fail after the sweep has run).
+            let (w, h) = (
+                fig.panel_width.unwrap_or(super::charts::PANEL_PX.0),
+                fig.height.unwrap_or(super::charts::PANEL_PX.1),
+            );
+            let (min, max) = (crate::plot::MIN_PANEL, crate::plot::MAX_SIDE);
+            if w < min.0 || h < min.1 {
+                return Err(err(
+                    format!("figures[{f}]"),
+                    format!(
+                        "panels of {w} x {h} px are too small to label: use at least {} x {} px",
+                        min.0, min.1
+                    ),
+                ));
+            }
+            if (fig.panels.len() as u64) * u64::from(w) > u64::from(max) || h > max {
+                return Err(err(
+                    format!("figures[{f}]"),
+                    format!(
+                        "{} panels of {w} x {h} px exceed the largest figure, {max} px a side",
+                        fig.panels.len()
+                    ),
+                ));
+            }
             for (p, panel) in fig.panels.iter().enumerate() {
                 let part = format!("figures[{f}].panels[{p}]");
                 let mut used = vec![&panel.x, &panel.y];

@@ -2,8 +2,18 @@
 //! off by a kill holds whole rows and at most one partial last line, which reading drops.
 //! A data file is the header and the rows in point order: the same rows always give the same
 //! bytes, whichever run, shard or resume computed them.
+//!
+//! **Sealed files.** Partial and shard files open with a `# spec <hash>` line and end each row
+//! with a `row_sha256` cell: the SHA-256 (first 128 bits, hex) of the spec hash and the row's
+//! line. Reading one drops a row whose seal does not match (an edited row) and counts it, so
+//! that an edit is computed again rather than carried into `data.csv`.
 
 use std::collections::BTreeMap;
+
+use sha2::{Digest, Sha256};
+
+/// The last column of a sealed file.
+pub const SEAL_COLUMN: &str = "row_sha256";
 
 /// One computed point: its index and every cell, `point` first, in column order.
 #[derive(Debug, Clone, PartialEq, Eq)]
@@ -21,6 +31,8 @@ pub struct ReadBack {
     pub rows: BTreeMap<usize, Row>,
     /// Lines dropped: a partial last line, or a row whose field count is wrong.
     pub dropped: usize,
+    /// Rows of a sealed file dropped because their seal does not match their cells.
+    pub edited: usize,
     /// The `# spec` comment, if any.
     pub spec_hash: Option<String>,
 }
@@ -62,6 +74,56 @@ pub fn header_line(columns: &[String]) -> Vec<u8> {
 /// One row as a complete line.
 pub fn row_line(row: &Row) -> Vec<u8> {
     line(&row.cells)
+}
+
+/// A row's seal in a file of spec `hash`.
+fn seal(row: &Row, hash: &str) -> String {
+    let mut h = Sha256::new();
+    h.update(hash.as_bytes());
+    h.update(b"\n");
+    h.update(row_line(row));
+    h.finalize()[..16]
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The SHA-256 of `bytes`, hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes)
+        .iter()
+        .map(|b| format!("{b:02x}"))
+        .collect()
+}
+
+/// The header line of a sealed file.
+pub fn sealed_header_line(columns: &[String]) -> Vec<u8> {
+    let mut all = columns.to_vec();
+    all.push(SEAL_COLUMN.into());
+    line(&all)
+}
+
+/// One row of a sealed file of spec `hash`, its seal last.
+pub fn sealed_row_line(row: &Row, hash: &str) -> Vec<u8> {
+    let mut cells = row.cells.clone();
+    cells.push(seal(row, hash));
+    line(&cells)
+}
+
+/// A sealed file of spec `hash`: the spec line, the header, then the rows in point order.
+pub fn sealed_file<'a>(
+    hash: &str,
+    columns: &[String],
+    rows: impl IntoIterator<Item = &'a Row>,
+) -> Vec<u8> {
+    let mut out = spec_line(hash);
+    out.extend(sealed_header_line(columns));
+    let mut sorted: Vec<&Row> = rows.into_iter().collect();
+    sorted.sort_by_key(|r| r.index);
+    for r in sorted {
+        out.extend(sealed_row_line(r, hash));
+    }
+    out
 }
 
 /// The data file: header, then the rows in point order.
@@ -108,10 +170,16 @@ pub fn read_rows(bytes: &[u8], columns: &[String]) -> Result<ReadBack, TableErro
         .headers()
         .map_err(|e| TableError::Malformed(e.to_string()))?
         .clone();
-    if header.iter().ne(columns.iter().map(String::as_str)) {
+    // A file with a spec line is sealed: its rows end with their seal.
+    let sealed = back.spec_hash.clone();
+    let expected = columns
+        .iter()
+        .map(String::as_str)
+        .chain(sealed.is_some().then_some(SEAL_COLUMN));
+    if header.iter().ne(expected.clone()) {
         return Err(TableError::Header {
             found: header.iter().collect::<Vec<_>>().join(","),
-            expected: columns.join(","),
+            expected: expected.collect::<Vec<_>>().join(","),
         });
     }
     for record in reader.records() {
@@ -121,11 +189,22 @@ pub fn read_rows(bytes: &[u8], columns: &[String]) -> Result<ReadBack, TableErro
         };
         let index = record.get(0).and_then(|s| s.parse::<usize>().ok());
         match index {
-            Some(index) if record.len() == columns.len() => {
-                back.rows.entry(index).or_insert_with(|| Row {
+            Some(index) if record.len() == header.len() => {
+                let row = Row {
                     index,
-                    cells: record.iter().map(String::from).collect(),
-                });
+                    cells: record
+                        .iter()
+                        .take(columns.len())
+                        .map(String::from)
+                        .collect(),
+                };
+                if let Some(hash) = &sealed
+                    && record.get(columns.len()) != Some(seal(&row, hash).as_str())
+                {
+                    back.edited += 1;
+                    continue;
+                }
+                back.rows.entry(index).or_insert(row);
             }
             _ => back.dropped += 1,
         }
