@@ -599,6 +599,45 @@ fn a_focus_beyond_any_eye_is_refused_by_its_flag() {
     assert!(!r.stderr.contains("NaN"), "{}", r.stderr);
 }
 
+/// Item 9: "the hologram is all zero" was printed when it was the pupil, off the axis, that
+/// no light reached. The share of the hologram's power through the pupil now tells them
+/// apart (this SLM of 8 um pixels sends 532 nm light within ±1.9°: at its 33 mm eye relief,
+/// the nearest from which its 2.2 mm diagonal is seen whole, the light spans about ±2.2 mm,
+/// so a pupil at 10 mm sees only rounding).
+#[test]
+fn a_pupil_no_light_reaches_is_named_as_such() {
+    let dir = tempfile::tempdir().unwrap();
+    let share = |out: &str| -> f64 {
+        let index: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(dir.path().join(out).join("index.json")).unwrap(),
+        )
+        .unwrap();
+        index["wavelengths"][0]["light_share"].as_f64().unwrap()
+    };
+    for (at, out) in [("0,0", "on"), ("10,0", "off")] {
+        let args = with(
+            &["reconstruct", "--scene", "plane", "--focus-mm", "500"],
+            &["--pupil-at-mm", at, "-o", out],
+        );
+        let r = run(dir.path(), &args);
+        assert_eq!(r.code, Some(0), "{}", r.stderr);
+        assert!(!r.stdout.contains("all zero"), "{}", r.stdout);
+        assert_eq!(
+            r.stdout
+                .contains("of the hologram's light reaches the pupil"),
+            out == "off",
+            "{}",
+            r.stdout
+        );
+    }
+    assert!(
+        (0.01..=1.0 + 1e-9).contains(&share("on")),
+        "{}",
+        share("on")
+    );
+    assert!(share("off") < 1e-6, "{}", share("off"));
+}
+
 /// Item 9: an empty design file suggested adding `--design`, which was given.
 #[test]
 fn an_empty_design_file_is_named_as_empty() {

@@ -305,7 +305,14 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
         args.pupil_at_mm[1],
         pupil_plane_m * 1e3
     );
-    let (wavelengths, images) = write_wavelengths(out, &stacks)?;
+    // Per wavelength, the hologram's power (∑|H|²·Δp²), to tell a blank hologram from a
+    // pupil that light does not reach.
+    let pitch_m = setup.slm.pitch_m;
+    let power: Vec<f64> = holograms
+        .iter()
+        .map(|h| h.field.iter().map(|v| v.norm_sqr()).sum::<f64>() * pitch_m * pitch_m)
+        .collect();
+    let (wavelengths, images) = write_wavelengths(out, &stacks, &power, &eye)?;
     let rgb = write_composites(out, &composites, &n.focus_depths_m)?;
     let index = json!({
         "design": design.name,
@@ -348,26 +355,42 @@ fn source(args: &ReconstructArgs) -> serde_json::Value {
 }
 
 /// Each wavelength's focused images as PNGs in `out`: the index entries of the wavelengths and
-/// of the images.
+/// of the images. `power` is each wavelength's hologram power (∑|H|²·Δp²); `eye` is where
+/// the pupil is.
 fn write_wavelengths(
     out: &std::path::Path,
     stacks: &[ViewStack],
+    power: &[f64],
+    eye: &Eye,
 ) -> anyhow::Result<(Vec<serde_json::Value>, Vec<serde_json::Value>)> {
     let mut images = Vec::new();
     let mut wavelengths = Vec::new();
-    for s in stacks {
+    for (s, &power) in stacks.iter().zip(power) {
         let white = s.max();
+        // The share of the hologram's power that passes the pupil (the propagations conserve
+        // power): far below one part in a million, the images show rounding, not light.
         let first = &s.views[0];
+        let passed = first.image.data().iter().sum::<f64>() * first.geometry.pitch_m.powi(2);
+        let share = if power > 0.0 { passed / power } else { 0.0 };
         wavelengths.push(json!({
             "wavelength_nm": nm(s.wavelength_m),
             "to_pupil": method_key(first.to_pupil),
             "pupil_clipped": first.pupil_clipped,
             "white": white,
+            "light_share": share,
         }));
-        if white == 0.0 {
+        if power == 0.0 {
             println!(
                 "note: at {} nm the hologram is all zero (nothing in the scene reached the SLM); its images are black",
                 nm(s.wavelength_m)
+            );
+        } else if share < 1e-6 {
+            println!(
+                "note: at {} nm only {:.1e} of the hologram's light reaches the pupil at ({}, {}) mm: it sees none of the hologram's diffraction cone (move it toward the axis with --pupil-at-mm); its images show rounding noise, not the scene",
+                nm(s.wavelength_m),
+                share,
+                holodesign::format::shortest(eye.pupil_centre_m.0 * 1e3),
+                holodesign::format::shortest(eye.pupil_centre_m.1 * 1e3)
             );
         }
         if first.pupil_clipped {
