@@ -33,9 +33,11 @@ fn bin() -> PathBuf {
 
 /// Run the binary in `dir` with `args`, killing it (and failing) if it hangs.
 fn run(dir: &Path, args: &[&str]) -> Run {
+    // Temporary files would land in the case's own folder, where a test can see them.
     let mut child = Command::new(bin())
         .args(args)
         .current_dir(dir)
+        .env("TMPDIR", dir.join("tmp"))
         .stdin(Stdio::null())
         .stdout(Stdio::piped())
         .stderr(Stdio::piped())
@@ -528,7 +530,7 @@ fn an_edited_renderer_config_is_refused_by_field() {
     }
 }
 
-/// Item 10: ten timing keys differed between two runs of the same export. They now sit in
+/// Items 10 and 6: ten timing keys differed between two runs of the same export. They now sit in
 /// `timing`; the rest of the file is byte-identical between runs, and its `content_sha256`
 /// catches an edit no other check names (here the `tool`), while an unknown key is refused
 /// as the file is read.
@@ -574,7 +576,10 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
         2,
         &["unknown field `gamma`"],
     );
-    // A field no derivation or measurement covers: the hash refuses it.
+    // A field no derivation or measurement covers: the hash refuses it. Item 6: the
+    // re-check wrote a config under a predictable name in the temporary folder; it writes
+    // none now (the run's TMPDIR is `tmp/` here).
+    std::fs::create_dir(dir.path().join("tmp")).unwrap();
     let mut tool = read("a.json");
     tool["tool"] = json!("holodesign 9.9.9");
     std::fs::write(dir.path().join("d.json"), tool.to_string()).unwrap();
@@ -584,6 +589,8 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
         1,
         &["content_sha256: the file has", "was edited"],
     );
+    let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
+    assert!(left.is_empty(), "temporary files left: {left:?}");
 }
 
 /// Item 9: `--focus-mm 1e308` reported "pixel (0, 0) is NaN"; the depth is now refused by
