@@ -505,3 +505,98 @@ fn two_planes_of_equal_radiance_look_equally_bright_at_any_depth() {
         );
     }
 }
+
+/// The reference hologram's parts (`validate::exact`) on one point: its emitter is the
+/// point's, its hologram the direct sum of eq. 1 with the cone test up to one complex factor
+/// (its amplitude and random phase) at every pixel; and the same point behind an opaque
+/// triangle that covers the whole crop's view is seen by no pixel, so its hologram is zero.
+#[test]
+fn the_reference_hologram_of_a_point_is_the_direct_sum_and_an_occluder_hides_it() {
+    use holodesign::scene::Triangle;
+    use holodesign::validate::exact;
+    let (grid, point, l) = point_setup();
+    let all = HogelRect {
+        x0: 0,
+        y0: 0,
+        width: 256,
+        height: 256,
+    };
+    let blank = cgh::Hologram::over(all, l, vec![Default::default(); 256 * 256]);
+    let focused = PupilField::new(
+        &blank,
+        &Setup::new(grid, None),
+        &Eye::focused_at(0.3).with_pupil_diameter(4e-3),
+    )
+    .unwrap()
+    .focus(0.3)
+    .unwrap();
+    let n = focused.image.width();
+    let at = exact::Viewpoint {
+        centre: Point3::new(0.0, 0.0, 0.225),
+        focus_depth_m: 0.3,
+        grid: ideal::Grid {
+            geometry: focused.geometry,
+            width: n,
+            height: n,
+        },
+    };
+    let points = [PointSource {
+        position: point,
+        colour: [1.0; 3],
+    }];
+    let hologram_of = |triangles: &[Triangle]| {
+        let subject = ideal::Subject {
+            triangles,
+            points: &points,
+            far_depth_m: 0.3,
+        };
+        let samples = exact::samples(&subject, &at, 2.0);
+        let cells = exact::Cells::new(&subject, &samples, &[(0.0, 0.0)], 4e-3, 16, &at);
+        let k = samples.len() - 1;
+        assert_eq!(
+            samples[k].position, point,
+            "the point source is the last emitter"
+        );
+        (
+            exact::hologram(&samples, &[k], &cells, &grid, all, l, 7),
+            samples[k].power[1],
+        )
+    };
+    let (h, power) = hologram_of(&[]);
+    // |a|² of a point source: its amplitude squared times one image pixel's area at its depth
+    // (the focus depth here).
+    assert!((power - focused.geometry.pitch_m.powi(2)).abs() < 1e-12 * power.max(1e-30));
+    let direct = cgh::direct(
+        &[Emitter {
+            position: point,
+            amplitude: 1.0,
+            phase: 0.0,
+        }],
+        &grid,
+        all,
+        l,
+        true,
+    );
+    let factor = h.field[128 * 256 + 128] / direct.field[128 * 256 + 128];
+    assert!((factor.norm() - power.sqrt()).abs() < 1e-9 * power.sqrt());
+    let worst = h
+        .field
+        .iter()
+        .zip(&direct.field)
+        .map(|(a, b)| (a - b * factor).norm())
+        .fold(0.0, f64::max);
+    let peak = direct.field.iter().map(|v| v.norm()).fold(0.0, f64::max) * factor.norm();
+    assert!(worst < 1e-9 * peak, "{worst} against {peak}");
+    // An opaque triangle 100 mm in front of the point, far wider than every cell's view.
+    let wall = Triangle {
+        positions: [
+            Point3::new(-1.0, -1.0, -0.2),
+            Point3::new(1.0, -1.0, -0.2),
+            Point3::new(0.0, 1.0, -0.2),
+        ],
+        colours: [[0.0; 3]; 3],
+        id: (0, 0),
+    };
+    let (hidden, _) = hologram_of(&[wall]);
+    assert!(hidden.field.iter().all(|v| v.norm() == 0.0));
+}

@@ -83,6 +83,12 @@ pub struct ValidateArgs {
     /// least three): the median run is the one reported and extrapolated; 0: one run.
     #[arg(long, default_value_t = 1.0, value_name = "SECONDS")]
     pub timing_s: f64,
+    /// Also build the reference hologram (the paper's: every compared pixel sums the emitters
+    /// it sees, exact distances) of the scene sampled this many image pixels apart (2 when
+    /// given without a value), and report it against the ideal image (`ideal.psnr_db`: the
+    /// display's own limit), with its convergence at twice the spacing.
+    #[arg(long, value_name = "PX", num_args = 0..=1, default_missing_value = "2")]
+    pub reference_hologram: Option<f64>,
     /// Print the record as one JSON object.
     #[arg(long)]
     pub json: bool,
@@ -149,6 +155,7 @@ pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
         budget: args.budget,
         draws: args.draws,
         timing_s: args.timing_s,
+        hologram_spacing_px: args.reference_hologram,
         ..Plan::default()
     };
     Ok(Request {
@@ -175,6 +182,18 @@ pub fn print_report(report: &Report) {
         holodesign::format::summary(r.seconds),
         format_db(r.converged_db)
     );
+    if let Some(i) = &report.ideal {
+        println!(
+            "  reference hologram against it: {} dB, SSIM {:.3} (the display's own limit); {}; {} emitters in {} classes, converged {} dB (against twice the spacing), {} s",
+            format_db(i.psnr_db),
+            i.ssim,
+            i.form,
+            i.emitters,
+            i.classes,
+            format_db(i.converged_db),
+            holodesign::format::summary(i.seconds)
+        );
+    }
     for s in &report.sites {
         match &s.why_not {
             None => println!(

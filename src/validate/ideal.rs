@@ -372,6 +372,32 @@ fn view_through(
     }
 }
 
+/// The first surface along each pixel's ray of `rect` (column, row, width, height of the
+/// focus-plane grid `g`, `distance_m` from pupil point `u`): its world position and its
+/// triangle (point sources after the triangles; `u32::MAX` where the ray meets nothing).
+pub(crate) fn first_hits(
+    subject: &Subject,
+    u: &Point3<f64>,
+    distance_m: f64,
+    g: ImageGeometry,
+    rect: (usize, usize, usize, usize),
+) -> (Vec<Point3<f64>>, Vec<u32>) {
+    let view = view_through(u, distance_m, subject.far_depth_m, g, rect);
+    let mut b = Buffers::new(rect.2 * rect.3);
+    let mut target = Target {
+        depth: &mut b.depth,
+        colour: &mut b.colour,
+        position: &mut b.position,
+        triangle: &mut b.triangle,
+    };
+    raster::draw(subject.triangles, &view, &mut target);
+    let base = subject.triangles.len() as u32;
+    for (k, p) in subject.points.iter().enumerate() {
+        raster::draw_point(p, base + k as u32, &view, &mut target);
+    }
+    (b.position, b.triangle)
+}
+
 /// The Airy pattern [2·J1(v)/v]² (1 at v = 0).
 pub fn airy(v: f64) -> f64 {
     if v.abs() < 1e-8 {

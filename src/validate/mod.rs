@@ -41,6 +41,7 @@
 //! median hologram time per pixel times the SLM's pixels, summed over its wavelengths, plus
 //! the median render time per hogel times its hogels.
 
+pub mod exact;
 pub mod expected;
 pub mod ideal;
 pub mod pictures;
@@ -166,6 +167,9 @@ pub struct Plan {
     /// Each method's time is the median of repeated plain runs (render, then hologram) that
     /// last at least this long in all, and at least three of them (s); 0: one run.
     pub timing_s: f64,
+    /// Also build the reference hologram ([`exact`]) with emitters this many image pixels
+    /// apart, and report it against the ideal image ([`IdealRecord`]); `None`: not built.
+    pub hologram_spacing_px: Option<f64>,
 }
 
 impl Plan {
@@ -194,6 +198,7 @@ impl Default for Plan {
             budget: false,
             draws: 0,
             timing_s: 1.0,
+            hologram_spacing_px: None,
         }
     }
 }
@@ -363,6 +368,32 @@ pub struct ReferenceRecord {
     pub seconds: f64,
 }
 
+/// The reference hologram ([`exact`]) against the ideal image: the display's own limit.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct IdealRecord {
+    /// The worst PSNR of the reference hologram's expected image against the ideal image,
+    /// over sites, pupils, wavelengths and depths (dB), compared as a candidate is.
+    #[serde(with = "metrics::db_serde")]
+    pub psnr_db: f64,
+    /// The lowest SSIM of the same.
+    pub ssim: f64,
+    /// What the reference hologram is, in words.
+    pub form: String,
+    /// PSNR between the reference hologram at its emitter spacing and at twice it (dB).
+    #[serde(with = "metrics::db_serde")]
+    pub converged_db: f64,
+    /// The emitters' spacing, image pixels.
+    pub spacing_px: f64,
+    /// Emitters (at the spacing, all sites).
+    pub emitters: usize,
+    /// Classes (holograms reconstructed) at the spacing, all sites.
+    pub classes: usize,
+    /// Emitter-pixel pairs summed, both spacings, all wavelengths.
+    pub pairs: u64,
+    /// Seconds, both spacings.
+    pub seconds: f64,
+}
+
 /// A site asked for: where, what it holds, and whether it was compared.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct SiteRecord {
@@ -416,6 +447,8 @@ pub struct Report {
     pub acuity_arcmin: f64,
     /// The reference.
     pub reference: ReferenceRecord,
+    /// The reference hologram against the ideal image (the reference), when it was built.
+    pub ideal: Option<IdealRecord>,
     /// The sites asked for.
     pub sites: Vec<SiteRecord>,
     /// The methods.
@@ -537,6 +570,10 @@ struct Context<'a> {
 /// Where a reference was made: the crop, the pupils (world, m), the depths (m), the
 /// wavelengths (m).
 type Key = (HogelRect, Vec<(f64, f64)>, Vec<f64>, Vec<f64>);
+
+/// The reference hologram's images (per pupil, wavelength and depth), its emitters, classes
+/// and emitter-pixel pairs.
+type HologramImages = (Vec<Vec<Vec<metrics::Image>>>, usize, usize, u64);
 
 /// Per pupil, per wavelength, per depth: an image's grid (crop frame) and side.
 type ImageGrids = Vec<Vec<Vec<(ImageGeometry, usize)>>>;
@@ -944,6 +981,159 @@ impl<'a> Context<'a> {
             },
             converged_db,
         ))
+    }
+
+    /// The reference hologram's expected images at this site with emitters `spacing_px`
+    /// image pixels apart: per pupil, per wavelength, per depth; and its emitters, classes
+    /// and pairs.
+    fn hologram_images(
+        &self,
+        spacing_px: f64,
+    ) -> Result<HologramImages, ValidateError> {
+        let subject = ideal::Subject::new(self.scene, &self.triangles);
+        let (g, n) = self.grids[0][0][0];
+        let (sx, sy) = self.image_shift_m(self.depths_m[0]);
+        let (cx, cy) = self.pupils_m[0];
+        let at = exact::Viewpoint {
+            centre: nalgebra::Point3::new(cx, cy, self.pupil_z_m),
+            focus_depth_m: self.depths_m[0],
+            grid: ideal::Grid {
+                geometry: ImageGeometry {
+                    x0_m: g.x0_m + sx,
+                    y0_m: g.y0_m + sy,
+                    ..g
+                },
+                width: n,
+                height: n,
+            },
+        };
+        let samples = exact::samples(&subject, &at, spacing_px);
+        let cells = exact::Cells::new(
+            &subject,
+            &samples,
+            &self.pupils_m,
+            self.plan.pupil_diameter_m,
+            self.plan.pupil_samples,
+            &at,
+        );
+        let longest = self
+            .design
+            .wavelengths_m
+            .iter()
+            .copied()
+            .fold(0.0, f64::max);
+        let (near, far) = samples.iter().fold((f64::INFINITY, 0.0f64), |(a, b), s| {
+            (a.min(-s.position.z), b.max(-s.position.z))
+        });
+        let spot = exact::spot_m(
+            near,
+            far,
+            &self.depths_m,
+            self.pupil_z_m,
+            self.plan.pupil_diameter_m,
+            longest,
+        );
+        let classes = exact::classes(&samples, &at, spacing_px * g.pitch_m, spot);
+        let eyes = self.eyes();
+        let look = Look {
+            setup: self.setup(),
+            eyes: &eyes,
+            focused: eyes.len(),
+            reach_m: self.reach_m(),
+            depths: &self.depths_m,
+            wavelength: None,
+        };
+        let mut sums: Vec<Vec<Vec<Vec<f64>>>> = Vec::new();
+        let mut pairs = 0u64;
+        for members in &classes {
+            for (l, &wavelength) in self.design.wavelengths_m.iter().enumerate() {
+                let h = exact::hologram(
+                    &samples,
+                    members,
+                    &cells,
+                    &self.grid,
+                    self.crop,
+                    wavelength,
+                    self.plan.seed.wrapping_add(l as u64),
+                );
+                pairs += members.len() as u64 * u64::from(self.crop.width * self.crop.height);
+                let per_eye = expected::views(&h, &look)?;
+                sums.resize_with(per_eye.len(), Vec::new);
+                for (e, stack) in per_eye.into_iter().enumerate() {
+                    let acc = &mut sums[e];
+                    acc.resize_with(self.design.wavelengths_m.len(), Vec::new);
+                    let per_depth = &mut acc[l];
+                    per_depth.resize_with(stack.len(), Vec::new);
+                    for (d, image) in stack.into_iter().enumerate() {
+                        let sum = &mut per_depth[d];
+                        sum.resize(image.data().len(), 0.0);
+                        sum.iter_mut().zip(image.data()).for_each(|(a, b)| *a += b);
+                    }
+                }
+            }
+        }
+        let images = self
+            .grids
+            .iter()
+            .enumerate()
+            .map(|(e, per_l)| {
+                per_l
+                    .iter()
+                    .enumerate()
+                    .map(|(l, per_d)| {
+                        per_d
+                            .iter()
+                            .enumerate()
+                            .map(|(d, &(_, n))| {
+                                let data = sums
+                                    .get(e)
+                                    .and_then(|x| x.get(l))
+                                    .and_then(|x| x.get(d))
+                                    .filter(|x| !x.is_empty())
+                                    .cloned()
+                                    .unwrap_or_else(|| vec![0.0; n * n]);
+                                Ok(metrics::Image::new(n, n, data)?)
+                            })
+                            .collect::<Result<Vec<_>, ValidateError>>()
+                    })
+                    .collect::<Result<Vec<_>, ValidateError>>()
+            })
+            .collect::<Result<Vec<_>, ValidateError>>()?;
+        Ok((images, samples.len(), classes.len(), pairs))
+    }
+
+    /// The reference hologram at `spacing_px` and at twice it, against `ideal` (this site's
+    /// reference): the worst PSNR and SSIM against the ideal image, the PSNR between the two
+    /// spacings, and the emitters, classes and pairs.
+    fn hologram_against(
+        &self,
+        ideal: &SiteReference,
+        spacing_px: f64,
+    ) -> Result<(f64, f64, f64, usize, usize, u64), ValidateError> {
+        let (full, emitters, classes, pairs) = self.hologram_images(spacing_px)?;
+        let (half, _, _, half_pairs) = self.hologram_images(2.0 * spacing_px)?;
+        let (mut psnr, mut ssim, mut converged) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
+        for (p, (f, h)) in full.iter().zip(&half).enumerate() {
+            let pitches = |l: usize| -> Vec<f64> {
+                self.grids[p][l].iter().map(|(g, _)| g.pitch_m).collect()
+            };
+            let a: Vec<metrics::FocalStack> = f
+                .iter()
+                .enumerate()
+                .map(|(l, x)| self.stack(x, &pitches(l)))
+                .collect::<Result<_, _>>()?;
+            let b: Vec<metrics::FocalStack> = h
+                .iter()
+                .enumerate()
+                .map(|(l, x)| self.stack(x, &pitches(l)))
+                .collect::<Result<_, _>>()?;
+            let (_, worst, low, _, _) = compare(&a, &ideal.stacks[p], &self.design.wavelengths_m)?;
+            psnr = psnr.min(worst);
+            ssim = ssim.min(low);
+            let (_, agree, _, _, _) = compare(&b, &a, &self.design.wavelengths_m)?;
+            converged = converged.min(agree);
+        }
+        Ok((psnr, ssim, converged, emitters, classes, pairs + half_pairs))
     }
 
     /// The reference's record: what it is, at this context's pupil sampling.
@@ -2059,6 +2249,47 @@ pub fn reference(design: &Design, scene: &Scene, plan: &Plan) -> Result<Referenc
     Ok(Reference { sites, record })
 }
 
+/// The reference hologram at every compared site against the ideal image there.
+fn ideal_record(
+    contexts: &[Context],
+    reference: &Reference,
+    spacing_px: f64,
+) -> Result<IdealRecord, ValidateError> {
+    if !(spacing_px.is_finite() && (0.25..=16.0).contains(&spacing_px)) {
+        return Err(ValidateError::Plan {
+            field: "hologram_spacing_px",
+            reason: "must be from 0.25 to 16 image pixels".into(),
+        });
+    }
+    let start = Instant::now();
+    let mut record = IdealRecord {
+        psnr_db: f64::INFINITY,
+        ssim: f64::INFINITY,
+        form: format!(
+            "the reference hologram: every compared SLM pixel sums the scene's emitters it sees (visibility per pupil cell, {} across the pupil), exact distances, within its diffraction cone, one random phase per emitter; emitters {spacing_px} image pixels apart; expected intensity by classes of emitters whose spots lie apart, each class's hologram reconstructed as a candidate's is",
+            contexts[0].plan.pupil_samples
+        ),
+        converged_db: f64::INFINITY,
+        spacing_px,
+        emitters: 0,
+        classes: 0,
+        pairs: 0,
+        seconds: 0.0,
+    };
+    for (cx, site) in contexts.iter().zip(&reference.sites) {
+        let (psnr, ssim, converged, emitters, classes, pairs) =
+            cx.hologram_against(site, spacing_px)?;
+        record.psnr_db = record.psnr_db.min(psnr);
+        record.ssim = record.ssim.min(ssim);
+        record.converged_db = record.converged_db.min(converged);
+        record.emitters += emitters;
+        record.classes += classes;
+        record.pairs += pairs;
+    }
+    record.seconds = start.elapsed().as_secs_f64();
+    Ok(record)
+}
+
 /// Where a validation looks: the contexts of the sites compared, the centre first, and the
 /// record of every site asked for (a site is skipped when the eye-box centre sees nothing of
 /// the scene through it, when it has no depth step, or when its pixels are a site's before
@@ -2170,6 +2401,10 @@ pub fn validate_against(
         passed: methods.iter().all(|m| m.passed),
         sites,
         reference: reference.record.clone(),
+        ideal: match plan.hologram_spacing_px {
+            Some(spacing) => Some(ideal_record(&contexts, reference, spacing)?),
+            None => None,
+        },
         pictures: cx.pictures(&reference.sites[0]),
         site_pictures: contexts[1..]
             .iter()
