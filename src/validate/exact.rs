@@ -19,7 +19,7 @@
 //! across one pupil; every cell, so that light leaving the pupils is occluded too),
 //! and s is visible along the cells' rays where that view's first surface at s's image is s's
 //! own triangle or lies no nearer than s (within a tolerance of four image pixels' footprint,
-//! and at least a thousandth of the distance). A pixel's visibility is that of the cell its
+//! and at least a thousandth of the distance, plus the depth [`merged`] joins over). A pixel's visibility is that of the cell its
 //! ray lands in: occlusion is resolved to a cell, as in the ideal image.
 //!
 //! **Expected intensity.** With independent phases, E[I] = Σ_s |G_s|², G_s the image of one
@@ -165,6 +165,63 @@ pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64) -> Vec<Sample
     out
 }
 
+/// `samples` with those the eye-box centre sees in one bin of `bin_m` on the first focus
+/// plane and within `depth_m` of each other in depth merged into one emitter: their powers
+/// added, at their power-weighted centroid, on the triangle of the strongest. A bin's parts
+/// of one surface then make one emitter (a fine mesh puts many triangles in one bin), and
+/// emitters of one class stay one per bin and surface.
+pub fn merged(samples: Vec<Sample>, at: &Viewpoint, bin_m: f64, depth_m: f64) -> Vec<Sample> {
+    let mut bins: std::collections::BTreeMap<(i64, i64), Vec<Sample>> = Default::default();
+    for s in samples {
+        let (x, y) = at.image_of(&s.position);
+        bins.entry(((x / bin_m).floor() as i64, (y / bin_m).floor() as i64))
+            .or_default()
+            .push(s);
+    }
+    let mut out = Vec::new();
+    for (_, mut members) in bins {
+        members.sort_by(|a, b| b.position.z.total_cmp(&a.position.z));
+        let mut start = 0;
+        while start < members.len() {
+            let z0 = members[start].position.z;
+            let end = start
+                + members[start..]
+                    .iter()
+                    .take_while(|m| z0 - m.position.z <= depth_m)
+                    .count();
+            let group = &members[start..end];
+            let total: f64 = group.iter().map(|m| m.power.iter().sum::<f64>()).sum();
+            let strongest = group
+                .iter()
+                .max_by(|a, b| a.power.iter().sum::<f64>().total_cmp(&b.power.iter().sum()))
+                .expect("a group holds one");
+            let position = if total > 0.0 {
+                Point3::from(
+                    group
+                        .iter()
+                        .map(|m| m.position.coords * (m.power.iter().sum::<f64>() / total))
+                        .sum::<Vector3<f64>>(),
+                )
+            } else {
+                strongest.position
+            };
+            let mut power = [0.0; 3];
+            for m in group {
+                for (p, q) in power.iter_mut().zip(m.power) {
+                    *p += q;
+                }
+            }
+            out.push(Sample {
+                position,
+                power,
+                triangle: strongest.triangle,
+            });
+            start = end;
+        }
+    }
+    out
+}
+
 /// A square grid of cells over the pupils, each with its visibility of every sample.
 pub struct Cells {
     /// The grid's first cell's lower-left corner (x, y) and the cell side (m).
@@ -181,7 +238,9 @@ pub struct Cells {
 
 impl Cells {
     /// The cells over `pupils` (centres, world frame) of `diameter_m`, `across` to one pupil's
-    /// diameter, each seeing `samples` of `subject` as rendered onto `at`'s image grid.
+    /// diameter, each seeing `samples` of `subject` as rendered onto `at`'s image grid; a
+    /// sample up to `slack_m` behind the surface a cell sees there still counts as seen (the
+    /// depth over which [`merged`] joined it).
     pub fn new(
         subject: &Subject,
         samples: &[Sample],
@@ -189,6 +248,7 @@ impl Cells {
         diameter_m: f64,
         across: u32,
         at: &Viewpoint,
+        slack_m: f64,
     ) -> Cells {
         let r = 0.5 * diameter_m;
         let side_m = diameter_m / across as f64;
@@ -239,7 +299,7 @@ impl Cells {
                         }
                         let own = (p - u).norm();
                         let footprint = g.pitch_m * own / distance;
-                        let tol = (4.0 * footprint).max(1e-3 * own);
+                        let tol = (4.0 * footprint).max(1e-3 * own) + slack_m;
                         (position[k] - u).norm() >= own - tol
                     })
                     .collect()

@@ -1007,7 +1007,15 @@ impl<'a> Context<'a> {
                 height: n,
             },
         };
-        let samples = exact::samples(&subject, &at, spacing_px);
+        // One emitter per bin and surface: parts within 0.5 mm in depth merge (their defocus
+        // differs by under a hundredth of a wave across a 4 mm pupil at 0.5 m).
+        let merge_m = 0.5e-3;
+        let samples = exact::merged(
+            exact::samples(&subject, &at, spacing_px),
+            &at,
+            spacing_px * g.pitch_m,
+            merge_m,
+        );
         let cells = exact::Cells::new(
             &subject,
             &samples,
@@ -1015,6 +1023,7 @@ impl<'a> Context<'a> {
             self.plan.pupil_diameter_m,
             self.plan.pupil_samples,
             &at,
+            merge_m,
         );
         let longest = self
             .design
