@@ -731,15 +731,27 @@ fn finite(field: &'static str, value: f64) -> Result<f64, InputError> {
     }
 }
 
+/// The smallest positive number a design takes, in its own unit: below it the conversion to SI
+/// (×1e-9 for nm) and the model's products and squares could underflow to zero (a 5e-324 nm
+/// wavelength became 0 m and an infinite eye relief).
+pub const MIN_POSITIVE_INPUT: f64 = 1.0 / MAX_INPUT_ABS;
+
 fn positive(field: &'static str, value: f64, unit: &str) -> Result<f64, InputError> {
     finite(field, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
+    if value <= 0.0 {
         Err(InputError::new(
             field,
             format!("{value} {unit} must be greater than zero"),
         ))
+    } else if value < MIN_POSITIVE_INPUT {
+        Err(InputError::new(
+            field,
+            format!(
+                "{value:e} {unit} is out of range: a design's positive numbers are at least {MIN_POSITIVE_INPUT:e} in their unit"
+            ),
+        ))
+    } else {
+        Ok(value)
     }
 }
 
