@@ -416,6 +416,15 @@ fn wavelengths_m(spec: &DesignSpec, slm: &Slm) -> Result<Vec<f64>, InputError> {
             "needs at least one wavelength",
         ));
     }
+    if wavelengths_nm.len() > MAX_WAVELENGTHS {
+        return Err(InputError::new(
+            "wavelength_nm",
+            format!(
+                "{} wavelengths are more than {MAX_WAVELENGTHS}: each one is a set of metrics, a hologram and its files",
+                wavelengths_nm.len()
+            ),
+        ));
+    }
     let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
     for &nm in &wavelengths_nm {
         let m = positive("wavelength_nm", nm, "nm")? * NM;
@@ -661,6 +670,10 @@ pub fn divisors(n: u32) -> Vec<u32> {
 
 /// The most pixels along one axis of the whole (tiled) SLM: a metre of 1 um pixels.
 pub const MAX_PIXELS_PER_AXIS: u32 = 1_000_000;
+
+/// The most wavelengths a design has (a design file of 200,000 took 45 s and 450 MB to
+/// evaluate, most of it comparing each with the others).
+pub const MAX_WAVELENGTHS: usize = 64;
 
 /// The finest target sampling accepted, px per degree.
 pub const MAX_PPD: f64 = 3600.0;
