@@ -111,37 +111,147 @@ pub fn header(bytes: &[u8]) -> Result<Header, NpyError> {
             .ok_or_else(|| bad("short header"))?,
     )
     .map_err(|_| bad("header is not text"))?;
-    let kind = if header.contains("'<c16'") {
-        NpyType::Complex128
-    } else if header.contains("'<c8'") {
-        NpyType::Complex64
-    } else {
-        return Err(bad("dtype is not complex64 or complex128"));
-    };
-    if header.contains("'fortran_order': True") {
-        return Err(bad("Fortran order"));
-    }
-    let shape = header
-        .split("'shape':")
-        .nth(1)
-        .and_then(|s| s.split(')').next())
-        .map(|s| {
-            s.trim()
-                .trim_start_matches('(')
-                .split(',')
-                .filter_map(|d| d.trim().parse::<usize>().ok())
-                .collect::<Vec<_>>()
-        })
-        .ok_or_else(|| bad("no shape"))?;
-    let [rows, columns] = shape[..] else {
-        return Err(bad("not two-dimensional"));
-    };
+    let (kind, rows, columns) = dictionary(header)?;
     Ok(Header {
         kind,
         rows,
         columns,
         data_start: start + header_len,
     })
+}
+
+/// The header's dictionary as numpy writes it and `numpy.load` evaluates it,
+/// `{'descr': '<c16', 'fortran_order': False, 'shape': (3, 4), }`: exactly these three keys,
+/// each once, in any order, with spaces between the parts and trailing commas allowed. A header
+/// that is anything else is refused rather than read in part (a second `shape`, or text after
+/// the first, was once taken as it came).
+fn dictionary(header: &str) -> Result<(NpyType, usize, usize), NpyError> {
+    let bad = |m: String| NpyError(m);
+    let mut rest = skip(header.trim_end_matches(|c: char| c.is_ascii_whitespace()))
+        .strip_prefix('{')
+        .and_then(|s| s.strip_suffix('}'))
+        .ok_or_else(|| bad("the header is not a {...} dictionary".into()))?;
+    let (mut kind, mut fortran_order, mut shape) = (None, None, None);
+    while !skip(rest).is_empty() {
+        let (key, after) = quoted(skip(rest))
+            .ok_or_else(|| bad(format!("header: a quoted key expected at '{}'", clip(rest))))?;
+        let value = skip(
+            skip(after)
+                .strip_prefix(':')
+                .ok_or_else(|| bad(format!("header: ':' expected after '{key}'")))?,
+        );
+        let after = match key {
+            "descr" if kind.is_none() => {
+                let (descr, after) = quoted(value)
+                    .ok_or_else(|| bad("header: descr is not a quoted dtype".into()))?;
+                kind = Some(match descr {
+                    "<c16" => NpyType::Complex128,
+                    "<c8" => NpyType::Complex64,
+                    other => {
+                        return Err(bad(format!(
+                            "dtype '{other}' is not complex64 or complex128 ('<c8' or '<c16')"
+                        )));
+                    }
+                });
+                after
+            }
+            "fortran_order" if fortran_order.is_none() => {
+                let end = value
+                    .find(|c: char| !c.is_ascii_alphanumeric())
+                    .unwrap_or(value.len());
+                match &value[..end] {
+                    "False" => fortran_order = Some(false),
+                    "True" => return Err(bad("Fortran order".into())),
+                    other => {
+                        return Err(bad(format!(
+                            "header: fortran_order '{}' is not True or False",
+                            clip(other)
+                        )));
+                    }
+                }
+                &value[end..]
+            }
+            "shape" if shape.is_none() => {
+                let (dims, after) = tuple(value)?;
+                shape = Some(dims);
+                after
+            }
+            "descr" | "fortran_order" | "shape" => {
+                return Err(bad(format!("header: '{key}' is given twice")));
+            }
+            other => {
+                return Err(bad(format!(
+                    "header: key '{}' is not descr, fortran_order or shape",
+                    clip(other)
+                )));
+            }
+        };
+        rest = match skip(after) {
+            "" => "",
+            after => after
+                .strip_prefix(',')
+                .ok_or_else(|| bad(format!("header: ',' expected at '{}'", clip(after))))?,
+        };
+    }
+    let kind = kind.ok_or_else(|| bad("header: no descr (dtype)".into()))?;
+    fortran_order.ok_or_else(|| bad("header: no fortran_order".into()))?;
+    let shape = shape.ok_or_else(|| bad("no shape".into()))?;
+    let [rows, columns] = shape[..] else {
+        return Err(bad("not two-dimensional".into()));
+    };
+    Ok((kind, rows, columns))
+}
+
+/// `text` without its leading ASCII whitespace (the only whitespace a Python literal has).
+fn skip(text: &str) -> &str {
+    text.trim_start_matches(|c: char| c.is_ascii_whitespace())
+}
+
+/// At most the first 20 characters of `text`, for messages.
+fn clip(text: &str) -> &str {
+    text.char_indices()
+        .nth(20)
+        .map_or(text, |(i, _)| &text[..i])
+}
+
+/// A string in single or double quotes at the start of `text`, and what follows it.
+fn quoted(text: &str) -> Option<(&str, &str)> {
+    let quote = text.chars().next().filter(|&c| c == '\'' || c == '"')?;
+    let end = text[1..].find(quote)? + 1;
+    Some((&text[1..end], &text[end + 1..]))
+}
+
+/// A tuple of whole numbers at the start of `text`, `(3, 4)` (a trailing comma allowed, `()`
+/// empty), and what follows it.
+fn tuple(text: &str) -> Result<(Vec<usize>, &str), NpyError> {
+    let bad = || {
+        NpyError(format!(
+            "header: shape '{}' is not a tuple of whole numbers",
+            clip(text)
+        ))
+    };
+    let inner = text.strip_prefix('(').ok_or_else(bad)?;
+    let end = inner.find(')').ok_or_else(bad)?;
+    let (inner, after) = (&inner[..end], &inner[end + 1..]);
+    if skip(inner).is_empty() {
+        return Ok((Vec::new(), after));
+    }
+    let mut parts: Vec<&str> = inner.split(',').map(skip).collect();
+    if parts.len() > 1 && parts.last().is_some_and(|p| p.is_empty()) {
+        parts.pop();
+    }
+    let dims = parts
+        .iter()
+        .map(|p| {
+            let p = p.trim_end_matches(|c: char| c.is_ascii_whitespace());
+            if p.is_empty() || !p.bytes().all(|b| b.is_ascii_digit()) {
+                return Err(bad());
+            }
+            p.parse::<usize>()
+                .map_err(|_| NpyError(format!("header: shape dimension {p} is too large")))
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((dims, after))
 }
 
 /// Read a C-order complex128 or complex64 matrix: (values, rows, columns). Every sample must
