@@ -8,7 +8,7 @@
 //! hang, no allocation sized by a count nobody checked, and no NaN or infinity where the tool
 //! promises finite numbers.
 //!
-//! `cargo test --test fuzz` runs `HOLODESIGN_FUZZ_CASES` cases per target (default 256);
+//! `cargo test --test fuzz` runs `HOLODESIGN_FUZZ_CASES` cases per target (default 1000);
 //! `cargo test --release --test fuzz -- --ignored --nocapture` runs [`LONG_CASES`] per target
 //! ([`LONG_BINARY_CASES`] through the binary) and prints cases, panics and seconds for each.
 //! Failures are not persisted (a CI run must not write into the source tree): the failing input
@@ -49,9 +49,9 @@ const LONG_CASES: u32 = 100_000;
 /// Cases of the long run that go through the built binary (a process each).
 const LONG_BINARY_CASES: u32 = 10_000;
 /// Cases per target in the short run when `HOLODESIGN_FUZZ_CASES` is not set.
-const SHORT_CASES: u32 = 256;
+const SHORT_CASES: u32 = 1000;
 /// Cases through the binary in the short run.
-const SHORT_BINARY_CASES: u32 = 24;
+const SHORT_BINARY_CASES: u32 = 50;
 
 /// Longest one case may run before it counts as a hang. Every case takes milliseconds; the
 /// guard only turns a hang into a failure that names its input instead of a stuck test run.
@@ -1835,7 +1835,12 @@ fn binary_property(case: &(Vec<String>, bool)) -> Outcome {
     prop_assert!(!stderr.contains("panicked"), "{stderr}");
     match code {
         Some(0 | 1) => {
-            prop_assert!(non_finite_word(&stdout).is_none(), "{stdout}");
+            // The design's name is the user's text, printed as given: not a number to scan.
+            let names = args
+                .windows(2)
+                .filter(|w| w[0] == "--name" && !w[1].is_empty());
+            let numbers = names.fold(stdout.to_string(), |out, w| out.replace(&w[1], "name"));
+            prop_assert!(non_finite_word(&numbers).is_none(), "{stdout}");
             if *json {
                 let parsed = serde_json::from_str::<Value>(&stdout);
                 prop_assert!(parsed.is_ok(), "{stdout}");
