@@ -416,6 +416,15 @@ fn wavelengths_m(spec: &DesignSpec, slm: &Slm) -> Result<Vec<f64>, InputError> {
             "needs at least one wavelength",
         ));
     }
+    if wavelengths_nm.len() > MAX_WAVELENGTHS {
+        return Err(InputError::new(
+            "wavelength_nm",
+            format!(
+                "{} wavelengths are more than {MAX_WAVELENGTHS}: each one is a set of metrics, a hologram and its files",
+                wavelengths_nm.len()
+            ),
+        ));
+    }
     let mut wavelengths_m = Vec::with_capacity(wavelengths_nm.len());
     for &nm in &wavelengths_nm {
         let m = positive("wavelength_nm", nm, "nm")? * NM;
@@ -662,6 +671,10 @@ pub fn divisors(n: u32) -> Vec<u32> {
 /// The most pixels along one axis of the whole (tiled) SLM: a metre of 1 um pixels.
 pub const MAX_PIXELS_PER_AXIS: u32 = 1_000_000;
 
+/// The most wavelengths a design has (a design file of 200,000 took 45 s and 450 MB to
+/// evaluate, most of it comparing each with the others).
+pub const MAX_WAVELENGTHS: usize = 64;
+
 /// The finest target sampling accepted, px per degree.
 pub const MAX_PPD: f64 = 3600.0;
 
@@ -731,15 +744,27 @@ fn finite(field: &'static str, value: f64) -> Result<f64, InputError> {
     }
 }
 
+/// The smallest positive number a design takes, in its own unit: below it the conversion to SI
+/// (×1e-9 for nm) and the model's products and squares could underflow to zero (a 5e-324 nm
+/// wavelength became 0 m and an infinite eye relief).
+pub const MIN_POSITIVE_INPUT: f64 = 1.0 / MAX_INPUT_ABS;
+
 fn positive(field: &'static str, value: f64, unit: &str) -> Result<f64, InputError> {
     finite(field, value)?;
-    if value > 0.0 {
-        Ok(value)
-    } else {
+    if value <= 0.0 {
         Err(InputError::new(
             field,
             format!("{value} {unit} must be greater than zero"),
         ))
+    } else if value < MIN_POSITIVE_INPUT {
+        Err(InputError::new(
+            field,
+            format!(
+                "{value:e} {unit} is out of range: a design's positive numbers are at least {MIN_POSITIVE_INPUT:e} in their unit"
+            ),
+        ))
+    } else {
+        Ok(value)
     }
 }
 
