@@ -23,6 +23,9 @@ use crate::display::metrics::{LayoutReport, layout_report};
 use crate::display::{Design, DesignSpec, Illumination};
 use crate::validate::{Plan, Report, Request, Site};
 
+/// The most hogels a configuration lists (each with its camera and matrix: 960×540 of them took 1.1 GB to check).
+pub const MAX_HOGELS: u64 = 1 << 16;
+
 /// The schema version this tool writes and reads.
 pub const SCHEMA_VERSION: u32 = 2;
 
@@ -481,6 +484,18 @@ impl RendererConfig {
             field: "design",
             reason: e.to_string(),
         })?;
+        // The layout is built whole before it is compared: bounded first (960×540 hogels took
+        // 1.1 GB).
+        let hogels = u64::from(design.hogels.x) * u64::from(design.hogels.y);
+        if hogels > MAX_HOGELS {
+            return Err(ExportError::Field {
+                field: "design.hogels",
+                reason: format!(
+                    "{}x{} hogels ({hogels}) are more than the {MAX_HOGELS} a configuration lists",
+                    design.hogels.x, design.hogels.y
+                ),
+            });
+        }
         let d = derived(&design, &request.plan.methods[0], &request.plan);
         fn value<T: Serialize>(v: &T) -> serde_json::Value {
             serde_json::to_value(v).unwrap_or_default()

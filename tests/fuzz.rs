@@ -929,9 +929,6 @@ fn sweep_case(text: &str) -> Outcome {
         return Ok("not a sweep spec");
     };
     let _ = toml::to_string(&spec);
-    if cfg!(debug_assertions) && hogel_px_may_overflow(&spec) {
-        return Ok("hogel_px over tiles, skipped in a debug build");
-    }
     match Plan::new(spec, CATALOGUE.clone()) {
         Ok(plan) => check_plan(&plan),
         Err(e) => {
@@ -939,18 +936,6 @@ fn sweep_case(text: &str) -> Outcome {
             Ok("refused")
         }
     }
-}
-
-/// `Plan::new` and `Plan::design_spec` multiply a `hogel_px` sweep's resolution by its tiles
-/// in u32 unchecked (`src/sweep/spec.rs`, `expand` and `apply`; see
-/// [`hogel_px_over_two_million_tiles_overflows`]): a debug build panics, a release build wraps
-/// and the model refuses the point. Until that is fixed a debug build skips every spec with a
-/// `hogel_px` axis whose tiles are not one panel or may change.
-fn hogel_px_may_overflow(spec: &SweepSpec) -> bool {
-    let hogel_px = spec.axes.iter().any(|a| a.field == "hogel_px");
-    let tiles_axis = spec.axes.iter().any(|a| a.field == "tiles");
-    let tiles = spec.base.tiles.as_deref().unwrap_or("1x1");
-    hogel_px && (tiles_axis || parse_grid("tiles", tiles).is_ok_and(|t| t.x > 1 || t.y > 1))
 }
 
 /// A plan's jobs cover its rows, and its first, middle and last points compute rows of the
@@ -2019,10 +2004,10 @@ fn a_npy_shape_beyond_its_data_is_refused_without_allocating() {
     assert!(largest < 4096, "allocated {largest} bytes");
 }
 
-/// Not fixed here (`src/sweep/spec.rs`): a `hogel_px` sweep multiplies the resolution by the
-/// tiles in u32, 3840 × 2,000,000 overflows, a debug build panics and a release build wraps.
+/// A `hogel_px` sweep multiplied the resolution by the tiles in u32 unchecked: 3840 ×
+/// 2,000,000 overflowed (a debug build panicked, a release build wrapped); it is refused by
+/// its axis now.
 #[test]
-#[ignore = "src/sweep/spec.rs multiplies resolution by tiles unchecked; panics in a debug build"]
 fn hogel_px_over_two_million_tiles_overflows() {
     for values in ["\"divisors\"", "[4]"] {
         let text = format!(

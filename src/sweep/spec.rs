@@ -710,7 +710,11 @@ fn expand(axis: &Axis, base: &DesignSpec, catalogue: &[Slm]) -> Result<Vec<AxisV
                 let tiles = base.tiles.as_deref().unwrap_or("1x1");
                 let g = parse_grid("resolution", res).map_err(|e| e.to_string())?;
                 let t = parse_grid("tiles", tiles).map_err(|e| e.to_string())?;
-                let common = gcd(g.x * t.x, g.y * t.y);
+                let (w, h) = (g.x.checked_mul(t.x), g.y.checked_mul(t.y));
+                let (Some(w), Some(h)) = (w, h) else {
+                    return Err(format!("the resolution {res} times the tiles {tiles} is beyond any SLM"));
+                };
+                let common = gcd(w, h);
                 let min = axis.min.unwrap_or(1);
                 return Ok(divisors(common)
                     .into_iter()
@@ -809,7 +813,11 @@ fn apply(
             let g = parse_grid("resolution", res).map_err(|e| e.to_string())?;
             let t = parse_grid("tiles", spec.tiles.as_deref().unwrap_or("1x1"))
                 .map_err(|e| e.to_string())?;
-            let (w, h) = (g.x * t.x, g.y * t.y);
+            let (Some(w), Some(h)) = (g.x.checked_mul(t.x), g.y.checked_mul(t.y)) else {
+                return Err(format!(
+                    "the resolution {res} times the tiles is beyond any SLM"
+                ));
+            };
             if px == 0 || !w.is_multiple_of(px) || !h.is_multiple_of(px) {
                 return Err(format!("hogel_px {px} does not divide {w}x{h}"));
             }
