@@ -391,3 +391,45 @@ fn an_encoding_with_nothing_to_compare_keeps_the_complex_score() {
     );
     assert_eq!(methods[1]["passed"], methods[0]["passed"]);
 }
+
+/// The reference hologram (`--reference-hologram`, `validate::exact`) on this design: built,
+/// converged beyond the tolerance + 10 dB against twice its spacing (measured 44.9 dB), and
+/// reported against the ideal image. Measured 30.4 dB there: the crop here (1.3 mm) is a third
+/// of the 4 mm pupil's footprint, and the coherent diffraction of its edges, which the
+/// hologram has and the ideal image's geometric crop leaves out, is what differs. Without the
+/// flag there is no `ideal` record.
+#[test]
+fn the_reference_hologram_is_reported_against_the_ideal_image() {
+    let run = |extra: &[&str]| -> Value {
+        let out = holodesign()
+            .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
+            .args(DESIGN)
+            .args(TOLERANCE)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert_eq!(
+            out.status.code(),
+            Some(0),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        serde_json::from_slice(&out.stdout).unwrap()
+    };
+    let report = run(&["--reference-hologram", "2"]);
+    let ideal = &report["ideal"];
+    assert!(ideal["converged_db"].as_f64().unwrap() >= 20.0, "{ideal}");
+    let psnr = ideal["psnr_db"].as_f64().unwrap();
+    assert!((25.0..40.0).contains(&psnr), "{ideal}");
+    assert!(ideal["emitters"].as_u64().unwrap() > 100);
+    assert!(ideal["classes"].as_u64().unwrap() > 10);
+    assert_eq!(ideal["spacing_px"], 2.0);
+    // The candidate and the reference are those of a run without it.
+    let plain = run(&[]);
+    assert_eq!(plain["ideal"], Value::Null);
+    assert_eq!(plain["reference"]["id"], report["reference"]["id"]);
+    assert_eq!(
+        plain["methods"][0]["worst_psnr_db"],
+        report["methods"][0]["worst_psnr_db"]
+    );
+}

@@ -183,6 +183,12 @@ pub fn print_report(report: &Report) {
         format_db(r.converged_db)
     );
     if let Some(i) = &report.ideal {
+        if i.converged_db < report.tolerance_psnr_db + 10.0 {
+            println!(
+                "  note: the reference hologram agrees with itself at twice its spacing to only {} dB, under the tolerance + 10 dB: read its figure as a bound, or lower --reference-hologram",
+                format_db(i.converged_db)
+            );
+        }
         println!(
             "  reference hologram against it: {} dB, SSIM {:.3} (the display's own limit); {}; {} emitters in {} classes, converged {} dB (against twice the spacing), {} s",
             format_db(i.psnr_db),

@@ -712,7 +712,9 @@ fn expand(axis: &Axis, base: &DesignSpec, catalogue: &[Slm]) -> Result<Vec<AxisV
                 let t = parse_grid("tiles", tiles).map_err(|e| e.to_string())?;
                 let (w, h) = (g.x.checked_mul(t.x), g.y.checked_mul(t.y));
                 let (Some(w), Some(h)) = (w, h) else {
-                    return Err(format!("the resolution {res} times the tiles {tiles} is beyond any SLM"));
+                    return Err(format!(
+                        "the resolution {res} times the tiles {tiles} is beyond any SLM"
+                    ));
                 };
                 let common = gcd(w, h);
                 let min = axis.min.unwrap_or(1);
@@ -757,6 +759,13 @@ fn numbers(list: &[toml::Value]) -> Result<Vec<f64>, String> {
             v.as_float()
                 .or_else(|| v.as_integer().map(|i| i as f64))
                 .ok_or_else(|| format!("'{v}' is not a number"))
+                .and_then(|x| {
+                    if x.is_finite() {
+                        Ok(x)
+                    } else {
+                        Err(format!("'{v}' is not a finite number"))
+                    }
+                })
         })
         .collect()
 }

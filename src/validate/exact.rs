@@ -347,7 +347,7 @@ impl Cells {
 /// The most bins a class's emitters are apart along each axis: beyond it, spots of one class
 /// overlap, and what their cross terms leave is measured with the sampling
 /// (`converged_db`), not avoided.
-pub const MAX_BINS: i64 = 6;
+pub const MAX_BINS: i64 = 12;
 
 /// The classes: per class, its samples' indices. `spot_m` is the largest spot on the first
 /// focus plane; samples are binned at `bin_m` where the eye-box centre sees them.

@@ -986,10 +986,7 @@ impl<'a> Context<'a> {
     /// The reference hologram's expected images at this site with emitters `spacing_px`
     /// image pixels apart: per pupil, per wavelength, per depth; and its emitters, classes
     /// and pairs.
-    fn hologram_images(
-        &self,
-        spacing_px: f64,
-    ) -> Result<HologramImages, ValidateError> {
+    fn hologram_images(&self, spacing_px: f64) -> Result<HologramImages, ValidateError> {
         let subject = ideal::Subject::new(self.scene, &self.triangles);
         let (g, n) = self.grids[0][0][0];
         let (sx, sy) = self.image_shift_m(self.depths_m[0]);
