@@ -445,6 +445,37 @@ fn first_difference(
 }
 
 impl RendererConfig {
+    /// Check the whole file, outside `timing` and its hash, against the configuration the
+    /// validation run again gives (`request`, `design`, `report`): an edit that no
+    /// derivation or measurement covers (the tool, the design's name) is refused by its path.
+    pub fn check_whole(
+        &self,
+        request: &Request,
+        design: &Design,
+        report: &Report,
+    ) -> Result<(), ExportError> {
+        let method = request
+            .plan
+            .methods
+            .first()
+            .ok_or_else(|| ExportError::Missing(self.kernel.method.clone()))?;
+        let fresh = config(request, design, report, method)?;
+        let skip = |k: &str| k == "timing" || k == "content_sha256";
+        let (found, expected) = (
+            serde_json::to_value(self).unwrap_or_default(),
+            serde_json::to_value(&fresh).unwrap_or_default(),
+        );
+        match first_difference("", &found, &expected, &skip) {
+            None => Ok(()),
+            Some((field, found, expected)) => Err(ExportError::Differs {
+                field: field.trim_start_matches('.').to_string(),
+                found,
+                expected,
+                source_of_truth: "the export run again",
+            }),
+        }
+    }
+
     /// SHA-256 (hex) of the file without `timing` and `content_sha256`: its compact JSON,
     /// keys sorted, numbers as the shortest text that reads back to the same value.
     pub fn content_hash(&self) -> String {

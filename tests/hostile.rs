@@ -576,19 +576,31 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
         2,
         &["unknown field `gamma`"],
     );
-    // A field no derivation or measurement covers: the hash refuses it. Item 6: the
-    // re-check wrote a config under a predictable name in the temporary folder; it writes
-    // none now (the run's TMPDIR is `tmp/` here).
+    // A field no derivation or measurement covers: the export run again names it; an edited
+    // hash alone is refused by the hash. Item 6: the re-check wrote a config under a
+    // predictable name in the temporary folder; it writes none now (the run's TMPDIR is
+    // `tmp/` here).
     std::fs::create_dir(dir.path().join("tmp")).unwrap();
-    let mut tool = read("a.json");
-    tool["tool"] = json!("holodesign 9.9.9");
-    std::fs::write(dir.path().join("d.json"), tool.to_string()).unwrap();
-    refused(
-        dir.path(),
-        &["validate", "-q", "--config", "d.json"],
-        1,
-        &["content_sha256: the file has", "was edited"],
-    );
+    type Edit = fn(&mut Value);
+    let edits: [(&str, Edit); 2] = [
+        ("tool: the file has", |c| {
+            c["tool"] = json!("holodesign 9.9.9")
+        }),
+        ("content_sha256: the file has", |c| {
+            c["content_sha256"] = json!("0".repeat(64))
+        }),
+    ];
+    for (message, edit) in edits {
+        let mut edited = read("a.json");
+        edit(&mut edited);
+        std::fs::write(dir.path().join("d.json"), edited.to_string()).unwrap();
+        refused(
+            dir.path(),
+            &["validate", "-q", "--config", "d.json"],
+            1,
+            &[message, "was edited"],
+        );
+    }
     let left: Vec<_> = std::fs::read_dir(dir.path().join("tmp")).unwrap().collect();
     assert!(left.is_empty(), "temporary files left: {left:?}");
 }

@@ -376,13 +376,17 @@ pub fn run(args: ValidateArgs) -> anyhow::Result<Outcome> {
         }
         None => (None, request(&args)?),
     };
-    let Validated { report, .. } = validated(request, args.quiet)?;
-    // The record is measured again, not trusted.
-    // Then anything else edited (the tool, the design's name, a setting that changes nothing
-    // measured): the file no longer matches its own hash.
+    let Validated {
+        report,
+        request,
+        design,
+    } = validated(request, args.quiet)?;
+    // The record is measured again, not trusted; then the whole file is compared with the
+    // export run again (an edited tool or name); last, its own hash.
     if let (Some(config), Some(path)) = (&config, &args.config)
         && let Err(e) = config
             .check_record(&report)
+            .and_then(|()| config.check_whole(&request, &design, &report))
             .and_then(|()| config.check_content())
     {
         eprintln!("error: config: {}: {e}", path.display());
