@@ -251,16 +251,32 @@ mod tests {
     #[test]
     fn a_cut_off_last_line_is_dropped_and_duplicates_kept_once() {
         let mut bytes = spec_line("abc");
-        bytes.extend(header_line(&cols()));
-        bytes.extend(row_line(&row(5, "five")));
-        bytes.extend(row_line(&row(5, "again")));
-        let full = row_line(&row(6, "six"));
+        bytes.extend(sealed_header_line(&cols()));
+        bytes.extend(sealed_row_line(&row(5, "five"), "abc"));
+        bytes.extend(sealed_row_line(&row(5, "again"), "abc"));
+        let full = sealed_row_line(&row(6, "six"), "abc");
         bytes.extend(&full[..full.len() - 3]);
         let back = read_rows(&bytes, &cols()).unwrap();
         assert_eq!(back.spec_hash.as_deref(), Some("abc"));
         assert_eq!(back.rows.keys().copied().collect::<Vec<_>>(), vec![5]);
         assert_eq!(back.rows[&5].cells[1], "five");
         assert_eq!(back.dropped, 1);
+        assert_eq!(back.edited, 0);
+    }
+
+    /// A sealed row whose cells were edited (its seal kept) is dropped and counted; so is
+    /// one sealed under another spec's hash.
+    #[test]
+    fn an_edited_sealed_row_is_dropped() {
+        let mut bytes = sealed_file("abc", &cols(), &[row(1, "one"), row(2, "two")]);
+        let text = String::from_utf8(bytes.clone())
+            .unwrap()
+            .replace("1,one,", "1,uno,");
+        bytes = text.into_bytes();
+        bytes.extend(sealed_row_line(&row(3, "three"), "other"));
+        let back = read_rows(&bytes, &cols()).unwrap();
+        assert_eq!(back.rows.keys().copied().collect::<Vec<_>>(), vec![2]);
+        assert_eq!(back.edited, 2);
     }
 
     #[test]
