@@ -720,34 +720,18 @@ const DESIGN_SEEDS: &[&str] = &[
 const DESIGN_HEADERS: &[&str] = &["[eyepiece]", "[base]", "[[eyepiece]]", "["];
 
 /// The design keys, the eyepiece's, and a few a design does not have.
-const DESIGN_FILE_KEYS: &[&str] = &[
-    "name",
-    "pitch_um",
-    "resolution",
-    "tiles",
-    "wavelength_nm",
-    "illumination",
-    "focal_length_mm",
-    "eyepiece",
-    "eye_box_mm",
-    "f_number_min",
-    "hogels",
-    "depth_range_mm",
-    "eye_relief_mm",
-    "point_depth_mm",
-    "point_x_mm",
-    "angular_sampling_ppd",
-    "distance_mm",
-    "pitch",
-    "slm",
-];
+static DESIGN_FILE_KEYS: LazyLock<Vec<&'static str>> = LazyLock::new(|| {
+    let mut keys = DESIGN_KEYS.to_vec();
+    keys.extend(["distance_mm", "pitch", "slm"]);
+    keys
+});
 
 fn design_text() -> impl Strategy<Value = String> {
     mutated(
         DESIGN_SEEDS,
         edit(
-            DESIGN_FILE_KEYS,
-            toml_line(DESIGN_FILE_KEYS, DESIGN_HEADERS),
+            DESIGN_FILE_KEYS.as_slice(),
+            toml_line(DESIGN_FILE_KEYS.as_slice(), DESIGN_HEADERS),
         ),
         7,
     )

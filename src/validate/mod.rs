@@ -810,6 +810,19 @@ impl<'a> Context<'a> {
         )
     }
 
+    /// How every candidate (and the reference hologram) is reconstructed at this site:
+    /// through `eyes` (from [`Context::eyes`]), all focused, at every depth and wavelength.
+    fn look<'e>(&'e self, eyes: &'e [Eye]) -> Look<'e> {
+        Look {
+            setup: self.setup(),
+            eyes,
+            focused: eyes.len(),
+            reach_m: self.reach_m(),
+            depths: &self.depths_m,
+            wavelength: None,
+        }
+    }
+
     /// The pupils in the crop's frame.
     fn eyes(&self) -> Vec<Eye> {
         self.pupils_m
@@ -1041,14 +1054,7 @@ impl<'a> Context<'a> {
         );
         let classes = exact::classes(&samples, &at, spacing_px * g.pitch_m, spot);
         let eyes = self.eyes();
-        let look = Look {
-            setup: self.setup(),
-            eyes: &eyes,
-            focused: eyes.len(),
-            reach_m: self.reach_m(),
-            depths: &self.depths_m,
-            wavelength: None,
-        };
+        let look = self.look(&eyes);
         let mut sums: Vec<Vec<Vec<Vec<f64>>>> = Vec::new();
         let mut pairs = 0u64;
         for members in &classes {
@@ -1372,14 +1378,7 @@ impl<'a> Context<'a> {
         let plain = pipeline::compute(self.design, &rendered, method, self.phases, pixels)?;
         let (render_s, cgh_s) = self.timed(method, &rendered, &plain, primary)?;
         let eyes = self.eyes();
-        let look = Look {
-            setup: self.setup(),
-            eyes: &eyes,
-            focused: eyes.len(),
-            reach_m: self.reach_m(),
-            depths: &self.depths_m,
-            wavelength: None,
-        };
+        let look = self.look(&eyes);
         // The expected intensity is of the complex field; an encoding's own error is
         // measured beside it (see `encoding_error`).
         let complex = Method {
