@@ -746,6 +746,27 @@ fn a_figure_too_large_is_refused_before_the_sweep() {
     assert!(!dir.path().join("out/t").exists(), "nothing written");
 }
 
+/// Item 8 (every check before the work): a reference-hologram spacing out of range was
+/// refused only after every candidate had been validated; now before anything runs.
+#[test]
+fn a_reference_hologram_spacing_out_of_range_is_refused_first() {
+    let dir = tempfile::tempdir().unwrap();
+    let args = [
+        "validate",
+        "--scene",
+        "plane",
+        "-q",
+        "--reference-hologram",
+        "100",
+    ];
+    let r = refused(dir.path(), &args, 2, &["hologram_spacing_px", "0.25 to 16"]);
+    assert!(
+        r.stdout.is_empty(),
+        "refused before any method ran: {}",
+        r.stdout
+    );
+}
+
 /// Item 2: `--reference-px 0` divided by zero (exit 101) in validate, export, hogel and
 /// explore; it is refused by name in all four, before any work or output folder.
 #[test]

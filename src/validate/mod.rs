@@ -631,6 +631,14 @@ impl<'a> Context<'a> {
         if !(plan.acuity_arcmin.is_finite() && plan.acuity_arcmin >= 0.0) {
             return Err(bad("acuity_arcmin", "must be a non-negative angle"));
         }
+        if let Some(px) = plan.hologram_spacing_px
+            && !(px.is_finite() && (0.25..=16.0).contains(&px))
+        {
+            return Err(bad(
+                "hologram_spacing_px",
+                "must be from 0.25 to 16 image pixels",
+            ));
+        }
         if !(2..=256).contains(&plan.pupil_samples) {
             return Err(bad("pupil_samples", "must be from 2 to 256 cells across"));
         }
@@ -2260,12 +2268,6 @@ fn ideal_record(
     reference: &Reference,
     spacing_px: f64,
 ) -> Result<IdealRecord, ValidateError> {
-    if !(spacing_px.is_finite() && (0.25..=16.0).contains(&spacing_px)) {
-        return Err(ValidateError::Plan {
-            field: "hologram_spacing_px",
-            reason: "must be from 0.25 to 16 image pixels".into(),
-        });
-    }
     let start = Instant::now();
     let mut record = IdealRecord {
         psnr_db: f64::INFINITY,
