@@ -550,7 +550,7 @@ fn the_reference_hologram_of_a_point_is_the_direct_sum_and_an_occluder_hides_it(
             points: &points,
             far_depth_m: 0.3,
         };
-        let samples = exact::samples(&subject, &at, 2.0);
+        let samples = exact::samples(&subject, &at, 2.0, 0.5e-3);
         let cells = exact::Cells::new(&subject, &samples, &[(0.0, 0.0)], 4e-3, 16, &at, 0.0);
         let k = samples.len() - 1;
         assert_eq!(

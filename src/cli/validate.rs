@@ -86,7 +86,7 @@ pub struct ValidateArgs {
     /// Also build the reference hologram (the paper's: every compared pixel sums the emitters
     /// it sees, exact distances) of the scene sampled this many image pixels apart (2 when
     /// given without a value), and report it against the ideal image (`ideal.psnr_db`: the
-    /// display's own limit), with its convergence at twice the spacing.
+    /// display's own limit), with its convergence at half the density (√2 times the spacing).
     #[arg(long, value_name = "PX", num_args = 0..=1, default_missing_value = "2")]
     pub reference_hologram: Option<f64>,
     /// Print the record as one JSON object.
@@ -185,12 +185,12 @@ pub fn print_report(report: &Report) {
     if let Some(i) = &report.ideal {
         if i.converged_db < report.tolerance_psnr_db + 10.0 {
             println!(
-                "  note: the reference hologram agrees with itself at twice its spacing to only {} dB, under the tolerance + 10 dB: read its figure as a bound, or lower --reference-hologram",
+                "  note: the reference hologram agrees with itself at half its density to only {} dB, under the tolerance + 10 dB: read its figure as a bound, or lower --reference-hologram",
                 format_db(i.converged_db)
             );
         }
         println!(
-            "  reference hologram against it: {} dB, SSIM {:.3} (the display's own limit); {}; {} emitters in {} classes, converged {} dB (against twice the spacing), {} s",
+            "  reference hologram against it: {} dB, SSIM {:.3} (the display's own limit); {}; {} emitters in {} classes, converged {} dB (against half the density), {} s",
             format_db(i.psnr_db),
             i.ssim,
             i.form,

@@ -3,14 +3,18 @@
 //! scene sampled densely, built from the scene, the display and the eye alone, and seen
 //! through the same reconstruction as every candidate (`shared/VALIDATION.md`, secs. 1–3).
 //!
-//! **Samples.** Each triangle is cut into n² congruent parts, n chosen so that a part seen
-//! from the eye-box centre spans at most 1.5·`spacing_px` image pixels at the first focus
-//! depth (about `spacing_px`² in area);
-//! each part is one emitter at its centroid with |a|² = L·dA·cos θ (the radiant intensity of a
-//! Lambertian element of radiance L toward the eye box: its light reaches the pupil plane as
-//! |a|²/R², the radiometry of the ideal image), and a point source one with |a|² = c² times
-//! one image pixel's area at its depth (the ideal image gives a point source c² in one pixel).
-//! Every emitter has its own random phase, shared by every pixel that sees it.
+//! **Samples.** The surfaces are integrated over bins `spacing_px` image pixels square,
+//! where the eye-box centre sees them on the first focus plane, and over depth slabs: each
+//! triangle is cut into parts a third of a bin long, and a bin and slab's parts make one
+//! emitter at their power-weighted centroid, with |a|² the sum of the parts' L·dA·cos θ (the
+//! radiant intensity of a Lambertian element of radiance L toward the eye box: its light
+//! reaches the pupil plane as |a|²/R², the radiometry of the ideal image). On a surface the
+//! emitters then lie on the bins' lattice with the surface's own power, and a lattice finer
+//! than the diffraction-limited spot (the image pixel is half of it) images as an even
+//! surface: the intensity's band stops short of the lattice's frequency. A point source is
+//! one emitter with |a|² = c² times one image pixel's area at its depth (the ideal image gives
+//! a point source c² in one pixel). Every emitter has its own random phase, shared by every
+//! pixel that sees it; an emitter no pupil cell sees is dropped.
 //!
 //! **Visibility.** A pixel ξ sees an emitter s when nothing lies on the segment s → ξ. That
 //! segment is the start of the ray that leaves ξ toward the pupil plane, which it meets at
@@ -19,8 +23,9 @@
 //! across one pupil; every cell, so that light leaving the pupils is occluded too),
 //! and s is visible along the cells' rays where that view's first surface at s's image is s's
 //! own triangle or lies no nearer than s (within a tolerance of four image pixels' footprint,
-//! and at least a thousandth of the distance, plus the depth [`merged`] joins over). A pixel's visibility is that of the cell its
-//! ray lands in: occlusion is resolved to a cell, as in the ideal image.
+//! and at least a thousandth of the distance, plus the depth slab [`samples`] gathers over).
+//! A pixel's visibility is that of the cell its ray lands in: occlusion is resolved to a
+//! cell, as in the ideal image.
 //!
 //! **Expected intensity.** With independent phases, E[I] = Σ_s |G_s|², G_s the image of one
 //! emitter's own hologram. The emitters are split into classes whose images lie apart: by
@@ -31,8 +36,14 @@
 //! most [`MAX_BINS`]. Each
 //! class is one hologram, reconstructed by [`super::expected::views`]; the intensities add.
 //! The tails of spots one class keeps apart are what is left of the cross terms; the
-//! reference at twice the spacing (other emitters, other phases, other classes) measures
-//! them together with the sampling (`converged_db`).
+//! reference at half the density (√2 times the spacing: other emitters, other phases, other
+//! classes) measures them together with the sampling (`converged_db`). On the prototype
+//! (bunny, centre, 515 nm) two seeds at 4 px agree to 42.8 dB, so the cross terms alone
+//! leave about 45 dB.
+//!
+//! **The sum** runs four emitters at a time in f64 for those every cell sees, with the phase
+//! reduced in quarter turns and its sine and cosine as polynomials (no visibility test per
+//! pixel); the rest one at a time with theirs.
 //!
 //! **What it leaves out**: visibility finer than a pupil cell, surfaces that are not
 //! Lambertian, and the pixels' own aperture (as the reconstruction does).
@@ -86,21 +97,45 @@ impl Viewpoint {
     }
 }
 
-/// The emitters of `subject` seen from `at` within its image grid, each triangle cut so that
-/// a part spans at most `spacing_px` image pixels.
-pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64) -> Vec<Sample> {
+/// Parts per bin along each side of a triangle: a triangle is cut into parts at most a
+/// third of a bin long, so that a bin's power (the parts it gathers) is its surface's
+/// integral to about a part's area at its edges, not a whole part's lottery. Cut at the bin
+/// itself, a bin gathered one part or two depending on where the parts' centroids fell, and
+/// that noise at every scale is what the acuity blur cannot smooth: the same surface at 4 and
+/// 8 px agreed to 19.9 dB, at 4 and 5.7 px to 27.9 dB (prototype, bunny, 515 nm).
+const PARTS_PER_BIN: f64 = 3.0;
+
+/// The emitters of `subject` seen from `at` within its image grid: its surfaces integrated
+/// over bins `spacing_px` image pixels square (where the eye-box centre sees them on the
+/// first focus plane) and depth slabs `slab_m` thick. Each bin and slab's parts make one
+/// emitter: their powers added, at their power-weighted centroid, on the triangle of the
+/// strongest part. A fine mesh's many triangles in one bin then make one emitter, and a bin
+/// holds one emitter per surface (two where a surface crosses a slab's boundary). Emitters
+/// with no power in any channel are left out; point sources follow, one emitter each.
+pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64, slab_m: f64) -> Vec<Sample> {
     let g = at.grid.geometry;
     let (w, h) = (at.grid.width as f64, at.grid.height as f64);
+    let bin_m = spacing_px * g.pitch_m;
     let inside = |p: &Point3<f64>| {
         let (x, y) = at.image_of(p);
         let (i, j) = g.pixel_of(x, y);
         (-0.5..w - 0.5).contains(&i) && (-0.5..h - 0.5).contains(&j)
     };
-    let mut out: Vec<Sample> = subject
+    let key = |p: &Point3<f64>| {
+        let (x, y) = at.image_of(p);
+        (
+            (x / bin_m).floor() as i64,
+            (y / bin_m).floor() as i64,
+            (-p.z / slab_m).floor() as i64,
+        )
+    };
+    // Per triangle, its parts gathered by bin and slab, in the triangles' order; then every
+    // triangle's gathered in that order, so that the emitters do not depend on the threads.
+    let per_triangle: Vec<Vec<(Key, Gathered)>> = subject
         .triangles
         .par_iter()
         .enumerate()
-        .flat_map_iter(|(t, tri)| {
+        .map(|(t, tri)| {
             let [a, b, c] = tri.positions;
             let image = |p: &Point3<f64>| at.image_of(p);
             let span = [(a, b), (b, c), (c, a)]
@@ -110,9 +145,7 @@ pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64) -> Vec<Sample
                     (pi.0 - qi.0).hypot(pi.1 - qi.1) / g.pitch_m
                 })
                 .fold(0.0, f64::max);
-            // Parts of about one bin's area: a part's longest edge is up to 1.5 bins (the
-            // triangle's parts are half a square of their edge).
-            let n = ((span / (1.5 * spacing_px)).ceil() as usize).clamp(1, 4096);
+            let n = ((span * PARTS_PER_BIN / spacing_px).ceil() as usize).clamp(1, 8192);
             let normal = (b - a).cross(&(c - a));
             let area = 0.5 * normal.norm() / (n * n) as f64;
             let unit = normal.normalize();
@@ -123,34 +156,38 @@ pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64) -> Vec<Sample
                 }
                 out
             };
-            // The n² parts: n(n+1)/2 upright and n(n−1)/2 inverted, by their centroids.
-            let mut parts = Vec::with_capacity(n * n);
-            for i in 0..n {
-                for j in 0..n - i {
-                    parts.push([(i as f64 + 1.0 / 3.0), (j as f64 + 1.0 / 3.0)]);
-                    if i + j + 1 < n {
-                        parts.push([(i as f64 + 2.0 / 3.0), (j as f64 + 2.0 / 3.0)]);
-                    }
-                }
-            }
-            parts.into_iter().filter_map(move |[u, v]| {
+            let mut gathered: std::collections::BTreeMap<Key, Gathered> = Default::default();
+            let mut part = |u: f64, v: f64| {
                 let (bu, bv) = (u / n as f64, v / n as f64);
                 let bary = [1.0 - bu - bv, bu, bv];
                 let p = Point3::from(a.coords * bary[0] + b.coords * bary[1] + c.coords * bary[2]);
                 if p.z >= 0.0 || !inside(&p) {
-                    return None;
+                    return;
                 }
-                let to_eye: Vector3<f64> = (at.centre - p).normalize();
-                let cos = unit.dot(&to_eye).abs();
-                let l = colour(bary);
-                Some(Sample {
-                    position: p,
-                    power: l.map(|x| x * area * cos),
-                    triangle: t as u32,
-                })
-            })
+                let cos = unit.dot(&(at.centre - p).normalize()).abs();
+                let power = colour(bary).map(|x| x * area * cos);
+                gathered
+                    .entry(key(&p))
+                    .or_default()
+                    .add(&p, power, t as u32);
+            };
+            // The n² parts: n(n+1)/2 upright and n(n−1)/2 inverted, by their centroids.
+            for i in 0..n {
+                for j in 0..n - i {
+                    part(i as f64 + 1.0 / 3.0, j as f64 + 1.0 / 3.0);
+                    if i + j + 1 < n {
+                        part(i as f64 + 2.0 / 3.0, j as f64 + 2.0 / 3.0);
+                    }
+                }
+            }
+            gathered.into_iter().collect()
         })
         .collect();
+    let mut all: std::collections::BTreeMap<Key, Gathered> = Default::default();
+    for (k, g) in per_triangle.into_iter().flatten() {
+        all.entry(k).or_default().join(g);
+    }
+    let mut out: Vec<Sample> = all.into_values().filter_map(Gathered::emitter).collect();
     let base = subject.triangles.len() as u32;
     for (k, p) in subject.points.iter().enumerate() {
         if p.position.z < 0.0 && inside(&p.position) {
@@ -165,61 +202,50 @@ pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64) -> Vec<Sample
     out
 }
 
-/// `samples` with those the eye-box centre sees in one bin of `bin_m` on the first focus
-/// plane and within `depth_m` of each other in depth merged into one emitter: their powers
-/// added, at their power-weighted centroid, on the triangle of the strongest. A bin's parts
-/// of one surface then make one emitter (a fine mesh puts many triangles in one bin), and
-/// emitters of one class stay one per bin and surface.
-pub fn merged(samples: Vec<Sample>, at: &Viewpoint, bin_m: f64, depth_m: f64) -> Vec<Sample> {
-    let mut bins: std::collections::BTreeMap<(i64, i64), Vec<Sample>> = Default::default();
-    for s in samples {
-        let (x, y) = at.image_of(&s.position);
-        bins.entry(((x / bin_m).floor() as i64, (y / bin_m).floor() as i64))
-            .or_default()
-            .push(s);
-    }
-    let mut out = Vec::new();
-    for (_, mut members) in bins {
-        members.sort_by(|a, b| b.position.z.total_cmp(&a.position.z));
-        let mut start = 0;
-        while start < members.len() {
-            let z0 = members[start].position.z;
-            let end = start
-                + members[start..]
-                    .iter()
-                    .take_while(|m| z0 - m.position.z <= depth_m)
-                    .count();
-            let group = &members[start..end];
-            let total: f64 = group.iter().map(|m| m.power.iter().sum::<f64>()).sum();
-            let strongest = group
-                .iter()
-                .max_by(|a, b| a.power.iter().sum::<f64>().total_cmp(&b.power.iter().sum()))
-                .expect("a group holds one");
-            let position = if total > 0.0 {
-                Point3::from(
-                    group
-                        .iter()
-                        .map(|m| m.position.coords * (m.power.iter().sum::<f64>() / total))
-                        .sum::<Vector3<f64>>(),
-                )
-            } else {
-                strongest.position
-            };
-            let mut power = [0.0; 3];
-            for m in group {
-                for (p, q) in power.iter_mut().zip(m.power) {
-                    *p += q;
-                }
-            }
-            out.push(Sample {
-                position,
-                power,
-                triangle: strongest.triangle,
-            });
-            start = end;
+/// A bin's column and row and a depth slab's index.
+type Key = (i64, i64, i64);
+
+/// The parts one bin and slab gathered: their power per channel, their power-weighted
+/// position sum (and plain sum and count, for black parts), and the strongest part's power
+/// and triangle.
+#[derive(Debug, Clone, Copy, Default)]
+struct Gathered {
+    power: [f64; 3],
+    weighted: Vector3<f64>,
+    strongest: (f64, u32),
+}
+
+impl Gathered {
+    fn add(&mut self, p: &Point3<f64>, power: [f64; 3], triangle: u32) {
+        let total: f64 = power.iter().sum();
+        for (a, b) in self.power.iter_mut().zip(power) {
+            *a += b;
+        }
+        self.weighted += p.coords * total;
+        if total > self.strongest.0 {
+            self.strongest = (total, triangle);
         }
     }
-    out
+
+    fn join(&mut self, other: Gathered) {
+        for (a, b) in self.power.iter_mut().zip(other.power) {
+            *a += b;
+        }
+        self.weighted += other.weighted;
+        if other.strongest.0 > self.strongest.0 {
+            self.strongest = other.strongest;
+        }
+    }
+
+    /// The emitter, unless the parts carry no light.
+    fn emitter(self) -> Option<Sample> {
+        let total: f64 = self.power.iter().sum();
+        (total > 0.0).then(|| Sample {
+            position: Point3::from(self.weighted / total),
+            power: self.power,
+            triangle: self.strongest.1,
+        })
+    }
 }
 
 /// A square grid of cells over the pupils, each with its visibility of every sample.
@@ -234,13 +260,15 @@ pub struct Cells {
     plane_z_m: f64,
     /// Per sample, per cell (row-major), whether the cell sees it.
     seen: Vec<Vec<bool>>,
+    /// Per sample, whether every cell sees it.
+    everywhere: Vec<bool>,
 }
 
 impl Cells {
     /// The cells over `pupils` (centres, world frame) of `diameter_m`, `across` to one pupil's
     /// diameter, each seeing `samples` of `subject` as rendered onto `at`'s image grid; a
     /// sample up to `slack_m` behind the surface a cell sees there still counts as seen (the
-    /// depth over which [`merged`] joined it).
+    /// depth slab over which [`samples`] gathered it).
     pub fn new(
         subject: &Subject,
         samples: &[Sample],
@@ -305,10 +333,11 @@ impl Cells {
                     .collect()
             })
             .collect();
-        let seen = (0..samples.len())
+        let seen: Vec<Vec<bool>> = (0..samples.len())
             .map(|s| per_cell.iter().map(|c| c[s]).collect())
             .collect();
         Cells {
+            everywhere: seen.iter().map(|v| v.iter().all(|&x| x)).collect(),
             origin: lo,
             side_m,
             nx,
@@ -331,6 +360,27 @@ impl Cells {
             cell(y, self.origin.1, self.ny),
         );
         self.seen[s][j * self.nx + i]
+    }
+
+    /// The samples some cell sees, and these cells' visibility of them alone: a sample no
+    /// cell sees (the back of a surface, a surface behind another) reaches no pupil and would
+    /// only cost its classes.
+    pub fn seen_only(self, samples: Vec<Sample>) -> (Cells, Vec<Sample>) {
+        let (seen, kept): (Vec<Vec<bool>>, Vec<Sample>) = self
+            .seen
+            .into_iter()
+            .zip(samples)
+            .filter(|(v, _)| v.iter().any(|&x| x))
+            .unzip();
+        let everywhere = seen.iter().map(|v| v.iter().all(|&x| x)).collect();
+        (
+            Cells {
+                seen,
+                everywhere,
+                ..self
+            },
+            kept,
+        )
     }
 
     /// How many cells across and down.
@@ -388,7 +438,7 @@ pub fn hologram(
     let channel = channel_for(wavelength_m);
     let cos_max =
         crate::display::optics::max_deflection_half_angle(wavelength_m, grid.pitch_m).cos();
-    let emitters: Vec<(usize, Point3<f64>, f64, f64)> = members
+    let emitters: Vec<Emitter> = members
         .iter()
         .filter(|&&i| samples[i].power[channel] > 0.0)
         .map(|&i| {
@@ -403,6 +453,11 @@ pub fn hologram(
             )
         })
         .collect();
+    // Emitters every cell sees go to the lanes (no visibility test per pixel); the others are
+    // summed one by one with theirs.
+    let (open, hidden): (Vec<_>, Vec<_>) =
+        emitters.into_iter().partition(|e| cells.everywhere[e.0]);
+    let lanes = Lanes::new(&open, k);
     let width = rect.width as usize;
     let mut field = vec![Complex64::default(); width * rect.height as usize];
     field
@@ -413,8 +468,8 @@ pub fn hologram(
             for (a, v) in out.iter_mut().enumerate() {
                 let p = grid.pixel_center(rect.x0 + a as u32, j);
                 let axis = grid.central_ray(&p);
-                let mut sum = Complex64::default();
-                for &(i, q, amplitude, phase) in &emitters {
+                let mut sum = lanes.sum(&p, &axis, cos_max);
+                for &(i, q, amplitude, phase) in &hidden {
                     let d = q - p;
                     let r = d.norm();
                     if d.dot(&axis) < cos_max * r || !cells.sees(i, &q, &p) {
@@ -426,6 +481,123 @@ pub fn hologram(
             }
         });
     Hologram::over(rect, wavelength_m, field)
+}
+
+/// An emitter of one hologram: its sample's index, position, amplitude and phase.
+type Emitter = (usize, Point3<f64>, f64, f64);
+
+/// Lanes of f64 the direct sum runs over, four at a time.
+const LANE: usize = 4;
+
+/// Emitters as columns for the direct sum: position, amplitude, and phase in quarter turns
+/// (with k in quarter turns per metre), padded with silent emitters to whole lanes.
+struct Lanes {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+    amplitude: Vec<f64>,
+    quarters: Vec<f64>,
+    k_quarters: f64,
+}
+
+impl Lanes {
+    fn new(emitters: &[Emitter], k: f64) -> Lanes {
+        let to_quarters = 2.0 / std::f64::consts::PI;
+        let n = emitters.len().div_ceil(LANE) * LANE;
+        let column = |f: &dyn Fn(&Emitter) -> f64, pad: f64| {
+            let mut v: Vec<f64> = emitters.iter().map(f).collect();
+            v.resize(n, pad);
+            v
+        };
+        Lanes {
+            x: column(&|e| e.1.x, 0.0),
+            y: column(&|e| e.1.y, 0.0),
+            // Silent emitters sit a metre behind the SLM, so that 1/r stays finite.
+            z: column(&|e| e.1.z, -1.0),
+            amplitude: column(&|e| e.2, 0.0),
+            quarters: column(&|e| e.3 * to_quarters, 0.0),
+            k_quarters: k * to_quarters,
+        }
+    }
+
+    /// Σ a/r·exp(i(kr + φ)) at `p` over the emitters inside the cone of half-angle
+    /// acos(`cos_max`) about `axis`. The phase is reduced in quarter turns (its error is that
+    /// of kr itself, about 1e-9 rad at a metre) and its sine and cosine are polynomials on
+    /// ±π/4 (error below 1e-16), so that the loop runs on whole vectors.
+    fn sum(&self, p: &Point3<f64>, axis: &Vector3<f64>, cos_max: f64) -> Complex64 {
+        #[cfg(target_arch = "x86_64")]
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // Safety: the CPU has AVX2 and FMA, checked above.
+            return unsafe { self.sum_avx2(p, axis, cos_max) };
+        }
+        self.sum_lanes(p, axis, cos_max)
+    }
+
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn sum_avx2(&self, p: &Point3<f64>, axis: &Vector3<f64>, cos_max: f64) -> Complex64 {
+        self.sum_lanes(p, axis, cos_max)
+    }
+
+    #[inline(always)]
+    fn sum_lanes(&self, p: &Point3<f64>, axis: &Vector3<f64>, cos_max: f64) -> Complex64 {
+        let (mut re, mut im) = ([0.0f64; LANE], [0.0f64; LANE]);
+        let chunks = self
+            .x
+            .chunks_exact(LANE)
+            .zip(self.y.chunks_exact(LANE))
+            .zip(self.z.chunks_exact(LANE))
+            .zip(self.amplitude.chunks_exact(LANE))
+            .zip(self.quarters.chunks_exact(LANE));
+        for ((((x, y), z), a), q) in chunks {
+            for l in 0..LANE {
+                let (dx, dy, dz) = (x[l] - p.x, y[l] - p.y, z[l] - p.z);
+                let r = (dx * dx + dy * dy + dz * dz).sqrt();
+                let inside = dx * axis.x + dy * axis.y + dz * axis.z >= cos_max * r;
+                let w = if inside { a[l] / r } else { 0.0 };
+                let (sin, cos) = sin_cos_quarters(r * self.k_quarters + q[l]);
+                re[l] += w * cos;
+                im[l] += w * sin;
+            }
+        }
+        Complex64::new(re.iter().sum(), im.iter().sum())
+    }
+}
+
+/// (sin, cos) of `t` quarter turns (t·π/2 rad): t's nearest whole quarter n, the rest's
+/// sine and cosine by their Taylor series to the 15th and 16th power on ±π/4, then turned by
+/// n mod 4 quarters.
+#[inline(always)]
+fn sin_cos_quarters(t: f64) -> (f64, f64) {
+    let n = (t + 0.5).floor();
+    let y = (t - n) * std::f64::consts::FRAC_PI_2;
+    let y2 = y * y;
+    let s = y
+        * (1.0
+            + y2 * (-1.0 / 6.0
+                + y2 * (1.0 / 120.0
+                    + y2 * (-1.0 / 5040.0
+                        + y2 * (1.0 / 362_880.0
+                            + y2 * (-1.0 / 39_916_800.0
+                                + y2 * (1.0 / 6_227_020_800.0
+                                    + y2 * (-1.0 / 1_307_674_368_000.0))))))));
+    let c = 1.0
+        + y2 * (-0.5
+            + y2 * (1.0 / 24.0
+                + y2 * (-1.0 / 720.0
+                    + y2 * (1.0 / 40_320.0
+                        + y2 * (-1.0 / 3_628_800.0
+                            + y2 * (1.0 / 479_001_600.0
+                                + y2 * (-1.0 / 87_178_291_200.0
+                                    + y2 * (1.0 / 20_922_789_888_000.0))))))));
+    // n mod 4 as 2·b1 + b0: a quarter swaps sine and cosine, a half turn negates both.
+    let m = n - 4.0 * (n * 0.25).floor();
+    let b1 = if m >= 2.0 { 1.0 } else { 0.0 };
+    let b0 = m - 2.0 * b1;
+    let (s, c) = if b0 > 0.5 { (c, -s) } else { (s, c) };
+    let sign = 1.0 - 2.0 * b1;
+    (sign * s, sign * c)
 }
 
 /// The largest spot on the focus planes `depths_m` of an emitter between `near_m` and `far_m`
@@ -450,4 +622,36 @@ pub fn spot_m(
             blur + 8.0 * 1.22 * wavelength_m * lf / diameter_m
         })
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_quarter_turn_sine_and_cosine_match_the_library_at_every_phase_a_metre_reaches() {
+        // Phases of kr at 400 nm out to 1.2 m are up to 1.9e7 rad (1.2e7 quarter turns): the
+        // reduction keeps the error at the rounding of t itself, |t|·2⁻⁵³·π/2.
+        let mut worst: f64 = 0.0;
+        for k in 0..200_000u64 {
+            let t = (splitmix(k) >> 11) as f64 / (1u64 << 53) as f64 * 2.4e7 - 1.2e7;
+            let (s, c) = sin_cos_quarters(t);
+            let x = t * std::f64::consts::FRAC_PI_2;
+            let allowed = 4.0 * t.abs() * f64::EPSILON * std::f64::consts::FRAC_PI_2 + 1e-15;
+            let e = (s - x.sin()).abs().max((c - x.cos()).abs());
+            worst = worst.max(e / allowed);
+        }
+        assert!(worst <= 1.0, "error {worst} of the allowed");
+        // Near zero, where the rounding of t is small: the polynomials themselves (and the
+        // library's own rounding of t·π/2, up to 4 × 2⁻⁵³·2π).
+        for k in -4000..4000 {
+            let t = k as f64 / 1000.0 + 1e-4;
+            let (s, c) = sin_cos_quarters(t);
+            let x = t * std::f64::consts::FRAC_PI_2;
+            assert!(
+                (s - x.sin()).abs() < 2e-15 && (c - x.cos()).abs() < 2e-15,
+                "{t}"
+            );
+        }
+    }
 }

@@ -379,7 +379,7 @@ pub struct IdealRecord {
     pub ssim: f64,
     /// What the reference hologram is, in words.
     pub form: String,
-    /// PSNR between the reference hologram at its emitter spacing and at twice it (dB).
+    /// PSNR between the reference hologram at its emitter spacing and at half its density (√2 times the spacing; dB).
     #[serde(with = "metrics::db_serde")]
     pub converged_db: f64,
     /// The emitters' spacing, image pixels.
@@ -1025,24 +1025,20 @@ impl<'a> Context<'a> {
                 height: n,
             },
         };
-        // One emitter per bin and surface: parts within 0.5 mm in depth merge (their defocus
-        // differs by under a hundredth of a wave across a 4 mm pupil at 0.5 m).
-        let merge_m = 0.5e-3;
-        let samples = exact::merged(
-            exact::samples(&subject, &at, spacing_px),
-            &at,
-            spacing_px * g.pitch_m,
-            merge_m,
-        );
-        let cells = exact::Cells::new(
+        // One emitter per bin and surface: depth slabs of 0.5 mm (a surface's parts within
+        // one differ in defocus by under a hundredth of a wave across a 4 mm pupil at 0.5 m).
+        let slab_m = 0.5e-3;
+        let samples = exact::samples(&subject, &at, spacing_px, slab_m);
+        let (cells, samples) = exact::Cells::new(
             &subject,
             &samples,
             &self.pupils_m,
             self.plan.pupil_diameter_m,
             self.plan.pupil_samples,
             &at,
-            merge_m,
-        );
+            slab_m,
+        )
+        .seen_only(samples);
         let longest = self
             .design
             .wavelengths_m
@@ -1122,7 +1118,7 @@ impl<'a> Context<'a> {
         Ok((images, samples.len(), classes.len(), pairs))
     }
 
-    /// The reference hologram at `spacing_px` and at twice it, against `ideal` (this site's
+    /// The reference hologram at `spacing_px` and at half its density (√2 times the spacing), against `ideal` (this site's
     /// reference): the worst PSNR and SSIM against the ideal image, the PSNR between the two
     /// spacings, and the emitters, classes and pairs.
     fn hologram_against(
@@ -1131,7 +1127,9 @@ impl<'a> Context<'a> {
         spacing_px: f64,
     ) -> Result<(f64, f64, f64, usize, usize, u64), ValidateError> {
         let (full, emitters, classes, pairs) = self.hologram_images(spacing_px)?;
-        let (half, _, _, half_pairs) = self.hologram_images(2.0 * spacing_px)?;
+        // Half the density: emitters √2 times as far apart.
+        let (half, _, _, half_pairs) =
+            self.hologram_images(std::f64::consts::SQRT_2 * spacing_px)?;
         let (mut psnr, mut ssim, mut converged) = (f64::INFINITY, f64::INFINITY, f64::INFINITY);
         for (p, (f, h)) in full.iter().zip(&half).enumerate() {
             let pitches = |l: usize| -> Vec<f64> {
