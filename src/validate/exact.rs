@@ -5,7 +5,7 @@
 //!
 //! **Samples.** The surfaces are integrated over bins `spacing_px` image pixels square,
 //! where the eye-box centre sees them on the first focus plane, and over depth slabs: each
-//! triangle is cut into parts a third of a bin long, and a bin and slab's parts make one
+//! triangle is cut into parts a sixth of a bin long, and a bin and slab's parts make one
 //! emitter at their power-weighted centroid, with |a|² the sum of the parts' L·dA·cos θ (the
 //! radiant intensity of a Lambertian element of radiance L toward the eye box: its light
 //! reaches the pupil plane as |a|²/R², the radiometry of the ideal image). On a surface the
@@ -98,12 +98,12 @@ impl Viewpoint {
 }
 
 /// Parts per bin along each side of a triangle: a triangle is cut into parts at most a
-/// third of a bin long, so that a bin's power (the parts it gathers) is its surface's
+/// sixth of a bin long, so that a bin's power (the parts it gathers) is its surface's
 /// integral to about a part's area at its edges, not a whole part's lottery. Cut at the bin
 /// itself, a bin gathered one part or two depending on where the parts' centroids fell, and
 /// that noise at every scale is what the acuity blur cannot smooth: the same surface at 4 and
 /// 8 px agreed to 19.9 dB, at 4 and 5.7 px to 27.9 dB (prototype, bunny, 515 nm).
-const PARTS_PER_BIN: f64 = 3.0;
+const PARTS_PER_BIN: f64 = 6.0;
 
 /// The emitters of `subject` seen from `at` within its image grid: its surfaces integrated
 /// over bins `spacing_px` image pixels square (where the eye-box centre sees them on the
@@ -113,6 +113,17 @@ const PARTS_PER_BIN: f64 = 3.0;
 /// holds one emitter per surface (two where a surface crosses a slab's boundary). Emitters
 /// with no power in any channel are left out; point sources follow, one emitter each.
 pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64, slab_m: f64) -> Vec<Sample> {
+    gathered(subject, at, spacing_px, slab_m, PARTS_PER_BIN)
+}
+
+/// [`samples`] with triangles cut into parts `1/parts_per_bin` of a bin long.
+fn gathered(
+    subject: &Subject,
+    at: &Viewpoint,
+    spacing_px: f64,
+    slab_m: f64,
+    parts_per_bin: f64,
+) -> Vec<Sample> {
     let g = at.grid.geometry;
     let (w, h) = (at.grid.width as f64, at.grid.height as f64);
     let bin_m = spacing_px * g.pitch_m;
@@ -145,7 +156,7 @@ pub fn samples(subject: &Subject, at: &Viewpoint, spacing_px: f64, slab_m: f64) 
                     (pi.0 - qi.0).hypot(pi.1 - qi.1) / g.pitch_m
                 })
                 .fold(0.0, f64::max);
-            let n = ((span * PARTS_PER_BIN / spacing_px).ceil() as usize).clamp(1, 8192);
+            let n = ((span * parts_per_bin / spacing_px).ceil() as usize).clamp(1, 8192);
             let normal = (b - a).cross(&(c - a));
             let area = 0.5 * normal.norm() / (n * n) as f64;
             let unit = normal.normalize();
@@ -627,6 +638,90 @@ pub fn spot_m(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::reconstruct::ImageGeometry;
+    use crate::scene::Triangle;
+
+    /// The relative spread (max − min over mean) of a white square's emitters on the focus
+    /// plane, each spread as a Gaussian of σ one bin, over the grid's inner half: what a
+    /// lattice of emitters leaves in an image after the pupil's and the eye's blur.
+    fn ripple(parts_per_bin: f64) -> f64 {
+        // 200 px of 10 um at 500 mm, the square there (so that image = world), turned 17°
+        // against the bins so that the triangles' parts and the bins do not line up.
+        let pitch = 10e-6;
+        let at = Viewpoint {
+            centre: Point3::new(0.0, 0.0, 0.2),
+            focus_depth_m: 0.5,
+            grid: ideal::Grid {
+                geometry: ImageGeometry {
+                    pitch_m: pitch,
+                    x0_m: -100.0 * pitch,
+                    y0_m: 100.0 * pitch,
+                },
+                width: 200,
+                height: 200,
+            },
+        };
+        let (c, s) = (17f64.to_radians().cos(), 17f64.to_radians().sin());
+        let corner = |x: f64, y: f64| Point3::new(c * x - s * y, s * x + c * y, -0.5);
+        let h = 3e-3;
+        let white = [[1.0; 3]; 3];
+        let triangles = [
+            Triangle {
+                positions: [corner(-h, -h), corner(h, -h), corner(h, h)],
+                colours: white,
+                id: (0, 0),
+            },
+            Triangle {
+                positions: [corner(-h, -h), corner(h, h), corner(-h, h)],
+                colours: white,
+                id: (0, 1),
+            },
+        ];
+        let subject = Subject {
+            triangles: &triangles,
+            points: &[],
+            far_depth_m: 1.0,
+        };
+        let spacing = 2.0;
+        let emitters = gathered(&subject, &at, spacing, 0.5e-3, parts_per_bin);
+        let sigma = spacing * pitch;
+        let density = |x: f64, y: f64| -> f64 {
+            emitters
+                .iter()
+                .map(|e| {
+                    let d2 = (e.position.x - x).powi(2) + (e.position.y - y).powi(2);
+                    e.power[1] * (-d2 / (2.0 * sigma * sigma)).exp()
+                })
+                .sum()
+        };
+        let values: Vec<f64> = (0..40)
+            .flat_map(|j| (0..40).map(move |i| (i, j)))
+            .map(|(i, j)| {
+                density(
+                    (i as f64 - 20.0) * 2.5 * pitch,
+                    (j as f64 - 20.0) * 2.5 * pitch,
+                )
+            })
+            .collect();
+        let (lo, hi) = values
+            .iter()
+            .fold((f64::INFINITY, 0.0f64), |(a, b), &v| (a.min(v), b.max(v)));
+        let mean = values.iter().sum::<f64>() / values.len() as f64;
+        (hi - lo) / mean
+    }
+
+    #[test]
+    fn a_white_square_gathered_into_bins_images_evenly_and_one_cut_at_the_bin_does_not() {
+        let fine = ripple(PARTS_PER_BIN);
+        let coarse = ripple(1.0 / 1.5);
+        // Measured: 0.23 % at 6 parts per bin, 0.73 % at 3, 3.8 % at 1, 6.9 % at 2/3 (a part
+        // up to 1.5 bins long, as the emitters were cut before).
+        assert!(
+            fine < 0.004,
+            "ripple {fine} at {PARTS_PER_BIN} parts per bin"
+        );
+        assert!(coarse > 10.0 * fine, "{coarse} at 2/3 against {fine}");
+    }
 
     #[test]
     fn the_quarter_turn_sine_and_cosine_match_the_library_at_every_phase_a_metre_reaches() {
