@@ -418,7 +418,9 @@ fn the_reference_hologram_is_reported_against_the_ideal_image() {
     };
     let report = run(&["--reference-hologram", "2"]);
     let ideal = &report["ideal"];
-    assert!(ideal["converged_db"].as_f64().unwrap() >= 20.0, "{ideal}");
+    // Converged by the rule, the tolerance + 10 dB at the default 30 dB (45.9 dB
+    // measured).
+    assert!(ideal["converged_db"].as_f64().unwrap() >= 40.0, "{ideal}");
     let psnr = ideal["psnr_db"].as_f64().unwrap();
     assert!((25.0..40.0).contains(&psnr), "{ideal}");
     assert!(ideal["emitters"].as_u64().unwrap() > 100);
