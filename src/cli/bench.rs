@@ -327,8 +327,11 @@ struct KernelFigure {
     ns_per_pair: f64,
 }
 
-/// Tiles of the NumPy peer's workload in one job.
-const KERNEL_TILES: u64 = 4;
+/// Tiles of the NumPy peer's workload in one job: enough that two threads share them evenly.
+const KERNEL_TILES: u64 = 8;
+
+/// The least time one kernel measurement runs (the job repeated until it has).
+const MIN_MEASURE_S: f64 = 1.0;
 
 /// The peer's wavelength (515 nm).
 const KERNEL_WAVELENGTH_M: f64 = 515e-9;
@@ -378,10 +381,11 @@ impl KernelJob {
         cgh::light_field(lf, grid, KERNEL_WAVELENGTH_M, self.phases, self.options)
     }
 
+    /// The tiles in parallel, as a frame's hogels are (each tile's rows are parallel too).
     fn run_fast(&self, simd: Simd) {
-        for (lf, grid) in &self.cases {
+        self.cases.par_iter().for_each(|(lf, grid)| {
             std::hint::black_box(self.fast(lf, grid, simd));
-        }
+        });
     }
 
     fn run_slow(&self) {
@@ -413,6 +417,25 @@ impl KernelJob {
     }
 }
 
+/// Seconds per run of `f`: the job repeated until [`MIN_MEASURE_S`] has passed, the time over
+/// the runs; the median of `repeats` such measurements.
+fn measured_seconds(repeats: usize, mut f: impl FnMut()) -> f64 {
+    f();
+    let mut per_run: Vec<f64> = (0..repeats.max(1))
+        .map(|_| {
+            let start = Instant::now();
+            let mut runs = 0u32;
+            while runs == 0 || start.elapsed().as_secs_f64() < MIN_MEASURE_S {
+                f();
+                runs += 1;
+            }
+            start.elapsed().as_secs_f64() / f64::from(runs)
+        })
+        .collect();
+    per_run.sort_by(f64::total_cmp);
+    per_run[per_run.len() / 2]
+}
+
 /// The kernels timed on the job: the fast one on the widest SIMD on all threads (first: the
 /// figure reported) and on one, on no SIMD, and the slow f64 twin once.
 fn kernel_figures(
@@ -435,17 +458,17 @@ fn kernel_figures(
         figure(
             format!("fast f32 ({simd:?})"),
             all,
-            median_seconds(repeats, || job.run_fast(simd)),
+            measured_seconds(repeats, || job.run_fast(simd)),
         ),
         figure(
             format!("fast f32 ({simd:?})"),
             1,
-            median_seconds(repeats, || one.install(|| job.run_fast(simd))),
+            measured_seconds(repeats, || one.install(|| job.run_fast(simd))),
         ),
         figure(
             "fast f32 (Baseline)".to_string(),
             all,
-            median_seconds(repeats, || job.run_fast(Simd::Baseline)),
+            measured_seconds(repeats, || job.run_fast(Simd::Baseline)),
         ),
         figure(
             "slow f64 (scalar twin)".into(),
@@ -458,6 +481,8 @@ fn kernel_figures(
 /// What `bench kernel` measured.
 struct KernelReport {
     figures: Vec<KernelFigure>,
+    /// Measurements per figure (the median reported).
+    repeats: usize,
     rel_error_vs_f64: f64,
     /// The NumPy peer's printed line and pairs per second, when it ran.
     peer: Option<(String, f64)>,
@@ -478,6 +503,10 @@ impl KernelReport {
             "pairs_per_s": best,
             "ns_per_pair": self.figures[0].ns_per_pair,
             "threads": rayon::current_num_threads(),
+            "one_thread_pairs_per_s": self.figures[1].pairs_per_s,
+            "thread_scaling": best / self.figures[1].pairs_per_s,
+            "measure_s_at_least": MIN_MEASURE_S,
+            "median_of": self.repeats,
             "rel_error_vs_f64": self.rel_error_vs_f64,
             "speedup_vs_numpy_peer": peer_rate.map(|r| best / r),
             "kernels": self.figures,
@@ -490,7 +519,8 @@ impl KernelReport {
     fn print(&self) {
         let (pairs, best) = (KernelJob::PAIRS, self.best());
         println!(
-            "holodesign bench kernel: the NumPy peer's workload, {KERNEL_TILES} tiles of 16x16 px x 160x160 points ({pairs} pairs)"
+            "holodesign bench kernel: the NumPy peer's workload, {KERNEL_TILES} tiles of 16x16 px x 160x160 points ({pairs} pairs); each figure the median of {} measurements of at least {MIN_MEASURE_S} s",
+            self.repeats
         );
         for f in &self.figures {
             println!(
@@ -503,6 +533,11 @@ impl KernelReport {
                 f.ns_per_pair
             );
         }
+        println!(
+            "  {} threads against one: x{:.2}",
+            self.figures[0].threads,
+            best / self.figures[1].pairs_per_s
+        );
         println!(
             "  field error of the fast kernel against f64: {:.2e} (max |E - E_f64| / rms |E_f64|)",
             self.rel_error_vs_f64
@@ -531,20 +566,20 @@ fn kernel(repeats: usize, json: bool) -> anyhow::Result<Outcome> {
     let figures = kernel_figures(&job, simd, repeats)?;
     let report = KernelReport {
         figures,
+        repeats: repeats.max(1),
         rel_error_vs_f64: job.rel_error_vs_f64(simd),
-        // On this machine in this run, when Python and NumPy are there.
-        peer: numpy_peer(
-            "numpy_pointsum.py",
-            &[
-                "--side",
-                "160",
-                "--tiles",
-                &KERNEL_TILES.to_string(),
-                "--dtype",
-                "float32",
-            ],
-            "pairs_per_s=",
-        ),
+        // On this machine in this run, when Python and NumPy are there: the median of three
+        // runs (each over a second: the job is 5e7 pairs at about 2e7 pairs/s).
+        peer: {
+            let tiles = KERNEL_TILES.to_string();
+            let args = ["--side", "160", "--tiles", &tiles, "--dtype", "float32"];
+            let mut runs: Vec<(String, f64)> = (0..3)
+                .filter_map(|_| numpy_peer("numpy_pointsum.py", &args, "pairs_per_s="))
+                .collect();
+            runs.sort_by(|a, b| a.1.total_cmp(&b.1));
+            let middle = runs.len() / 2;
+            runs.into_iter().nth(middle)
+        },
     };
     if json {
         println!("{}", serde_json::to_string_pretty(&report.json())?);
