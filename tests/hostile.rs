@@ -25,6 +25,11 @@ struct Run {
 /// refused as it should be).
 const HANG: Duration = Duration::from_secs(60);
 
+/// Longest a case that does real work may take (an export, a validation of an exported
+/// file: about 15 s each in a debug build on a quiet machine, beyond 60 s while the machine
+/// builds beside the tests).
+const WORK: Duration = Duration::from_secs(600);
+
 fn bin() -> PathBuf {
     std::env::var_os("HOLODESIGN_BIN")
         .map(PathBuf::from)
@@ -33,6 +38,16 @@ fn bin() -> PathBuf {
 
 /// Run the binary in `dir` with `args`, killing it (and failing) if it hangs.
 fn run(dir: &Path, args: &[&str]) -> Run {
+    run_within(dir, args, HANG)
+}
+
+/// [`run`] for a case that does real work, within [`WORK`].
+fn run_work(dir: &Path, args: &[&str]) -> Run {
+    run_within(dir, args, WORK)
+}
+
+/// Run the binary in `dir` with `args`, killing it (and failing) after `limit`.
+fn run_within(dir: &Path, args: &[&str], limit: Duration) -> Run {
     // Temporary files would land in the case's own folder, where a test can see them.
     let mut child = Command::new(bin())
         .args(args)
@@ -57,10 +72,10 @@ fn run(dir: &Path, args: &[&str]) -> Run {
         if let Some(status) = child.try_wait().unwrap() {
             break status;
         }
-        if start.elapsed() > HANG {
+        if start.elapsed() > limit {
             let _ = child.kill();
             let _ = child.wait();
-            panic!("{args:?}: still running after {HANG:?}: a hang the preflight should refuse");
+            panic!("{args:?}: still running after {limit:?}: a hang the preflight should refuse");
         }
         std::thread::sleep(Duration::from_millis(10));
     };
@@ -74,7 +89,17 @@ fn run(dir: &Path, args: &[&str]) -> Run {
 /// Assert that `args` exit with `code` and a message naming every one of `names`, with no
 /// panic, no NaN and no abort.
 fn refused(dir: &Path, args: &[&str], code: i32, names: &[&str]) -> Run {
-    let r = run(dir, args);
+    checked(run(dir, args), args, code, names)
+}
+
+/// [`refused`] for a case that does real work before it refuses.
+fn refused_work(dir: &Path, args: &[&str], code: i32, names: &[&str]) -> Run {
+    checked(run_work(dir, args), args, code, names)
+}
+
+/// `r` (the run of `args`) exited with `code` and a message naming every one of `names`, with
+/// no panic, no NaN and no abort.
+fn checked(r: Run, args: &[&str], code: i32, names: &[&str]) -> Run {
     assert_eq!(
         r.code,
         Some(code),
@@ -475,7 +500,7 @@ fn an_edited_renderer_config_is_refused_by_field() {
         "a.json",
     ];
     args.extend(EXPORTED);
-    let r = run(dir.path(), &args);
+    let r = run_work(dir.path(), &args);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let config: Value =
         serde_json::from_str(&std::fs::read_to_string(dir.path().join("a.json")).unwrap()).unwrap();
@@ -520,7 +545,7 @@ fn an_edited_renderer_config_is_refused_by_field() {
         let mut edited = config.clone();
         edit(&mut edited);
         std::fs::write(dir.path().join("b.json"), edited.to_string()).unwrap();
-        let r = refused(
+        let r = refused_work(
             dir.path(),
             &["validate", "-q", "--config", "b.json"],
             1,
@@ -544,7 +569,7 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
     for out in ["a.json", "b.json"] {
         let mut args = vec!["export", "--scene", "occluders", "--fit", "-q", "-o", out];
         args.extend(EXPORTED);
-        let r = run(dir.path(), &args);
+        let r = run_work(dir.path(), &args);
         assert_eq!(r.code, Some(0), "{}", r.stderr);
     }
     let (mut a, mut b) = (read("a.json"), read("b.json"));
@@ -594,7 +619,7 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
         let mut edited = read("a.json");
         edit(&mut edited);
         std::fs::write(dir.path().join("d.json"), edited.to_string()).unwrap();
-        refused(
+        refused_work(
             dir.path(),
             &["validate", "-q", "--config", "d.json"],
             1,
