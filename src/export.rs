@@ -20,7 +20,7 @@ use sha2::{Digest, Sha256};
 
 use crate::cgh::{Method, PhaseModel};
 use crate::display::metrics::{LayoutReport, layout_report};
-use crate::display::{Design, DesignSpec, Illumination};
+use crate::display::{Design, DesignSpec};
 use crate::validate::{Plan, Report, Request, Site};
 
 /// The most hogels a configuration lists (each with its camera and matrix: 960×540 of them took 1.1 GB to check).
@@ -125,11 +125,12 @@ pub struct Slm {
     pub eyepiece_mm: Option<[f64; 2]>,
 }
 
-/// The illumination.
+/// The wave lighting the SLM the kernel sees (`slm`): behind an eyepiece, the virtual SLM's
+/// (the panel's own illumination is in `design`).
 #[derive(Debug, Clone, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct IlluminationConfig {
-    /// `plane` or `spherical`.
+    /// `plane` or `spherical` (converging).
     pub kind: String,
     /// d_F of the converging wave, mm (spherical).
     pub focal_length_mm: Option<f64>,
@@ -374,14 +375,17 @@ fn derived(design: &Design, method: &Method, plan: &Plan) -> Derived {
                 .eyepiece
                 .map(|e| [e.focal_length_m * 1e3, e.distance_m * 1e3]),
         },
-        illumination: match design.illumination {
-            Illumination::Plane => IlluminationConfig {
+        // The wave on the SLM the kernel computes for (`slm`): behind an eyepiece the virtual
+        // SLM's, which converges even when the panel is lit by a plane wave (the prototype's
+        // converges 225 mm from it). The panel's own illumination is the design's.
+        illumination: match eff.focal_length_m {
+            None => IlluminationConfig {
                 kind: "plane".into(),
                 focal_length_mm: None,
             },
-            Illumination::Spherical { .. } => IlluminationConfig {
+            Some(f) => IlluminationConfig {
                 kind: "spherical".into(),
-                focal_length_mm: eff.focal_length_m.map(|f| f * 1e3),
+                focal_length_mm: Some(f * 1e3),
             },
         },
         wavelengths_nm: design.wavelengths_m.iter().map(|l| l * 1e9).collect(),
