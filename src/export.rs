@@ -141,7 +141,7 @@ pub struct IlluminationConfig {
 pub struct KernelConfig {
     /// The method's label (`light-field/f32` …), which `validate --methods` reads.
     pub method: String,
-    /// `light-field`, `center-camera`, `single-hogel` or `layer`.
+    /// `light-field`, `center-camera`, `single-hogel`, `layer` or `stereogram`.
     pub kernel: String,
     /// `f32` or `f64`.
     pub precision: String,

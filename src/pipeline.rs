@@ -74,7 +74,7 @@ pub fn hogel_px(design: &Design, kernel: Kernel) -> Grid {
     match kernel {
         Kernel::Reference => Grid { x: 1, y: 1 },
         Kernel::SingleHogel | Kernel::Layer => slm,
-        Kernel::LightField | Kernel::CenterCamera => Grid {
+        Kernel::LightField | Kernel::CenterCamera | Kernel::Stereogram => Grid {
             x: slm.x / design.hogels.x,
             y: slm.y / design.hogels.y,
         },
@@ -193,6 +193,10 @@ pub fn kernel_within(
     let options = method.options();
     Ok(match method.kernel {
         Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
+        // Whole hogels: a pixel's value depends on its hogel's whole transform.
+        Kernel::Stereogram => {
+            cgh::stereogram::stereogram(lf, grid, wavelength_m, phases, method.compensation)
+        }
         _ if method.runs_fast() => cgh::fast::light_field_fast_within(
             lf,
             grid,
@@ -280,9 +284,10 @@ fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -
     }
 }
 
-/// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength.
+/// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength (none
+/// for the FFT kernels).
 pub fn pairs(lf: &LightField, method: &Method) -> u64 {
-    if method.kernel == Kernel::Layer {
+    if matches!(method.kernel, Kernel::Layer | Kernel::Stereogram) {
         return 0;
     }
     let v = &lf.views;

@@ -3,14 +3,23 @@
 //! planes. Every command and study names a method by its label, in one grammar:
 //!
 //! `KERNEL[/SETTING]...`, the kernel one of `reference`, `light-field`, `center-camera`,
-//! `single-hogel`, `layer`, each setting one of `f32`, `f64`, `f32-naive`, `fresnel`,
-//! `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`, `quantized:BITS`,
-//! `double-phase`), a sample's amplitude (`amplitude:radiance`, the default, or
-//! `amplitude:colour`, Algorithm 1 as printed: [`Amplitude`]) or a number of depth planes (the
-//! layer kernel only). Settings not named
+//! `single-hogel`, `layer`, `stereogram`, each setting one of `f32`, `f64`, `f32-naive`,
+//! `fresnel`, `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`,
+//! `quantized:BITS`, `double-phase`), a sample's amplitude (`amplitude:radiance`, the default,
+//! or `amplitude:colour`, Algorithm 1 as printed: [`Amplitude`]), a number of depth planes (the
+//! layer kernel only) or `compensated` (the stereogram only). Settings not named
 //! are the paper method's ([`Method::paper`]); the reference kernel is exact f64 unless told.
 //! [`Method`]'s `Display` writes the label back with only the settings that differ from those
 //! defaults (and always the precision, or the layer count), so `label.parse()` round-trips.
+//!
+//! The stereograms ([`crate::cgh::stereogram`]): `stereogram` is the classic holographic
+//! stereogram, each hogel the inverse FFT of its elemental image (its samples on the nearest
+//! bin of the hogel's frequency grid, the band centred on the hogel's chief ray);
+//! `stereogram/compensated` gives each sample the phase k·r its surface point has at the hogel
+//! centre and the frequency of its exact direction, so that points away from the hogel plane
+//! focus. Both are FFTs in f64 with a square band limit: they take an encoding and an
+//! amplitude, and refuse a precision, a distance, a window or an angle test (they have none).
+//! Their label carries no precision (`stereogram`, `stereogram/compensated`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -18,6 +27,7 @@ use std::str::FromStr;
 use serde::Serialize;
 
 use super::encode::Encoding;
+use super::stereogram::Compensation;
 use super::{Distance, KernelOptions, Precision};
 use crate::lightfield::CameraLayout;
 use crate::lightfield::radiometry::Amplitude;
@@ -36,16 +46,19 @@ pub enum Kernel {
     SingleHogel,
     /// Depth planes propagated by the angular spectrum method.
     Layer,
+    /// The holographic stereogram: each hogel the inverse FFT of its elemental image.
+    Stereogram,
 }
 
 impl Kernel {
     /// Every kernel, in the order the help lists them.
-    pub const ALL: [Kernel; 5] = [
+    pub const ALL: [Kernel; 6] = [
         Kernel::Reference,
         Kernel::LightField,
         Kernel::CenterCamera,
         Kernel::SingleHogel,
         Kernel::Layer,
+        Kernel::Stereogram,
     ];
 
     /// The name in a label.
@@ -56,6 +69,7 @@ impl Kernel {
             Kernel::CenterCamera => "center-camera",
             Kernel::SingleHogel => "single-hogel",
             Kernel::Layer => "layer",
+            Kernel::Stereogram => "stereogram",
         }
     }
 
@@ -64,7 +78,7 @@ impl Kernel {
     pub fn tiles(self) -> bool {
         matches!(
             self,
-            Kernel::Reference | Kernel::LightField | Kernel::CenterCamera
+            Kernel::Reference | Kernel::LightField | Kernel::CenterCamera | Kernel::Stereogram
         )
     }
 
@@ -75,8 +89,10 @@ impl Kernel {
             Kernel::LightField => CameraLayout::Offset,
             Kernel::CenterCamera => CameraLayout::CenterCamera,
             Kernel::SingleHogel | Kernel::Layer => CameraLayout::SingleHogel,
+            Kernel::Stereogram => CameraLayout::Stereogram,
         }
     }
+
 
     /// Whether it slides a window over its elemental images (the others use each view whole).
     fn has_window(self) -> bool {
@@ -113,6 +129,8 @@ pub struct Method {
     /// What a sample's amplitude is ([`Amplitude`]).
     #[serde(serialize_with = "serialize_display")]
     pub amplitude: Amplitude,
+    /// The stereogram's depth compensation ([`Compensation`]; the stereogram only).
+    pub compensation: Compensation,
 }
 
 /// The most depth planes the layer kernel takes: each is a full-SLM propagation, so the cap
@@ -139,6 +157,7 @@ impl Method {
             encoding: Encoding::Complex,
             layers: 16,
             amplitude: Amplitude::Radiance,
+            compensation: Compensation::Plain,
         }
     }
 
@@ -146,8 +165,9 @@ impl Method {
     pub fn of(kernel: Kernel) -> Method {
         Method {
             kernel,
+            // The stereogram's FFT runs in f64.
             precision: match kernel {
-                Kernel::Reference => Precision::F64,
+                Kernel::Reference | Kernel::Stereogram => Precision::F64,
                 _ => Precision::F32,
             },
             ..Method::paper()
@@ -179,19 +199,25 @@ impl Method {
 impl fmt::Display for Method {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         write!(f, "{}", self.kernel)?;
-        if self.kernel == Kernel::Layer {
-            write!(f, "/{}", self.layers)?;
-        } else {
-            write!(f, "/{}", self.precision)?;
+        match self.kernel {
+            Kernel::Layer => write!(f, "/{}", self.layers)?,
+            Kernel::Stereogram => {
+                if self.compensation == Compensation::Depth {
+                    f.write_str("/compensated")?;
+                }
+            }
+            _ => write!(f, "/{}", self.precision)?,
         }
-        if self.distance == Distance::Fresnel {
-            f.write_str("/fresnel")?;
-        }
-        if !self.window {
-            f.write_str("/no-window")?;
-        }
-        if !self.angle_test {
-            f.write_str("/no-angle-test")?;
+        if self.kernel != Kernel::Stereogram {
+            if self.distance == Distance::Fresnel {
+                f.write_str("/fresnel")?;
+            }
+            if !self.window {
+                f.write_str("/no-window")?;
+            }
+            if !self.angle_test {
+                f.write_str("/no-angle-test")?;
+            }
         }
         if self.encoding != Encoding::Complex {
             write!(f, "/{}", self.encoding)?;
@@ -225,7 +251,20 @@ impl FromStr for Method {
             })?;
         let mut m = Method::of(kernel);
         for part in parts {
+            if kernel == Kernel::Stereogram && per_pair_setting(part) {
+                return Err(MethodError(format!(
+                    "'{part}' in '{label}': the stereogram is an FFT in f64 with its hogel's band as the angle limit; it takes no precision, distance, window or angle-test setting"
+                )));
+            }
             match part {
+                "compensated" if kernel == Kernel::Stereogram => {
+                    m.compensation = Compensation::Depth
+                }
+                "compensated" => {
+                    return Err(MethodError(format!(
+                        "'{part}' in '{label}': depth compensation belongs to the stereogram kernel"
+                    )));
+                }
                 "fresnel" => m.distance = Distance::Fresnel,
                 "no-window" => m.window = false,
                 "no-angle-test" => m.angle_test = false,
@@ -275,6 +314,12 @@ impl FromStr for Method {
         }
         Ok(m)
     }
+}
+
+/// Whether a label part is a per-pair kernel's setting (precision, distance, window, angle
+/// test).
+fn per_pair_setting(part: &str) -> bool {
+    matches!(part, "fresnel" | "no-window" | "no-angle-test") || part.parse::<Precision>().is_ok()
 }
 
 /// `a, b or c`.
@@ -372,7 +417,7 @@ mod tests {
             Encoding::DoublePhase,
         ];
         let mut n = 0;
-        for kernel in Kernel::ALL {
+        for kernel in Kernel::ALL.into_iter().filter(|&k| k != Kernel::Stereogram) {
             for precision in [Precision::F64, Precision::F32, Precision::F32Naive] {
                 for distance in [Distance::Exact, Distance::Fresnel] {
                     for (window, angle_test) in
@@ -396,6 +441,7 @@ mod tests {
                                 encoding,
                                 layers: if kernel == Kernel::Layer { 7 } else { 16 },
                                 amplitude,
+                                compensation: Compensation::Plain,
                             };
                             let label = m.to_string();
                             assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
@@ -406,6 +452,21 @@ mod tests {
             }
         }
         assert_eq!(n, 5 * 3 * 2 * 4 * 5 * 2);
+        // The stereogram: a compensation, an encoding and an amplitude.
+        for compensation in [Compensation::Plain, Compensation::Depth] {
+            for encoding in encodings {
+                for amplitude in [Amplitude::Radiance, Amplitude::Colour] {
+                    let m = Method {
+                        compensation,
+                        encoding,
+                        amplitude,
+                        ..Method::of(Kernel::Stereogram)
+                    };
+                    let label = m.to_string();
+                    assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
+                }
+            }
+        }
         for label in [
             "light-field/f32",
             "reference/f64",
@@ -413,6 +474,9 @@ mod tests {
             "center-camera/f64/no-angle-test",
             "light-field/f32/fresnel/no-window/quantized:4",
             "light-field/f32/amplitude:colour",
+            "stereogram",
+            "stereogram/compensated",
+            "stereogram/compensated/phase-only/amplitude:colour",
         ] {
             assert_eq!(label.parse::<Method>().unwrap().to_string(), label);
         }
@@ -435,8 +499,19 @@ mod tests {
         let err = |label: &str| label.parse::<Method>().unwrap_err().to_string();
         assert_eq!(
             err("magic"),
-            "method: 'magic' is not reference, light-field, center-camera, single-hogel or layer"
+            "method: 'magic' is not reference, light-field, center-camera, single-hogel, layer or stereogram"
         );
+        assert!(err("stereogram/f32").contains("'f32' in 'stereogram/f32': the stereogram is an FFT"));
+        assert!(err("stereogram/no-window").contains("takes no precision, distance, window"));
+        assert!(err("stereogram/fresnel").contains("takes no precision"));
+        assert_eq!(
+            err("light-field/compensated"),
+            "method: 'compensated' in 'light-field/compensated': depth compensation belongs to the stereogram kernel"
+        );
+        assert!(err("stereogram/4").contains("belongs to the layer kernel"));
+        let s: Method = "stereogram/compensated".parse().unwrap();
+        assert_eq!(s.compensation, Compensation::Depth);
+        assert!(!s.options().window && !s.runs_fast());
         assert_eq!(
             err("light-field/quantized:9"),
             "method: 'quantized:9': quantized takes 1 to 8 bits"

@@ -20,6 +20,7 @@ pub mod method;
 pub mod npy;
 pub mod reference;
 mod simd;
+pub mod stereogram;
 pub mod workload;
 
 pub use method::{Kernel, Method};

@@ -11,14 +11,19 @@ pub struct MethodArgs {
     /// Methods, comma-separated: a kernel (reference: one view per pixel, exact; light-field:
     /// the paper's offset cameras; center-camera: Zhang et al. 2015; single-hogel: Maimone et
     /// al. 2017; layer: the single view sliced into depth planes, each propagated by the
-    /// angular spectrum method) with `/`-separated settings: f32 (the fast vectorised kernel,
-    /// the default), f64 (the slow exact one; the reference's default), f32-naive (shows the
+    /// angular spectrum method; stereogram: the holographic stereogram, each hogel the inverse
+    /// FFT of its elemental image rendered from the hogel's centre, its band centred on the
+    /// hogel's chief ray) with `/`-separated settings: f32 (the fast vectorised kernel, the
+    /// default), f64 (the slow exact one; the reference's default), f32-naive (shows the
     /// failure), fresnel, no-window, no-angle-test, an encoding (complex, phase-only,
     /// quantized:BITS with 1 to 8 bits, double-phase), a sample's amplitude
     /// (amplitude:radiance, the default: |a|² is the radiance times the area the sample
     /// covers, so a surface is as bright at any depth; amplitude:colour: the colour itself, as
-    /// Algorithm 1 prints it), or a number of depth planes (layer, default 16). E.g.
-    /// light-field/f64/phase-only, layer/8. Default: light-field/f32.
+    /// Algorithm 1 prints it), a number of depth planes (layer, default 16), or compensated
+    /// (stereogram: each sample gets the phase k·r its point has at the hogel centre and its
+    /// exact direction, so points away from the hogel plane focus; the stereograms take only
+    /// an encoding and an amplitude besides). E.g. light-field/f64/phase-only, layer/8,
+    /// stereogram/compensated. Default: light-field/f32.
     #[arg(
         long = "method",
         visible_alias = "methods",

@@ -22,7 +22,8 @@ pub struct RenderArgs {
     #[command(flatten)]
     scene: SceneArgs,
     /// Camera layout: offset (the paper's), center-camera (Zhang et al. 2015), single-hogel
-    /// (Maimone et al. 2017), pixel-hogels (one per SLM pixel, for the reference kernel).
+    /// (Maimone et al. 2017), pixel-hogels (one per SLM pixel, for the reference kernel),
+    /// stereogram (at the hogel centres, each frustum the hogel's band about its chief ray).
     #[arg(long, default_value = "offset", value_name = "LAYOUT")]
     cameras: String,
     /// Render only this rectangle of hogels: first column, first row, columns, rows.

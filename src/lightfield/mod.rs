@@ -12,6 +12,10 @@
 //! - `SingleHogel` (Maimone et al. 2017): the whole SLM as one hogel, with the offset camera.
 //! - `PixelHogels`: every SLM pixel its own hogel, with the offset camera: the exact per-pixel
 //!   views the reference kernel uses.
+//! - `Stereogram`: the holographic stereogram's cameras, one at each hogel's centre on the SLM,
+//!   the frustum the hogel's band of spatial frequencies (±asin(λ/2Δp)) centred on its chief
+//!   ray: about −z under a plane wave (the centre camera's frustum), about the ray from the
+//!   focus F through the centre under a converging wave ([`crate::cgh::stereogram`]).
 //!
 //! A light field can cover a rectangle of hogels ([`HogelRect`]) rather than the whole SLM, so
 //! that a candidate is validated on a tile. Frames as in [`crate::display::layout`].
@@ -41,12 +45,15 @@ pub enum CameraLayout {
     SingleHogel,
     /// One hogel per SLM pixel (the reference kernel's views).
     PixelHogels,
+    /// Cameras at the hogel centres, each frustum the hogel's band about its chief ray (the
+    /// stereograms' views).
+    Stereogram,
 }
 
 impl CameraLayout {
     /// Names as on the command line.
     pub const NAMES: &'static [&'static str] =
-        &["offset", "center-camera", "single-hogel", "pixel-hogels"];
+        &["offset", "center-camera", "single-hogel", "pixel-hogels", "stereogram"];
 
     /// Parse a command-line name.
     pub fn from_name(name: &str) -> Option<CameraLayout> {
@@ -55,6 +62,7 @@ impl CameraLayout {
             "center-camera" => Some(CameraLayout::CenterCamera),
             "single-hogel" => Some(CameraLayout::SingleHogel),
             "pixel-hogels" => Some(CameraLayout::PixelHogels),
+            "stereogram" => Some(CameraLayout::Stereogram),
             _ => None,
         }
     }
@@ -140,7 +148,7 @@ pub fn views(
     let l = layout_wavelength(design);
     let mut inputs = layout_inputs(design, &eff, l);
     match layout {
-        CameraLayout::Offset | CameraLayout::CenterCamera => {}
+        CameraLayout::Offset | CameraLayout::CenterCamera | CameraLayout::Stereogram => {}
         CameraLayout::SingleHogel => inputs.hogels = Grid { x: 1, y: 1 },
         CameraLayout::PixelHogels => inputs.hogels = eff.pixels,
     }
@@ -165,7 +173,7 @@ pub fn views(
     }
     let (d1, d2) = (design.depth_near_m, design.depth_far_m);
     let (camera_distance_m, elemental_px, window_px) = match layout {
-        CameraLayout::CenterCamera => {
+        CameraLayout::CenterCamera | CameraLayout::Stereogram => {
             // The frustum is the maximum diffraction cone, 2θ across (eq. 2).
             let half = optics::max_deflection_half_angle(l, eff.pitch_m);
             let px = ((2.0 * half) * design.angular_sampling_per_rad)
@@ -201,6 +209,20 @@ pub fn views(
                             d1,
                             d2,
                         ),
+                        width: elemental_px.x,
+                        height: elemental_px.y,
+                    }
+                }
+                CameraLayout::Stereogram => {
+                    // The band about the chief ray: the ray from F through the centre crosses
+                    // unit distance behind it at c_xy/d_F.
+                    let t = optics::tan_max_deflection(l, eff.pitch_m);
+                    let chief = eff
+                        .focal_length_m
+                        .map_or(Vector2::zeros(), |f| Vector2::new(h.center.x, h.center.y) / f);
+                    View {
+                        camera: h.center,
+                        projection: projection(Vector2::new(2.0 * t, 2.0 * t), 1.0, chief, d1, d2),
                         width: elemental_px.x,
                         height: elemental_px.y,
                     }

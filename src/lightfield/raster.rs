@@ -30,6 +30,18 @@ pub struct View {
     pub height: u32,
 }
 
+impl View {
+    /// The unit direction, into the scene, of the ray from the camera through the centre of
+    /// pixel (i, j): the projection (eq. 14's form) inverted at the pixel's NDC centre, where
+    /// x_ndc = P₀₀·X/(−Z) − P₀₂ and likewise for y.
+    pub fn pixel_ray(&self, i: u32, j: u32) -> Vector3<f64> {
+        let p = &self.projection;
+        let x = (2 * i + 1) as f64 / self.width as f64 - 1.0;
+        let y = 1.0 - (2 * j + 1) as f64 / self.height as f64;
+        Vector3::new((x + p[(0, 2)]) / p[(0, 0)], (y + p[(1, 2)]) / p[(1, 1)], -1.0).normalize()
+    }
+}
+
 /// One view's output buffers, `width × height` each, row-major from the top row.
 pub struct Target<'a> {
     /// NDC depth of the nearest surface; `f64::INFINITY` where nothing was drawn.
@@ -425,6 +437,32 @@ mod tests {
         for (a, b) in other.depth.iter().zip(&buf.depth) {
             assert_eq!(a.is_finite(), b.is_finite());
             assert!(!a.is_finite() || (a - b).abs() < 1e-12);
+        }
+    }
+
+    /// A pixel's ray, projected back, lands on the pixel's centre: also for an off-axis
+    /// frustum.
+    #[test]
+    fn a_pixel_ray_projects_to_its_pixel_centre() {
+        let v = View {
+            camera: Point3::new(0.3, -0.2, 0.0),
+            projection: projection(
+                Vector2::new(0.2, 0.1),
+                1.0,
+                Vector2::new(0.05, -0.02),
+                1.0,
+                10.0,
+            ),
+            width: 7,
+            height: 5,
+        };
+        for (i, j) in [(0, 0), (3, 2), (6, 4), (1, 3)] {
+            let d = v.pixel_ray(i, j);
+            assert!((d.norm() - 1.0).abs() < 1e-12);
+            let clip = v.projection * Vector4::new(3.0 * d.x, 3.0 * d.y, 3.0 * d.z, 1.0);
+            let (x, y) = (clip.x / clip.w, clip.y / clip.w);
+            let (pi, pj) = ((x + 1.0) * 0.5 * 7.0, (1.0 - y) * 0.5 * 5.0);
+            assert!((pi - (i as f64 + 0.5)).abs() < 1e-9 && (pj - (j as f64 + 0.5)).abs() < 1e-9);
         }
     }
 
