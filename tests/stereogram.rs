@@ -65,12 +65,20 @@ fn the_fft_stereogram_equals_its_direct_sum() {
         let grid = SlmGrid::of(&d);
         let triangles = [
             triangle(
-                [[-4e-3, -4e-3, -30e-3], [4e-3, -4e-3, -50e-3], [0.0, 5e-3, -40e-3]],
+                [
+                    [-4e-3, -4e-3, -30e-3],
+                    [4e-3, -4e-3, -50e-3],
+                    [0.0, 5e-3, -40e-3],
+                ],
                 0.8,
                 0,
             ),
             triangle(
-                [[-3e-3, -1e-3, -12e-3], [0.1e-3, -1e-3, -12e-3], [-1e-3, 2e-3, -12e-3]],
+                [
+                    [-3e-3, -1e-3, -12e-3],
+                    [0.1e-3, -1e-3, -12e-3],
+                    [-1e-3, 2e-3, -12e-3],
+                ],
                 0.5,
                 1,
             ),
@@ -198,10 +206,13 @@ fn check(report: &PointReport, what: &str) {
     );
 }
 
-/// Plane wave: 128×128 pixels of 8 um (1 mm, 8×8 hogels of 16 pixels, 128 um), a point 30 mm
+/// Plane wave: 128×128 pixels of 8 um (1 mm, 8×8 hogels of 16 pixels, 128 um), a point 60 mm
 /// behind the SLM, off the axis, a 4 mm pupil 40 mm in front: the pupil sees the point through
-/// the whole SLM. Compensated, the hogels add coherently (spot λz/1 mm = 16 um); plain, each
-/// hogel is a beam of its own width and its pixel's direction (±2 mrad, 60 um at 30 mm).
+/// the whole SLM. Compensated, the hogels add coherently (spot λz/1 mm = 32 um); plain, each
+/// hogel is a beam of its own width along its pixel's direction (±2.1 mrad, ±125 um at 60
+/// mm). (Not at 31 mm: there the hogel pitch over the depth equals the 4.2 mrad pixel pitch
+/// and the plain stereogram's pixel rays from every hogel meet at one point of the hogel grid,
+/// the nearest to the point's: measured sharp, 40 um from where the point is.)
 #[test]
 fn a_point_by_the_compensated_stereogram_focuses_where_it_is_plane_wave() {
     let design = Design::from_spec(&DesignSpec {
@@ -216,8 +227,8 @@ fn a_point_by_the_compensated_stereogram_focuses_where_it_is_plane_wave() {
     })
     .unwrap();
     let setup = Setup::new(SlmGrid::of(&design), Some(0.04));
-    let q = Point3::new(40e-6, -24e-6, -0.03);
-    check(&one_point(&design, q, setup, 0.01), "plane wave");
+    let q = Point3::new(40e-6, -24e-6, -0.06);
+    check(&one_point(&design, q, setup, 0.02), "plane wave");
 }
 
 /// Converging wave: 256×256 pixels of 11.22 um (2.9 mm, 16×16 hogels of 180 um), d_F = 225 mm

@@ -93,7 +93,6 @@ impl Kernel {
         }
     }
 
-
     /// Whether it slides a window over its elemental images (the others use each view whole).
     fn has_window(self) -> bool {
         matches!(self, Kernel::LightField | Kernel::SingleHogel)
@@ -501,7 +500,9 @@ mod tests {
             err("magic"),
             "method: 'magic' is not reference, light-field, center-camera, single-hogel, layer or stereogram"
         );
-        assert!(err("stereogram/f32").contains("'f32' in 'stereogram/f32': the stereogram is an FFT"));
+        assert!(
+            err("stereogram/f32").contains("'f32' in 'stereogram/f32': the stereogram is an FFT")
+        );
         assert!(err("stereogram/no-window").contains("takes no precision, distance, window"));
         assert!(err("stereogram/fresnel").contains("takes no precision"));
         assert_eq!(

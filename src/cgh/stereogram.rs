@@ -67,6 +67,7 @@ pub enum Compensation {
     Plain,
     /// The compensated stereogram: the exact direction to the surface point and the phase its
     /// spherical wave has at the hogel centre (label setting `compensated`).
+    #[serde(rename = "compensated")]
     Depth,
 }
 
@@ -147,8 +148,8 @@ impl HogelFrame {
     /// conjugate reference (1 under a plane wave).
     pub fn carrier(&self, grid: &SlmGrid, p: &Point3<f64>) -> Complex64 {
         let (dx, dy) = (p.x - self.centre.x, p.y - self.centre.y);
-        let chief = std::f64::consts::TAU * (self.chief.0 * dx + self.chief.1 * dy)
-            / self.wavelength_m;
+        let chief =
+            std::f64::consts::TAU * (self.chief.0 * dx + self.chief.1 * dy) / self.wavelength_m;
         Complex64::from_polar(1.0, chief) * grid.conjugate_reference(p, self.wavelength_m)
     }
 }

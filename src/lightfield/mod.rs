@@ -52,8 +52,13 @@ pub enum CameraLayout {
 
 impl CameraLayout {
     /// Names as on the command line.
-    pub const NAMES: &'static [&'static str] =
-        &["offset", "center-camera", "single-hogel", "pixel-hogels", "stereogram"];
+    pub const NAMES: &'static [&'static str] = &[
+        "offset",
+        "center-camera",
+        "single-hogel",
+        "pixel-hogels",
+        "stereogram",
+    ];
 
     /// Parse a command-line name.
     pub fn from_name(name: &str) -> Option<CameraLayout> {
@@ -217,9 +222,9 @@ pub fn views(
                     // The band about the chief ray: the ray from F through the centre crosses
                     // unit distance behind it at c_xy/d_F.
                     let t = optics::tan_max_deflection(l, eff.pitch_m);
-                    let chief = eff
-                        .focal_length_m
-                        .map_or(Vector2::zeros(), |f| Vector2::new(h.center.x, h.center.y) / f);
+                    let chief = eff.focal_length_m.map_or(Vector2::zeros(), |f| {
+                        Vector2::new(h.center.x, h.center.y) / f
+                    });
                     View {
                         camera: h.center,
                         projection: projection(Vector2::new(2.0 * t, 2.0 * t), 1.0, chief, d1, d2),

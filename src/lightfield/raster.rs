@@ -38,7 +38,12 @@ impl View {
         let p = &self.projection;
         let x = (2 * i + 1) as f64 / self.width as f64 - 1.0;
         let y = 1.0 - (2 * j + 1) as f64 / self.height as f64;
-        Vector3::new((x + p[(0, 2)]) / p[(0, 0)], (y + p[(1, 2)]) / p[(1, 1)], -1.0).normalize()
+        Vector3::new(
+            (x + p[(0, 2)]) / p[(0, 0)],
+            (y + p[(1, 2)]) / p[(1, 1)],
+            -1.0,
+        )
+        .normalize()
     }
 }
 
