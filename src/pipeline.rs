@@ -64,7 +64,8 @@ pub struct Computed {
     pub render_s: f64,
     /// Seconds spent computing and encoding, all wavelengths.
     pub cgh_s: f64,
-    /// Point-pixel pairs evaluated, all wavelengths (0 for the layer kernel).
+    /// Point-pixel pairs evaluated, all wavelengths (0 for the layer kernel and the
+    /// stereograms).
     pub pairs: u64,
 }
 

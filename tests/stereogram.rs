@@ -110,6 +110,45 @@ fn the_fft_stereogram_equals_its_direct_sum() {
     }
 }
 
+/// Through the pipeline, a tile of pixels (cutting hogels) is bit-identical to the same
+/// pixels of the whole SLM's stereogram: each hogel is transformed on its own.
+#[test]
+fn a_tile_of_the_stereogram_is_the_same_pixels_of_the_whole() {
+    let d = small(true);
+    let scene = Scene {
+        name: "points".into(),
+        meshes: Vec::new(),
+        points: (0..5)
+            .map(|k| PointSource {
+                position: Point3::new(
+                    k as f64 * 40e-6 - 0.1e-3,
+                    30e-6,
+                    -(10.0 + 7.0 * k as f64) * 1e-3,
+                ),
+                colour: [1.0; 3],
+            })
+            .collect(),
+    };
+    let tile = lightfield::HogelRect {
+        x0: 10,
+        y0: 20,
+        width: 30,
+        height: 20,
+    };
+    for label in ["stereogram", "stereogram/compensated/phase-only"] {
+        let method: Method = label.parse().unwrap();
+        let phases = PhaseModel::Random { seed: 3 };
+        let whole = pipeline::holograms(&d, &scene, &method, phases, None).unwrap();
+        let part = pipeline::holograms(&d, &scene, &method, phases, Some(tile)).unwrap();
+        assert_eq!(
+            part.holograms[0],
+            pipeline::crop(&whole.holograms[0], tile),
+            "{label}"
+        );
+        assert!(part.holograms[0].field.iter().any(|z| z.norm() > 0.0));
+    }
+}
+
 /// The chief ray is the band's centre, and the band's edges are its first and last bins.
 #[test]
 fn the_chief_ray_is_the_centre_of_the_band() {

@@ -262,11 +262,11 @@ pub fn stereogram(
         .par_iter()
         .enumerate()
         .map_init(
-            || vec![Complex64::default(); (nx * ny) as usize],
-            |buffer, (n, &(hi, hj))| {
+            || Scratch::new(&axis_x, &axis_y, [&fft_x, &fft_y]),
+            |scratch, (n, &(hi, hj))| {
                 let frame = frame_of(lf, grid, n, (nx, ny), wavelength_m);
                 let samples = placed(lf, n, &frame, phases, compensation);
-                let sums = transform(buffer, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
+                let sums = transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
                 let mut block = Vec::with_capacity((hw * hh) as usize);
                 for lj in 0..hh {
                     for li in 0..hw {
@@ -306,16 +306,42 @@ impl Axis {
     }
 }
 
+/// One worker's buffers: the bins, one column, and the FFTs' scratch.
+struct Scratch {
+    bins: Vec<Complex64>,
+    column: Vec<Complex64>,
+    fft: Vec<Complex64>,
+}
+
+impl Scratch {
+    fn new(ax: &Axis, ay: &Axis, [fft_x, fft_y]: [&Arc<dyn Fft<f64>>; 2]) -> Scratch {
+        let (nx, ny) = (ax.pre.len(), ay.pre.len());
+        let len = fft_x
+            .get_inplace_scratch_len()
+            .max(fft_y.get_inplace_scratch_len());
+        Scratch {
+            bins: vec![Complex64::default(); nx * ny],
+            column: vec![Complex64::default(); ny],
+            fft: vec![Complex64::default(); len],
+        }
+    }
+}
+
 /// The hogel's sums Σ_s value_s·e^{i2π·g_s·(x − c)} on its pixels, row-major from the top: the
 /// samples deposited on `buffer` (rows from the top, so a y bin m sits at row N_y − 1 − m, which
 /// turns y − c_y, counted downward, into the x axis's form), rows then columns transformed.
 fn transform(
-    buffer: &mut [Complex64],
+    scratch: &mut Scratch,
     samples: &[Placed],
     [ax, ay]: [&Axis; 2],
     [fft_x, fft_y]: [&Arc<dyn Fft<f64>>; 2],
 ) -> Vec<Complex64> {
     let (nx, ny) = (ax.pre.len(), ay.pre.len());
+    let Scratch {
+        bins: buffer,
+        column,
+        fft,
+    } = scratch;
     buffer.fill(Complex64::default());
     let mut live = vec![false; ny];
     for s in samples {
@@ -324,16 +350,15 @@ fn transform(
         live[ry] = true;
     }
     for (row, _) in buffer.chunks_exact_mut(nx).zip(&live).filter(|(_, l)| **l) {
-        fft_x.process(row);
+        fft_x.process_with_scratch(row, fft);
     }
     let (pw, ph) = (ax.pixels as usize, ay.pixels as usize);
     let mut out = vec![Complex64::default(); pw * ph];
-    let mut column = vec![Complex64::default(); ny];
     for i in 0..pw {
         for (r, c) in column.iter_mut().enumerate() {
             *c = buffer[r * nx + i];
         }
-        fft_y.process(&mut column);
+        fft_y.process_with_scratch(column, fft);
         for j in 0..ph {
             out[j * pw + i] = column[j] * ax.post[i] * ay.post[j];
         }

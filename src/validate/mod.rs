@@ -246,7 +246,8 @@ pub struct TileScore {
     pub worst_ssim: f64,
     /// Time per stage (the method's, shared by its pupils).
     pub times: Times,
-    /// Point-pixel pairs of one plain run (the light-field kernels; 0 for the layer kernel).
+    /// Point-pixel pairs of one plain run (the light-field kernels; 0 for the layer kernel and
+    /// the stereograms).
     pub pairs: u64,
 }
 
