@@ -26,8 +26,7 @@ struct Run {
 const HANG: Duration = Duration::from_secs(60);
 
 /// Longest a case that does real work may take (an export, a validation of an exported
-/// file: about 15 s each in a debug build on a quiet machine, beyond 60 s while the machine
-/// builds beside the tests).
+/// file: beyond 60 s in a debug build while the machine built beside the tests).
 const WORK: Duration = Duration::from_secs(600);
 
 fn bin() -> PathBuf {

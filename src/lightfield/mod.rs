@@ -316,15 +316,10 @@ pub fn render_primitives(
 ) -> LightField {
     let per = (views.elemental_px.x * views.elemental_px.y) as usize;
     let n = per * views.views.len();
-    // Filled in parallel: at the paper's 3.7 Mpx the buffers are 177 MB, and their first
-    // touch (page by page) is work every thread can share.
-    fn filled<T: Copy + Send + Sync>(n: usize, v: T) -> Vec<T> {
-        (0..n).into_par_iter().map(|_| v).collect()
-    }
-    let mut depth = filled(n, f64::INFINITY);
-    let mut colour = filled(n, [0.0f32; 3]);
-    let mut position = filled(n, Point3::origin());
-    let mut triangle = filled(n, u32::MAX);
+    let mut depth = vec![f64::INFINITY; n];
+    let mut colour = vec![[0.0f32; 3]; n];
+    let mut position = vec![Point3::origin(); n];
+    let mut triangle = vec![u32::MAX; n];
     depth
         .par_chunks_mut(per)
         .zip(colour.par_chunks_mut(per))

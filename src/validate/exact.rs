@@ -217,8 +217,7 @@ fn gathered(
 type Key = (i64, i64, i64);
 
 /// The parts one bin and slab gathered: their power per channel, their power-weighted
-/// position sum (and plain sum and count, for black parts), and the strongest part's power
-/// and triangle.
+/// position sum, and the strongest part's power and triangle.
 #[derive(Debug, Clone, Copy, Default)]
 struct Gathered {
     power: [f64; 3],
@@ -271,8 +270,6 @@ pub struct Cells {
     plane_z_m: f64,
     /// Per sample, per cell (row-major), whether the cell sees it.
     seen: Vec<Vec<bool>>,
-    /// Per sample, whether every cell sees it.
-    everywhere: Vec<bool>,
 }
 
 impl Cells {
@@ -344,11 +341,10 @@ impl Cells {
                     .collect()
             })
             .collect();
-        let seen: Vec<Vec<bool>> = (0..samples.len())
+        let seen = (0..samples.len())
             .map(|s| per_cell.iter().map(|c| c[s]).collect())
             .collect();
         Cells {
-            everywhere: seen.iter().map(|v| v.iter().all(|&x| x)).collect(),
             origin: lo,
             side_m,
             nx,
@@ -383,20 +379,17 @@ impl Cells {
             .zip(samples)
             .filter(|(v, _)| v.iter().any(|&x| x))
             .unzip();
-        let everywhere = seen.iter().map(|v| v.iter().all(|&x| x)).collect();
-        (
-            Cells {
-                seen,
-                everywhere,
-                ..self
-            },
-            kept,
-        )
+        (Cells { seen, ..self }, kept)
     }
 
     /// How many cells across and down.
     pub fn count(&self) -> (usize, usize) {
         (self.nx, self.ny)
+    }
+
+    /// Whether every cell sees sample `s`.
+    fn everywhere(&self, s: usize) -> bool {
+        self.seen[s].iter().all(|&v| v)
     }
 
     /// How many cells see sample `s`.
@@ -467,7 +460,7 @@ pub fn hologram(
     // Emitters every cell sees go to the lanes (no visibility test per pixel); the others are
     // summed one by one with theirs.
     let (open, hidden): (Vec<_>, Vec<_>) =
-        emitters.into_iter().partition(|e| cells.everywhere[e.0]);
+        emitters.into_iter().partition(|e| cells.everywhere(e.0));
     let lanes = Lanes::new(&open, k);
     let width = rect.width as usize;
     let mut field = vec![Complex64::default(); width * rect.height as usize];
@@ -509,6 +502,8 @@ struct Lanes {
     amplitude: Vec<f64>,
     quarters: Vec<f64>,
     k_quarters: f64,
+    /// Whether the CPU has AVX2 and FMA (asked once, not per pixel).
+    avx2: bool,
 }
 
 impl Lanes {
@@ -528,6 +523,11 @@ impl Lanes {
             amplitude: column(&|e| e.2, 0.0),
             quarters: column(&|e| e.3 * to_quarters, 0.0),
             k_quarters: k * to_quarters,
+            #[cfg(target_arch = "x86_64")]
+            avx2: std::arch::is_x86_feature_detected!("avx2")
+                && std::arch::is_x86_feature_detected!("fma"),
+            #[cfg(not(target_arch = "x86_64"))]
+            avx2: false,
         }
     }
 
@@ -537,9 +537,8 @@ impl Lanes {
     /// ±π/4 (error below 1e-16), so that the loop runs on whole vectors.
     fn sum(&self, p: &Point3<f64>, axis: &Vector3<f64>, cos_max: f64) -> Complex64 {
         #[cfg(target_arch = "x86_64")]
-        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
-        {
-            // Safety: the CPU has AVX2 and FMA, checked above.
+        if self.avx2 {
+            // Safety: the CPU has AVX2 and FMA, checked in `new`.
             return unsafe { self.sum_avx2(p, axis, cos_max) };
         }
         self.sum_lanes(p, axis, cos_max)
