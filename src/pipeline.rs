@@ -16,11 +16,11 @@
 use std::time::Instant;
 
 use crate::cgh::encode::encode;
-use crate::cgh::method::{Kernel, Method};
+use crate::cgh::method::{Kernel, Method, default_hop};
 use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
 use crate::display::Design;
 use crate::display::design::Grid;
-use crate::lightfield::{self, HogelRect, LightField, Views, radiometry};
+use crate::lightfield::{self, CameraLayout, HogelRect, LightField, Views, radiometry};
 use crate::propagation::PropagationError;
 use crate::scene::Scene;
 
@@ -33,6 +33,17 @@ pub enum PipelineError {
     /// A propagation refusal (the layer kernel).
     #[error(transparent)]
     Propagation(#[from] PropagationError),
+    /// OLAS's hop does not fit the hogel.
+    #[error(
+        "method: hop:{hop} must divide the {}x{} px hogel and leave an even remainder (each window is centred on its cell)",
+        hogel.x, hogel.y
+    )]
+    Hop {
+        /// The hop asked for.
+        hop: u32,
+        /// The hogel, pixels.
+        hogel: Grid,
+    },
     /// The pixel rectangle leaves the SLM.
     #[error("tile: pixels {rect:?} are outside the {width}x{height} SLM")]
     Pixels {
@@ -75,7 +86,7 @@ pub fn hogel_px(design: &Design, kernel: Kernel) -> Grid {
     match kernel {
         Kernel::Reference => Grid { x: 1, y: 1 },
         Kernel::SingleHogel | Kernel::Layer => slm,
-        Kernel::LightField | Kernel::CenterCamera | Kernel::Stereogram => Grid {
+        Kernel::LightField | Kernel::CenterCamera | Kernel::Stereogram | Kernel::Olas => Grid {
             x: slm.x / design.hogels.x,
             y: slm.y / design.hogels.y,
         },
@@ -99,6 +110,9 @@ pub fn views(
     method: &Method,
     pixels: Option<HogelRect>,
 ) -> Result<Views, PipelineError> {
+    if method.kernel == Kernel::Olas {
+        return olas_views(design, method, pixels);
+    }
     let layout = method.kernel.layout();
     let hogels = match pixels {
         Some(px) if method.kernel.tiles() => Some(covering_hogels(design, method.kernel, px)?),
@@ -116,6 +130,58 @@ pub fn views(
         return Ok(lightfield::views(&fine, layout, hogels)?);
     }
     Ok(views)
+}
+
+/// OLAS's hop on `design`: the method's, or [`default_hop`] of the hogel; it must divide the
+/// hogel and leave an even remainder, so that each window is centred on its cell.
+pub fn olas_hop(design: &Design, method: &Method) -> Result<u32, PipelineError> {
+    let w = hogel_px(design, Kernel::Olas);
+    let hop = method.hop.unwrap_or_else(|| default_hop(w.x, w.y));
+    let fits = |w: u32| w % hop == 0 && (w - hop) % 2 == 0;
+    if hop == 0 || !fits(w.x) || !fits(w.y) {
+        return Err(PipelineError::Hop { hop, hogel: w });
+    }
+    Ok(hop)
+}
+
+/// OLAS's views: the stereogram's cameras on the grid of hop cells, every cell whose window
+/// touches `pixels` (a window is the hogel's size, centred on its cell).
+fn olas_views(
+    design: &Design,
+    method: &Method,
+    pixels: Option<HogelRect>,
+) -> Result<Views, PipelineError> {
+    let hop = olas_hop(design, method)?;
+    let w = hogel_px(design, Kernel::Olas);
+    let slm = SlmGrid::of(design).pixels;
+    let mut cells = design.clone();
+    cells.hogels = Grid {
+        x: slm.x / hop,
+        y: slm.y / hop,
+    };
+    let rect = match pixels {
+        None => None,
+        Some(px) => {
+            check_pixels(design, px)?;
+            // Cell a's window covers a·h + (h − w)/2 .. + w.
+            let span = |x0: u32, n: u32, w: u32, cells: u32| {
+                let margin = (w - hop) as i64 / 2;
+                let first = ((x0 as i64 + margin - w as i64 + 1).max(0) as u64)
+                    .div_ceil(hop as u64) as u32;
+                let last = (((x0 + n - 1) as i64 + margin) / hop as i64).min(cells as i64 - 1);
+                (first, last as u32 + 1 - first)
+            };
+            let (x0, width) = span(px.x0, px.width, w.x, cells.hogels.x);
+            let (y0, height) = span(px.y0, px.height, w.y, cells.hogels.y);
+            Some(HogelRect {
+                x0,
+                y0,
+                width,
+                height,
+            })
+        }
+    };
+    Ok(lightfield::views(&cells, CameraLayout::Stereogram, rect)?)
 }
 
 /// The rectangle of `kernel`'s hogels that the pixel rectangle `px` touches.
@@ -170,29 +236,24 @@ pub fn render(
     })
 }
 
-/// `method`'s unencoded hologram of `lf` at one wavelength, over the pixels `lf` covers.
-pub fn kernel(
-    method: &Method,
-    lf: &LightField,
-    grid: &SlmGrid,
-    wavelength_m: f64,
-    phases: PhaseModel,
-) -> Result<Hologram, PipelineError> {
-    kernel_within(method, lf, grid, wavelength_m, phases, None)
-}
-
-/// [`kernel`], the fast kernels computing only the pixels inside `within` (zero elsewhere;
-/// the others compute every pixel `lf` covers).
+/// `method`'s unencoded hologram of `lf` at one wavelength on `design`'s SLM, the fast
+/// kernels and OLAS computing only the pixels inside `within` (zero elsewhere; the others
+/// compute every pixel `lf` covers).
 pub fn kernel_within(
+    design: &Design,
     method: &Method,
     lf: &LightField,
-    grid: &SlmGrid,
     wavelength_m: f64,
     phases: PhaseModel,
     within: Option<HogelRect>,
 ) -> Result<Hologram, PipelineError> {
     let options = method.options();
+    let grid = &SlmGrid::of(design);
     Ok(match method.kernel {
+        Kernel::Olas => {
+            let w = hogel_px(design, Kernel::Olas);
+            cgh::olas::olas(lf, grid, wavelength_m, phases, (w.x, w.y), within)
+        }
         Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
         // Whole hogels: a pixel's value depends on its hogel's whole transform.
         Kernel::Stereogram => {
@@ -220,7 +281,6 @@ pub fn compute(
     phases: PhaseModel,
     pixels: Option<HogelRect>,
 ) -> Result<Computed, PipelineError> {
-    let grid = SlmGrid::of(design);
     let lf = &rendered.light_field;
     let start = Instant::now();
     let holograms = design
@@ -228,7 +288,7 @@ pub fn compute(
         .iter()
         .map(|&l| {
             let h = encode(
-                &kernel_within(method, lf, &grid, l, phases, pixels)?,
+                &kernel_within(design, method, lf, l, phases, pixels)?,
                 method.encoding,
             );
             Ok(match pixels {
@@ -288,7 +348,7 @@ fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -
 /// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength (none
 /// for the FFT kernels).
 pub fn pairs(lf: &LightField, method: &Method) -> u64 {
-    if matches!(method.kernel, Kernel::Layer | Kernel::Stereogram) {
+    if matches!(method.kernel, Kernel::Layer) || method.kernel.is_stereogram() {
         return 0;
     }
     let v = &lf.views;

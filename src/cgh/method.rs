@@ -3,7 +3,7 @@
 //! planes. Every command and study names a method by its label, in one grammar:
 //!
 //! `KERNEL[/SETTING]...`, the kernel one of `reference`, `light-field`, `center-camera`,
-//! `single-hogel`, `layer`, `stereogram`, each setting one of `f32`, `f64`, `f32-naive`,
+//! `single-hogel`, `layer`, `stereogram`, `olas`, each setting one of `f32`, `f64`, `f32-naive`,
 //! `fresnel`, `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`,
 //! `quantized:BITS`, `double-phase`), a sample's amplitude (`amplitude:radiance`, the default,
 //! or `amplitude:colour`, Algorithm 1 as printed: [`Amplitude`]), a number of depth planes (the
@@ -20,6 +20,11 @@
 //! focus. Both are FFTs in f64 with a square band limit: they take an encoding and an
 //! amplitude, and refuse a precision, a distance, a window or an angle test (they have none).
 //! Their label carries no precision (`stereogram`, `stereogram/compensated`).
+//!
+//! `olas` is the overlap-add stereogram ([`crate::cgh::olas`]): views rendered at every hop of
+//! `hop:N` SLM pixels (default [`default_hop`]: a quarter of the hogel), each the stereogram of
+//! a window of one hogel, Hann-weighted and overlap-added. It takes what the stereogram takes
+//! except the compensation, and a hop (`olas/hop:8`).
 
 use std::fmt;
 use std::str::FromStr;
@@ -48,17 +53,20 @@ pub enum Kernel {
     Layer,
     /// The holographic stereogram: each hogel the inverse FFT of its elemental image.
     Stereogram,
+    /// The overlap-add stereogram: views at every hop, windows of a hogel overlap-added.
+    Olas,
 }
 
 impl Kernel {
     /// Every kernel, in the order the help lists them.
-    pub const ALL: [Kernel; 6] = [
+    pub const ALL: [Kernel; 7] = [
         Kernel::Reference,
         Kernel::LightField,
         Kernel::CenterCamera,
         Kernel::SingleHogel,
         Kernel::Layer,
         Kernel::Stereogram,
+        Kernel::Olas,
     ];
 
     /// The name in a label.
@@ -70,6 +78,7 @@ impl Kernel {
             Kernel::SingleHogel => "single-hogel",
             Kernel::Layer => "layer",
             Kernel::Stereogram => "stereogram",
+            Kernel::Olas => "olas",
         }
     }
 
@@ -78,7 +87,11 @@ impl Kernel {
     pub fn tiles(self) -> bool {
         matches!(
             self,
-            Kernel::Reference | Kernel::LightField | Kernel::CenterCamera | Kernel::Stereogram
+            Kernel::Reference
+                | Kernel::LightField
+                | Kernel::CenterCamera
+                | Kernel::Stereogram
+                | Kernel::Olas
         )
     }
 
@@ -89,8 +102,13 @@ impl Kernel {
             Kernel::LightField => CameraLayout::Offset,
             Kernel::CenterCamera => CameraLayout::CenterCamera,
             Kernel::SingleHogel | Kernel::Layer => CameraLayout::SingleHogel,
-            Kernel::Stereogram => CameraLayout::Stereogram,
+            Kernel::Stereogram | Kernel::Olas => CameraLayout::Stereogram,
         }
+    }
+
+    /// Whether it is one of the FFT stereograms (no per-pair settings).
+    pub fn is_stereogram(self) -> bool {
+        matches!(self, Kernel::Stereogram | Kernel::Olas)
     }
 
     /// Whether it slides a window over its elemental images (the others use each view whole).
@@ -130,6 +148,19 @@ pub struct Method {
     pub amplitude: Amplitude,
     /// The stereogram's depth compensation ([`Compensation`]; the stereogram only).
     pub compensation: Compensation,
+    /// OLAS's hop, SLM pixels (`None`: [`default_hop`] of the hogel).
+    pub hop: Option<u32>,
+}
+
+/// OLAS's hop when the label names none, for a hogel of `wx`×`wy` pixels: the largest h
+/// dividing both with h ≤ w/4 and w − h even (four windows per pixel and axis where the hogel
+/// allows it); else the hogel itself when square (one window: the stereogram), else 1.
+pub fn default_hop(wx: u32, wy: u32) -> u32 {
+    let fits = |w: u32, h: u32| w % h == 0 && (w - h) % 2 == 0;
+    (1..=wx.min(wy) / 4)
+        .rev()
+        .find(|&h| fits(wx, h) && fits(wy, h))
+        .unwrap_or(if wx == wy { wx } else { 1 })
 }
 
 /// The most depth planes the layer kernel takes: each is a full-SLM propagation, so the cap
@@ -157,6 +188,7 @@ impl Method {
             layers: 16,
             amplitude: Amplitude::Radiance,
             compensation: Compensation::Plain,
+            hop: None,
         }
     }
 
@@ -166,7 +198,7 @@ impl Method {
             kernel,
             // The stereogram's FFT runs in f64.
             precision: match kernel {
-                Kernel::Reference | Kernel::Stereogram => Precision::F64,
+                Kernel::Reference | Kernel::Stereogram | Kernel::Olas => Precision::F64,
                 _ => Precision::F32,
             },
             ..Method::paper()
@@ -205,9 +237,14 @@ impl fmt::Display for Method {
                     f.write_str("/compensated")?;
                 }
             }
+            Kernel::Olas => {
+                if let Some(h) = self.hop {
+                    write!(f, "/hop:{h}")?;
+                }
+            }
             _ => write!(f, "/{}", self.precision)?,
         }
-        if self.kernel != Kernel::Stereogram {
+        if !self.kernel.is_stereogram() {
             if self.distance == Distance::Fresnel {
                 f.write_str("/fresnel")?;
             }
@@ -250,10 +287,23 @@ impl FromStr for Method {
             })?;
         let mut m = Method::of(kernel);
         for part in parts {
-            if kernel == Kernel::Stereogram && per_pair_setting(part) {
+            if kernel.is_stereogram() && per_pair_setting(part) {
                 return Err(MethodError(format!(
-                    "'{part}' in '{label}': the stereogram is an FFT in f64 with its hogel's band as the angle limit; it takes no precision, distance, window or angle-test setting"
+                    "'{part}' in '{label}': the {kernel} is an FFT in f64 with its hogel's band as the angle limit; it takes no precision, distance, window or angle-test setting"
                 )));
+            }
+            if let Some(n) = part.strip_prefix("hop:") {
+                if kernel != Kernel::Olas {
+                    return Err(MethodError(format!(
+                        "'{part}' in '{label}': a hop belongs to the olas kernel"
+                    )));
+                }
+                m.hop = Some(n.parse::<u32>().ok().filter(|&h| h >= 1).ok_or_else(|| {
+                    MethodError(format!(
+                        "'{part}': the hop is a whole number of SLM pixels, at least 1"
+                    ))
+                })?);
+                continue;
             }
             match part {
                 "compensated" if kernel == Kernel::Stereogram => {
@@ -416,7 +466,7 @@ mod tests {
             Encoding::DoublePhase,
         ];
         let mut n = 0;
-        for kernel in Kernel::ALL.into_iter().filter(|&k| k != Kernel::Stereogram) {
+        for kernel in Kernel::ALL.into_iter().filter(|k| !k.is_stereogram()) {
             for precision in [Precision::F64, Precision::F32, Precision::F32Naive] {
                 for distance in [Distance::Exact, Distance::Fresnel] {
                     for (window, angle_test) in
@@ -441,6 +491,7 @@ mod tests {
                                 layers: if kernel == Kernel::Layer { 7 } else { 16 },
                                 amplitude,
                                 compensation: Compensation::Plain,
+                                hop: None,
                             };
                             let label = m.to_string();
                             assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
@@ -476,6 +527,9 @@ mod tests {
             "stereogram",
             "stereogram/compensated",
             "stereogram/compensated/phase-only/amplitude:colour",
+            "olas",
+            "olas/hop:8",
+            "olas/hop:60/quantized:8",
         ] {
             assert_eq!(label.parse::<Method>().unwrap().to_string(), label);
         }
@@ -498,7 +552,7 @@ mod tests {
         let err = |label: &str| label.parse::<Method>().unwrap_err().to_string();
         assert_eq!(
             err("magic"),
-            "method: 'magic' is not reference, light-field, center-camera, single-hogel, layer or stereogram"
+            "method: 'magic' is not reference, light-field, center-camera, single-hogel, layer, stereogram or olas"
         );
         assert!(
             err("stereogram/f32").contains("'f32' in 'stereogram/f32': the stereogram is an FFT")
@@ -510,6 +564,16 @@ mod tests {
             "method: 'compensated' in 'light-field/compensated': depth compensation belongs to the stereogram kernel"
         );
         assert!(err("stereogram/4").contains("belongs to the layer kernel"));
+        assert!(err("olas/f32").contains("'f32' in 'olas/f32': the olas is an FFT"));
+        assert!(err("stereogram/hop:8").contains("a hop belongs to the olas kernel"));
+        assert!(err("olas/hop:0").contains("the hop is a whole number of SLM pixels"));
+        assert!(err("olas/hop:x").contains("the hop is a whole number of SLM pixels"));
+        assert_eq!("olas/hop:12".parse::<Method>().unwrap().hop, Some(12));
+        assert_eq!(default_hop(240, 240), 60);
+        assert_eq!(default_hop(8, 8), 2);
+        assert_eq!(default_hop(3, 3), 3);
+        assert_eq!(default_hop(12, 12), 2, "3 divides 12 but leaves 9 odd");
+        assert_eq!(default_hop(16, 12), 2);
         let s: Method = "stereogram/compensated".parse().unwrap();
         assert_eq!(s.compensation, Compensation::Depth);
         assert!(!s.options().window && !s.runs_fast());

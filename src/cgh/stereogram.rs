@@ -222,7 +222,7 @@ pub fn placed(
 }
 
 /// The geometry both kernels walk: the light field's hogels, their pixels and grid.
-fn walk(lf: &LightField) -> Walk {
+pub(crate) fn walk(lf: &LightField) -> Walk {
     Walk::new(
         lf,
         KernelOptions {
@@ -283,14 +283,14 @@ pub fn stereogram(
 
 /// One axis of a hogel's transform: N bins onto P pixels, Σ_r v_r·e^{i2π(r + ½ − N/2)(n − n_c)/N}
 /// for n = 0..P, n_c = (P − 1)/2 the centre, as pre[r]·(inverse FFT)·post[n].
-struct Axis {
-    pixels: u32,
-    pre: Vec<Complex64>,
-    post: Vec<Complex64>,
+pub(crate) struct Axis {
+    pub(crate) pixels: u32,
+    pub(crate) pre: Vec<Complex64>,
+    pub(crate) post: Vec<Complex64>,
 }
 
 impl Axis {
-    fn new(bins: u32, pixels: u32) -> Axis {
+    pub(crate) fn new(bins: u32, pixels: u32) -> Axis {
         let n = bins as f64;
         let centre = (pixels as f64 - 1.0) / 2.0;
         let turn = |t: f64| Complex64::from_polar(1.0, std::f64::consts::TAU * t);
@@ -307,14 +307,14 @@ impl Axis {
 }
 
 /// One worker's buffers: the bins, one column, and the FFTs' scratch.
-struct Scratch {
+pub(crate) struct Scratch {
     bins: Vec<Complex64>,
     column: Vec<Complex64>,
     fft: Vec<Complex64>,
 }
 
 impl Scratch {
-    fn new(ax: &Axis, ay: &Axis, [fft_x, fft_y]: [&Arc<dyn Fft<f64>>; 2]) -> Scratch {
+    pub(crate) fn new(ax: &Axis, ay: &Axis, [fft_x, fft_y]: [&Arc<dyn Fft<f64>>; 2]) -> Scratch {
         let (nx, ny) = (ax.pre.len(), ay.pre.len());
         let len = fft_x
             .get_inplace_scratch_len()
@@ -330,7 +330,7 @@ impl Scratch {
 /// The hogel's sums Σ_s value_s·e^{i2π·g_s·(x − c)} on its pixels, row-major from the top: the
 /// samples deposited on `buffer` (rows from the top, so a y bin m sits at row N_y − 1 − m, which
 /// turns y − c_y, counted downward, into the x axis's form), rows then columns transformed.
-fn transform(
+pub(crate) fn transform(
     scratch: &mut Scratch,
     samples: &[Placed],
     [ax, ay]: [&Axis; 2],
