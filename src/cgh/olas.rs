@@ -131,18 +131,6 @@ impl Frame {
     }
 }
 
-/// The chief ray's plane wave e^{i2π·d_chief·(x − c)/λ} along one axis, for the window's
-/// pixels from `first` (pixel offsets from the centre, `sign` +1 for x and −1 for y, whose
-/// rows count downward).
-fn chief_wave(chief: f64, first: i64, len: u32, centre_px: f64, pitch_m: f64, l: f64, sign: f64) -> Vec<Complex64> {
-    (0..len as i64)
-        .map(|n| {
-            let dx = sign * ((first + n) as f64 - centre_px) * pitch_m;
-            Complex64::from_polar(1.0, std::f64::consts::TAU * chief * dx / l)
-        })
-        .collect()
-}
-
 /// OLAS of `lf` (views on the hop grid) at one wavelength, windows of `window_px`, over the
 /// pixels `within` (default: the whole SLM).
 pub fn olas(
@@ -180,7 +168,7 @@ pub fn olas(
                     let frame = f.hogel(lf, grid, n, bins, wavelength_m);
                     let samples = stereogram::placed(lf, n, &frame, phases, Compensation::Plain);
                     let sums = stereogram::transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
-                    Some(weighted(&f, grid, &frame, (a, b), sums, (sx, sy), wavelength_m))
+                    Some(weighted(&f, grid, &frame, (a, b), sums, (sx, sy)))
                 },
             )
             .collect();
@@ -219,15 +207,9 @@ fn weighted(
     (a, b): (u32, u32),
     sums: Vec<Complex64>,
     ((ox, outx, nx), (oy, outy, ny)): ((usize, usize, usize), (usize, usize, usize)),
-    l: f64,
 ) -> Block {
     let (w, h) = (f.x.window, f.y.window);
-    let p = grid.pitch_m;
-    // The centre in pixel indices: the cell's centre.
-    let cx = (a * f.x.hop) as f64 + (f.x.hop as f64 - 1.0) / 2.0;
-    let cy = (b * f.y.hop) as f64 + (f.y.hop as f64 - 1.0) / 2.0;
-    let wave_x = chief_wave(frame.chief.0, f.x.first(a), w, cx, p, l, 1.0);
-    let wave_y = chief_wave(frame.chief.1, f.y.first(b), h, cy, p, l, -1.0);
+    let (wave_x, wave_y) = frame.chief_waves(grid, (f.x.first(a), f.y.first(b)), (w, h));
     let col: Vec<Complex64> = (0..nx)
         .map(|i| wave_x[ox + i] * (f.tx[ox + i] * f.norm_x[outx + i]))
         .collect();
@@ -245,20 +227,10 @@ fn weighted(
 }
 
 /// The overlap-added field times eq. 19's conjugate reference, per pixel.
-fn finish(f: &Frame, grid: &SlmGrid, mut field: Vec<Complex64>, l: f64) -> Hologram {
-    let out = f.out;
-    if grid.focal_length_m.is_some() {
-        field
-            .par_chunks_mut(out.width as usize)
-            .enumerate()
-            .for_each(|(j, row)| {
-                for (i, v) in row.iter_mut().enumerate() {
-                    let p = grid.pixel_center(out.x0 + i as u32, out.y0 + j as u32);
-                    *v *= grid.conjugate_reference(&p, l);
-                }
-            });
-    }
-    Hologram::over(out, l, field)
+fn finish(f: &Frame, grid: &SlmGrid, field: Vec<Complex64>, l: f64) -> Hologram {
+    let mut h = Hologram::over(f.out, l, field);
+    stereogram::times_conjugate_reference(grid, &mut h);
+    h
 }
 
 /// The direct-sum twin of [`olas`]: per output pixel, the sum over the windows that cover it

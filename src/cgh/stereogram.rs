@@ -144,6 +144,34 @@ impl HogelFrame {
         (m >= 0.0 && m < n as f64).then_some(m as u32)
     }
 
+    /// The chief ray's plane wave e^{i2π·d_chief·(x − c)/λ} along each axis, over the `w`
+    /// columns from `i0` and the `h` rows from `j0` (which may leave the SLM): the product
+    /// of a column's and a row's factor is the wave at that pixel.
+    pub fn chief_waves(
+        &self,
+        grid: &SlmGrid,
+        (i0, j0): (i64, i64),
+        (w, h): (u32, u32),
+    ) -> (Vec<Complex64>, Vec<Complex64>) {
+        let p = self.pitch_m;
+        let turn = |d: f64, chief: f64| {
+            Complex64::from_polar(1.0, std::f64::consts::TAU * chief * d / self.wavelength_m)
+        };
+        let xs = (0..w as i64)
+            .map(|n| {
+                let x = ((i0 + n) as f64 + 0.5 - grid.pixels.x as f64 / 2.0) * p;
+                turn(x - self.centre.x, self.chief.0)
+            })
+            .collect();
+        let ys = (0..h as i64)
+            .map(|n| {
+                let y = (grid.pixels.y as f64 / 2.0 - (j0 + n) as f64 - 0.5) * p;
+                turn(y - self.centre.y, self.chief.1)
+            })
+            .collect();
+        (xs, ys)
+    }
+
     /// What multiplies the hogel's sum at pixel `p`: the chief ray's plane wave times eq. 19's
     /// conjugate reference (1 under a plane wave).
     pub fn carrier(&self, grid: &SlmGrid, p: &Point3<f64>) -> Complex64 {
@@ -266,19 +294,40 @@ pub fn stereogram(
             |scratch, (n, &(hi, hj))| {
                 let frame = frame_of(lf, grid, n, (nx, ny), wavelength_m);
                 let samples = placed(lf, n, &frame, phases, compensation);
-                let sums = transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
-                let mut block = Vec::with_capacity((hw * hh) as usize);
-                for lj in 0..hh {
-                    for li in 0..hw {
-                        let p = grid.pixel_center(hi * hw + li, hj * hh + lj);
-                        block.push(sums[(lj * hw + li) as usize] * frame.carrier(grid, &p));
+                let mut sums =
+                    transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
+                let first = ((hi * hw) as i64, (hj * hh) as i64);
+                let (wx, wy) = frame.chief_waves(grid, first, (hw, hh));
+                for (row, y) in sums.chunks_exact_mut(hw as usize).zip(&wy) {
+                    for (v, x) in row.iter_mut().zip(&wx) {
+                        *v *= x * y;
                     }
                 }
-                block
+                sums
             },
         )
         .collect();
-    assemble(&walk, &lf.views.hogels, &blocks, wavelength_m)
+    let mut h = assemble(&walk, &lf.views.hogels, &blocks, wavelength_m);
+    times_conjugate_reference(grid, &mut h);
+    h
+}
+
+/// Multiply a hologram by eq. 19's conjugate reference, pixel by pixel (nothing under a plane
+/// wave).
+pub(crate) fn times_conjugate_reference(grid: &SlmGrid, h: &mut Hologram) {
+    if grid.focal_length_m.is_none() {
+        return;
+    }
+    let (x0, y0, l) = (h.x0, h.y0, h.wavelength_m);
+    h.field
+        .par_chunks_mut(h.width as usize)
+        .enumerate()
+        .for_each(|(j, row)| {
+            for (i, v) in row.iter_mut().enumerate() {
+                let p = grid.pixel_center(x0 + i as u32, y0 + j as u32);
+                *v *= grid.conjugate_reference(&p, l);
+            }
+        });
 }
 
 /// One axis of a hogel's transform: N bins onto P pixels, Σ_r v_r·e^{i2π(r + ½ − N/2)(n − n_c)/N}
