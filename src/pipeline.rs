@@ -137,7 +137,7 @@ pub fn views(
 pub fn olas_hop(design: &Design, method: &Method) -> Result<u32, PipelineError> {
     let w = hogel_px(design, Kernel::Olas);
     let hop = method.hop.unwrap_or_else(|| default_hop(w.x, w.y));
-    let fits = |w: u32| w % hop == 0 && (w - hop) % 2 == 0;
+    let fits = |w: u32| w.is_multiple_of(hop) && (w - hop).is_multiple_of(2);
     if hop == 0 || !fits(w.x) || !fits(w.y) {
         return Err(PipelineError::Hop { hop, hogel: w });
     }
@@ -166,8 +166,8 @@ fn olas_views(
             // Cell a's window covers a·h + (h − w)/2 .. + w.
             let span = |x0: u32, n: u32, w: u32, cells: u32| {
                 let margin = (w - hop) as i64 / 2;
-                let first = ((x0 as i64 + margin - w as i64 + 1).max(0) as u64)
-                    .div_ceil(hop as u64) as u32;
+                let first =
+                    ((x0 as i64 + margin - w as i64 + 1).max(0) as u64).div_ceil(hop as u64) as u32;
                 let last = (((x0 + n - 1) as i64 + margin) / hop as i64).min(cells as i64 - 1);
                 (first, last as u32 + 1 - first)
             };
@@ -359,4 +359,107 @@ pub fn pairs(lf: &LightField, method: &Method) -> u64 {
     };
     let pixels = v.views.len() as u64 * (v.hogel_px.x * v.hogel_px.y) as u64;
     pixels * (window.x.min(v.elemental_px.x) * window.y.min(v.elemental_px.y)) as u64
+}
+
+/// The most light-field memory one strip of a streamed frame ([`frame`]) renders.
+pub const STRIP_BYTES: u64 = 1 << 30;
+
+/// The strips of SLM pixels a whole frame of `method` is computed in, top to bottom: rows of
+/// whole hogels, as many per strip as keep the strip's light field within [`STRIP_BYTES`]
+/// (halving from the whole SLM), and one strip, the whole SLM, for kernels that do not tile.
+pub fn strips(design: &Design, method: &Method) -> Result<Vec<HogelRect>, PipelineError> {
+    strips_within(design, method, STRIP_BYTES)
+}
+
+/// [`strips`] with a light-field budget of `budget` bytes per strip.
+pub fn strips_within(
+    design: &Design,
+    method: &Method,
+    budget: u64,
+) -> Result<Vec<HogelRect>, PipelineError> {
+    let slm = SlmGrid::of(design).pixels;
+    let whole = HogelRect {
+        x0: 0,
+        y0: 0,
+        width: slm.x,
+        height: slm.y,
+    };
+    if !method.kernel.tiles() {
+        return Ok(vec![whole]);
+    }
+    let hogel_rows = hogel_px(design, method.kernel).y;
+    let rows = slm.y / hogel_rows;
+    let bytes = |k: u32| -> Result<u64, PipelineError> {
+        let strip = HogelRect {
+            height: k * hogel_rows,
+            ..whole
+        };
+        let v = match views(design, method, Some(strip)) {
+            Err(PipelineError::Render(lightfield::RenderError::TooLarge { .. })) => {
+                return Ok(u64::MAX);
+            }
+            other => other?,
+        };
+        let px = v.views.len() as u64 * (v.elemental_px.x * v.elemental_px.y) as u64;
+        Ok(px.saturating_mul(lightfield::BYTES_PER_PX))
+    };
+    let mut k = rows;
+    while k > 1 && bytes(k)? > budget {
+        k = k.div_ceil(2);
+    }
+    Ok((0..rows)
+        .step_by(k as usize)
+        .map(|r| HogelRect {
+            y0: r * hogel_rows,
+            height: (rows - r).min(k) * hogel_rows,
+            ..whole
+        })
+        .collect())
+}
+
+/// What a streamed frame cost.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct FrameCost {
+    /// Seconds rendering, all strips.
+    pub render_s: f64,
+    /// Seconds computing and encoding, all strips and wavelengths.
+    pub cgh_s: f64,
+    /// Strips.
+    pub strips: usize,
+}
+
+/// `method`'s whole frame of `scene`, every wavelength, computed strip by strip ([`strips`])
+/// so that memory stays within one strip's light field and holograms: each strip's holograms
+/// (in the design's wavelength order) go to `each` as they are made, top to bottom.
+pub fn frame<E: From<PipelineError>>(
+    design: &Design,
+    scene: &Scene,
+    method: &Method,
+    phases: PhaseModel,
+    each: impl FnMut(HogelRect, Vec<Hologram>) -> Result<(), E>,
+) -> Result<FrameCost, E> {
+    frame_within(design, scene, method, phases, STRIP_BYTES, each)
+}
+
+/// [`frame`] with a light-field budget of `budget` bytes per strip ([`strips_within`]).
+pub fn frame_within<E: From<PipelineError>>(
+    design: &Design,
+    scene: &Scene,
+    method: &Method,
+    phases: PhaseModel,
+    budget: u64,
+    mut each: impl FnMut(HogelRect, Vec<Hologram>) -> Result<(), E>,
+) -> Result<FrameCost, E> {
+    let strips = strips_within(design, method, budget)?;
+    let mut cost = FrameCost {
+        strips: strips.len(),
+        ..FrameCost::default()
+    };
+    for strip in strips {
+        let computed = holograms(design, scene, method, phases, Some(strip))?;
+        cost.render_s += computed.render_s;
+        cost.cgh_s += computed.cgh_s;
+        each(strip, computed.holograms)?;
+    }
+    Ok(cost)
 }

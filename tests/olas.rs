@@ -154,6 +154,33 @@ fn a_tile_of_olas_is_the_same_pixels_of_the_whole() {
     }
 }
 
+/// A whole frame streamed in strips of hogel rows ([`pipeline::frame_within`], a budget that
+/// takes one hogel row per strip) is, row for row, the frame computed at once: OLAS's strips
+/// render the cells whose windows reach into them, the stereogram's only their own hogels.
+#[test]
+fn a_frame_streamed_in_strips_is_the_frame_computed_whole() {
+    let d = small(true);
+    let phases = PhaseModel::Random { seed: 4 };
+    for label in ["olas/hop:4", "stereogram", "light-field/f32"] {
+        let m: Method = label.parse().unwrap();
+        let whole = pipeline::holograms(&d, &scene(), &m, phases, None).unwrap();
+        // A budget below one hogel row's light field: one row per strip.
+        let strips = pipeline::strips_within(&d, &m, 1).unwrap();
+        assert_eq!(strips.len(), 3, "{label}");
+        let mut rows = Vec::new();
+        let cost = pipeline::frame_within(&d, &scene(), &m, phases, 1, |strip, holograms| {
+            assert_eq!((strip.width, strip.height), (64, 16));
+            rows.extend_from_slice(&holograms[0].field);
+            Ok::<(), pipeline::PipelineError>(())
+        })
+        .unwrap();
+        assert_eq!(cost.strips, 3);
+        assert_eq!(rows, whole.holograms[0].field, "{label}");
+        // The whole SLM in one strip when the budget allows.
+        assert_eq!(pipeline::strips(&d, &m).unwrap().len(), 1);
+    }
+}
+
 /// A hop that does not fit the hogel is refused with the hop and the hogel named.
 #[test]
 fn a_hop_that_does_not_fit_the_hogel_is_refused() {
@@ -249,8 +276,8 @@ fn a_point_by_olas_lands_where_it_is() {
     let eye = Eye::focused_at(0.3).with_pupil_diameter(4e-3);
     for label in ["olas/hop:4", "olas/hop:8", "stereogram"] {
         let m: Method = label.parse().unwrap();
-        let h = pipeline::holograms(&design, &scene, &m, PhaseModel::Random { seed: 5 }, None)
-            .unwrap();
+        let h =
+            pipeline::holograms(&design, &scene, &m, PhaseModel::Random { seed: 5 }, None).unwrap();
         let view = PupilField::new(&h.holograms[0], &setup, &eye)
             .unwrap()
             .focus(0.3)

@@ -156,7 +156,7 @@ pub struct Method {
 /// dividing both with h ≤ w/4 and w − h even (four windows per pixel and axis where the hogel
 /// allows it); else the hogel itself when square (one window: the stereogram), else 1.
 pub fn default_hop(wx: u32, wy: u32) -> u32 {
-    let fits = |w: u32, h: u32| w % h == 0 && (w - h) % 2 == 0;
+    let fits = |w: u32, h: u32| w.is_multiple_of(h) && (w - h).is_multiple_of(2);
     (1..=wx.min(wy) / 4)
         .rev()
         .find(|&h| fits(wx, h) && fits(wy, h))

@@ -25,6 +25,15 @@ impl NpyType {
 /// The `.npy` bytes of a rows × columns complex array given row by row.
 pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -> Vec<u8> {
     assert_eq!(values.len(), rows * columns, "shape and data agree");
+    let mut out = header_bytes(rows, columns, kind);
+    out.reserve(values.len() * 16);
+    append(values, kind, &mut out);
+    out
+}
+
+/// The header of a rows × columns complex `.npy` array: what precedes its values, so that a
+/// file can be written a strip of rows at a time ([`append`]).
+pub fn header_bytes(rows: usize, columns: usize, kind: NpyType) -> Vec<u8> {
     let mut header = format!(
         "{{'descr': '{}', 'fortran_order': False, 'shape': ({rows}, {columns}), }}",
         kind.descr()
@@ -35,10 +44,15 @@ pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -
         header.push(' ');
     }
     header.push('\n');
-    let mut out = Vec::with_capacity(10 + header.len() + values.len() * 16);
+    let mut out = Vec::with_capacity(10 + header.len());
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
+    out
+}
+
+/// The values' bytes, appended to `out`.
+pub fn append(values: &[Complex64], kind: NpyType, out: &mut Vec<u8>) {
     for z in values {
         match kind {
             NpyType::Complex128 => {
@@ -51,7 +65,6 @@ pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -
             }
         }
     }
-    out
 }
 
 /// A `.npy` file that cannot be read as a complex matrix.

@@ -38,7 +38,11 @@ use crate::lightfield::{HogelRect, LightField};
 /// The window of `w` pixels: sin²(π(n + ½)/w) for n = 0..w (positive everywhere, symmetric).
 pub fn window(w: u32) -> Vec<f64> {
     (0..w)
-        .map(|n| (std::f64::consts::PI * (n as f64 + 0.5) / w as f64).sin().powi(2))
+        .map(|n| {
+            (std::f64::consts::PI * (n as f64 + 0.5) / w as f64)
+                .sin()
+                .powi(2)
+        })
         .collect()
 }
 
@@ -82,7 +86,12 @@ struct Frame {
 }
 
 impl Frame {
-    fn new(lf: &LightField, grid: &SlmGrid, window_px: (u32, u32), within: Option<HogelRect>) -> Frame {
+    fn new(
+        lf: &LightField,
+        grid: &SlmGrid,
+        window_px: (u32, u32),
+        within: Option<HogelRect>,
+    ) -> Frame {
         let v = &lf.views;
         let hop = (v.hogel_px.x, v.hogel_px.y);
         let x = Overlap {
@@ -103,7 +112,9 @@ impl Frame {
         });
         let (tx, ty) = (window(x.window), window(y.window));
         let norm = |o: &Overlap, t: &[f64], from: u32, n: u32| -> Vec<f64> {
-            (from..from + n).map(|i| 1.0 / o.squares(t, i).sqrt()).collect()
+            (from..from + n)
+                .map(|i| 1.0 / o.squares(t, i).sqrt())
+                .collect()
         };
         Frame {
             norm_x: norm(&x, &tx, out.x0, out.width),
@@ -121,13 +132,32 @@ impl Frame {
     fn span(first: i64, len: u32, from: u32, n: u32) -> Option<(usize, usize, usize)> {
         let lo = first.max(from as i64);
         let hi = (first + len as i64).min(from as i64 + n as i64);
-        (lo < hi).then(|| ((lo - first) as usize, (lo - from as i64) as usize, (hi - lo) as usize))
+        (lo < hi).then(|| {
+            (
+                (lo - first) as usize,
+                (lo - from as i64) as usize,
+                (hi - lo) as usize,
+            )
+        })
     }
 
     /// The stereogram frame of view `n` (cell (a, b)): its centre, chief ray and bins.
-    fn hogel(&self, lf: &LightField, grid: &SlmGrid, n: usize, bins: (u32, u32), l: f64) -> HogelFrame {
+    fn hogel(
+        &self,
+        lf: &LightField,
+        grid: &SlmGrid,
+        n: usize,
+        bins: (u32, u32),
+        l: f64,
+    ) -> HogelFrame {
         let (a, b) = lf.views.hogels[n];
-        HogelFrame::new(grid, (a * self.x.hop, b * self.y.hop), (self.x.hop, self.y.hop), bins, l)
+        HogelFrame::new(
+            grid,
+            (a * self.x.hop, b * self.y.hop),
+            (self.x.hop, self.y.hop),
+            bins,
+            l,
+        )
     }
 }
 
@@ -167,7 +197,12 @@ pub fn olas(
                     let sy = Frame::span(f.y.first(b), h, out.y0, out.height)?;
                     let frame = f.hogel(lf, grid, n, bins, wavelength_m);
                     let samples = stereogram::placed(lf, n, &frame, phases, Compensation::Plain);
-                    let sums = stereogram::transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
+                    let sums = stereogram::transform(
+                        scratch,
+                        &samples,
+                        [&axis_x, &axis_y],
+                        [&fft_x, &fft_y],
+                    );
                     Some(weighted(&f, grid, &frame, (a, b), sums, (sx, sy)))
                 },
             )

@@ -294,8 +294,7 @@ pub fn stereogram(
             |scratch, (n, &(hi, hj))| {
                 let frame = frame_of(lf, grid, n, (nx, ny), wavelength_m);
                 let samples = placed(lf, n, &frame, phases, compensation);
-                let mut sums =
-                    transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
+                let mut sums = transform(scratch, &samples, [&axis_x, &axis_y], [&fft_x, &fft_y]);
                 let first = ((hi * hw) as i64, (hj * hh) as i64);
                 let (wx, wy) = frame.chief_waves(grid, first, (hw, hh));
                 for (row, y) in sums.chunks_exact_mut(hw as usize).zip(&wy) {

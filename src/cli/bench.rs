@@ -25,10 +25,16 @@ pub struct BenchArgs {
     /// pixels per second for the paper's case and for one-pixel hogels), `kernel` (hologram
     /// point-pixel pairs per second, beside the NumPy peer), `propagation` (one 2048×2048
     /// band-limited angular spectrum propagation, beside the NumPy peer), `reference` (the
-    /// validation's reference for one site of the prototype and the bunny: seconds), or `all`
-    /// (model and render).
+    /// validation's reference for one site of the prototype and the bunny: seconds), `methods`
+    /// (per method, the prototype's whole frame on the bunny: measured seconds for the FFT
+    /// methods, the extrapolation for the per-pair kernels, and the validation's worst PSNR),
+    /// or `all` (model and render).
     #[arg(default_value = "all", value_name = "WHAT")]
     what: String,
+    /// The methods of `bench methods` (default: the paper's kernel, the stereograms and OLAS
+    /// at three hops).
+    #[arg(long = "method", value_name = "LABEL,...", value_delimiter = ',')]
+    methods: Vec<String>,
     /// Repetitions per figure (the median is reported).
     #[arg(long, default_value_t = 5)]
     repeats: usize,
@@ -187,6 +193,9 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
     if args.what == "reference" {
         return reference(args.repeats, args.json);
     }
+    if args.what == "methods" {
+        return super::bench_methods::run(&args.methods, args.repeats, args.json);
+    }
     let (model, render) = match args.what.as_str() {
         "all" => (true, true),
         "model" => (true, false),
@@ -194,7 +203,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         "propagation" => return super::bench_propagation::run(args.repeats, args.json),
         other => {
             anyhow::bail!(
-                "bench: '{other}' is not one of model, render, kernel, propagation, reference, all"
+                "bench: '{other}' is not one of model, render, kernel, propagation, reference, methods, all"
             )
         }
     };

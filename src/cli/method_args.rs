@@ -13,7 +13,8 @@ pub struct MethodArgs {
     /// al. 2017; layer: the single view sliced into depth planes, each propagated by the
     /// angular spectrum method; stereogram: the holographic stereogram, each hogel the inverse
     /// FFT of its elemental image rendered from the hogel's centre, its band centred on the
-    /// hogel's chief ray) with `/`-separated settings: f32 (the fast vectorised kernel, the
+    /// hogel's chief ray; olas: the overlap-add stereogram, views at every hop, Hann windows
+    /// of one hogel overlap-added) with `/`-separated settings: f32 (the fast vectorised kernel, the
     /// default), f64 (the slow exact one; the reference's default), f32-naive (shows the
     /// failure), fresnel, no-window, no-angle-test, an encoding (complex, phase-only,
     /// quantized:BITS with 1 to 8 bits, double-phase), a sample's amplitude
@@ -22,11 +23,12 @@ pub struct MethodArgs {
     /// Algorithm 1 prints it), a number of depth planes (layer, default 16), or compensated
     /// (stereogram: each sample gets the phase k·r its point has at the hogel centre and its
     /// exact direction, so points away from the hogel plane focus; the stereograms take only
-    /// an encoding and an amplitude besides). E.g. light-field/f64/phase-only, layer/8,
-    /// stereogram/compensated. Default: light-field/f32.
+    /// an encoding and an amplitude besides), or hop:N (olas: the hop in SLM pixels, dividing
+    /// the hogel; default a quarter of it). E.g. light-field/f64/phase-only, layer/8,
+    /// stereogram/compensated, olas/hop:24. Default: light-field/f32.
     #[arg(
         long = "method",
-        visible_alias = "methods",
+        visible_aliases = ["methods", "kernel"],
         value_name = "LABEL,...",
         value_delimiter = ','
     )]

@@ -1,6 +1,7 @@
 //! Subcommands: one file each. They read files and arguments, call the library and print.
 
 mod bench;
+mod bench_methods;
 mod bench_propagation;
 mod design_args;
 mod explore;

@@ -12,43 +12,84 @@ use serde::Serialize;
 
 /// Write `bytes` to `path` atomically: a temporary file in the same folder, then a rename.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> anyhow::Result<()> {
-    let dir = match path.parent() {
-        Some(p) if !p.as_os_str().is_empty() => p,
-        _ => Path::new("."),
-    };
-    let file_name = path.file_name().context("a file name")?.to_string_lossy();
-    // A fresh name, opened with O_EXCL: never a file (or a symlink) planted under it.
-    let mut tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
-    let mut attempt = 0u32;
-    let opened = loop {
-        match fs::OpenOptions::new()
-            .write(true)
-            .create_new(true)
-            .open(&tmp)
-        {
-            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 64 => {
-                attempt += 1;
-                let nanos = std::time::SystemTime::now()
-                    .duration_since(std::time::UNIX_EPOCH)
-                    .map_or(0, |d| d.subsec_nanos());
-                tmp = dir.join(format!(
-                    ".{file_name}.tmp-{}-{attempt}-{nanos}",
-                    std::process::id()
-                ));
+    let mut f = AtomicFile::create(path)?;
+    f.write(bytes)?;
+    f.commit()
+}
+
+/// A file written in parts and put in place whole: a temporary file in the same folder, opened
+/// with O_EXCL, renamed onto the path by [`AtomicFile::commit`]; removed if never committed
+/// (an error or an interruption leaves the path as it was).
+pub struct AtomicFile {
+    path: std::path::PathBuf,
+    tmp: std::path::PathBuf,
+    file: Option<std::io::BufWriter<fs::File>>,
+}
+
+impl AtomicFile {
+    /// Open a fresh temporary file beside `path`.
+    pub fn create(path: &Path) -> anyhow::Result<AtomicFile> {
+        let dir = match path.parent() {
+            Some(p) if !p.as_os_str().is_empty() => p,
+            _ => Path::new("."),
+        };
+        let file_name = path.file_name().context("a file name")?.to_string_lossy();
+        // A fresh name, opened with O_EXCL: never a file (or a symlink) planted under it.
+        let mut tmp = dir.join(format!(".{file_name}.tmp-{}", std::process::id()));
+        let mut attempt = 0u32;
+        let opened = loop {
+            match fs::OpenOptions::new()
+                .write(true)
+                .create_new(true)
+                .open(&tmp)
+            {
+                Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists && attempt < 64 => {
+                    attempt += 1;
+                    let nanos = std::time::SystemTime::now()
+                        .duration_since(std::time::UNIX_EPOCH)
+                        .map_or(0, |d| d.subsec_nanos());
+                    tmp = dir.join(format!(
+                        ".{file_name}.tmp-{}-{attempt}-{nanos}",
+                        std::process::id()
+                    ));
+                }
+                other => break other,
             }
-            other => break other,
-        }
-    };
-    let mut f = opened.with_context(|| format!("writing {}", path.display()))?;
-    let result = (|| -> std::io::Result<()> {
-        f.write_all(bytes)?;
-        f.sync_all()?;
-        fs::rename(&tmp, path)
-    })();
-    if result.is_err() {
-        let _ = fs::remove_file(&tmp);
+        };
+        let file = opened.with_context(|| format!("writing {}", path.display()))?;
+        Ok(AtomicFile {
+            path: path.to_path_buf(),
+            tmp,
+            file: Some(std::io::BufWriter::with_capacity(1 << 20, file)),
+        })
     }
-    result.with_context(|| format!("writing {}", path.display()))
+
+    /// Append bytes.
+    pub fn write(&mut self, bytes: &[u8]) -> anyhow::Result<()> {
+        let f = self.file.as_mut().context("a file still open")?;
+        f.write_all(bytes)
+            .with_context(|| format!("writing {}", self.path.display()))
+    }
+
+    /// Flush, sync and rename onto the path.
+    pub fn commit(mut self) -> anyhow::Result<()> {
+        let f = self.file.take().context("a file still open")?;
+        let result = (|| -> std::io::Result<()> {
+            let f = f.into_inner().map_err(|e| e.into_error())?;
+            f.sync_all()?;
+            fs::rename(&self.tmp, &self.path)
+        })();
+        result.with_context(|| format!("writing {}", self.path.display()))
+    }
+}
+
+impl Drop for AtomicFile {
+    fn drop(&mut self) {
+        // Not committed, or the rename failed: the temporary file goes.
+        if self.file.is_some() || self.tmp.exists() {
+            let _ = fs::remove_file(&self.tmp);
+        }
+    }
 }
 
 /// Refuse, before any work, an output file that could not be written: a folder that does not

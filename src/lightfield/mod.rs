@@ -137,7 +137,7 @@ pub enum RenderError {
 }
 
 /// Bytes per light-field pixel: depth, colour, position, triangle.
-const BYTES_PER_PX: u64 = 8 + 12 + 24 + 4;
+pub const BYTES_PER_PX: u64 = 8 + 12 + 24 + 4;
 
 /// The most light-field memory one render may take.
 pub const MAX_BYTES: u64 = 8 << 30;
