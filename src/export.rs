@@ -62,7 +62,8 @@ pub struct RendererConfig {
 #[derive(Debug, Clone, Default, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Timing {
-    /// Extrapolated seconds per RGB frame of the whole SLM.
+    /// Seconds per RGB frame of the whole SLM: measured on whole frames for the FFT methods,
+    /// else extrapolated from the validation's crop (the record's `frame_measured` says which).
     pub frame_s: f64,
     /// Hologram pairs per second measured.
     pub pairs_per_s: f64,

@@ -194,7 +194,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
         return reference(args.repeats, args.json);
     }
     if args.what == "methods" {
-        return super::bench_methods::run(&args.methods, args.repeats, args.json);
+        return super::bench_methods::run(&args.methods, args.json);
     }
     let (model, render) = match args.what.as_str() {
         "all" => (true, true),

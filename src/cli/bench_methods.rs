@@ -1,14 +1,12 @@
 //! `holodesign bench methods`: per method, what a whole frame costs and how good it is, for the
-//! prototype on the bunny. The FFT methods (the stereograms, OLAS) and the layer kernel compute
-//! the whole 3840×2160 RGB frame, streamed by strips ([`pipeline::frame`]), timed end to end
-//! in memory (render, hologram, encoding; nothing written), the median of several frames. The
-//! per-pair kernels' frame is the validation's extrapolation from its timed tile, and is
-//! marked so. Every method's `worst_psnr_db` is the validation's, on the same sites, against
+//! prototype on the bunny. The FFT methods (the stereograms, OLAS) compute the whole
+//! 3840×2160 RGB frame, streamed by strips ([`pipeline::frame`]), timed end to end in memory
+//! (render, hologram, encoding; nothing written): the validation's median of whole frames
+//! repeated for 5 s (at least three while under 50 s). The per-pair kernels' frame is the
+//! validation's extrapolation from its timed crop, and is marked so. Every method's `worst_psnr_db` is the validation's, on the same sites, against
 //! the same reference (the ideal image).
 
-use std::time::Instant;
-
-use holodesign::cgh::{Kernel, Method};
+use holodesign::cgh::Method;
 use holodesign::display::{Design, DesignSpec};
 use holodesign::pipeline;
 use holodesign::validate::{self, Plan};
@@ -29,11 +27,6 @@ pub const DEFAULT_METHODS: &[&str] = &[
     "olas/hop:40",
 ];
 
-/// The frames measured per method: at least this many, and more (up to `repeats`) while they
-/// have taken less than [`FRAME_SECONDS`] in all.
-const MIN_FRAMES: usize = 3;
-const FRAME_SECONDS: f64 = 30.0;
-
 #[derive(Debug, Serialize)]
 struct Report {
     design: String,
@@ -51,17 +44,13 @@ struct Report {
 #[derive(Debug, Serialize)]
 struct MethodFigure {
     label: String,
-    /// Seconds per RGB frame of the whole SLM: measured (median) or extrapolated.
+    /// Seconds per RGB frame of the whole SLM: measured (the median of whole frames) or
+    /// extrapolated from the validation's timed crop.
     frame_s: f64,
-    /// Whether `frame_s` was measured on whole frames (else the validation's extrapolation
-    /// from a timed tile, for the per-pair kernels).
+    /// Whether `frame_s` was measured on whole frames (the FFT methods; else the per-pair
+    /// kernels' extrapolation).
     frame_measured: bool,
-    /// Each measured frame's seconds, in order.
-    frame_runs_s: Vec<f64>,
-    /// Of the median frame: rendering and hologram (all strips and wavelengths).
-    render_s: f64,
-    cgh_s: f64,
-    /// Strips the frame was streamed in.
+    /// Strips a whole frame is streamed in ([`pipeline::strips`]).
     strips: usize,
     /// The paper kernel's frame over this one's (in this run).
     speedup_vs_paper: f64,
@@ -73,12 +62,11 @@ struct MethodFigure {
     subsets_agree_db: f64,
 }
 
-/// Whether `method` computes whole frames in seconds (so its frame is measured).
-fn measured(method: &Method) -> bool {
-    method.kernel.is_stereogram() || method.kernel == Kernel::Layer
-}
+/// Seconds of whole frames each FFT method's time is the median of (the validation's
+/// [`Plan::timing_s`]).
+const TIMING_S: f64 = 5.0;
 
-pub fn run(labels: &[String], repeats: usize, json: bool) -> anyhow::Result<Outcome> {
+pub fn run(labels: &[String], json: bool) -> anyhow::Result<Outcome> {
     let labels: Vec<&str> = if labels.is_empty() {
         DEFAULT_METHODS.to_vec()
     } else {
@@ -92,62 +80,33 @@ pub fn run(labels: &[String], repeats: usize, json: bool) -> anyhow::Result<Outc
     let scene = load_scene("bunny", false, &design)?;
     let plan = Plan {
         methods: methods.clone(),
+        // Whole frames repeated for 5 s (at least three while under 50 s): the median.
+        timing_s: TIMING_S,
         ..Plan::default()
     };
-    let bar = progress_bar(1 + methods.len() as u64 * 2, "steps", json);
+    let bar = progress_bar(1 + methods.len() as u64, "steps", json);
     bar.set_message("validating");
     let report = validate::validate(&design, &scene, &plan, |step| {
         bar.set_message(format!("validated {step}"));
         bar.inc(1);
     })?;
-    let mut figures = Vec::new();
-    for (method, score) in methods.iter().zip(&report.methods) {
-        bar.set_message(format!("frames of {method}"));
-        let mut f = MethodFigure {
-            label: method.label(),
-            frame_s: score.frame_s,
-            frame_measured: false,
-            frame_runs_s: Vec::new(),
-            render_s: 0.0,
-            cgh_s: 0.0,
-            strips: 0,
-            speedup_vs_paper: f64::NAN,
-            worst_psnr_db: score.worst_psnr_db,
-            worst_ssim: score.worst_ssim,
-            psnr_below_paper_db: f64::NAN,
-            subsets_agree_db: score.subsets_agree_db,
-        };
-        if measured(method) {
-            let mut runs = Vec::new();
-            while runs.len() < MIN_FRAMES
-                || (runs.len() < repeats.max(MIN_FRAMES)
-                    && runs
-                        .iter()
-                        .map(|r: &(f64, pipeline::FrameCost)| r.0)
-                        .sum::<f64>()
-                        < FRAME_SECONDS)
-            {
-                let start = Instant::now();
-                let cost =
-                    pipeline::frame(&design, &scene, method, plan.phases(), |_, holograms| {
-                        std::hint::black_box(holograms);
-                        Ok::<(), pipeline::PipelineError>(())
-                    })?;
-                runs.push((start.elapsed().as_secs_f64(), cost));
-            }
-            f.frame_runs_s = runs.iter().map(|r| r.0).collect();
-            let mut order: Vec<usize> = (0..runs.len()).collect();
-            order.sort_by(|&a, &b| runs[a].0.total_cmp(&runs[b].0));
-            let (seconds, cost) = runs[order[runs.len() / 2]];
-            f.frame_s = seconds;
-            f.frame_measured = true;
-            f.render_s = cost.render_s;
-            f.cgh_s = cost.cgh_s;
-            f.strips = cost.strips;
-        }
-        bar.inc(1);
-        figures.push(f);
-    }
+    let mut figures = methods
+        .iter()
+        .zip(&report.methods)
+        .map(|(method, score)| {
+            Ok(MethodFigure {
+                label: method.label(),
+                frame_s: score.frame_s,
+                frame_measured: score.frame_measured,
+                strips: pipeline::strips(&design, method)?.len(),
+                speedup_vs_paper: f64::NAN,
+                worst_psnr_db: score.worst_psnr_db,
+                worst_ssim: score.worst_ssim,
+                psnr_below_paper_db: f64::NAN,
+                subsets_agree_db: score.subsets_agree_db,
+            })
+        })
+        .collect::<Result<Vec<_>, pipeline::PipelineError>>()?;
     bar.finish_and_clear();
     if let Some(paper) = figures
         .iter()
@@ -190,22 +149,20 @@ fn print(r: &Report) {
     );
     println!("  validation: {}", r.compared);
     println!(
-        "  {:<26} {:>12} {:>10} {:>9} {:>11} {:>10}  frame",
-        "method", "frame (s)", "x paper", "worst dB", "vs paper dB", "render (s)"
+        "  {:<26} {:>10} {:>9} {:>9} {:>12}  frame",
+        "method", "frame (s)", "x paper", "worst dB", "vs paper dB"
     );
     for f in &r.methods {
         println!(
-            "  {:<26} {:>12.3} {:>10.1} {:>9.2} {:>11.2} {:>10.3}  {}",
+            "  {:<26} {:>10.3} {:>9.1} {:>9.2} {:>+12.2}  {}",
             f.label,
             f.frame_s,
             f.speedup_vs_paper,
             f.worst_psnr_db,
             -f.psnr_below_paper_db,
-            f.render_s,
             if f.frame_measured {
                 format!(
-                    "measured, median of {} ({} strip{})",
-                    f.frame_runs_s.len(),
+                    "measured: whole frames, the median ({} strip{})",
                     f.strips,
                     if f.strips == 1 { "" } else { "s" }
                 )

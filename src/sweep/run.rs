@@ -199,6 +199,7 @@ fn validated(
                 sum(|t| t.render_s),
                 sum(|t| t.cgh_s),
                 sum(|t| t.reconstruct_s),
+                m.frame_measured.to_string(),
             ]
         })
         .collect())

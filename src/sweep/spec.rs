@@ -282,8 +282,9 @@ pub struct Validation {
 }
 
 /// The columns a validation adds, from its report: the worst PSNR (dB) and SSIM over tiles,
-/// wavelengths and depths, the extrapolated time per RGB frame (s), the kernel's throughput
-/// (point-pixel pairs per s), whether it passed, and the seconds per stage summed over tiles.
+/// wavelengths and depths, the time per RGB frame (s), the kernel's throughput (point-pixel
+/// pairs per s), whether it passed, the seconds per stage summed over tiles, and whether the
+/// frame time was measured on whole frames (the FFT methods) or extrapolated from the crop.
 pub const VALIDATE_COLUMNS: &[&str] = &[
     "worst_psnr_db",
     "worst_ssim",
@@ -293,6 +294,7 @@ pub const VALIDATE_COLUMNS: &[&str] = &[
     "render_s",
     "cgh_s",
     "reconstruct_s",
+    "frame_measured",
 ];
 
 fn validation_of(v: &ValidateSpec) -> Result<Validation, SpecError> {

@@ -279,8 +279,14 @@ pub struct MethodScore {
     pub passed: bool,
     /// Hologram pairs per second of the plain run.
     pub pairs_per_s: f64,
-    /// Extrapolated seconds per RGB frame of the whole SLM: render plus hologram.
+    /// Seconds per RGB frame of the whole SLM, render plus hologram: measured on whole frames
+    /// for the FFT methods (`frame_measured`), else extrapolated from the crop's plain runs.
+    /// A design with fewer than three wavelengths has its time scaled to three.
     pub frame_s: f64,
+    /// Whether `frame_s` was measured on whole frames ([`pipeline::frame`], the median of
+    /// frames repeated for [`Plan::timing_s`], at least one): the stereograms and OLAS,
+    /// whose frames take seconds.
+    pub frame_measured: bool,
     /// Classes of samples its expected intensity was computed with.
     pub subsets: u32,
     /// PSNR of the scored expected intensity against one from twice the angular classes
@@ -1513,6 +1519,19 @@ impl<'a> Context<'a> {
             draws,
         );
         score.images = images;
+        if primary && method.kernel.is_stereogram() {
+            let frame = || -> Result<f64, ValidateError> {
+                let start = std::time::Instant::now();
+                pipeline::frame(self.design, self.scene, method, self.phases, |_, h| {
+                    std::hint::black_box(h);
+                    Ok::<(), ValidateError>(())
+                })?;
+                Ok(start.elapsed().as_secs_f64())
+            };
+            let seconds = median_seconds(frame()?, self.plan.timing_s, frame)?;
+            score.frame_s = seconds * 3.0 / self.design.wavelengths_m.len() as f64;
+            score.frame_measured = true;
+        }
         Ok(score)
     }
 
@@ -1710,6 +1729,7 @@ impl<'a> Context<'a> {
                 0.0
             },
             frame_s: frame_s * 3.0 / self.design.wavelengths_m.len() as f64,
+            frame_measured: false,
             subsets,
             subsets_agree_db: agree,
             tiles,
