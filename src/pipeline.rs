@@ -15,7 +15,7 @@
 
 use std::time::Instant;
 
-use crate::cgh::encode::encode;
+use crate::cgh::encode::encode_owned;
 use crate::cgh::method::{Kernel, Method, default_hop};
 use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
 use crate::display::Design;
@@ -287,8 +287,8 @@ pub fn compute(
         .wavelengths_m
         .iter()
         .map(|&l| {
-            let h = encode(
-                &kernel_within(design, method, lf, l, phases, pixels)?,
+            let h = encode_owned(
+                kernel_within(design, method, lf, l, phases, pixels)?,
                 method.encoding,
             );
             Ok(match pixels {

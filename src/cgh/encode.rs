@@ -25,6 +25,15 @@ pub enum Encoding {
     DoublePhase,
 }
 
+/// Apply an encoding to a hologram given up: the complex encoding returns it as it is (no
+/// copy of the field), the others as [`encode`].
+pub fn encode_owned(h: Hologram, encoding: Encoding) -> Hologram {
+    match encoding {
+        Encoding::Complex => h,
+        other => encode(&h, other),
+    }
+}
+
 /// Apply an encoding.
 pub fn encode(h: &Hologram, encoding: Encoding) -> Hologram {
     let unit = |z: &Complex64| Complex64::from_polar(1.0, z.arg());

@@ -75,13 +75,17 @@ impl SlmGrid {
         }
     }
 
-    /// Eq. 19's conjugate reference wave at `p` (1 under a plane wave).
+    /// Eq. 19's conjugate reference wave at `p` (1 under a plane wave), its phase by
+    /// [`sin_cos_quarters`] (the library's sine and cosine to a few roundings of k·r_F,
+    /// `validate::exact`'s test; three times cheaper, and it is evaluated once per pixel of
+    /// every FFT method's frame).
     pub fn conjugate_reference(&self, p: &Point3<f64>, wavelength_m: f64) -> Complex64 {
         match self.focal_length_m {
             None => Complex64::new(1.0, 0.0),
             Some(f) => {
                 let r = (Point3::new(0.0, 0.0, f) - p).norm();
-                Complex64::from_polar(f / r, std::f64::consts::TAU * r / wavelength_m)
+                let (sin, cos) = sin_cos_quarters(4.0 * r / wavelength_m);
+                Complex64::new(cos, sin) * (f / r)
             }
         }
     }
@@ -607,3 +611,39 @@ mod tests {
         );
     }
 }
+
+/// (sin, cos) of `t` quarter turns (t·π/2 rad): t's nearest whole quarter n, the rest's
+/// sine and cosine by their Taylor series to the 15th and 16th power on ±π/4, then turned by
+/// n mod 4 quarters.
+#[inline(always)]
+pub(crate) fn sin_cos_quarters(t: f64) -> (f64, f64) {
+    let n = (t + 0.5).floor();
+    let y = (t - n) * std::f64::consts::FRAC_PI_2;
+    let y2 = y * y;
+    let s = y
+        * (1.0
+            + y2 * (-1.0 / 6.0
+                + y2 * (1.0 / 120.0
+                    + y2 * (-1.0 / 5040.0
+                        + y2 * (1.0 / 362_880.0
+                            + y2 * (-1.0 / 39_916_800.0
+                                + y2 * (1.0 / 6_227_020_800.0
+                                    + y2 * (-1.0 / 1_307_674_368_000.0))))))));
+    let c = 1.0
+        + y2 * (-0.5
+            + y2 * (1.0 / 24.0
+                + y2 * (-1.0 / 720.0
+                    + y2 * (1.0 / 40_320.0
+                        + y2 * (-1.0 / 3_628_800.0
+                            + y2 * (1.0 / 479_001_600.0
+                                + y2 * (-1.0 / 87_178_291_200.0
+                                    + y2 * (1.0 / 20_922_789_888_000.0))))))));
+    // n mod 4 as 2·b1 + b0: a quarter swaps sine and cosine, a half turn negates both.
+    let m = n - 4.0 * (n * 0.25).floor();
+    let b1 = if m >= 2.0 { 1.0 } else { 0.0 };
+    let b0 = m - 2.0 * b1;
+    let (s, c) = if b0 > 0.5 { (c, -s) } else { (s, c) };
+    let sign = 1.0 - 2.0 * b1;
+    (sign * s, sign * c)
+}
+

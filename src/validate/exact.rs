@@ -48,6 +48,7 @@
 //! **What it leaves out**: visibility finer than a pupil cell, surfaces that are not
 //! Lambertian, and the pixels' own aperture (as the reconstruction does).
 
+use crate::cgh::sin_cos_quarters;
 use nalgebra::{Point3, Vector3};
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -573,41 +574,6 @@ impl Lanes {
         }
         Complex64::new(re.iter().sum(), im.iter().sum())
     }
-}
-
-/// (sin, cos) of `t` quarter turns (t·π/2 rad): t's nearest whole quarter n, the rest's
-/// sine and cosine by their Taylor series to the 15th and 16th power on ±π/4, then turned by
-/// n mod 4 quarters.
-#[inline(always)]
-fn sin_cos_quarters(t: f64) -> (f64, f64) {
-    let n = (t + 0.5).floor();
-    let y = (t - n) * std::f64::consts::FRAC_PI_2;
-    let y2 = y * y;
-    let s = y
-        * (1.0
-            + y2 * (-1.0 / 6.0
-                + y2 * (1.0 / 120.0
-                    + y2 * (-1.0 / 5040.0
-                        + y2 * (1.0 / 362_880.0
-                            + y2 * (-1.0 / 39_916_800.0
-                                + y2 * (1.0 / 6_227_020_800.0
-                                    + y2 * (-1.0 / 1_307_674_368_000.0))))))));
-    let c = 1.0
-        + y2 * (-0.5
-            + y2 * (1.0 / 24.0
-                + y2 * (-1.0 / 720.0
-                    + y2 * (1.0 / 40_320.0
-                        + y2 * (-1.0 / 3_628_800.0
-                            + y2 * (1.0 / 479_001_600.0
-                                + y2 * (-1.0 / 87_178_291_200.0
-                                    + y2 * (1.0 / 20_922_789_888_000.0))))))));
-    // n mod 4 as 2·b1 + b0: a quarter swaps sine and cosine, a half turn negates both.
-    let m = n - 4.0 * (n * 0.25).floor();
-    let b1 = if m >= 2.0 { 1.0 } else { 0.0 };
-    let b0 = m - 2.0 * b1;
-    let (s, c) = if b0 > 0.5 { (c, -s) } else { (s, c) };
-    let sign = 1.0 - 2.0 * b1;
-    (sign * s, sign * c)
 }
 
 /// The largest spot on the focus planes `depths_m` of an emitter between `near_m` and `far_m`
