@@ -646,4 +646,3 @@ pub(crate) fn sin_cos_quarters(t: f64) -> (f64, f64) {
     let sign = 1.0 - 2.0 * b1;
     (sign * s, sign * c)
 }
-

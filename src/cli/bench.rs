@@ -31,8 +31,8 @@ pub struct BenchArgs {
     /// or `all` (model and render).
     #[arg(default_value = "all", value_name = "WHAT")]
     what: String,
-    /// The methods of `bench methods` (default: the paper's kernel, the stereograms and OLAS
-    /// at three hops).
+    /// The methods of `bench methods`, each LABEL or LABEL@HOGELS (on that hogel grid of the
+    /// prototype; default: the paper's kernel, the stereograms and OLAS on 16x9 and 32x18).
     #[arg(long = "method", value_name = "LABEL,...", value_delimiter = ',')]
     methods: Vec<String>,
     /// Repetitions per figure (the median is reported).

@@ -6,6 +6,7 @@
 //! validation's extrapolation from its timed crop, and is marked so. Every method's `worst_psnr_db` is the validation's, on the same sites, against
 //! the same reference (the ideal image).
 
+use anyhow::Context;
 use holodesign::cgh::Method;
 use holodesign::display::{Design, DesignSpec};
 use holodesign::pipeline;
@@ -16,15 +17,19 @@ use super::Outcome;
 use super::output::progress_bar;
 use super::render::load_scene;
 
-/// The methods measured when none are named: the paper's kernel, the two stereograms, and
-/// OLAS at three hops (120, 60 (its default) and 40 px of the prototype's 240-px hogel).
+/// The methods measured when none are named, `LABEL[@HOGELS]` (default the prototype's 16x9
+/// hogels of 240 px): the paper's kernel, the two stereograms, OLAS at hops of 120 and 60 px
+/// (its default, a quarter of the hogel); and on 32x18 hogels of 120 px the stereogram and
+/// OLAS at hops of 60 and 30 px.
 pub const DEFAULT_METHODS: &[&str] = &[
     "light-field/f32",
     "stereogram",
     "stereogram/compensated",
     "olas/hop:120",
     "olas",
-    "olas/hop:40",
+    "stereogram@32x18",
+    "olas/hop:60@32x18",
+    "olas@32x18",
 ];
 
 #[derive(Debug, Serialize)]
@@ -35,8 +40,6 @@ struct Report {
     frame_px: [u32; 2],
     wavelengths_nm: Vec<f64>,
     threads: usize,
-    /// What the validation compared: its crop and sites.
-    compared: String,
     tolerance_psnr_db: f64,
     methods: Vec<MethodFigure>,
 }
@@ -44,6 +47,9 @@ struct Report {
 #[derive(Debug, Serialize)]
 struct MethodFigure {
     label: String,
+    /// The hogel grid it ran on, and a hogel's (OLAS: a window's) pixels across.
+    hogels: String,
+    hogel_px: u32,
     /// Seconds per RGB frame of the whole SLM: measured (the median of whole frames) or
     /// extrapolated from the validation's timed crop.
     frame_s: f64,
@@ -60,6 +66,8 @@ struct MethodFigure {
     psnr_below_paper_db: f64,
     /// The validation's accuracy of this method's expected intensity (dB).
     subsets_agree_db: f64,
+    /// What the validation compared (its crop and sites; one per hogel grid).
+    compared: String,
 }
 
 /// Seconds of whole frames each FFT method's time is the median of (the validation's
@@ -72,30 +80,55 @@ pub fn run(labels: &[String], json: bool) -> anyhow::Result<Outcome> {
     } else {
         labels.iter().map(String::as_str).collect()
     };
-    let methods = labels
+    // LABEL[@HOGELS]: the method, and the hogel grid it runs on (default the prototype's).
+    let entries = labels
         .iter()
-        .map(|l| l.parse::<Method>())
-        .collect::<Result<Vec<_>, _>>()?;
-    let design = Design::from_spec(&DesignSpec::prototype())?;
-    let scene = load_scene("bunny", false, &design)?;
-    let plan = Plan {
-        methods: methods.clone(),
-        // Whole frames repeated for 5 s (at least three while under 50 s): the median.
-        timing_s: TIMING_S,
-        ..Plan::default()
-    };
-    let bar = progress_bar(1 + methods.len() as u64, "steps", json);
-    bar.set_message("validating");
-    let report = validate::validate(&design, &scene, &plan, |step| {
-        bar.set_message(format!("validated {step}"));
-        bar.inc(1);
-    })?;
-    let mut figures = methods
-        .iter()
-        .zip(&report.methods)
-        .map(|(method, score)| {
-            Ok(MethodFigure {
+        .map(|l| {
+            let (label, hogels) = match l.split_once('@') {
+                Some((m, h)) => (m, Some(h.to_string())),
+                None => (*l, None),
+            };
+            Ok((label.parse::<Method>()?, hogels))
+        })
+        .collect::<anyhow::Result<Vec<(Method, Option<String>)>>>()?;
+    let mut grids: Vec<Option<String>> = Vec::new();
+    for (_, h) in &entries {
+        if !grids.contains(h) {
+            grids.push(h.clone());
+        }
+    }
+    let bar = progress_bar(entries.len() as u64 + grids.len() as u64, "steps", json);
+    let mut figures = Vec::new();
+    let mut first = None;
+    for hogels in &grids {
+        let spec = DesignSpec {
+            hogels: hogels.clone().or(DesignSpec::prototype().hogels),
+            ..DesignSpec::prototype()
+        };
+        let design = Design::from_spec(&spec)?;
+        let scene = load_scene("bunny", false, &design)?;
+        let methods: Vec<Method> = entries
+            .iter()
+            .filter(|(_, h)| h == hogels)
+            .map(|(m, _)| *m)
+            .collect();
+        let plan = Plan {
+            methods: methods.clone(),
+            // Whole frames repeated for 5 s (at least three while under 50 s): the median.
+            timing_s: TIMING_S,
+            ..Plan::default()
+        };
+        let grid = format!("{}x{}", design.hogels.x, design.hogels.y);
+        bar.set_message(format!("validating on {grid} hogels"));
+        let report = validate::validate(&design, &scene, &plan, |step| {
+            bar.set_message(format!("validated {step} on {grid} hogels"));
+            bar.inc(1);
+        })?;
+        for (method, score) in methods.iter().zip(&report.methods) {
+            figures.push(MethodFigure {
                 label: method.label(),
+                hogels: grid.clone(),
+                hogel_px: pipeline::hogel_px(&design, method.kernel).x,
                 frame_s: score.frame_s,
                 frame_measured: score.frame_measured,
                 strips: pipeline::strips(&design, method)?.len(),
@@ -104,14 +137,18 @@ pub fn run(labels: &[String], json: bool) -> anyhow::Result<Outcome> {
                 worst_ssim: score.worst_ssim,
                 psnr_below_paper_db: f64::NAN,
                 subsets_agree_db: score.subsets_agree_db,
-            })
-        })
-        .collect::<Result<Vec<_>, pipeline::PipelineError>>()?;
+                compared: report.tiles.clone(),
+            });
+        }
+        first.get_or_insert((design, scene.name.clone()));
+    }
     bar.finish_and_clear();
-    if let Some(paper) = figures
-        .iter()
-        .position(|f| f.label == Method::paper().label())
-    {
+    let (design, scene) = first.context("no methods")?;
+    let paper = figures.iter().position(|f| {
+        f.label == Method::paper().label()
+            && f.hogels == format!("{}x{}", design.hogels.x, design.hogels.y)
+    });
+    if let Some(paper) = paper {
         let (frame, psnr) = (figures[paper].frame_s, figures[paper].worst_psnr_db);
         for f in &mut figures {
             f.speedup_vs_paper = frame / f.frame_s;
@@ -121,12 +158,11 @@ pub fn run(labels: &[String], json: bool) -> anyhow::Result<Outcome> {
     let slm = holodesign::cgh::SlmGrid::of(&design).pixels;
     let out = Report {
         design: design.name.clone(),
-        scene: scene.name.clone(),
+        scene,
         frame_px: [slm.x, slm.y],
         wavelengths_nm: design.wavelengths_m.iter().map(|l| l * 1e9).collect(),
         threads: rayon::current_num_threads(),
-        compared: report.tiles.clone(),
-        tolerance_psnr_db: report.tolerance_psnr_db,
+        tolerance_psnr_db: plan_tolerance(),
         methods: figures,
     };
     if json {
@@ -135,6 +171,10 @@ pub fn run(labels: &[String], json: bool) -> anyhow::Result<Outcome> {
     }
     print(&out);
     Ok(Outcome::Success)
+}
+
+fn plan_tolerance() -> f64 {
+    Plan::default().tolerance_psnr_db
 }
 
 fn print(r: &Report) {
@@ -147,15 +187,15 @@ fn print(r: &Report) {
         r.wavelengths_nm.len(),
         r.threads
     );
-    println!("  validation: {}", r.compared);
     println!(
-        "  {:<26} {:>10} {:>9} {:>9} {:>12}  frame",
-        "method", "frame (s)", "x paper", "worst dB", "vs paper dB"
+        "  {:<26} {:>7} {:>10} {:>9} {:>9} {:>12}  frame",
+        "method", "hogels", "frame (s)", "x paper", "worst dB", "vs paper dB"
     );
     for f in &r.methods {
         println!(
-            "  {:<26} {:>10.3} {:>9.1} {:>9.2} {:>+12.2}  {}",
+            "  {:<26} {:>7} {:>10.3} {:>9.1} {:>9.2} {:>+12.2}  {}",
             f.label,
+            f.hogels,
             f.frame_s,
             f.speedup_vs_paper,
             f.worst_psnr_db,
@@ -170,5 +210,12 @@ fn print(r: &Report) {
                 "extrapolated from the validation's timed tile".into()
             }
         );
+    }
+    let mut seen = Vec::new();
+    for f in &r.methods {
+        if !seen.contains(&f.hogels) {
+            println!("  validation on {} hogels: {}", f.hogels, f.compared);
+            seen.push(f.hogels.clone());
+        }
     }
 }
