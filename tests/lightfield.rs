@@ -331,3 +331,41 @@ fn a_quad_in_the_gap_between_centre_camera_frusta_is_lost() {
     assert_eq!(seen(CameraLayout::CenterCamera), 0);
     assert!(seen(CameraLayout::Offset) > 0);
 }
+
+/// Rendering into a light field's buffers again gives what a fresh render gives: after views
+/// of another size (the buffers reallocated) and after another scene (every pixel redrawn,
+/// none left from before).
+#[test]
+fn rendering_into_reused_buffers_matches_a_fresh_render() {
+    let d = design(true);
+    let views = lightfield::views(&d, CameraLayout::Offset, None).unwrap();
+    let rect = HogelRect {
+        x0: 1,
+        y0: 1,
+        width: 2,
+        height: 1,
+    };
+    let small = lightfield::views(&d, CameraLayout::Offset, Some(rect)).unwrap();
+    let scene = |meshes: Vec<Mesh>| Scene {
+        points: Vec::new(),
+        name: "q".into(),
+        meshes,
+    };
+    let before = scene(vec![
+        quad(0.5e-3, 0.1e-3, 20e-3, 2e-3),
+        quad(-1e-3, 0.0, 60e-3, 3e-3),
+    ]);
+    let after = scene(vec![quad(-0.2e-3, 0.3e-3, 30e-3, 1e-3)]);
+    let fresh = lightfield::render(&after, views.clone());
+    let mut lf = lightfield::render(&before, small);
+    for scenes in [vec![&after], vec![&before, &after]] {
+        for s in scenes {
+            lf.render_into(&s.triangles(), &s.points, views.clone());
+        }
+        assert_eq!(lf.views, fresh.views);
+        assert_eq!(lf.depth, fresh.depth);
+        assert_eq!(lf.colour, fresh.colour);
+        assert_eq!(lf.position, fresh.position);
+        assert_eq!(lf.triangle, fresh.triangle);
+    }
+}

@@ -45,8 +45,12 @@ struct RenderFigure {
     elemental_px: [u32; 2],
     triangles: usize,
     light_field_px: usize,
-    /// Median render time.
+    /// Median render time into a light field's buffers reused from the previous render (the
+    /// steady state of a caller that renders repeatedly, [`LightField::render_into`]).
     seconds: f64,
+    /// Median render time into buffers allocated for the call (a first render, page faults
+    /// and all).
+    first_call_seconds: f64,
     light_field_px_per_s: f64,
     /// The fraction of light-field pixels that see a surface.
     covered: f64,
@@ -57,6 +61,7 @@ struct RenderFigure {
 /// the viewing volume; and one-pixel hogels (the reference kernel's views) on a 24×24-pixel
 /// tile at the centre of the same SLM, with the same scene. Also the same renders of an empty
 /// scene, which time the buffers alone (allocation and clearing), to say where the time goes.
+/// Each figure is the median of `repeats` measurements of at least [`MIN_MEASURE_S`].
 fn render_cases(repeats: usize) -> anyhow::Result<Vec<RenderFigure>> {
     use holodesign::display::DesignSpec;
     use holodesign::lightfield::{self, CameraLayout};
@@ -123,13 +128,15 @@ fn render_cases(repeats: usize) -> anyhow::Result<Vec<RenderFigure>> {
         };
         let views = lightfield::views(&design, layout, rect)?;
         let (n, px) = (views.views.len(), views.elemental_px);
-        let mut covered = 0.0;
-        let mut len = 0;
-        let seconds = median_seconds(repeats, || {
-            let lf = lightfield::render_triangles(&triangles, views.clone());
-            len = lf.len();
-            covered = lf.depth.iter().filter(|d| d.is_finite()).count() as f64 / len as f64;
+        let first_call_seconds = measured_seconds(repeats, || {
+            lightfield::render_triangles(&triangles, views.clone());
         });
+        let mut lf = lightfield::render_triangles(&triangles, views.clone());
+        let seconds = measured_seconds(repeats, || {
+            lf.render_into(&triangles, &[], views.clone());
+        });
+        let len = lf.len();
+        let covered = lf.depth.iter().filter(|d| d.is_finite()).count() as f64 / len as f64;
         out.push(RenderFigure {
             case: case.into(),
             threads: rayon::current_num_threads(),
@@ -138,6 +145,7 @@ fn render_cases(repeats: usize) -> anyhow::Result<Vec<RenderFigure>> {
             triangles: triangles.len(),
             light_field_px: len,
             seconds,
+            first_call_seconds,
             light_field_px_per_s: len as f64 / seconds,
             covered,
         });
@@ -223,7 +231,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
     }
     for r in &renders {
         println!(
-            "  render: {:<56} {:>2} threads  {} views of {}x{} px, {} triangles: {:.4} s, {:.3e} light-field px/s ({:.1} % covered)",
+            "  render: {:<56} {:>2} threads  {} views of {}x{} px, {} triangles: {:.4} s into reused buffers ({:.4} s into new ones), {:.3e} light-field px/s ({:.1} % covered)",
             r.case,
             r.threads,
             r.views,
@@ -231,6 +239,7 @@ pub fn run(args: BenchArgs) -> anyhow::Result<Outcome> {
             r.elemental_px[1],
             r.triangles,
             r.seconds,
+            r.first_call_seconds,
             r.light_field_px_per_s,
             100.0 * r.covered
         );

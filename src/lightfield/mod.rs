@@ -307,42 +307,69 @@ pub fn render_triangles(triangles: &[Triangle], views: Views) -> LightField {
     render_primitives(triangles, &[], views)
 }
 
-/// Render world-frame triangles and point sources from every view. A pixel's `triangle` is
-/// the triangle's index, or `triangles.len()` + the point's index for a point source.
+/// Render world-frame triangles and point sources from every view, into buffers allocated for
+/// this call ([`LightField::render_into`] reuses a light field's). A pixel's `triangle` is the
+/// triangle's index, or `triangles.len()` + the point's index for a point source.
 pub fn render_primitives(
     triangles: &[Triangle],
     points: &[PointSource],
     views: Views,
 ) -> LightField {
-    let per = (views.elemental_px.x * views.elemental_px.y) as usize;
-    let n = per * views.views.len();
-    let mut depth = vec![f64::INFINITY; n];
-    let mut colour = vec![[0.0f32; 3]; n];
-    let mut position = vec![Point3::origin(); n];
-    let mut triangle = vec![u32::MAX; n];
-    depth
-        .par_chunks_mut(per)
-        .zip(colour.par_chunks_mut(per))
-        .zip(position.par_chunks_mut(per))
-        .zip(triangle.par_chunks_mut(per))
-        .zip(views.views.par_iter())
-        .for_each(|((((depth, colour), position), triangle), view)| {
-            let mut target = raster::Target {
-                depth,
-                colour,
-                position,
-                triangle,
-            };
-            raster::draw(triangles, view, &mut target);
-            for (k, p) in points.iter().enumerate() {
-                raster::draw_point(p, (triangles.len() + k) as u32, view, &mut target);
-            }
-        });
-    LightField {
-        views,
-        depth,
-        colour,
-        position,
-        triangle,
+    let mut lf = LightField {
+        views: views.clone(),
+        depth: Vec::new(),
+        colour: Vec::new(),
+        position: Vec::new(),
+        triangle: Vec::new(),
+    };
+    lf.render_into(triangles, points, views);
+    lf
+}
+
+impl LightField {
+    /// Render world-frame triangles and point sources from every view of `views` into this
+    /// light field's buffers, replacing its views and every pixel, as [`render_primitives`]
+    /// would. The buffers are reallocated only when the pixel count changes, so a caller that
+    /// renders many sets of views of one size (a stereogram's rows of hops) allocates once.
+    pub fn render_into(&mut self, triangles: &[Triangle], points: &[PointSource], views: Views) {
+        let per = (views.elemental_px.x * views.elemental_px.y) as usize;
+        let n = per * views.views.len();
+        // New buffers are filled cleared, in parallel (their pages first touched by the
+        // threads); reused ones are cleared view by view just before drawing, while cached.
+        let fresh = self.depth.len() != n;
+        if fresh {
+            refill(&mut self.depth, n, f64::INFINITY);
+            refill(&mut self.colour, n, [0.0; 3]);
+            refill(&mut self.position, n, Point3::origin());
+            refill(&mut self.triangle, n, u32::MAX);
+        }
+        self.views = views;
+        self.depth
+            .par_chunks_mut(per)
+            .zip(self.colour.par_chunks_mut(per))
+            .zip(self.position.par_chunks_mut(per))
+            .zip(self.triangle.par_chunks_mut(per))
+            .zip(self.views.views.par_iter())
+            .for_each(|((((depth, colour), position), triangle), view)| {
+                let mut target = raster::Target {
+                    depth,
+                    colour,
+                    position,
+                    triangle,
+                };
+                if !fresh {
+                    raster::clear(&mut target);
+                }
+                raster::draw(triangles, view, &mut target);
+                for (k, p) in points.iter().enumerate() {
+                    raster::draw_point(p, (triangles.len() + k) as u32, view, &mut target);
+                }
+            });
     }
+}
+
+/// Make `buffer` `n` copies of `value`, written in parallel.
+fn refill<T: Copy + Send + Sync>(buffer: &mut Vec<T>, n: usize, value: T) {
+    buffer.clear();
+    buffer.par_extend(rayon::iter::repeat_n(value, n));
 }

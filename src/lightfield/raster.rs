@@ -77,9 +77,42 @@ impl ClipVertex {
     }
 }
 
+/// The most corners a triangle keeps after clipping at two planes: a plane adds one corner per
+/// sign change of its distance around the polygon, at most two for the triangle (4 corners) and,
+/// should rounding make the four alternate in sign, four for the second plane (6).
+const MAX_CLIPPED: usize = 6;
+
+/// A convex polygon of clip-space vertices, on the stack: clipping allocates nothing.
+#[derive(Debug, Clone, Copy)]
+struct Polygon {
+    vertices: [ClipVertex; MAX_CLIPPED],
+    len: usize,
+}
+
+impl Polygon {
+    fn triangle(corners: [ClipVertex; 3]) -> Polygon {
+        let mut vertices = [corners[0]; MAX_CLIPPED];
+        vertices[..3].copy_from_slice(&corners);
+        Polygon { vertices, len: 3 }
+    }
+
+    fn as_slice(&self) -> &[ClipVertex] {
+        &self.vertices[..self.len]
+    }
+
+    fn push(&mut self, v: ClipVertex) {
+        self.vertices[self.len] = v;
+        self.len += 1;
+    }
+}
+
 /// Clip a polygon against one plane `d(v) ≥ 0` (Sutherland–Hodgman).
-fn clip_plane(poly: &[ClipVertex], d: impl Fn(&Vector4<f64>) -> f64) -> Vec<ClipVertex> {
-    let mut out = Vec::with_capacity(poly.len() + 2);
+fn clip_plane(poly: &Polygon, d: impl Fn(&Vector4<f64>) -> f64) -> Polygon {
+    let mut out = Polygon {
+        vertices: poly.vertices,
+        len: 0,
+    };
+    let poly = poly.as_slice();
     for k in 0..poly.len() {
         let (a, b) = (&poly[k], &poly[(k + 1) % poly.len()]);
         let (da, db) = (d(&a.clip), d(&b.clip));
@@ -137,23 +170,27 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     }
     let edges = [(1, 2), (2, 0), (0, 1)]; // edge k is opposite vertex k
     let top_left = edges.map(|(a, b)| is_top_left(&v[a], &v[b]));
+    // Edge k at (px, py) is `row[k] − slope[k]·(px − x0[k])`, the same operations as
+    // [`edge`]; in a row it is monotone in px (each rounding step is), so each edge admits an
+    // interval of the row, and so does the triangle: past its end no pixel is inside.
+    let slope = edges.map(|(a, b)| v[b].y - v[a].y);
+    let x0 = edges.map(|(a, _)| v[a].x);
     for j in min_y as u32..max_y as u32 {
         let py = j as f64 + 0.5;
+        let row = edges.map(|(a, b)| (v[b].x - v[a].x) * (py - v[a].y));
+        let mut entered = false;
         for i in min_x as u32..max_x as u32 {
             let px = i as f64 + 0.5;
-            let mut bary = [0.0; 3];
-            let mut inside = true;
-            for (k, &(a, b)) in edges.iter().enumerate() {
-                let e = edge(&v[a], &v[b], px, py);
-                if e < 0.0 || (e == 0.0 && !top_left[k]) {
-                    inside = false;
+            let e: [f64; 3] = std::array::from_fn(|k| row[k] - slope[k] * (px - x0[k]));
+            let admits = |k: usize| !(e[k] < 0.0 || (e[k] == 0.0 && !top_left[k]));
+            if !(admits(0) & admits(1) & admits(2)) {
+                if entered {
                     break;
                 }
-                bary[k] = e / area;
-            }
-            if !inside {
                 continue;
             }
+            entered = true;
+            let bary = e.map(|e| e / area);
             let z = bary[0] * v[0].z + bary[1] * v[1].z + bary[2] * v[2].z;
             let index = (j * view.width + i) as usize;
             if z >= target.depth[index] {
@@ -173,46 +210,78 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     }
 }
 
+/// The corners of a triangle in one view's clip space, with the attributes clipping carries.
+fn clip_corners(triangle: &Triangle, view: &View) -> [ClipVertex; 3] {
+    std::array::from_fn(|k| {
+        let p = triangle.positions[k];
+        let c = triangle.colours[k];
+        let rel = p - view.camera;
+        ClipVertex {
+            clip: view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0),
+            world: p.coords,
+            colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
+        }
+    })
+}
+
+/// The relative margin of the side tests in [`outside_frustum`]: far above the rounding of
+/// clipping's interpolation (~1e-16), far below any triangle that reaches a pixel.
+const SIDE_MARGIN: f64 = 1e-9;
+
+/// Whether a triangle with these clip-space corners covers no pixel of the view because all
+/// of them lie beyond one plane of the frustum. Near (z < −w) and far (z > w): the test
+/// clipping applies, so the triangle is cut to nothing there exactly. Sides (x > w, x < −w,
+/// y > w, y < −w): the clipped polygon's corners are interpolated from these, so they stay
+/// beyond the side and on screen every one lies outside the image, where no pixel centre
+/// is; a relative margin keeps rounding from bringing one back.
+fn outside_frustum(corners: &[ClipVertex; 3]) -> bool {
+    let all = |beyond: &dyn Fn(&Vector4<f64>) -> bool| corners.iter().all(|v| beyond(&v.clip));
+    let side = |s: f64, w: f64| s - w > SIDE_MARGIN * (s.abs() + w.abs());
+    all(&|c| c.z + c.w < 0.0)
+        || all(&|c| c.w - c.z < 0.0)
+        || all(&|c| side(c.x, c.w))
+        || all(&|c| side(-c.x, c.w))
+        || all(&|c| side(c.y, c.w))
+        || all(&|c| side(-c.y, c.w))
+}
+
 /// Draw one triangle, index `id` in the list drawn, into one view.
 pub fn draw_triangle(triangle: &Triangle, id: u32, view: &View, target: &mut Target) {
-    let mut poly: Vec<ClipVertex> = (0..3)
-        .map(|k| {
-            let p = triangle.positions[k];
-            let c = triangle.colours[k];
-            let rel = p - view.camera;
-            ClipVertex {
-                clip: view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0),
-                world: p.coords,
-                colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
-            }
-        })
-        .collect();
+    draw_clipped(clip_corners(triangle, view), id, view, target);
+}
+
+/// Clip a triangle given by its clip-space corners at the near and far planes and draw it.
+fn draw_clipped(corners: [ClipVertex; 3], id: u32, view: &View, target: &mut Target) {
+    let (w, h) = (view.width as f64, view.height as f64);
+    let screen = |v: &ClipVertex| {
+        let inv_w = 1.0 / v.clip.w;
+        ScreenVertex {
+            x: (v.clip.x * inv_w + 1.0) * 0.5 * w,
+            y: (1.0 - v.clip.y * inv_w) * 0.5 * h,
+            z: v.clip.z * inv_w,
+            inv_w,
+            world_w: v.world * inv_w,
+            colour_w: v.colour * inv_w,
+        }
+    };
+    let within_depth = |v: &ClipVertex| v.clip.z + v.clip.w >= 0.0 && v.clip.w - v.clip.z >= 0.0;
+    if corners.iter().all(within_depth) {
+        // Clipping would return the corners as they are.
+        draw_screen_triangle(corners.map(|v| screen(&v)), id, view, target);
+        return;
+    }
     // Near (z ≥ −w) and far (z ≤ w) planes; x and y are bounded by the pixel loop.
-    poly = clip_plane(&poly, |c| c.z + c.w);
-    if poly.len() < 3 {
+    let mut poly = clip_plane(&Polygon::triangle(corners), |c| c.z + c.w);
+    if poly.len < 3 {
         return;
     }
     poly = clip_plane(&poly, |c| c.w - c.z);
-    if poly.len() < 3 {
+    if poly.len < 3 {
         return;
     }
-    let (w, h) = (view.width as f64, view.height as f64);
-    let screen: Vec<ScreenVertex> = poly
-        .iter()
-        .map(|v| {
-            let inv_w = 1.0 / v.clip.w;
-            ScreenVertex {
-                x: (v.clip.x * inv_w + 1.0) * 0.5 * w,
-                y: (1.0 - v.clip.y * inv_w) * 0.5 * h,
-                z: v.clip.z * inv_w,
-                inv_w,
-                world_w: v.world * inv_w,
-                colour_w: v.colour * inv_w,
-            }
-        })
-        .collect();
+    let screen = poly.vertices.map(|v| screen(&v));
     // The clipped polygon is convex: fan it out from its first vertex.
-    for k in 1..screen.len() - 1 {
+    for k in 1..poly.len - 1 {
         draw_screen_triangle([screen[0], screen[k], screen[k + 1]], id, view, target);
     }
 }
@@ -240,8 +309,20 @@ pub fn draw_point(point: &PointSource, id: u32, view: &View, target: &mut Target
     }
 }
 
-/// Draw every triangle into one view whose buffers start cleared.
+/// Draw every triangle into one view whose buffers start cleared, skipping those wholly
+/// outside the view's frustum ([`outside_frustum`]): the same pixels as [`draw_unculled`].
 pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
+    for (id, t) in triangles.iter().enumerate() {
+        let corners = clip_corners(t, view);
+        if !outside_frustum(&corners) {
+            draw_clipped(corners, id as u32, view, target);
+        }
+    }
+}
+
+/// Draw every triangle into one view whose buffers start cleared, each clipped and scanned
+/// whether it reaches the view or not: the plain twin of [`draw`].
+pub fn draw_unculled(triangles: &[Triangle], view: &View, target: &mut Target) {
     for (id, t) in triangles.iter().enumerate() {
         draw_triangle(t, id as u32, view, target);
     }
@@ -468,6 +549,119 @@ mod tests {
             let (x, y) = (clip.x / clip.w, clip.y / clip.w);
             let (pi, pj) = ((x + 1.0) * 0.5 * 7.0, (1.0 - y) * 0.5 * 5.0);
             assert!((pi - (i as f64 + 0.5)).abs() < 1e-9 && (pj - (j as f64 + 0.5)).abs() < 1e-9);
+        }
+    }
+
+    /// The culled renderer draws bit for bit what the unculled one draws, on triangles wholly
+    /// inside the frustum, wholly beyond each of its six planes, straddling each plane, crossing
+    /// the camera plane, and large ones whose corners lie beyond different planes while they
+    /// cover the view; for an on-axis and an off-axis view. The scene is built so that some
+    /// triangles are culled and some that straddle a side are drawn: culling too much (a side
+    /// bound moved inside the frustum) changes the image.
+    #[test]
+    fn culling_draws_exactly_what_the_unculled_path_draws() {
+        let off_axis = View {
+            camera: Point3::new(0.3, -0.2, 0.1),
+            projection: projection(
+                Vector2::new(1.2, 0.8),
+                1.0,
+                Vector2::new(0.3, -0.1),
+                1.0,
+                10.0,
+            ),
+            width: 37,
+            height: 29,
+        };
+        // A small LCG: the scene repeats exactly, and the test needs no dependency.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = |lo: f64, hi: f64| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        // Small triangles about centres spread beyond the frustum on every side (x, y to 1.5
+        // times the half-width at their depth, z from behind the camera to beyond the far
+        // plane), so that they fall inside, outside and across every plane.
+        let mut triangles = Vec::new();
+        for _ in 0..3000 {
+            let z = uniform(-11.0, 0.5);
+            let reach = 1.5 * z.abs().max(0.5);
+            let centre = [uniform(-reach, reach), uniform(-reach, reach), z];
+            let size = uniform(0.02, 0.6) * z.abs().max(0.5);
+            let corner = |u: f64, v: f64, w: f64| {
+                [
+                    centre[0] + size * u,
+                    centre[1] + size * v,
+                    centre[2] + size * w,
+                ]
+            };
+            let (a, b, c) = (
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+            );
+            let colour = [uniform(0.0, 1.0) as f32, 0.5, uniform(0.0, 1.0) as f32];
+            triangles.push(tri(a, b, c, colour));
+        }
+        // Large ones: corners beyond the left, right and top planes around the view, one
+        // across the camera plane, and one with a corner behind the camera.
+        triangles.push(tri(
+            [-40.0, -20.0, -5.0],
+            [40.0, -20.0, -5.0],
+            [0.0, 40.0, -5.0],
+            [0.2; 3],
+        ));
+        triangles.push(tri(
+            [-3.0, -3.0, 4.0],
+            [3.0, -3.0, 4.0],
+            [0.0, 3.0, -9.0],
+            [0.7; 3],
+        ));
+        for v in [view(48), off_axis] {
+            let n = (v.width * v.height) as usize;
+            let culled = triangles
+                .iter()
+                .filter(|t| outside_frustum(&clip_corners(t, &v)))
+                .count();
+            let (mut fast, mut plain) = (Buffers::new(n), Buffers::new(n));
+            draw(&triangles, &v, &mut fast.target());
+            draw_unculled(&triangles, &v, &mut plain.target());
+            // Drawn triangles that reach beyond a side: those culling must not drop.
+            let straddling = triangles
+                .iter()
+                .enumerate()
+                .filter(|&(id, t)| {
+                    let c = clip_corners(t, &v);
+                    let beyond = c
+                        .iter()
+                        .any(|c| c.clip.x.abs() > c.clip.w || c.clip.y.abs() > c.clip.w);
+                    beyond && plain.triangle.contains(&(id as u32))
+                })
+                .count();
+            assert!(
+                culled > 300 && straddling > 20,
+                "{culled} culled, {straddling} straddling drawn: the scene tests too little"
+            );
+            assert!(
+                plain.covered() > n / 4,
+                "{} of {n} covered",
+                plain.covered()
+            );
+            let bits = |b: &Buffers| {
+                let depth: Vec<u64> = b.depth.iter().map(|d| d.to_bits()).collect();
+                let colour: Vec<[u32; 3]> = b.colour.iter().map(|c| c.map(f32::to_bits)).collect();
+                let position: Vec<[u64; 3]> = b
+                    .position
+                    .iter()
+                    .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                    .collect();
+                (depth, colour, position, b.triangle.clone())
+            };
+            assert!(
+                bits(&fast) == bits(&plain),
+                "culled and unculled images differ"
+            );
         }
     }
 
