@@ -369,3 +369,48 @@ fn rendering_into_reused_buffers_matches_a_fresh_render() {
         assert_eq!(lf.triangle, fresh.triangle);
     }
 }
+
+/// The renderer (culled, windowed rows, buffers reused) gives bit for bit what the plain twin
+/// of the rasterizer gives view by view, on the bunny fitted to the scene volume of a design
+/// under a converging wave, where some hogels see all of it and some part.
+#[test]
+fn the_fast_renderer_matches_the_plain_twin_on_the_bunny() {
+    use holodesign::lightfield::raster::{self, Target};
+    use holodesign::scene::{self, SceneParams};
+    let d = design(true);
+    let params = SceneParams::for_design(&d);
+    let bunny = scene::fit(&scene::builtin("bunny", &params).unwrap(), &params);
+    let triangles = bunny.triangles();
+    let views = lightfield::views(&d, CameraLayout::Offset, None).unwrap();
+    let mut lf = lightfield::render_triangles(&[], views.clone());
+    lf.render_into(&triangles, &[], views);
+    let per = lf.view_px();
+    assert!(lf.triangle.iter().any(|&t| t != u32::MAX));
+    for (v, view) in lf.views.views.iter().enumerate() {
+        let (mut depth, mut colour) = (vec![f64::INFINITY; per], vec![[0.0f32; 3]; per]);
+        let (mut position, mut triangle) = (vec![Point3::origin(); per], vec![u32::MAX; per]);
+        let mut target = Target {
+            depth: &mut depth,
+            colour: &mut colour,
+            position: &mut position,
+            triangle: &mut triangle,
+        };
+        raster::draw_unculled(&triangles, view, &mut target);
+        let s = v * per..(v + 1) * per;
+        let bits = |x: &[f64]| x.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&lf.depth[s.clone()]), bits(&depth), "view {v}: depth");
+        assert_eq!(&lf.triangle[s.clone()], &triangle[..], "view {v}: triangle");
+        let xyz = |p: &[Point3<f64>]| {
+            p.iter()
+                .flat_map(|p| bits(p.coords.as_slice()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            xyz(&lf.position[s.clone()]),
+            xyz(&position),
+            "view {v}: position"
+        );
+        let rgb = |c: &[[f32; 3]]| c.iter().flatten().map(|c| c.to_bits()).collect::<Vec<_>>();
+        assert_eq!(rgb(&lf.colour[s]), rgb(&colour), "view {v}: colour");
+    }
+}

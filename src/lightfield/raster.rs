@@ -17,6 +17,8 @@ use nalgebra::{Matrix4, Point3, Vector3, Vector4};
 
 use crate::scene::{PointSource, Rgb, Triangle};
 
+mod plain;
+
 /// One view to render.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
@@ -156,40 +158,73 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     // Orient so that the interior has positive edge functions (clockwise on a y-down screen).
     let v = if area > 0.0 { v } else { [v[0], v[2], v[1]] };
     let area = area.abs();
-    let (w, h) = (view.width as f64, view.height as f64);
-    // The whole pixels the bounding box touches along one axis, within [0, limit].
-    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: f64| {
+    // The whole pixels the bounding box touches along one axis, within [0, limit]: floor(lo)
+    // to ceil(hi), in integers (f64::floor and ceil are library calls on baseline x86-64).
+    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: u32| {
         let lo = v.iter().map(coord).fold(f64::INFINITY, f64::min);
         let hi = v.iter().map(coord).fold(f64::NEG_INFINITY, f64::max);
-        (lo.floor().max(0.0), hi.ceil().min(limit))
+        let first = if lo > 0.0 { lo as u32 } else { 0 };
+        let end = if hi > 0.0 {
+            let t = hi as u32;
+            if (t as f64) < hi {
+                t.saturating_add(1)
+            } else {
+                t
+            }
+        } else {
+            0
+        };
+        (first, end.min(limit))
     };
-    let (min_x, max_x) = pixel_span(|p| p.x, w);
-    let (min_y, max_y) = pixel_span(|p| p.y, h);
+    let (min_x, max_x) = pixel_span(|p| p.x, view.width);
+    let (min_y, max_y) = pixel_span(|p| p.y, view.height);
     if min_x >= max_x || min_y >= max_y {
         return;
     }
     let edges = [(1, 2), (2, 0), (0, 1)]; // edge k is opposite vertex k
-    let top_left = edges.map(|(a, b)| is_top_left(&v[a], &v[b]));
+    // A pixel centre on edge k is outside unless the edge is a top or a left one.
+    let strict = edges.map(|(a, b)| !is_top_left(&v[a], &v[b]));
     // Edge k at (px, py) is `row[k] − slope[k]·(px − x0[k])`, the same operations as
-    // [`edge`]; in a row it is monotone in px (each rounding step is), so each edge admits an
-    // interval of the row, and so does the triangle: past its end no pixel is inside.
+    // [`edge`], so the same values. Along a row it is monotone in px and crosses zero near
+    // root = x0 + row/slope: an edge with slope < 0 admits only pixel centres past its root, one
+    // with slope > 0 only those before it, one with slope 0 all or none. The row's window is
+    // where all three may admit, widened by `margin`, far above the rounding of either the
+    // edge function or the root (some ulps of the largest coordinate); inside it the exact
+    // test decides, outside it no pixel centre is admitted.
     let slope = edges.map(|(a, b)| v[b].y - v[a].y);
     let x0 = edges.map(|(a, _)| v[a].x);
-    for j in min_y as u32..max_y as u32 {
+    let inv_slope = slope.map(|s| 1.0 / s);
+    let size = (view.width + view.height) as f64;
+    let scale = v.iter().fold(size, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+    let margin = 1e-3 + 1e-12 * scale;
+    for j in min_y..max_y {
         let py = j as f64 + 0.5;
         let row = edges.map(|(a, b)| (v[b].x - v[a].x) * (py - v[a].y));
-        let mut entered = false;
-        for i in min_x as u32..max_x as u32 {
-            let px = i as f64 + 0.5;
+        let (mut lo, mut hi, mut none) = (f64::NEG_INFINITY, f64::INFINITY, false);
+        for k in 0..3 {
+            let root = x0[k] + row[k] * inv_slope[k];
+            if slope[k] < 0.0 {
+                lo = lo.max(root - margin);
+            } else if slope[k] > 0.0 {
+                hi = hi.min(root + margin);
+            } else {
+                none |= row[k] < 0.0 || (row[k] == 0.0 && strict[k]);
+            }
+        }
+        if none {
+            continue;
+        }
+        // Pixel i's centre is i + 0.5: the window holds i from ⌈lo − 0.5⌉ to ⌊hi − 0.5⌋.
+        let first = ceil_within(lo - 0.5, min_x, max_x);
+        let end = floor_within(hi + 0.5, first, max_x);
+        let mut px = first as f64 + 0.5; // exact: whole numbers and a half
+        for i in first..end {
             let e: [f64; 3] = std::array::from_fn(|k| row[k] - slope[k] * (px - x0[k]));
-            let admits = |k: usize| !(e[k] < 0.0 || (e[k] == 0.0 && !top_left[k]));
-            if !(admits(0) & admits(1) & admits(2)) {
-                if entered {
-                    break;
-                }
+            px += 1.0;
+            let rejects = |k: usize| e[k] < 0.0 || (e[k] == 0.0 && strict[k]);
+            if rejects(0) || rejects(1) || rejects(2) {
                 continue;
             }
-            entered = true;
             let bary = e.map(|e| e / area);
             let z = bary[0] * v[0].z + bary[1] * v[1].z + bary[2] * v[2].z;
             let index = (j * view.width + i) as usize;
@@ -207,6 +242,29 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
             target.colour[index] = [colour.x as f32, colour.y as f32, colour.z as f32];
             target.triangle[index] = id;
         }
+    }
+}
+
+/// The least whole number at least `x`, within `lo..=hi` (`lo` for NaN).
+fn ceil_within(x: f64, lo: u32, hi: u32) -> u32 {
+    if !(x > lo as f64) {
+        lo
+    } else if x >= hi as f64 {
+        hi
+    } else {
+        let t = x as u32;
+        if (t as f64) < x { t + 1 } else { t }
+    }
+}
+
+/// The greatest whole number at most `x`, within `lo..=hi` (`lo` for NaN).
+fn floor_within(x: f64, lo: u32, hi: u32) -> u32 {
+    if !(x > lo as f64) {
+        lo
+    } else if x >= hi as f64 {
+        hi
+    } else {
+        x as u32
     }
 }
 
@@ -320,11 +378,12 @@ pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
     }
 }
 
-/// Draw every triangle into one view whose buffers start cleared, each clipped and scanned
-/// whether it reaches the view or not: the plain twin of [`draw`].
+/// Draw every triangle into one view whose buffers start cleared by the plain twin of
+/// [`draw`] (the `plain` module): each clipped into vectors and every pixel of its bounding box tested,
+/// whether it reaches the view or not.
 pub fn draw_unculled(triangles: &[Triangle], view: &View, target: &mut Target) {
     for (id, t) in triangles.iter().enumerate() {
-        draw_triangle(t, id as u32, view, target);
+        plain::draw_triangle(t, id as u32, view, target);
     }
 }
 
@@ -552,7 +611,8 @@ mod tests {
         }
     }
 
-    /// The culled renderer draws bit for bit what the unculled one draws, on triangles wholly
+    /// The culled renderer draws bit for bit what the plain unculled twin draws (clipping into
+    /// vectors, scanning whole bounding boxes), on triangles wholly
     /// inside the frustum, wholly beyond each of its six planes, straddling each plane, crossing
     /// the camera plane, and large ones whose corners lie beyond different planes while they
     /// cover the view; for an on-axis and an off-axis view. The scene is built so that some
