@@ -247,7 +247,7 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
 
 /// The least whole number at least `x`, within `lo..=hi` (`lo` for NaN).
 fn ceil_within(x: f64, lo: u32, hi: u32) -> u32 {
-    if !(x > lo as f64) {
+    if x.is_nan() || x <= lo as f64 {
         lo
     } else if x >= hi as f64 {
         hi
@@ -259,7 +259,7 @@ fn ceil_within(x: f64, lo: u32, hi: u32) -> u32 {
 
 /// The greatest whole number at most `x`, within `lo..=hi` (`lo` for NaN).
 fn floor_within(x: f64, lo: u32, hi: u32) -> u32 {
-    if !(x > lo as f64) {
+    if x.is_nan() || x <= lo as f64 {
         lo
     } else if x >= hi as f64 {
         hi
