@@ -268,15 +268,22 @@ fn floor_within(x: f64, lo: u32, hi: u32) -> u32 {
     }
 }
 
-/// The corners of a triangle in one view's clip space, with the attributes clipping carries.
-fn clip_corners(triangle: &Triangle, view: &View) -> [ClipVertex; 3] {
-    std::array::from_fn(|k| {
-        let p = triangle.positions[k];
-        let c = triangle.colours[k];
+/// The corners of a triangle in one view's clip space.
+fn clip_positions(triangle: &Triangle, view: &View) -> [Vector4<f64>; 3] {
+    triangle.positions.map(|p| {
         let rel = p - view.camera;
+        view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0)
+    })
+}
+
+/// The corners of a triangle in clip space (`clip`, [`clip_positions`]) with the attributes
+/// clipping carries.
+fn clip_corners(triangle: &Triangle, clip: [Vector4<f64>; 3]) -> [ClipVertex; 3] {
+    std::array::from_fn(|k| {
+        let c = triangle.colours[k];
         ClipVertex {
-            clip: view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0),
-            world: p.coords,
+            clip: clip[k],
+            world: triangle.positions[k].coords,
             colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
         }
     })
@@ -292,20 +299,23 @@ const SIDE_MARGIN: f64 = 1e-9;
 /// y > w, y < −w): the clipped polygon's corners are interpolated from these, so they stay
 /// beyond the side and on screen every one lies outside the image, where no pixel centre
 /// is; a relative margin keeps rounding from bringing one back.
-fn outside_frustum(corners: &[ClipVertex; 3]) -> bool {
-    let all = |beyond: &dyn Fn(&Vector4<f64>) -> bool| corners.iter().all(|v| beyond(&v.clip));
-    let side = |s: f64, w: f64| s - w > SIDE_MARGIN * (s.abs() + w.abs());
-    all(&|c| c.z + c.w < 0.0)
-        || all(&|c| c.w - c.z < 0.0)
-        || all(&|c| side(c.x, c.w))
-        || all(&|c| side(-c.x, c.w))
-        || all(&|c| side(c.y, c.w))
-        || all(&|c| side(-c.y, c.w))
+fn outside_frustum(corners: &[Vector4<f64>; 3]) -> bool {
+    fn side(s: f64, w: f64) -> bool {
+        s - w > SIDE_MARGIN * (s.abs() + w.abs())
+    }
+    let all = |beyond: fn(&Vector4<f64>) -> bool| corners.iter().all(beyond);
+    all(|c| c.z + c.w < 0.0)
+        || all(|c| c.w - c.z < 0.0)
+        || all(|c| side(c.x, c.w))
+        || all(|c| side(-c.x, c.w))
+        || all(|c| side(c.y, c.w))
+        || all(|c| side(-c.y, c.w))
 }
 
 /// Draw one triangle, index `id` in the list drawn, into one view.
 pub fn draw_triangle(triangle: &Triangle, id: u32, view: &View, target: &mut Target) {
-    draw_clipped(clip_corners(triangle, view), id, view, target);
+    let clip = clip_positions(triangle, view);
+    draw_clipped(clip_corners(triangle, clip), id, view, target);
 }
 
 /// Clip a triangle given by its clip-space corners at the near and far planes and draw it.
@@ -371,9 +381,9 @@ pub fn draw_point(point: &PointSource, id: u32, view: &View, target: &mut Target
 /// outside the view's frustum ([`outside_frustum`]): the same pixels as [`draw_unculled`].
 pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
     for (id, t) in triangles.iter().enumerate() {
-        let corners = clip_corners(t, view);
-        if !outside_frustum(&corners) {
-            draw_clipped(corners, id as u32, view, target);
+        let clip = clip_positions(t, view);
+        if !outside_frustum(&clip) {
+            draw_clipped(clip_corners(t, clip), id as u32, view, target);
         }
     }
 }
@@ -682,7 +692,7 @@ mod tests {
             let n = (v.width * v.height) as usize;
             let culled = triangles
                 .iter()
-                .filter(|t| outside_frustum(&clip_corners(t, &v)))
+                .filter(|t| outside_frustum(&clip_positions(t, &v)))
                 .count();
             let (mut fast, mut plain) = (Buffers::new(n), Buffers::new(n));
             draw(&triangles, &v, &mut fast.target());
@@ -692,10 +702,9 @@ mod tests {
                 .iter()
                 .enumerate()
                 .filter(|&(id, t)| {
-                    let c = clip_corners(t, &v);
-                    let beyond = c
+                    let beyond = clip_positions(t, &v)
                         .iter()
-                        .any(|c| c.clip.x.abs() > c.clip.w || c.clip.y.abs() > c.clip.w);
+                        .any(|c| c.x.abs() > c.w || c.y.abs() > c.w);
                     beyond && plain.triangle.contains(&(id as u32))
                 })
                 .count();
