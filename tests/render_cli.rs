@@ -106,6 +106,7 @@ fn bench_render_reports_seconds_and_pixels_per_second() {
     assert_eq!(paper["elemental_px"], serde_json::json!([160, 160]));
     for c in cases {
         assert!(c["seconds"].as_f64().unwrap() > 0.0);
+        assert!(c["first_call_seconds"].as_f64().unwrap() > 0.0);
         assert!(c["light_field_px_per_s"].as_f64().unwrap() > 0.0);
     }
 }
