@@ -331,3 +331,86 @@ fn a_quad_in_the_gap_between_centre_camera_frusta_is_lost() {
     assert_eq!(seen(CameraLayout::CenterCamera), 0);
     assert!(seen(CameraLayout::Offset) > 0);
 }
+
+/// Rendering into a light field's buffers again gives what a fresh render gives: after views
+/// of another size (the buffers reallocated) and after another scene (every pixel redrawn,
+/// none left from before).
+#[test]
+fn rendering_into_reused_buffers_matches_a_fresh_render() {
+    let d = design(true);
+    let views = lightfield::views(&d, CameraLayout::Offset, None).unwrap();
+    let rect = HogelRect {
+        x0: 1,
+        y0: 1,
+        width: 2,
+        height: 1,
+    };
+    let small = lightfield::views(&d, CameraLayout::Offset, Some(rect)).unwrap();
+    let scene = |meshes: Vec<Mesh>| Scene {
+        points: Vec::new(),
+        name: "q".into(),
+        meshes,
+    };
+    let before = scene(vec![
+        quad(0.5e-3, 0.1e-3, 20e-3, 2e-3),
+        quad(-1e-3, 0.0, 60e-3, 3e-3),
+    ]);
+    let after = scene(vec![quad(-0.2e-3, 0.3e-3, 30e-3, 1e-3)]);
+    let fresh = lightfield::render(&after, views.clone());
+    let mut lf = lightfield::render(&before, small);
+    for scenes in [vec![&after], vec![&before, &after]] {
+        for s in scenes {
+            lf.render_into(&s.triangles(), &s.points, views.clone());
+        }
+        assert_eq!(lf.views, fresh.views);
+        assert_eq!(lf.depth, fresh.depth);
+        assert_eq!(lf.colour, fresh.colour);
+        assert_eq!(lf.position, fresh.position);
+        assert_eq!(lf.triangle, fresh.triangle);
+    }
+}
+
+/// The renderer (culled, windowed rows, buffers reused) gives bit for bit what the plain twin
+/// of the rasterizer gives view by view, on the bunny fitted to the scene volume of a design
+/// under a converging wave, where some hogels see all of it and some part.
+#[test]
+fn the_fast_renderer_matches_the_plain_twin_on_the_bunny() {
+    use holodesign::lightfield::raster::{self, Target};
+    use holodesign::scene::{self, SceneParams};
+    let d = design(true);
+    let params = SceneParams::for_design(&d);
+    let bunny = scene::fit(&scene::builtin("bunny", &params).unwrap(), &params);
+    let triangles = bunny.triangles();
+    let views = lightfield::views(&d, CameraLayout::Offset, None).unwrap();
+    let mut lf = lightfield::render_triangles(&[], views.clone());
+    lf.render_into(&triangles, &[], views);
+    let per = lf.view_px();
+    assert!(lf.triangle.iter().any(|&t| t != u32::MAX));
+    for (v, view) in lf.views.views.iter().enumerate() {
+        let (mut depth, mut colour) = (vec![f64::INFINITY; per], vec![[0.0f32; 3]; per]);
+        let (mut position, mut triangle) = (vec![Point3::origin(); per], vec![u32::MAX; per]);
+        let mut target = Target {
+            depth: &mut depth,
+            colour: &mut colour,
+            position: &mut position,
+            triangle: &mut triangle,
+        };
+        raster::draw_unculled(&triangles, view, &mut target);
+        let s = v * per..(v + 1) * per;
+        let bits = |x: &[f64]| x.iter().map(|d| d.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&lf.depth[s.clone()]), bits(&depth), "view {v}: depth");
+        assert_eq!(&lf.triangle[s.clone()], &triangle[..], "view {v}: triangle");
+        let xyz = |p: &[Point3<f64>]| {
+            p.iter()
+                .flat_map(|p| bits(p.coords.as_slice()))
+                .collect::<Vec<_>>()
+        };
+        assert_eq!(
+            xyz(&lf.position[s.clone()]),
+            xyz(&position),
+            "view {v}: position"
+        );
+        let rgb = |c: &[[f32; 3]]| c.iter().flatten().map(|c| c.to_bits()).collect::<Vec<_>>();
+        assert_eq!(rgb(&lf.colour[s]), rgb(&colour), "view {v}: colour");
+    }
+}

@@ -17,6 +17,8 @@ use nalgebra::{Matrix4, Point3, Vector3, Vector4};
 
 use crate::scene::{PointSource, Rgb, Triangle};
 
+mod plain;
+
 /// One view to render.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct View {
@@ -77,9 +79,42 @@ impl ClipVertex {
     }
 }
 
+/// The most corners a triangle keeps after clipping at two planes: a plane adds one corner per
+/// sign change of its distance around the polygon, at most two for the triangle (4 corners) and,
+/// should rounding make the four alternate in sign, four for the second plane (6).
+const MAX_CLIPPED: usize = 6;
+
+/// A convex polygon of clip-space vertices, on the stack: clipping allocates nothing.
+#[derive(Debug, Clone, Copy)]
+struct Polygon {
+    vertices: [ClipVertex; MAX_CLIPPED],
+    len: usize,
+}
+
+impl Polygon {
+    fn triangle(corners: [ClipVertex; 3]) -> Polygon {
+        let mut vertices = [corners[0]; MAX_CLIPPED];
+        vertices[..3].copy_from_slice(&corners);
+        Polygon { vertices, len: 3 }
+    }
+
+    fn as_slice(&self) -> &[ClipVertex] {
+        &self.vertices[..self.len]
+    }
+
+    fn push(&mut self, v: ClipVertex) {
+        self.vertices[self.len] = v;
+        self.len += 1;
+    }
+}
+
 /// Clip a polygon against one plane `d(v) ≥ 0` (Sutherland–Hodgman).
-fn clip_plane(poly: &[ClipVertex], d: impl Fn(&Vector4<f64>) -> f64) -> Vec<ClipVertex> {
-    let mut out = Vec::with_capacity(poly.len() + 2);
+fn clip_plane(poly: &Polygon, d: impl Fn(&Vector4<f64>) -> f64) -> Polygon {
+    let mut out = Polygon {
+        vertices: poly.vertices,
+        len: 0,
+    };
+    let poly = poly.as_slice();
     for k in 0..poly.len() {
         let (a, b) = (&poly[k], &poly[(k + 1) % poly.len()]);
         let (da, db) = (d(&a.clip), d(&b.clip));
@@ -123,37 +158,74 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     // Orient so that the interior has positive edge functions (clockwise on a y-down screen).
     let v = if area > 0.0 { v } else { [v[0], v[2], v[1]] };
     let area = area.abs();
-    let (w, h) = (view.width as f64, view.height as f64);
-    // The whole pixels the bounding box touches along one axis, within [0, limit].
-    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: f64| {
+    // The whole pixels the bounding box touches along one axis, within [0, limit]: floor(lo)
+    // to ceil(hi), in integers (f64::floor and ceil are library calls on baseline x86-64).
+    let pixel_span = |coord: fn(&ScreenVertex) -> f64, limit: u32| {
         let lo = v.iter().map(coord).fold(f64::INFINITY, f64::min);
         let hi = v.iter().map(coord).fold(f64::NEG_INFINITY, f64::max);
-        (lo.floor().max(0.0), hi.ceil().min(limit))
+        let first = if lo > 0.0 { lo as u32 } else { 0 };
+        let end = if hi > 0.0 {
+            let t = hi as u32;
+            if (t as f64) < hi {
+                t.saturating_add(1)
+            } else {
+                t
+            }
+        } else {
+            0
+        };
+        (first, end.min(limit))
     };
-    let (min_x, max_x) = pixel_span(|p| p.x, w);
-    let (min_y, max_y) = pixel_span(|p| p.y, h);
+    let (min_x, max_x) = pixel_span(|p| p.x, view.width);
+    let (min_y, max_y) = pixel_span(|p| p.y, view.height);
     if min_x >= max_x || min_y >= max_y {
         return;
     }
     let edges = [(1, 2), (2, 0), (0, 1)]; // edge k is opposite vertex k
-    let top_left = edges.map(|(a, b)| is_top_left(&v[a], &v[b]));
-    for j in min_y as u32..max_y as u32 {
+    // A pixel centre on edge k is outside unless the edge is a top or a left one.
+    let strict = edges.map(|(a, b)| !is_top_left(&v[a], &v[b]));
+    // Edge k at (px, py) is `row[k] − slope[k]·(px − x0[k])`, the same operations as
+    // [`edge`], so the same values. Along a row it is monotone in px and crosses zero near
+    // root = x0 + row/slope: an edge with slope < 0 admits only pixel centres past its root, one
+    // with slope > 0 only those before it, one with slope 0 all or none. The row's window is
+    // where all three may admit, widened by `margin`, far above the rounding of either the
+    // edge function or the root (some ulps of the largest coordinate); inside it the exact
+    // test decides, outside it no pixel centre is admitted.
+    let slope = edges.map(|(a, b)| v[b].y - v[a].y);
+    let x0 = edges.map(|(a, _)| v[a].x);
+    let inv_slope = slope.map(|s| 1.0 / s);
+    let size = (view.width + view.height) as f64;
+    let scale = v.iter().fold(size, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+    let margin = 1e-3 + 1e-12 * scale;
+    for j in min_y..max_y {
         let py = j as f64 + 0.5;
-        for i in min_x as u32..max_x as u32 {
-            let px = i as f64 + 0.5;
-            let mut bary = [0.0; 3];
-            let mut inside = true;
-            for (k, &(a, b)) in edges.iter().enumerate() {
-                let e = edge(&v[a], &v[b], px, py);
-                if e < 0.0 || (e == 0.0 && !top_left[k]) {
-                    inside = false;
-                    break;
-                }
-                bary[k] = e / area;
+        let row = edges.map(|(a, b)| (v[b].x - v[a].x) * (py - v[a].y));
+        let (mut lo, mut hi, mut none) = (f64::NEG_INFINITY, f64::INFINITY, false);
+        for k in 0..3 {
+            let root = x0[k] + row[k] * inv_slope[k];
+            if slope[k] < 0.0 {
+                lo = lo.max(root - margin);
+            } else if slope[k] > 0.0 {
+                hi = hi.min(root + margin);
+            } else {
+                none |= row[k] < 0.0 || (row[k] == 0.0 && strict[k]);
             }
-            if !inside {
+        }
+        if none {
+            continue;
+        }
+        // Pixel i's centre is i + 0.5: the window holds i from ⌈lo − 0.5⌉ to ⌊hi − 0.5⌋.
+        let first = ceil_within(lo - 0.5, min_x, max_x);
+        let end = floor_within(hi + 0.5, first, max_x);
+        let mut px = first as f64 + 0.5; // exact: whole numbers and a half
+        for i in first..end {
+            let e: [f64; 3] = std::array::from_fn(|k| row[k] - slope[k] * (px - x0[k]));
+            px += 1.0;
+            let rejects = |k: usize| e[k] < 0.0 || (e[k] == 0.0 && strict[k]);
+            if rejects(0) || rejects(1) || rejects(2) {
                 continue;
             }
+            let bary = e.map(|e| e / area);
             let z = bary[0] * v[0].z + bary[1] * v[1].z + bary[2] * v[2].z;
             let index = (j * view.width + i) as usize;
             if z >= target.depth[index] {
@@ -173,46 +245,111 @@ fn draw_screen_triangle(v: [ScreenVertex; 3], id: u32, view: &View, target: &mut
     }
 }
 
+/// The least whole number at least `x`, within `lo..=hi` (`lo` for NaN).
+fn ceil_within(x: f64, lo: u32, hi: u32) -> u32 {
+    if x.is_nan() || x <= lo as f64 {
+        lo
+    } else if x >= hi as f64 {
+        hi
+    } else {
+        let t = x as u32;
+        if (t as f64) < x { t + 1 } else { t }
+    }
+}
+
+/// The greatest whole number at most `x`, within `lo..=hi` (`lo` for NaN).
+fn floor_within(x: f64, lo: u32, hi: u32) -> u32 {
+    if x.is_nan() || x <= lo as f64 {
+        lo
+    } else if x >= hi as f64 {
+        hi
+    } else {
+        x as u32
+    }
+}
+
+/// The corners of a triangle in one view's clip space.
+fn clip_positions(triangle: &Triangle, view: &View) -> [Vector4<f64>; 3] {
+    triangle.positions.map(|p| {
+        let rel = p - view.camera;
+        view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0)
+    })
+}
+
+/// The corners of a triangle in clip space (`clip`, [`clip_positions`]) with the attributes
+/// clipping carries.
+fn clip_corners(triangle: &Triangle, clip: [Vector4<f64>; 3]) -> [ClipVertex; 3] {
+    std::array::from_fn(|k| {
+        let c = triangle.colours[k];
+        ClipVertex {
+            clip: clip[k],
+            world: triangle.positions[k].coords,
+            colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
+        }
+    })
+}
+
+/// The relative margin of the side tests in [`outside_frustum`]: far above the rounding of
+/// clipping's interpolation (~1e-16), far below any triangle that reaches a pixel.
+const SIDE_MARGIN: f64 = 1e-9;
+
+/// Whether a triangle with these clip-space corners covers no pixel of the view because all
+/// of them lie beyond one plane of the frustum. Near (z < −w) and far (z > w): the test
+/// clipping applies, so the triangle is cut to nothing there exactly. Sides (x > w, x < −w,
+/// y > w, y < −w): the clipped polygon's corners are interpolated from these, so they stay
+/// beyond the side and on screen every one lies outside the image, where no pixel centre
+/// is; a relative margin keeps rounding from bringing one back.
+fn outside_frustum(corners: &[Vector4<f64>; 3]) -> bool {
+    fn side(s: f64, w: f64) -> bool {
+        s - w > SIDE_MARGIN * (s.abs() + w.abs())
+    }
+    let all = |beyond: fn(&Vector4<f64>) -> bool| corners.iter().all(beyond);
+    all(|c| c.z + c.w < 0.0)
+        || all(|c| c.w - c.z < 0.0)
+        || all(|c| side(c.x, c.w))
+        || all(|c| side(-c.x, c.w))
+        || all(|c| side(c.y, c.w))
+        || all(|c| side(-c.y, c.w))
+}
+
 /// Draw one triangle, index `id` in the list drawn, into one view.
 pub fn draw_triangle(triangle: &Triangle, id: u32, view: &View, target: &mut Target) {
-    let mut poly: Vec<ClipVertex> = (0..3)
-        .map(|k| {
-            let p = triangle.positions[k];
-            let c = triangle.colours[k];
-            let rel = p - view.camera;
-            ClipVertex {
-                clip: view.projection * Vector4::new(rel.x, rel.y, rel.z, 1.0),
-                world: p.coords,
-                colour: Vector3::new(c[0] as f64, c[1] as f64, c[2] as f64),
-            }
-        })
-        .collect();
+    let clip = clip_positions(triangle, view);
+    draw_clipped(clip_corners(triangle, clip), id, view, target);
+}
+
+/// Clip a triangle given by its clip-space corners at the near and far planes and draw it.
+fn draw_clipped(corners: [ClipVertex; 3], id: u32, view: &View, target: &mut Target) {
+    let (w, h) = (view.width as f64, view.height as f64);
+    let screen = |v: &ClipVertex| {
+        let inv_w = 1.0 / v.clip.w;
+        ScreenVertex {
+            x: (v.clip.x * inv_w + 1.0) * 0.5 * w,
+            y: (1.0 - v.clip.y * inv_w) * 0.5 * h,
+            z: v.clip.z * inv_w,
+            inv_w,
+            world_w: v.world * inv_w,
+            colour_w: v.colour * inv_w,
+        }
+    };
+    let within_depth = |v: &ClipVertex| v.clip.z + v.clip.w >= 0.0 && v.clip.w - v.clip.z >= 0.0;
+    if corners.iter().all(within_depth) {
+        // Clipping would return the corners as they are.
+        draw_screen_triangle(corners.map(|v| screen(&v)), id, view, target);
+        return;
+    }
     // Near (z ≥ −w) and far (z ≤ w) planes; x and y are bounded by the pixel loop.
-    poly = clip_plane(&poly, |c| c.z + c.w);
-    if poly.len() < 3 {
+    let mut poly = clip_plane(&Polygon::triangle(corners), |c| c.z + c.w);
+    if poly.len < 3 {
         return;
     }
     poly = clip_plane(&poly, |c| c.w - c.z);
-    if poly.len() < 3 {
+    if poly.len < 3 {
         return;
     }
-    let (w, h) = (view.width as f64, view.height as f64);
-    let screen: Vec<ScreenVertex> = poly
-        .iter()
-        .map(|v| {
-            let inv_w = 1.0 / v.clip.w;
-            ScreenVertex {
-                x: (v.clip.x * inv_w + 1.0) * 0.5 * w,
-                y: (1.0 - v.clip.y * inv_w) * 0.5 * h,
-                z: v.clip.z * inv_w,
-                inv_w,
-                world_w: v.world * inv_w,
-                colour_w: v.colour * inv_w,
-            }
-        })
-        .collect();
+    let screen = poly.vertices.map(|v| screen(&v));
     // The clipped polygon is convex: fan it out from its first vertex.
-    for k in 1..screen.len() - 1 {
+    for k in 1..poly.len - 1 {
         draw_screen_triangle([screen[0], screen[k], screen[k + 1]], id, view, target);
     }
 }
@@ -240,10 +377,23 @@ pub fn draw_point(point: &PointSource, id: u32, view: &View, target: &mut Target
     }
 }
 
-/// Draw every triangle into one view whose buffers start cleared.
+/// Draw every triangle into one view whose buffers start cleared, skipping those wholly
+/// outside the view's frustum ([`outside_frustum`]): the same pixels as [`draw_unculled`].
 pub fn draw(triangles: &[Triangle], view: &View, target: &mut Target) {
     for (id, t) in triangles.iter().enumerate() {
-        draw_triangle(t, id as u32, view, target);
+        let clip = clip_positions(t, view);
+        if !outside_frustum(&clip) {
+            draw_clipped(clip_corners(t, clip), id as u32, view, target);
+        }
+    }
+}
+
+/// Draw every triangle into one view whose buffers start cleared by the plain twin of
+/// [`draw`] (the `plain` module): each clipped into vectors and every pixel of its bounding box tested,
+/// whether it reaches the view or not.
+pub fn draw_unculled(triangles: &[Triangle], view: &View, target: &mut Target) {
+    for (id, t) in triangles.iter().enumerate() {
+        plain::draw_triangle(t, id as u32, view, target);
     }
 }
 
@@ -468,6 +618,119 @@ mod tests {
             let (x, y) = (clip.x / clip.w, clip.y / clip.w);
             let (pi, pj) = ((x + 1.0) * 0.5 * 7.0, (1.0 - y) * 0.5 * 5.0);
             assert!((pi - (i as f64 + 0.5)).abs() < 1e-9 && (pj - (j as f64 + 0.5)).abs() < 1e-9);
+        }
+    }
+
+    /// The culled renderer draws bit for bit what the plain unculled twin draws (clipping into
+    /// vectors, scanning whole bounding boxes), on triangles wholly
+    /// inside the frustum, wholly beyond each of its six planes, straddling each plane, crossing
+    /// the camera plane, and large ones whose corners lie beyond different planes while they
+    /// cover the view; for an on-axis and an off-axis view. The scene is built so that some
+    /// triangles are culled and some that straddle a side are drawn: culling too much (a side
+    /// bound moved inside the frustum) changes the image.
+    #[test]
+    fn culling_draws_exactly_what_the_unculled_path_draws() {
+        let off_axis = View {
+            camera: Point3::new(0.3, -0.2, 0.1),
+            projection: projection(
+                Vector2::new(1.2, 0.8),
+                1.0,
+                Vector2::new(0.3, -0.1),
+                1.0,
+                10.0,
+            ),
+            width: 37,
+            height: 29,
+        };
+        // A small LCG: the scene repeats exactly, and the test needs no dependency.
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = |lo: f64, hi: f64| {
+            state = state
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            lo + (hi - lo) * ((state >> 11) as f64 / (1u64 << 53) as f64)
+        };
+        // Small triangles about centres spread beyond the frustum on every side (x, y to 1.5
+        // times the half-width at their depth, z from behind the camera to beyond the far
+        // plane), so that they fall inside, outside and across every plane.
+        let mut triangles = Vec::new();
+        for _ in 0..3000 {
+            let z = uniform(-11.0, 0.5);
+            let reach = 1.5 * z.abs().max(0.5);
+            let centre = [uniform(-reach, reach), uniform(-reach, reach), z];
+            let size = uniform(0.02, 0.6) * z.abs().max(0.5);
+            let corner = |u: f64, v: f64, w: f64| {
+                [
+                    centre[0] + size * u,
+                    centre[1] + size * v,
+                    centre[2] + size * w,
+                ]
+            };
+            let (a, b, c) = (
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+                corner(uniform(-1.0, 1.0), uniform(-1.0, 1.0), uniform(-0.5, 0.5)),
+            );
+            let colour = [uniform(0.0, 1.0) as f32, 0.5, uniform(0.0, 1.0) as f32];
+            triangles.push(tri(a, b, c, colour));
+        }
+        // Large ones: corners beyond the left, right and top planes around the view, one
+        // across the camera plane, and one with a corner behind the camera.
+        triangles.push(tri(
+            [-40.0, -20.0, -5.0],
+            [40.0, -20.0, -5.0],
+            [0.0, 40.0, -5.0],
+            [0.2; 3],
+        ));
+        triangles.push(tri(
+            [-3.0, -3.0, 4.0],
+            [3.0, -3.0, 4.0],
+            [0.0, 3.0, -9.0],
+            [0.7; 3],
+        ));
+        for v in [view(48), off_axis] {
+            let n = (v.width * v.height) as usize;
+            let culled = triangles
+                .iter()
+                .filter(|t| outside_frustum(&clip_positions(t, &v)))
+                .count();
+            let (mut fast, mut plain) = (Buffers::new(n), Buffers::new(n));
+            draw(&triangles, &v, &mut fast.target());
+            draw_unculled(&triangles, &v, &mut plain.target());
+            // Drawn triangles that reach beyond a side: those culling must not drop.
+            let straddling = triangles
+                .iter()
+                .enumerate()
+                .filter(|&(id, t)| {
+                    let beyond = clip_positions(t, &v)
+                        .iter()
+                        .any(|c| c.x.abs() > c.w || c.y.abs() > c.w);
+                    beyond && plain.triangle.contains(&(id as u32))
+                })
+                .count();
+            assert!(
+                culled > 300 && straddling > 20,
+                "{culled} culled, {straddling} straddling drawn: the scene tests too little"
+            );
+            assert!(
+                plain.covered() > n / 4,
+                "{} of {n} covered",
+                plain.covered()
+            );
+            let bits = |b: &Buffers| {
+                let depth: Vec<u64> = b.depth.iter().map(|d| d.to_bits()).collect();
+                let colour: Vec<[u32; 3]> = b.colour.iter().map(|c| c.map(f32::to_bits)).collect();
+                let position: Vec<[u64; 3]> = b
+                    .position
+                    .iter()
+                    .map(|p| [p.x.to_bits(), p.y.to_bits(), p.z.to_bits()])
+                    .collect();
+                (depth, colour, position, b.triangle.clone())
+            };
+            assert!(
+                bits(&fast) == bits(&plain),
+                "culled and unculled images differ"
+            );
         }
     }
 
