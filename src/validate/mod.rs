@@ -1520,19 +1520,25 @@ impl<'a> Context<'a> {
         );
         score.images = images;
         if primary && method.kernel.is_stereogram() {
-            let frame = || -> Result<f64, ValidateError> {
-                let start = std::time::Instant::now();
-                pipeline::frame(self.design, self.scene, method, self.phases, |_, h| {
-                    std::hint::black_box(h);
-                    Ok::<(), ValidateError>(())
-                })?;
-                Ok(start.elapsed().as_secs_f64())
-            };
-            let seconds = median_seconds(frame()?, self.plan.timing_s, frame)?;
-            score.frame_s = seconds * 3.0 / self.design.wavelengths_m.len() as f64;
+            score.frame_s = self.measured_frame_s(method)?;
             score.frame_measured = true;
         }
         Ok(score)
+    }
+
+    /// A fast method's whole frame, computed and timed (the median over the timing budget),
+    /// scaled to three wavelengths like the extrapolated figure of the per-pair kernels.
+    fn measured_frame_s(&self, method: &Method) -> Result<f64, ValidateError> {
+        let frame = || -> Result<f64, ValidateError> {
+            let start = std::time::Instant::now();
+            pipeline::frame(self.design, self.scene, method, self.phases, |_, h| {
+                std::hint::black_box(h);
+                Ok::<(), ValidateError>(())
+            })?;
+            Ok(start.elapsed().as_secs_f64())
+        };
+        let seconds = median_seconds(frame()?, self.plan.timing_s, frame)?;
+        Ok(seconds * 3.0 / self.design.wavelengths_m.len() as f64)
     }
 
     /// An encoding's own error, per pupil, wavelength and depth: the encoded hologram of one
