@@ -580,38 +580,6 @@ pub fn direct_with(
     Hologram::over(rect, wavelength_m, field)
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The smooth phase is smooth (its gradient is bounded by four waves of amplitude π/2 and
-    /// period ≥ 2 mm: |∇φ| ≤ 4·(π/2)·2π/2 mm ≈ 2·10⁴ rad/m, so 1 um moves it by at most
-    /// 0.02 rad, mod 2π), varies over millimetres, and depends on the point and seed only.
-    #[test]
-    fn the_smooth_phase_is_smooth_and_anchored_to_the_surface() {
-        let model = PhaseModel::Smooth { seed: 3 };
-        let tau = std::f64::consts::TAU;
-        let wrap = |d: f64| (d + tau / 2.0).rem_euclid(tau) - tau / 2.0;
-        let (mut spread_min, mut spread_max) = (f64::MAX, f64::MIN);
-        for k in 0..200 {
-            let q = Point3::new(k as f64 * 0.1e-3, 0.3e-3 * k as f64 % 1e-3, -0.05);
-            let a = model.phase(k, &q);
-            assert!((0.0..tau).contains(&a));
-            let b = model.phase(k + 7, &(q + Vector3::new(1e-6, 0.0, 0.0)));
-            assert!(wrap(a - b).abs() < 0.02, "{a} {b}");
-            assert_eq!(a, PhaseModel::Smooth { seed: 3 }.phase(0, &q));
-            spread_min = spread_min.min(a);
-            spread_max = spread_max.max(a);
-        }
-        assert!(spread_max - spread_min > 1.0, "varies over 20 mm");
-        let q = Point3::new(1e-3, 2e-3, -0.1);
-        assert_ne!(
-            model.phase(0, &q),
-            PhaseModel::Smooth { seed: 4 }.phase(0, &q)
-        );
-    }
-}
-
 /// (sin, cos) of `t` quarter turns (t·π/2 rad): t's nearest whole quarter n, the rest's
 /// sine and cosine by their Taylor series to the 15th and 16th power on ±π/4, then turned by
 /// n mod 4 quarters.
@@ -645,4 +613,36 @@ pub(crate) fn sin_cos_quarters(t: f64) -> (f64, f64) {
     let (s, c) = if b0 > 0.5 { (c, -s) } else { (s, c) };
     let sign = 1.0 - 2.0 * b1;
     (sign * s, sign * c)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The smooth phase is smooth (its gradient is bounded by four waves of amplitude π/2 and
+    /// period ≥ 2 mm: |∇φ| ≤ 4·(π/2)·2π/2 mm ≈ 2·10⁴ rad/m, so 1 um moves it by at most
+    /// 0.02 rad, mod 2π), varies over millimetres, and depends on the point and seed only.
+    #[test]
+    fn the_smooth_phase_is_smooth_and_anchored_to_the_surface() {
+        let model = PhaseModel::Smooth { seed: 3 };
+        let tau = std::f64::consts::TAU;
+        let wrap = |d: f64| (d + tau / 2.0).rem_euclid(tau) - tau / 2.0;
+        let (mut spread_min, mut spread_max) = (f64::MAX, f64::MIN);
+        for k in 0..200 {
+            let q = Point3::new(k as f64 * 0.1e-3, 0.3e-3 * k as f64 % 1e-3, -0.05);
+            let a = model.phase(k, &q);
+            assert!((0.0..tau).contains(&a));
+            let b = model.phase(k + 7, &(q + Vector3::new(1e-6, 0.0, 0.0)));
+            assert!(wrap(a - b).abs() < 0.02, "{a} {b}");
+            assert_eq!(a, PhaseModel::Smooth { seed: 3 }.phase(0, &q));
+            spread_min = spread_min.min(a);
+            spread_max = spread_max.max(a);
+        }
+        assert!(spread_max - spread_min > 1.0, "varies over 20 mm");
+        let q = Point3::new(1e-3, 2e-3, -0.1);
+        assert_ne!(
+            model.phase(0, &q),
+            PhaseModel::Smooth { seed: 4 }.phase(0, &q)
+        );
+    }
 }
