@@ -236,6 +236,28 @@ pub fn render(
     })
 }
 
+/// Surface cells per light-field sample angle, along each axis, under `phase:surface`. With
+/// two, the samples of one view (one sample angle apart) never share a cell, so a hogel's own
+/// samples stay independent as under `phase:sample`, and only samples of different views that
+/// land on one patch share its phase. Measured on the prototype at 515 nm (2 mm pupil, 16x9
+/// hogels, the bunny): cells of a whole sample angle, where the cameras' grids beat against
+/// the lattice and put two neighbouring samples of one hogel in one cell here and there, gave
+/// the paper's kernel 22.7 dB; half-angle cells 23.8 dB; the same with each sample moved to its
+/// cell's centre (a fixed point set every view samples, each hogel then reaching only a
+/// quarter of the points) 22.8 dB; independent phases 34.6 dB.
+pub const SURFACE_CELLS_PER_SAMPLE: f64 = 2.0;
+
+/// The surface cell's angle on `design` ([`PhaseModel::Surface`]).
+pub fn surface_cell_rad(design: &Design) -> f64 {
+    1.0 / (design.angular_sampling_per_rad * SURFACE_CELLS_PER_SAMPLE)
+}
+
+/// The phase model `method` runs with on `design` when the run's is `run`
+/// ([`Method::phase_model`], with [`surface_cell_rad`]).
+pub fn phase_model(design: &Design, method: &Method, run: PhaseModel) -> PhaseModel {
+    method.phase_model(run, surface_cell_rad(design))
+}
+
 /// `method`'s unencoded hologram of `lf` at one wavelength on `design`'s SLM, the fast
 /// kernels and OLAS computing only the pixels inside `within` (zero elsewhere; the others
 /// compute every pixel `lf` covers).
@@ -249,10 +271,19 @@ pub fn kernel_within(
 ) -> Result<Hologram, PipelineError> {
     let options = method.options();
     let grid = &SlmGrid::of(design);
+    let phases = phase_model(design, method, phases);
     Ok(match method.kernel {
         Kernel::Olas => {
             let w = hogel_px(design, Kernel::Olas);
-            cgh::olas::olas(lf, grid, wavelength_m, phases, (w.x, w.y), within)
+            cgh::olas::olas(
+                lf,
+                grid,
+                wavelength_m,
+                phases,
+                (w.x, w.y),
+                within,
+                method.depth_scaled,
+            )
         }
         Kernel::Layer => cgh::layer::layers(lf, grid, wavelength_m, phases, method.layers)?,
         // Whole hogels: a pixel's value depends on its hogel's whole transform.

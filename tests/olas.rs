@@ -93,13 +93,13 @@ fn the_fft_olas_equals_its_direct_sum() {
             let lf = &rendered.light_field;
             assert_eq!(lf.views.hogel_px.x, method.hop.unwrap());
             let phases = PhaseModel::Random { seed: 11 };
-            for within in [None, Some(tile)] {
-                let fft = olas::olas(lf, &grid, 532e-9, phases, (16, 16), within);
-                let direct = olas::olas_direct(lf, &grid, 532e-9, phases, (16, 16), within);
+            for (within, scaled) in [(None, false), (Some(tile), false), (Some(tile), true)] {
+                let fft = olas::olas(lf, &grid, 532e-9, phases, (16, 16), within, scaled);
+                let direct = olas::olas_direct(lf, &grid, 532e-9, phases, (16, 16), within, scaled);
                 let err = max_relative_difference(&fft, &direct);
                 assert!(
                     err < 1e-10,
-                    "{label}, spherical {spherical}, {within:?}: {err:e}"
+                    "{label}, spherical {spherical}, {within:?}, depth-scaled {scaled}: {err:e}"
                 );
             }
         }

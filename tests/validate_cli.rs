@@ -435,3 +435,51 @@ fn the_reference_hologram_is_reported_against_the_ideal_image() {
         report["methods"][0]["worst_psnr_db"]
     );
 }
+
+/// Issue 19: a method's phase model is a setting of its label, and the record names it with
+/// its cost (the classes of its expected intensity). On the small design: the same kernel
+/// under each of the four models, one validation; each record carries its model, the surface
+/// cell's size (half of the 5 px/deg sample angle: 6 arcmin), and a deterministic model
+/// (zero, smooth) its single class. (That the model changes the score is shown on the
+/// prototype in `tests/validation.rs`; this design's 12.3 dB is set by its 0.64 mm hogels.)
+#[test]
+fn each_method_carries_its_phase_model_into_the_record() {
+    let labels = [
+        "light-field/f32/phase:sample",
+        "light-field/f32/phase:surface",
+        "light-field/f32/phase:smooth",
+        "light-field/f32/phase:zero",
+    ];
+    let out = holodesign()
+        .args(["validate", "--json", "-q", "--scene", "occluders", "--fit"])
+        .args(["--sites", "centre", "--timing-s", "0"])
+        .args(["--method", &labels.join(",")])
+        .args(DESIGN)
+        .args(TOLERANCE)
+        .output()
+        .unwrap();
+    assert!(out.status.code().unwrap() <= 1, "{:?}", out);
+    let report: Value = serde_json::from_slice(&out.stdout).unwrap();
+    let methods = report["methods"].as_array().unwrap();
+    let got: Vec<(&str, &str)> = methods
+        .iter()
+        .map(|m| (m["label"].as_str().unwrap(), m["phase"].as_str().unwrap()))
+        .collect();
+    assert_eq!(
+        got,
+        labels
+            .iter()
+            .zip(["sample", "surface", "smooth", "zero"])
+            .map(|(l, p)| (*l, p))
+            .collect::<Vec<_>>()
+    );
+    let cell = methods[1]["phase_cell_arcmin"].as_f64().unwrap();
+    assert!((cell - 6.0).abs() < 1e-9, "{cell}");
+    assert!(methods[0]["phase_cell_arcmin"].is_null());
+    for m in &methods[2..] {
+        assert_eq!(m["subsets"].as_u64(), Some(1), "{}", m["label"]);
+    }
+    // The random models average over classes.
+    assert!(methods[0]["subsets"].as_u64().unwrap() > 1);
+    assert!(methods[1]["subsets"].as_u64().unwrap() > 1);
+}

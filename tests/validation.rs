@@ -336,6 +336,51 @@ fn one_reference_ranks_the_angular_sampling() {
     );
 }
 
+/// Issue 19: with one phase per surface cell (`phase:surface`) the samples of a cell add
+/// coherently through every hogel that carries them, and the expected intensity is computed
+/// by classes of cells instead of classes of sample angles. Checked against the estimate that
+/// shares only the kernel with it: the mean of 16 single draws of the surface phases (each the
+/// coherent image of the whole light field, no classes). Measured on the small prototype at
+/// 30 px/deg: 30.2 dB, where the independent model's classes agree with their own 16 draws to
+/// 29.1 dB (the mean of 16 draws keeps a quarter of one draw's speckle, which bounds both); the
+/// two models score 23.8 and 34.6 dB: the phase model is a choice the validation sees.
+#[test]
+fn the_surface_phases_expected_intensity_agrees_with_the_mean_of_draws() {
+    let (design, bunny, plan) = small_prototype(30.0);
+    let plan = Plan {
+        methods: vec![
+            "light-field/f32/phase:sample".parse().unwrap(),
+            "light-field/f32/phase:surface".parse().unwrap(),
+        ],
+        draws: 16,
+        timing_s: 0.0,
+        ..plan
+    };
+    let report = validate::validate(&design, &bunny, &plan, |_| {}).unwrap();
+    let (sample, surface) = (&report.methods[0], &report.methods[1]);
+    assert_eq!((sample.phase, surface.phase), ("sample", "surface"));
+    for m in [sample, surface] {
+        let agree = m.draws.mean_agrees_db.unwrap();
+        assert!(
+            agree > 27.0,
+            "{}: the mean of 16 draws agrees to {agree:.1} dB",
+            m.label
+        );
+        assert!(
+            m.subsets_agree_db > 40.0,
+            "{}: {}",
+            m.label,
+            m.subsets_agree_db
+        );
+    }
+    assert!(
+        (sample.worst_psnr_db - surface.worst_psnr_db).abs() > 3.0,
+        "sample {:.1} dB, surface {:.1} dB",
+        sample.worst_psnr_db,
+        surface.worst_psnr_db
+    );
+}
+
 #[test]
 fn a_reference_too_coarse_for_the_tolerance_is_refused() {
     let (design, bunny, plan) = small_prototype(12.0);

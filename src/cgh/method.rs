@@ -7,7 +7,8 @@
 //! `fresnel`, `no-window`, `no-angle-test`, an encoding (`complex`, `phase-only`,
 //! `quantized:BITS`, `double-phase`), a sample's amplitude (`amplitude:radiance`, the default,
 //! or `amplitude:colour`, Algorithm 1 as printed: [`Amplitude`]), a number of depth planes (the
-//! layer kernel only) or `compensated` (the stereogram only). Settings not named
+//! layer kernel only), `compensated` (the stereogram only) or a phase model (`phase:sample`,
+//! `phase:surface`, `phase:smooth`, `phase:zero`: [`PhaseSetting`]). Settings not named
 //! are the paper method's ([`Method::paper`]); the reference kernel is exact f64 unless told.
 //! [`Method`]'s `Display` writes the label back with only the settings that differ from those
 //! defaults (and always the precision, or the layer count), so `label.parse()` round-trips.
@@ -24,7 +25,9 @@
 //! `olas` is the overlap-add stereogram ([`crate::cgh::olas`]): views rendered at every hop of
 //! `hop:N` SLM pixels (default [`default_hop`]: a quarter of the hogel), each the stereogram of
 //! a window of one hogel, Hann-weighted and overlap-added. It takes what the stereogram takes
-//! except the compensation, and a hop (`olas/hop:8`).
+//! except the compensation, a hop (`olas/hop:8`), and `depth-scaled` (each sample's amplitude
+//! times w_h/√(λr): under `phase:surface` one point's overlapping windows add coherently and
+//! its brightness grows as λr/w_h²).
 
 use std::fmt;
 use std::str::FromStr;
@@ -33,7 +36,7 @@ use serde::Serialize;
 
 use super::encode::Encoding;
 use super::stereogram::Compensation;
-use super::{Distance, KernelOptions, Precision};
+use super::{Distance, KernelOptions, PhaseModel, Precision};
 use crate::lightfield::CameraLayout;
 use crate::lightfield::radiometry::Amplitude;
 
@@ -150,6 +153,68 @@ pub struct Method {
     pub compensation: Compensation,
     /// OLAS's hop, SLM pixels (`None`: [`default_hop`] of the hogel).
     pub hop: Option<u32>,
+    /// OLAS's depth scaling (`olas/depth-scaled`): each sample's amplitude times w_h/√(λr),
+    /// undoing the coherent overlap of a surface point's windows, which grows as λr/w_h²
+    /// under `phase:surface`.
+    pub depth_scaled: bool,
+    /// What phase a sample carries ([`PhaseSetting`]; `None`: the run's `--phases`).
+    #[serde(serialize_with = "serialize_phase")]
+    pub phase: Option<PhaseSetting>,
+}
+
+/// A method's phase model, `phase:NAME` in its label.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum PhaseSetting {
+    /// Independent per light-field sample (the paper's i.i.d. phases): [`PhaseModel::Random`].
+    Sample,
+    /// One per surface cell of one light-field sample angle, shared by every view that sees it:
+    /// [`PhaseModel::Surface`].
+    Surface,
+    /// A seeded smooth phase over the surface: [`PhaseModel::Smooth`].
+    Smooth,
+    /// All zero: [`PhaseModel::Zero`].
+    Zero,
+}
+
+impl PhaseSetting {
+    /// The names in a label, `phase:NAME`.
+    pub const NAMES: [(&'static str, PhaseSetting); 4] = [
+        ("sample", PhaseSetting::Sample),
+        ("surface", PhaseSetting::Surface),
+        ("smooth", PhaseSetting::Smooth),
+        ("zero", PhaseSetting::Zero),
+    ];
+
+    /// Its name.
+    pub fn name(self) -> &'static str {
+        Self::NAMES
+            .iter()
+            .find(|(_, p)| *p == self)
+            .map_or("?", |(n, _)| n)
+    }
+
+    /// The phase model it names, with `seed`, on a light field of `sample_rad` per sample.
+    pub fn model(self, seed: u64, sample_rad: f64) -> PhaseModel {
+        match self {
+            PhaseSetting::Sample => PhaseModel::Random { seed },
+            PhaseSetting::Surface => PhaseModel::Surface {
+                seed,
+                cell_rad: sample_rad,
+            },
+            PhaseSetting::Smooth => PhaseModel::Smooth { seed },
+            PhaseSetting::Zero => PhaseModel::Zero,
+        }
+    }
+}
+
+fn serialize_phase<S: serde::Serializer>(
+    phase: &Option<PhaseSetting>,
+    s: S,
+) -> Result<S::Ok, S::Error> {
+    match phase {
+        Some(p) => s.serialize_some(p.name()),
+        None => s.serialize_none(),
+    }
 }
 
 /// OLAS's hop when the label names none, for a hogel of `wx`×`wy` pixels: the largest h
@@ -189,6 +254,18 @@ impl Method {
             amplitude: Amplitude::Radiance,
             compensation: Compensation::Plain,
             hop: None,
+            depth_scaled: false,
+            phase: None,
+        }
+    }
+
+    /// The phase model this method runs with: its own setting with the run's seed, or the
+    /// run's model when it names none. `sample_rad` is the light field's sample angle
+    /// (`1 / design.angular_sampling_per_rad`), the surface cell's size.
+    pub fn phase_model(&self, run: PhaseModel, sample_rad: f64) -> PhaseModel {
+        match self.phase {
+            Some(p) => p.model(run.seed(), sample_rad),
+            None => run,
         }
     }
 
@@ -241,6 +318,9 @@ impl fmt::Display for Method {
                 if let Some(h) = self.hop {
                     write!(f, "/hop:{h}")?;
                 }
+                if self.depth_scaled {
+                    f.write_str("/depth-scaled")?;
+                }
             }
             _ => write!(f, "/{}", self.precision)?,
         }
@@ -260,6 +340,9 @@ impl fmt::Display for Method {
         }
         if self.amplitude != Amplitude::Radiance {
             write!(f, "/amplitude:{}", self.amplitude.name())?;
+        }
+        if let Some(p) = self.phase {
+            write!(f, "/phase:{}", p.name())?;
         }
         Ok(())
     }
@@ -309,6 +392,12 @@ impl FromStr for Method {
                 "compensated" if kernel == Kernel::Stereogram => {
                     m.compensation = Compensation::Depth
                 }
+                "depth-scaled" if kernel == Kernel::Olas => m.depth_scaled = true,
+                "depth-scaled" => {
+                    return Err(MethodError(format!(
+                        "'{part}' in '{label}': depth scaling belongs to the olas kernel"
+                    )));
+                }
                 "compensated" => {
                     return Err(MethodError(format!(
                         "'{part}' in '{label}': depth compensation belongs to the stereogram kernel"
@@ -332,6 +421,18 @@ impl FromStr for Method {
                                     "'{other}': the amplitude is radiance or colour"
                                 ))
                             })?;
+                    } else if let Some(name) = other.strip_prefix("phase:") {
+                        m.phase = Some(
+                            PhaseSetting::NAMES
+                                .iter()
+                                .find(|(n, _)| *n == name)
+                                .map(|&(_, p)| p)
+                                .ok_or_else(|| {
+                                    MethodError(format!(
+                                        "'{other}': the phase is sample, surface, smooth or zero"
+                                    ))
+                                })?,
+                        );
                     } else if other.starts_with("quantized:") {
                         return Err(MethodError(format!(
                             "'{other}': quantized takes 1 to 8 bits"
@@ -492,6 +593,8 @@ mod tests {
                                 amplitude,
                                 compensation: Compensation::Plain,
                                 hop: None,
+                                depth_scaled: false,
+                                phase: None,
                             };
                             let label = m.to_string();
                             assert_eq!(label.parse::<Method>(), Ok(m), "{label}");
@@ -530,6 +633,12 @@ mod tests {
             "olas",
             "olas/hop:8",
             "olas/hop:60/quantized:8",
+            "light-field/f32/phase:sample",
+            "light-field/f32/amplitude:colour/phase:surface",
+            "olas/hop:8/phase:surface",
+            "olas/hop:8/depth-scaled/phase:surface",
+            "stereogram/phase:zero",
+            "reference/f64/phase:smooth",
         ] {
             assert_eq!(label.parse::<Method>().unwrap().to_string(), label);
         }
@@ -589,6 +698,10 @@ mod tests {
         assert_eq!(
             err("light-field/amplitude:flat"),
             "method: 'amplitude:flat': the amplitude is radiance or colour"
+        );
+        assert_eq!(
+            err("olas/phase:random"),
+            "method: 'phase:random': the phase is sample, surface, smooth or zero"
         );
         assert_eq!(
             err("light-field/f16"),

@@ -123,7 +123,7 @@ impl Hologram {
 }
 
 /// How scene points get their initial phase φ.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 pub enum PhaseModel {
     /// All zero.
     Zero,
@@ -133,6 +133,20 @@ pub enum PhaseModel {
     Random {
         /// Seed.
         seed: u64,
+    },
+    /// One random phase per surface cell, shared by every view and hogel whose ray hits the
+    /// cell: the cells are a lattice anchored to the world in (x/d, y/d, ln d), d the depth
+    /// from the SLM plane, of `cell_rad` along each (a box of d·cell_rad on a side at depth d,
+    /// the angle it subtends from the SLM's centre). With `cell_rad` half the light field's
+    /// sample angle (the pipeline's, [`crate::pipeline::SURFACE_CELLS_PER_SAMPLE`]), one
+    /// view's samples never share a cell, and the samples of different hogels that land on one
+    /// patch carry its phase: the patch radiates coherently through all of them. The primitive is not part of the hash (a cell spanning two triangles of a
+    /// finely tessellated mesh has one phase).
+    Surface {
+        /// Seed.
+        seed: u64,
+        /// The cell's angle from the SLM's centre, radians.
+        cell_rad: f64,
     },
     /// A smooth random phase: a sum of four plane waves over the surface position, with
     /// seeded directions and offsets and periods of 2 to 4 mm, so that neighbouring surface
@@ -145,13 +159,59 @@ pub enum PhaseModel {
 }
 
 impl PhaseModel {
-    /// The model's name on the command line and in files: `zero`, `random` or `smooth`.
+    /// The model's name on the command line and in files: `zero`, `random`, `surface` or
+    /// `smooth`.
     pub fn name(&self) -> &'static str {
         match self {
             PhaseModel::Zero => "zero",
             PhaseModel::Random { .. } => "random",
+            PhaseModel::Surface { .. } => "surface",
             PhaseModel::Smooth { .. } => "smooth",
         }
+    }
+
+    /// Its name as a method's phase setting (`phase:NAME`): `sample` for the independent
+    /// random phases, else [`PhaseModel::name`].
+    pub fn setting_name(&self) -> &'static str {
+        match self {
+            PhaseModel::Random { .. } => "sample",
+            other => other.name(),
+        }
+    }
+
+    /// Its seed (0 for the zero phase).
+    pub fn seed(&self) -> u64 {
+        match *self {
+            PhaseModel::Zero => 0,
+            PhaseModel::Random { seed }
+            | PhaseModel::Surface { seed, .. }
+            | PhaseModel::Smooth { seed } => seed,
+        }
+    }
+
+    /// The same model with another seed (a new draw of its phases).
+    pub fn with_seed(self, seed: u64) -> PhaseModel {
+        match self {
+            PhaseModel::Zero => PhaseModel::Zero,
+            PhaseModel::Random { .. } => PhaseModel::Random { seed },
+            PhaseModel::Surface { cell_rad, .. } => PhaseModel::Surface { seed, cell_rad },
+            PhaseModel::Smooth { .. } => PhaseModel::Smooth { seed },
+        }
+    }
+
+    /// Whether the expected intensity over draws differs from one draw's image: the random
+    /// models (independent or per surface cell); the zero and smooth phases are scored on
+    /// their image (the smooth one has almost no speckle to average).
+    pub fn averages(&self) -> bool {
+        matches!(self, PhaseModel::Random { .. } | PhaseModel::Surface { .. })
+    }
+
+    /// The surface cell of a point at `q` ([`PhaseModel::Surface`]): its indices along x/d,
+    /// y/d and ln d, d the depth from the SLM plane (at least 0.1 mm).
+    pub fn surface_cell(cell_rad: f64, q: &Point3<f64>) -> [i64; 3] {
+        let d = q.z.abs().max(1e-4);
+        let index = |v: f64| (v / cell_rad).floor() as i64;
+        [index(q.x / d), index(q.y / d), index(d.ln())]
     }
 
     /// The phase of a point of primitive `id` at `q`.
@@ -168,6 +228,13 @@ impl PhaseModel {
                 let mut h = seed ^ 0x9e37_79b9_7f4a_7c15;
                 for v in [id as u64, cell(q.x), cell(q.y), cell(q.z)] {
                     h = splitmix(h ^ v);
+                }
+                (h >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU
+            }
+            PhaseModel::Surface { seed, cell_rad } => {
+                let mut h = seed ^ 0x2545_f491_4f6c_dd1d;
+                for v in Self::surface_cell(cell_rad, q) {
+                    h = splitmix(h ^ v as u64);
                 }
                 (h >> 11) as f64 / (1u64 << 53) as f64 * std::f64::consts::TAU
             }
@@ -644,5 +711,43 @@ mod tests {
             model.phase(0, &q),
             PhaseModel::Smooth { seed: 4 }.phase(0, &q)
         );
+    }
+
+    /// The surface phase is one value per cell and independent between cells: along a line at
+    /// 500 mm, points closer than a cell (0.29 mm at 1/30°) mostly share it, whatever the
+    /// primitive, and points three or more cells apart are uncorrelated (|mean e^{iΔφ}| near 0,
+    /// where the independent model's neighbours 10 um apart are already uncorrelated).
+    #[test]
+    fn the_surface_phase_is_shared_within_a_cell_and_independent_across() {
+        let cell_rad = (1.0f64 / 30.0).to_radians();
+        let surface = PhaseModel::Surface { seed: 5, cell_rad };
+        let random = PhaseModel::Random { seed: 5 };
+        let correlation = |model: &PhaseModel, step_m: f64| {
+            let n = 40_000;
+            let sum: Complex64 = (0..n)
+                .map(|k| {
+                    let q = Point3::new(k as f64 * 37e-6, 1e-3, -0.5);
+                    let r = Point3::new(q.x + step_m, q.y, q.z);
+                    Complex64::from_polar(1.0, model.phase(k, &q) - model.phase(k + 1, &r))
+                })
+                .sum();
+            sum.norm() / n as f64
+        };
+        let cell_m = 0.5 * cell_rad;
+        // A shift of a tenth of a cell stays in the cell nine times in ten.
+        let near = correlation(&surface, 0.1 * cell_m);
+        assert!((0.85..0.95).contains(&near), "{near}");
+        // 40,000 pairs over about 5,000 distinct cells: an estimate of zero is about 0.014.
+        for far in [3.0, 10.0] {
+            let c = correlation(&surface, far * cell_m);
+            assert!(c < 0.06, "{far} cells: {c}");
+        }
+        let c = correlation(&random, 10e-6);
+        assert!(c < 0.06, "independent: {c}");
+        // Anchored to the world: the same point gives the same phase with any primitive,
+        // another seed another phase.
+        let q = Point3::new(2e-3, -1e-3, -0.4);
+        assert_eq!(surface.phase(0, &q), surface.phase(9, &q));
+        assert_ne!(surface.phase(0, &q), surface.with_seed(6).phase(0, &q));
     }
 }

@@ -83,6 +83,8 @@ struct Frame {
     /// 1/√(Σ t²) per output column and row.
     norm_x: Vec<f64>,
     norm_y: Vec<f64>,
+    /// The window's width (m) when each sample is scaled for its depth.
+    depth_scale_m: Option<f64>,
 }
 
 impl Frame {
@@ -91,6 +93,7 @@ impl Frame {
         grid: &SlmGrid,
         window_px: (u32, u32),
         within: Option<HogelRect>,
+        depth_scaled: bool,
     ) -> Frame {
         let v = &lf.views;
         let hop = (v.hogel_px.x, v.hogel_px.y);
@@ -117,6 +120,7 @@ impl Frame {
                 .collect()
         };
         Frame {
+            depth_scale_m: depth_scaled.then_some(window_px.0 as f64 * grid.pitch_m),
             norm_x: norm(&x, &tx, out.x0, out.width),
             norm_y: norm(&y, &ty, out.y0, out.height),
             out,
@@ -151,18 +155,22 @@ impl Frame {
         l: f64,
     ) -> HogelFrame {
         let (a, b) = lf.views.hogels[n];
-        HogelFrame::new(
-            grid,
-            (a * self.x.hop, b * self.y.hop),
-            (self.x.hop, self.y.hop),
-            bins,
-            l,
-        )
+        HogelFrame {
+            depth_scale_m: self.depth_scale_m,
+            ..HogelFrame::new(
+                grid,
+                (a * self.x.hop, b * self.y.hop),
+                (self.x.hop, self.y.hop),
+                bins,
+                l,
+            )
+        }
     }
 }
 
 /// OLAS of `lf` (views on the hop grid) at one wavelength, windows of `window_px`, over the
-/// pixels `within` (default: the whole SLM).
+/// pixels `within` (default: the whole SLM); `depth_scaled`: each sample's amplitude times
+/// w/√(λr) (`olas/depth-scaled`, [`HogelFrame::depth_scale_m`]).
 pub fn olas(
     lf: &LightField,
     grid: &SlmGrid,
@@ -170,8 +178,9 @@ pub fn olas(
     phases: PhaseModel,
     window_px: (u32, u32),
     within: Option<HogelRect>,
+    depth_scaled: bool,
 ) -> Hologram {
-    let f = Frame::new(lf, grid, window_px, within);
+    let f = Frame::new(lf, grid, window_px, within, depth_scaled);
     let (w, h) = window_px;
     let (ew, eh) = (lf.views.elemental_px.x, lf.views.elemental_px.y);
     let bins = (w.max(ew), h.max(eh));
@@ -278,8 +287,9 @@ pub fn olas_direct(
     phases: PhaseModel,
     window_px: (u32, u32),
     within: Option<HogelRect>,
+    depth_scaled: bool,
 ) -> Hologram {
-    let f = Frame::new(lf, grid, window_px, within);
+    let f = Frame::new(lf, grid, window_px, within, depth_scaled);
     let (w, h) = window_px;
     let (ew, eh) = (lf.views.elemental_px.x, lf.views.elemental_px.y);
     let bins = (w.max(ew), h.max(eh));

@@ -90,6 +90,9 @@ pub struct HogelFrame {
     pub pitch_m: f64,
     /// Bins along x and y.
     pub bins: (u32, u32),
+    /// OLAS's depth scaling (`olas/depth-scaled`): each sample's amplitude times
+    /// w/√(λr), w this window's width (m) and r the sample's distance; `None`: as rendered.
+    pub depth_scale_m: Option<f64>,
 }
 
 impl HogelFrame {
@@ -121,6 +124,7 @@ impl HogelFrame {
             wavelength_m,
             pitch_m: p,
             bins,
+            depth_scale_m: None,
         }
     }
 
@@ -240,7 +244,10 @@ pub fn placed(
                 frame.nearest_bin(gx, frame.bins.0)?,
                 frame.nearest_bin(gy, frame.bins.1)?,
             );
-            let amplitude = lf.colour[s][channel] as f64 / r;
+            let amplitude = lf.colour[s][channel] as f64 / r
+                * frame
+                    .depth_scale_m
+                    .map_or(1.0, |w| w / (frame.wavelength_m * r).sqrt());
             Some(Placed {
                 bin,
                 value: Complex64::from_polar(amplitude, phase),

@@ -24,8 +24,13 @@ pub struct MethodArgs {
     /// (stereogram: each sample gets the phase k·r its point has at the hogel centre and its
     /// exact direction, so points away from the hogel plane focus; the stereograms take only
     /// an encoding and an amplitude besides), or hop:N (olas: the hop in SLM pixels, dividing
-    /// the hogel; default a quarter of it). E.g. light-field/f64/phase-only, layer/8,
-    /// stereogram/compensated, olas/hop:24. Default: light-field/f32.
+    /// the hogel; default a quarter of it) and depth-scaled (olas: each sample's amplitude
+    /// times w_h/√(λr), for phase:surface, where a point's overlapping windows add coherently
+    /// and its brightness grows as λr/w_h²). E.g. light-field/f64/phase-only, layer/8,
+    /// stereogram/compensated, olas/hop:24; and a phase model (phase:sample: independent per
+    /// light-field sample, the paper's; phase:surface: one per surface cell of half a sample
+    /// angle, shared by every view whose ray lands in it; phase:smooth; phase:zero; without
+    /// one, --phases decides). Default: light-field/f32.
     #[arg(
         long = "method",
         visible_aliases = ["methods", "kernel"],

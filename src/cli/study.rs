@@ -14,8 +14,11 @@ use holodesign::studies::fig17::Fig17Config;
 use holodesign::studies::fresnel::FresnelConfig;
 use holodesign::studies::hogel::HogelStudy;
 use holodesign::studies::occlusion::OcclusionConfig;
+use holodesign::studies::phase_models::PhaseModelsStudy;
 use holodesign::studies::precision::PrecisionConfig;
 use holodesign::studies::{Fig10Config, Fig14Config, Fig18Config, Study};
+
+use std::io::IsTerminal;
 
 use super::Outcome;
 use super::output::{write_atomic, write_csv};
@@ -54,6 +57,11 @@ enum Name {
     /// measured (validation), as `explore` runs it.
     #[value(name = HogelStudy::NAME)]
     Hogel,
+    /// Each method (the paper's kernel, the stereograms, OLAS) with independent phases per
+    /// light-field sample and with one per surface cell, over hogel size, on the bunny and the
+    /// occluders, validated: `results/phase_models/` (about 25 min on two cores).
+    #[value(name = "phase-models")]
+    PhaseModels,
 }
 
 /// Arguments of `study`.
@@ -81,6 +89,7 @@ pub fn run(args: StudyArgs) -> anyhow::Result<Outcome> {
         Name::Fig15 => write::<Fig15Config>(out),
         Name::Occlusion => write::<OcclusionConfig>(out),
         Name::Hogel => write::<HogelStudy>(out),
+        Name::PhaseModels => write::<PhaseModelsStudy>(out),
     }?;
     Ok(Outcome::Success)
 }
@@ -90,7 +99,15 @@ fn write<S: Study>(out: &Path) -> anyhow::Result<()> {
     let out = out.join(S::NAME);
     std::fs::create_dir_all(&out).with_context(|| format!("creating {}", out.display()))?;
     let study = S::default();
-    let rows = study.run(&mut |_| {})?;
+    // The step under way, on stderr when it is a terminal.
+    let spinner = if std::io::stderr().is_terminal() {
+        indicatif::ProgressBar::new_spinner()
+    } else {
+        indicatif::ProgressBar::hidden()
+    };
+    spinner.enable_steady_tick(std::time::Duration::from_millis(250));
+    let rows = study.run(&mut |step| spinner.set_message(format!("{}: {step}", S::NAME)))?;
+    spinner.finish_and_clear();
     write_csv(&out.join("data.csv"), &rows)?;
     write_atomic(&out.join("chart.png"), &render_png(&study.chart(&rows))?)?;
     println!(

@@ -18,6 +18,7 @@ pub mod fig18;
 pub mod fresnel;
 pub mod hogel;
 pub mod occlusion;
+pub mod phase_models;
 pub mod precision;
 mod scene;
 

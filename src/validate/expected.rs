@@ -22,6 +22,13 @@
 //! wavelength ([`Look::wavelength`]): the PSNR between the two is reported as the subsets'
 //! agreement.
 //!
+//! With one phase per surface cell ([`PhaseModel::Surface`]) the samples of one cell share
+//! their phase whichever hogel carries them, so they add coherently: E[I] = Σ_c |G_c|², G_c
+//! the image of cell c's samples. The classes are then sets of cells `angular_x` (`angular_y`)
+//! cells apart along x/d (y/d), every sample of a cell in its class, and no split by hogel
+//! ([`Split::Cells`]). A deterministic phase (zero, smooth) has one class: its image
+//! ([`Split::Whole`]).
+//!
 //! The kernel's hologram is linear in the samples; an encoding is not (a class's sparse
 //! hologram, phase-only encoded, would light every pixel), so the classes are computed with
 //! the complex field and the validation measures the encoding's own error beside it.
@@ -41,20 +48,52 @@ use crate::reconstruct::{Eye, PupilField, Setup};
 
 use super::ValidateError;
 
+/// What a partition's classes are made of: how the phases of two samples relate.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Split {
+    /// Independent phases per sample: classes by the sample's place in its elemental image.
+    Angle,
+    /// One phase per surface cell ([`PhaseModel::Surface`] of `cell_rad`): classes by the
+    /// cell, `angular_x` and `angular_y` cells apart along x/d and y/d, every sample of a cell
+    /// in its class (they add coherently, through whichever hogels carry them).
+    Cells {
+        /// The cell's angle, radians.
+        cell_rad: f64,
+    },
+    /// A deterministic phase (zero, smooth): one class, the image itself.
+    Whole,
+}
+
 /// How a light field's samples are split into classes.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Partition {
-    /// Angular classes along x.
+    /// Angular classes along x (surface cells apart, with [`Split::Cells`]).
     pub angular_x: u32,
     /// Angular classes along y.
     pub angular_y: u32,
     /// Hogel classes along each axis (1: no split by hogel).
     pub hogel: u32,
+    /// What the classes are made of.
+    pub split: Split,
 }
 
 impl Partition {
-    /// The same partition with twice the angular classes along x.
+    /// One class: every sample together.
+    pub fn whole() -> Partition {
+        Partition {
+            angular_x: 1,
+            angular_y: 1,
+            hogel: 1,
+            split: Split::Whole,
+        }
+    }
+
+    /// The same partition with twice the angular classes along x (a deterministic phase has
+    /// no cross terms to average: itself).
     pub fn doubled(self) -> Partition {
+        if self.split == Split::Whole {
+            return self;
+        }
         Partition {
             angular_x: 2 * self.angular_x,
             ..self
@@ -64,6 +103,19 @@ impl Partition {
     /// Angular classes in all.
     pub fn angular(&self) -> u32 {
         self.angular_x * self.angular_y
+    }
+
+    /// The class of sample `s` of `lf`.
+    fn class_of(&self, lf: &LightField, s: usize) -> u32 {
+        match self.split {
+            Split::Angle => self.angular_class(s % lf.view_px(), lf.views.elemental_px.x as usize),
+            Split::Cells { cell_rad } => {
+                let [i, j, _] = PhaseModel::surface_cell(cell_rad, &lf.position[s]);
+                let m = |v: i64, k: u32| v.rem_euclid(i64::from(k)) as u32;
+                m(i, self.angular_x) + self.angular_x * m(j, self.angular_y)
+            }
+            Split::Whole => 0,
+        }
     }
 
     /// Classes in all (angular × hogel).
@@ -125,10 +177,7 @@ pub fn expected(
     look: &Look,
 ) -> Result<Expected, ValidateError> {
     let lf = &rendered.light_field;
-    let (ex, n) = (lf.views.elemental_px.x as usize, lf.view_px());
-    let classes: Vec<u32> = (0..lf.len())
-        .map(|s| partition.angular_class(s % n, ex))
-        .collect();
+    let classes: Vec<u32> = (0..lf.len()).map(|s| partition.class_of(lf, s)).collect();
     let hogel_px = pipeline::hogel_px(design, method.kernel);
     let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);
     let mut sums: Option<Vec<Vec<Vec<Sum>>>> = None;

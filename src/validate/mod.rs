@@ -63,7 +63,7 @@ use crate::metrics::{self, CompareOptions, DepthScore};
 use crate::pipeline;
 use crate::reconstruct::{self, Eye, ImageGeometry, Setup};
 use crate::scene::{Scene, Triangle};
-use expected::{Look, Partition};
+use expected::{Look, Partition, Split};
 
 /// Where on the SLM a compared crop sits. Each is centred on the four-hogel corner every
 /// candidate's grid shares nearest its point, and kept on the SLM.
@@ -287,6 +287,12 @@ pub struct MethodScore {
     /// frames repeated for [`Plan::timing_s`], at least one): the stereograms and OLAS,
     /// whose frames take seconds.
     pub frame_measured: bool,
+    /// Its phase model: `sample` (independent per light-field sample), `surface` (one per
+    /// surface cell, shared by the views that see it), `smooth` or `zero`
+    /// ([`crate::cgh::method::PhaseSetting`]).
+    pub phase: &'static str,
+    /// The surface cell's angle from the SLM's centre (`surface` only), arcmin.
+    pub phase_cell_arcmin: Option<f64>,
     /// Classes of samples its expected intensity was computed with.
     pub subsets: u32,
     /// PSNR of the scored expected intensity against one from twice the angular classes
@@ -1207,18 +1213,13 @@ impl<'a> Context<'a> {
             angular_y: 1,
             ..self.partition(method, false)
         };
-        let base = match self.phases {
-            PhaseModel::Random { seed } => seed,
-            _ => self.plan.seed,
-        };
+        let base = self.phases.seed();
         let pitches: Vec<f64> = self.grids[0][l].iter().map(|(g, _)| g.pitch_m).collect();
         let count = self.plan.draws.max(1);
         let mut sum: Vec<Vec<f64>> = Vec::new();
         let mut first = None;
         for i in 0..count {
-            let phases = PhaseModel::Random {
-                seed: base.wrapping_add(1 + u64::from(i)),
-            };
+            let phases = self.phases.with_seed(base.wrapping_add(1 + u64::from(i)));
             let run = expected::expected(
                 self.design,
                 rendered,
@@ -1311,6 +1312,24 @@ impl<'a> Context<'a> {
         // 2 mm test crop of the prototype at 30 px/deg (3 widths: 40.4), 42.9 and 47.3 dB on
         // the prototype's 16x9 and 32x18 hogels at 515 nm; each run measures its own.
         let k = (((4.0 * spot + defocus) / cell).ceil() as u32).clamp(2, 16);
+        match pipeline::phase_model(self.design, method, self.phases) {
+            // One phase per surface cell: classes of cells as far apart (seen from the eye,
+            // at the nearest depth, where a cell subtends least) as the samples above, every
+            // hogel together.
+            PhaseModel::Surface { cell_rad, .. } => {
+                let seen = cell_rad * near / (near + self.pupil_z_m);
+                let k = (((4.0 * spot + defocus) / seen).ceil() as u32).clamp(2, 16);
+                let p = Partition {
+                    angular_x: k,
+                    angular_y: k,
+                    hogel: 1,
+                    split: Split::Cells { cell_rad },
+                };
+                return if fine { p.doubled() } else { p };
+            }
+            PhaseModel::Zero | PhaseModel::Smooth { .. } => return Partition::whole(),
+            PhaseModel::Random { .. } => {}
+        }
         // At most 8 along each axis: one-pixel hogels (the reference kernel) would ask for
         // hundreds; what a capped partition leaves of the cross terms is in the residual.
         let hogel = if tiled {
@@ -1322,6 +1341,7 @@ impl<'a> Context<'a> {
             angular_x: k,
             angular_y: k,
             hogel,
+            split: Split::Angle,
         };
         // Or no split by hogel, with classes so far apart that two samples of one class in
         // different hogels see one surface region only from hogels more than the pupil's
@@ -1350,6 +1370,7 @@ impl<'a> Context<'a> {
                 angular_x: k,
                 angular_y: k,
                 hogel: 1,
+                split: Split::Angle,
             }
         } else {
             split
@@ -1720,9 +1741,15 @@ impl<'a> Context<'a> {
         } else {
             times.render_s + times.cgh_s
         };
+        let model = pipeline::phase_model(self.design, method, self.phases);
         MethodScore {
             method: *method,
             label: method.label(),
+            phase: model.setting_name(),
+            phase_cell_arcmin: match model {
+                PhaseModel::Surface { cell_rad, .. } => Some(cell_rad.to_degrees() * 60.0),
+                _ => None,
+            },
             // A score is trusted only when its expected intensity is known to 10 dB better
             // than the tolerance, as the reference's convergence must be.
             passed: worst_psnr_db >= self.plan.tolerance_psnr_db
