@@ -30,7 +30,8 @@ pub struct HologramArgs {
     #[command(flatten)]
     method: MethodArgs,
     /// Initial phases: random (seeded by --seed), smooth (a seeded slowly varying phase over
-    /// the surface) or zero.
+    /// the surface) or zero; a method's own phase:NAME setting takes precedence (phase:surface
+    /// is only a setting: its cell follows the design's angular sampling).
     #[arg(long, default_value = "random", value_name = "random|smooth|zero")]
     phases: String,
     /// Seed of the random initial phases.

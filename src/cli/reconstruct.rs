@@ -43,7 +43,8 @@ pub struct ReconstructArgs {
     fit: bool,
     #[command(flatten)]
     method: MethodArgs,
-    /// Initial phases: random (seeded by --seed), smooth or zero.
+    /// Initial phases: random (seeded by --seed), smooth or zero; a method's own phase:NAME
+    /// setting takes precedence.
     #[arg(
         long,
         default_value = "random",

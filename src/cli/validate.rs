@@ -59,7 +59,9 @@ pub struct ValidateArgs {
     #[arg(long, value_name = "N")]
     pub reference_px: Option<u32>,
     /// Initial phases: random (independent per surface point, the paper's diffuse surface;
-    /// the default), smooth (seeded, surface-anchored, nearly specular) or zero.
+    /// the default), smooth (seeded, surface-anchored, nearly specular) or zero; a method's own
+    /// phase:NAME setting (phase:sample, phase:surface, phase:smooth, phase:zero) takes
+    /// precedence, and each method's record names the model it ran with.
     #[arg(long, default_value = "random", value_name = "random|smooth|zero")]
     pub phases: String,
     /// The eye's acuity: FWHM of the Gaussian every image is blurred by, arcmin.
