@@ -59,7 +59,7 @@ enum Name {
     Hogel,
     /// Each method (the paper's kernel, the stereograms, OLAS) with independent phases per
     /// light-field sample and with one per surface cell, over hogel size, on the bunny and the
-    /// occluders, validated: `results/phase_models/` (about 25 min on two cores).
+    /// occluders, validated: `results/phase_models/` (18 min on two cores).
     #[value(name = "phase-models")]
     PhaseModels,
 }
