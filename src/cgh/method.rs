@@ -187,10 +187,7 @@ impl PhaseSetting {
 
     /// Its name.
     pub fn name(self) -> &'static str {
-        Self::NAMES
-            .iter()
-            .find(|(_, p)| *p == self)
-            .map_or("?", |(n, _)| n)
+        name_of(&Self::NAMES, &self)
     }
 
     /// The phase model it names, with `seed`, on a light field of `sample_rad` per sample.
@@ -412,27 +409,15 @@ impl FromStr for Method {
                     } else if let Ok(e) = other.parse::<Encoding>() {
                         m.encoding = e;
                     } else if let Some(name) = other.strip_prefix("amplitude:") {
-                        m.amplitude = Amplitude::NAMES
-                            .iter()
-                            .find(|(n, _)| *n == name)
-                            .map(|&(_, a)| a)
-                            .ok_or_else(|| {
-                                MethodError(format!(
-                                    "'{other}': the amplitude is radiance or colour"
-                                ))
-                            })?;
+                        m.amplitude = value_of(&Amplitude::NAMES, name).ok_or_else(|| {
+                            MethodError(format!("'{other}': the amplitude is radiance or colour"))
+                        })?;
                     } else if let Some(name) = other.strip_prefix("phase:") {
-                        m.phase = Some(
-                            PhaseSetting::NAMES
-                                .iter()
-                                .find(|(n, _)| *n == name)
-                                .map(|&(_, p)| p)
-                                .ok_or_else(|| {
-                                    MethodError(format!(
-                                        "'{other}': the phase is sample, surface, smooth or zero"
-                                    ))
-                                })?,
-                        );
+                        m.phase = Some(value_of(&PhaseSetting::NAMES, name).ok_or_else(|| {
+                            MethodError(format!(
+                                "'{other}': the phase is sample, surface, smooth or zero"
+                            ))
+                        })?);
                     } else if other.starts_with("quantized:") {
                         return Err(MethodError(format!(
                             "'{other}': quantized takes 1 to 8 bits"
