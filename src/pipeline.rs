@@ -379,10 +379,14 @@ fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -
 /// The point-pixel pairs `method`'s kernel evaluates on a light field, per wavelength (none
 /// for the FFT kernels).
 pub fn pairs(lf: &LightField, method: &Method) -> u64 {
+    pairs_of(&lf.views, method)
+}
+
+/// [`pairs`] from the cameras alone, before rendering (the search's cost model).
+pub fn pairs_of(v: &Views, method: &Method) -> u64 {
     if matches!(method.kernel, Kernel::Layer) || method.kernel.is_stereogram() {
         return 0;
     }
-    let v = &lf.views;
     let window = if method.options().window {
         v.window_px
     } else {

@@ -1,24 +1,29 @@
 //! `holodesign explore`: the whole path on the built-in default, the paper's prototype and the
-//! bunny: the analytic model, the optimizer (the cheapest hogel grid by the cost model under
-//! the default constraints), validation of hogel-size candidates against the reference kernel,
-//! the recommendation (the cheapest that meets the tolerance), charts, a summary table, and the
-//! validated renderer configuration. Writes `results/explore/`.
+//! bunny: the analytic model, the optimizer, and the search for the cheapest configuration the
+//! scene needs (method, hogel grid, angular sampling, precision, encoding; predicted by the
+//! cost model calibrated on this machine, validated in that order against one reference made
+//! from the scene alone, its cheaper neighbours validated), with the chart, the pictures, the
+//! summary and the validated renderer configuration. Writes `results/explore/`.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+use std::str::FromStr;
 
 use anyhow::Context;
 use clap::Args;
+use holodesign::cgh::Precision;
+use holodesign::cgh::encode::Encoding;
+use holodesign::display::design::parse_grid;
 use holodesign::display::{Design, DesignSpec, evaluate};
 use holodesign::export;
 use holodesign::format::db as format_db;
 use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::render_png;
-use holodesign::studies::Study;
-use holodesign::studies::hogel::{HogelRow, HogelStudy, recommend};
+use holodesign::studies::search::{self, Axes, Outcome as Found, Search, Step};
 use holodesign::validate::{self, pictures::Column};
 
 use super::Outcome;
+use super::hogel::HogelStudyArgs;
 use super::output::{progress_bar, write_atomic, write_csv, write_pictures};
 use super::render::load_scene;
 use super::validate::print_report;
@@ -31,54 +36,70 @@ pub struct ExploreArgs {
     output: PathBuf,
     #[command(flatten)]
     study: HogelStudyArgs,
+    /// Method templates to search, cheapest first, comma-separated: labels without a
+    /// precision or an encoding, `hop:w/N` for OLAS's hop as a fraction of the hogel
+    /// [default: stereogram,olas/hop:w/2,olas/hop:w/4,light-field].
+    #[arg(long, value_delimiter = ',', value_name = "TEMPLATE")]
+    methods: Option<Vec<String>>,
+    /// Hogel grids to search, coarsest first [default: 16x9,32x18,48x27,64x36, and the
+    /// optimizer's].
+    #[arg(long, value_delimiter = ',', value_name = "COLSxROWS")]
+    grids: Option<Vec<String>>,
+    /// Angular samplings to search, px/deg, coarsest first [default: 20,30].
+    #[arg(long, value_delimiter = ',', value_name = "PPD")]
+    ppd: Option<Vec<f64>>,
+    /// Precisions of the per-pair kernels, cheapest first [default: f32,f64].
+    #[arg(long, value_delimiter = ',', value_name = "PRECISION")]
+    precisions: Option<Vec<String>>,
+    /// Encodings, the SLM's best first [default: complex].
+    #[arg(long, value_delimiter = ',', value_name = "ENCODING")]
+    encodings: Option<Vec<String>>,
+    /// The most validations the search runs (each about 20 s on the prototype here).
+    #[arg(long, default_value_t = 14, value_name = "N")]
+    budget: u32,
 }
 
-/// The flags of a hogel-size study (`explore`, `hogel`).
-#[derive(Debug, Args)]
-pub struct HogelStudyArgs {
-    /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file (fitted).
-    #[arg(long, default_value = "bunny", value_name = "NAME|FILE")]
-    pub scene: String,
-    /// Pass when the PSNR against the reference is at least this at every depth and tile, dB.
-    #[arg(long, default_value_t = 30.0, value_name = "DB")]
-    pub tolerance_db: f64,
-    /// The compared crop's side, pixels (default: the pupil's footprint on the SLM at the
-    /// scene's far depth).
-    #[arg(long, value_name = "N")]
-    pub reference_px: Option<u32>,
-    /// No progress bars.
-    #[arg(short, long)]
-    pub quiet: bool,
-}
-
-impl HogelStudyArgs {
-    /// The flags' own checks, before any work (the study would otherwise run for half a
-    /// minute before its plan refused them).
-    pub fn check(&self) -> anyhow::Result<()> {
-        if !self.tolerance_db.is_finite() {
-            anyhow::bail!("tolerance_db: {} is not a number of dB", self.tolerance_db);
+impl ExploreArgs {
+    /// The axes the flags give, the defaults where they are silent.
+    fn axes(&self, optimizer: Option<(u32, u32)>) -> anyhow::Result<Axes> {
+        let mut axes = Axes::default();
+        if let Some(m) = &self.methods {
+            axes.methods = m.clone();
         }
-        if self.reference_px == Some(0) {
-            anyhow::bail!("reference_px: must be at least 1 pixel");
+        match &self.grids {
+            Some(g) => {
+                axes.grids = g
+                    .iter()
+                    .map(|s| {
+                        parse_grid("grids", s)
+                            .map(|g| (g.x, g.y))
+                            .map_err(anyhow::Error::from)
+                    })
+                    .collect::<anyhow::Result<_>>()?
+            }
+            None => {
+                axes.grids.extend(optimizer);
+                axes.grids.sort_by_key(|&(x, y)| x as u64 * y as u64);
+                axes.grids.dedup();
+            }
         }
-        Ok(())
-    }
-
-    /// The study of `grids` on the design `spec` (made into `design`), the scene fitted to it.
-    pub fn study(
-        &self,
-        spec: DesignSpec,
-        design: &Design,
-        grids: Vec<(u32, u32)>,
-    ) -> anyhow::Result<HogelStudy> {
-        Ok(HogelStudy {
-            spec,
-            scene_name: self.scene.clone(),
-            scene: load_scene(&self.scene, true, design)?,
-            grids,
-            tolerance_db: self.tolerance_db,
-            reference_px: self.reference_px,
-        })
+        if let Some(p) = &self.ppd {
+            axes.ppd = p.clone();
+        }
+        if let Some(p) = &self.precisions {
+            axes.precisions = p
+                .iter()
+                .map(|s| Precision::from_str(s).map_err(|e| anyhow::anyhow!("precisions: {e}")))
+                .collect::<anyhow::Result<_>>()?;
+        }
+        if let Some(e) = &self.encodings {
+            axes.encodings = e
+                .iter()
+                .map(|s| Encoding::from_str(s).map_err(|e| anyhow::anyhow!("encodings: {e}")))
+                .collect::<anyhow::Result<_>>()?;
+        }
+        axes.check()?;
+        Ok(axes)
     }
 }
 
@@ -86,26 +107,81 @@ impl HogelStudyArgs {
 pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
     let out = &args.output;
     args.study.check()?;
+    if args.budget == 0 {
+        anyhow::bail!("budget: must allow at least one validation");
+    }
+    args.axes(None)?;
     std::fs::create_dir_all(out).with_context(|| format!("output: creating {}", out.display()))?;
     let base = DesignSpec::prototype();
     let design = Design::from_spec(&base)?;
     let report = evaluate(&design);
     let mut summary = String::new();
-    writeln!(summary, "# holodesign explore: {}\n", design.name)?;
+    writeln!(summary, "# holodesign explore: {}, {}\n", design.name, args.study.scene)?;
     writeln!(summary, "## 1. The analytic model\n")?;
     writeln!(summary, "```\n{}```\n", super::model::table(&report))?;
     println!("1/4 model: {}", design.name);
+    let optimizer = optimize(&base, &design, &mut summary)?;
+    let axes = args.axes(optimizer)?;
+    let search = Search {
+        scene_name: args.study.scene.clone(),
+        scene: load_scene(&args.study.scene, true, &design)?,
+        spec: base,
+        axes,
+        tolerance_db: args.study.tolerance_db,
+        budget: args.budget,
+        reference_px: args.study.reference_px,
+    };
+    let progress = progress_bar(1 + args.budget as u64, "validations", args.study.quiet);
+    let found = search.run(&mut |step| match step {
+        Step::Calibrating(c) => progress.set_message(format!("calibrating the cost model on {c}")),
+        Step::Reference => progress.set_message("making the reference from the scene"),
+        Step::Validating(c) => {
+            progress.inc(1);
+            progress.set_message(format!("validating {c}"));
+        }
+        Step::Within(_) => progress.tick(),
+    })?;
+    progress.finish_and_clear();
+    let validated = found.rows.iter().filter(|r| r.validated.is_some()).count();
+    println!(
+        "3/4 search: {} configurations, {validated} validated against one reference ({})",
+        found.rows.len(),
+        found.reference.id
+    );
+    write_csv(&out.join("configurations.csv"), &found.rows)?;
+    let title = format!(
+        "{}, {}: the cheapest configuration that meets {} dB",
+        design.name, search.scene.name, search.tolerance_db
+    );
+    write_atomic(
+        &out.join("search.png"),
+        &render_png(&search::chart(&found, search.tolerance_db, &title))?,
+    )?;
+    search_section(&search, &found, &mut summary)?;
+    let outcome = recommendation(&search, &found, out, &mut summary)?;
+    write_atomic(&out.join("summary.md"), summary.as_bytes())?;
+    println!(
+        "wrote {}/summary.md, configurations.csv, search.png, pictures/",
+        out.display()
+    );
+    Ok(outcome)
+}
 
-    // 2. The optimizer: the cheapest hogel grid (pairs per frame) under the default constraints.
+/// The optimizer's section: the cost model's cheapest hogel grid under the default
+/// constraints (searched beside the default grids), or why there is none.
+fn optimize(
+    base: &DesignSpec,
+    design: &Design,
+    summary: &mut String,
+) -> anyhow::Result<Option<(u32, u32)>> {
     let mut problem = ProblemSpec::new(base.clone(), Objective::Pairs);
     problem.hogels_range = Some(vec![8, 64]);
-    let mut grids: Vec<(u32, u32)> = vec![(16, 9), (32, 18), (64, 36)];
-    match solve(&Problem::from_spec(&problem)?) {
+    Ok(match solve(&Problem::from_spec(&problem)?) {
         Ok(solution) => {
             let best = &solution.best.report;
             writeln!(
                 summary,
-                "## 2. The optimizer\n\nThe cost model's cheapest hogel grid for {} (hogels 8 to 64 across, dividing the SLM): {}x{}, {:.3e} pairs per frame ({} evaluations).\n",
+                "## 2. The optimizer\n\nThe cost model's cheapest hogel grid for {} (hogels 8 to 64 across, dividing the SLM): {}x{}, {:.3e} pairs per frame ({} evaluations); it is searched beside the default grids.\n",
                 design.name,
                 best.hogels_x,
                 best.hogels_y,
@@ -116,204 +192,240 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
                 "2/4 optimize: cheapest hogel grid {}x{} ({:.3e} pairs per frame)",
                 best.hogels_x, best.hogels_y, best.pairs_per_frame as f64
             );
-            grids.push((best.hogels_x, best.hogels_y));
+            Some((best.hogels_x, best.hogels_y))
         }
         Err(infeasible) => {
             // The prototype misses its own 10 mm eye box in blue (8.87 mm): the optimizer says
-            // so; the hogel candidates below are validated all the same.
+            // so; the configurations below are searched on the design as it is.
             writeln!(
                 summary,
-                "## 2. The optimizer\n\nUnder the default constraints: {infeasible}. The hogel sizes below are validated on the design as it is.\n"
+                "## 2. The optimizer\n\nUnder the default constraints: {infeasible}. The configurations below are searched on the design as it is.\n"
             )?;
-            println!("2/4 optimize: {infeasible}; validating the design as it is");
+            println!("2/4 optimize: {infeasible}; searching the design as it is");
+            None
         }
-    }
-    // 3. Hogel sizes: the optimizer's, the default, and finer grids; predicted and measured.
-    grids.sort();
-    grids.dedup();
-    let study = args.study.study(base, &design, grids)?;
-    let outcome = hogel_study(&study, args.study.quiet, out, &mut summary)?;
-    write_atomic(&out.join("summary.md"), summary.as_bytes())?;
-    println!("wrote {}/summary.md, hogels.csv, hogels.png", out.display());
-    Ok(outcome)
+    })
 }
 
-/// Run a hogel study with a progress bar, write hogels.csv and hogels.png into `out`, append
-/// the table and the recommendation to `summary`, and export renderer.json for the
-/// recommended grid.
-pub fn hogel_study(
-    study: &HogelStudy,
-    quiet: bool,
-    out: &std::path::Path,
-    summary: &mut String,
-) -> anyhow::Result<Outcome> {
-    let plan = study.plan();
-    let progress = progress_bar(1 + study.grids.len() as u64, "steps", quiet);
-    let (rows, measured) = study.measure(&mut |step| {
-        progress.set_message(step.to_string());
-        progress.inc(1);
-    })?;
-    progress.finish_and_clear();
-    println!(
-        "3/4 validate: {} hogel grids against one reference ({})",
-        study.grids.len(),
-        rows.first().map_or("", |r| r.reference_id.as_str())
-    );
-    write_csv(&out.join("hogels.csv"), &rows)?;
-    write_atomic(&out.join("hogels.png"), &render_png(&study.chart(&rows))?)?;
-    hogel_table(study, &rows, summary)?;
-    if let Some(first) = measured.first() {
-        let names: Vec<String> = rows
-            .iter()
-            .map(|r| format!("{} hogels", r.hogels))
-            .collect();
-        let columns: Vec<Column> = measured
-            .iter()
-            .zip(&names)
-            .map(|(m, name)| Column {
-                name,
-                psnr_db: m.report.methods[0].worst_psnr_db,
-                images: &m.report.methods[0].images,
-            })
-            .collect();
-        let title = format!("{}, {}", first.report.design, first.report.scene);
-        write_pictures(
-            &out.join("pictures"),
-            &first.report.pictures,
-            &title,
-            &columns,
-        )?;
+/// The search's section: the axes, the calibrations, the reference and every configuration.
+fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyhow::Result<()> {
+    let a = &search.axes;
+    let list = |v: Vec<String>| v.join(", ");
+    writeln!(summary, "## 3. The search\n")?;
+    writeln!(
+        summary,
+        "Axes: method {}; hogels {}; {} px/deg; precision {} (the per-pair kernels; the FFT and layer kernels compute in f64); encoding {}. {} configurations, at most {} validations.\n",
+        list(a.methods.clone()),
+        list(a.grids.iter().map(|g| format!("{}x{}", g.0, g.1)).collect()),
+        list(a.ppd.iter().map(|p| p.to_string()).collect()),
+        list(a.precisions.iter().map(|p| p.to_string()).collect()),
+        list(a.encodings.iter().map(|e| e.to_string()).collect()),
+        found.rows.len(),
+        search.budget
+    )?;
+    for (label, why) in &found.refused {
+        writeln!(summary, "- Not a configuration: {label}: {why}")?;
+    }
+    writeln!(
+        summary,
+        "\n**The cost model**, calibrated on this machine: each kernel class timed once (the median of runs over {} s) on its cheapest configuration, every other configuration predicted from its light-field samples and its kernel's work (pairs for the per-pair kernels, N²·log₂N² per window for the FFT ones):\n",
+        search::CALIBRATION_S
+    )?;
+    writeln!(
+        summary,
+        "| class | timed on | what | s | render ns/sample | kernel ns/unit |\n|---|---|---|---|---|---|"
+    )?;
+    for c in &found.costs {
         writeln!(
             summary,
-            "\nWhat the eye at the eye-box centre sees at each focus depth: the ideal image (the reference), each grid's expected intensity and its difference from the reference, ×{} (a difference at full brightness is {:.0}% of the reference's peak). Each image is also in `pictures/`.\n\n![validation pictures](pictures/contact_sheet.png)",
-            validate::pictures::DIFFERENCE_GAIN,
-            100.0 / validate::pictures::DIFFERENCE_GAIN
+            "| `{}` | {} | {} | {:.3} | {:.2} | {:.4} |",
+            c.class,
+            c.measured_on,
+            c.timed,
+            c.seconds,
+            c.render_s_per_sample * 1e9,
+            c.kernel_s_per_unit * 1e9
         )?;
     }
-    // 4. The recommendation: the cheapest candidate that passes, by the cost model's pairs
-    // per frame.
-    writeln!(summary, "\n## 4. Recommendation\n")?;
-    let Some(pick) = recommend(&rows) else {
+    writeln!(
+        summary,
+        "\n**Validation**: every configuration against one reference made from the scene alone (id {}, converged to {} dB at half its pupil sampling): the ideal image of the diffuse scene through the compared pixels (a crop as wide as the pupil's footprint, on a hogel corner every grid shares) and the eye's pupil, at the eye-box centre and toward its edge, every wavelength, the focus depths where the eye sees the scene; tolerance {} dB, a score trusted when its expected intensity is known to 10 dB beyond it. Configurations are taken cheapest first by the prediction; a family (method, grid, precision, encoding) is tried at its finest sampling first, and a coarser sampling of a family that failed is predicted to fail.\n",
+        found.reference.id,
+        format_db(found.reference.converged_db),
+        search.tolerance_db
+    )?;
+    writeln!(
+        summary,
+        "| # | method | hogels | px/deg | precision | encoding | predicted s/frame | measured s/frame | worst PSNR dB | result | note |\n|---|---|---|---|---|---|---|---|---|---|---|"
+    )?;
+    for r in &found.rows {
+        let result = match (r.passed, r.recommended) {
+            (Some(true), true) => "**recommended**",
+            (Some(true), false) => "pass",
+            (Some(false), _) => "fail",
+            (None, _) => "not validated",
+        };
         writeln!(
             summary,
-            "No hogel size meets {} dB on this scene: no renderer configuration is written (export refuses a design that did not pass). The best reached {} dB.",
-            study.tolerance_db,
-            format_db(
-                rows.iter()
-                    .map(|r| r.worst_psnr_db)
-                    .fold(f64::MIN, f64::max)
-            )
+            "| {} | `{}` | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
+            r.validated.map_or(String::new(), |v| v.to_string()),
+            r.label,
+            r.hogels,
+            r.ppd,
+            r.precision,
+            r.encoding,
+            r.predicted_frame_s,
+            r.frame_s.map_or(String::new(), |s| format!(
+                "{s:.2}{}",
+                if r.frame_measured == Some(true) { " (frame)" } else { " (crop)" }
+            )),
+            r.worst_psnr_db.map_or(String::new(), format_db),
+            result,
+            r.note
         )?;
-        println!(
-            "4/4 recommend: no hogel size meets {} dB; no renderer.json written (see {}/summary.md)",
-            study.tolerance_db,
-            out.display()
-        );
+    }
+    writeln!(
+        summary,
+        "\nChart: search.png (left: measured cost against error, the front and the recommendation; right: the cost model against the measured frame). Data: configurations.csv. \"(frame)\": measured on whole frames; \"(crop)\": extrapolated from the validation's crop.\n"
+    )?;
+    Ok(())
+}
+
+/// The recommendation's section, its pictures beside its failed neighbours', and its renderer
+/// configuration.
+fn recommendation(
+    search: &Search,
+    found: &Found,
+    out: &Path,
+    summary: &mut String,
+) -> anyhow::Result<Outcome> {
+    writeln!(summary, "## 4. Recommendation\n")?;
+    let Some(r) = found.recommended else {
+        let best = found
+            .rows
+            .iter()
+            .filter_map(|r| r.worst_psnr_db)
+            .fold(f64::MIN, f64::max);
+        writeln!(
+            summary,
+            "No configuration validated meets {} dB on this scene{}: no renderer configuration is written. The best reached {} dB.",
+            search.tolerance_db,
+            if found.budget_ran_out {
+                format!(" within the budget of {} validations (raise --budget)", search.budget)
+            } else {
+                String::new()
+            },
+            format_db(best)
+        )?;
+        println!("4/4 recommend: nothing meets {} dB; no renderer.json written (see {}/summary.md)", search.tolerance_db, out.display());
         return Ok(Outcome::CheckFailed);
     };
-    let (row, m) = (&rows[pick], &measured[pick]);
+    let row = &found.rows[r];
+    let m = found.measured[r].as_ref().expect("the recommendation was validated");
+    let score = &m.report.methods[0];
+    writeln!(
+        summary,
+        "**`{}` on {} hogels at {} px/deg** ({} precision, {} encoding): {} dB worst against the reference, {:.2} s per RGB frame {} on this machine (predicted {:.2} s).\n",
+        row.label,
+        row.hogels,
+        row.ppd,
+        row.precision,
+        row.encoding,
+        format_db(score.worst_psnr_db),
+        score.frame_s,
+        if score.frame_measured { "measured on whole frames" } else { "extrapolated from the crop" },
+        row.predicted_frame_s
+    )?;
+    writeln!(summary, "What dominates its error: {}.\n", search::worst_place(score))?;
+    writeln!(summary, "Its cheaper neighbours, one step along each axis:\n")?;
+    if found.neighbours.is_empty() {
+        writeln!(summary, "- none: nothing one step away along any axis is cheaper by the prediction.")?;
+    }
+    for &(n, axis) in &found.neighbours {
+        let nr = &found.rows[n];
+        let why = match &found.measured[n] {
+            Some(nm) => search::why_failed(&nm.report.methods[0], search.tolerance_db),
+            None => "not validated: the budget ran out".into(),
+        };
+        writeln!(
+            summary,
+            "- along {axis}: `{}` on {} at {} px/deg ({:.2} s predicted): {why}",
+            nr.label, nr.hogels, nr.ppd, nr.predicted_frame_s
+        )?;
+    }
+    writeln!(
+        summary,
+        "\n{}\n",
+        if found.tight {
+            "Every cheaper neighbour was validated and fails: the answer is tight along every axis."
+        } else {
+            "Not every cheaper neighbour was validated (the budget ran out): the answer is not shown to be tight."
+        }
+    )?;
+    pictures(found, r, &m.report, out, summary)?;
     print_report(&m.report);
-    let config = export::config(&m.request, &m.design, &m.report, &plan.methods[0])?;
+    let config = export::config(&m.request, &m.design, &m.report, &found.candidates[r].method)?;
     write_atomic(
         &out.join("renderer.json"),
         serde_json::to_string_pretty(&config)?.as_bytes(),
     )?;
     writeln!(
         summary,
-        "{} hogels: the cheapest by the cost model (fewest point-pixel pairs per frame) that meets {} dB ({} dB measured, {:.1} s per RGB frame extrapolated on this machine). Written: renderer.json (re-check with `holodesign validate --config {}/renderer.json`).",
-        row.hogels,
-        study.tolerance_db,
-        format_db(row.worst_psnr_db),
-        row.frame_s,
+        "\nWritten: renderer.json (re-check with `holodesign validate --config {}/renderer.json`).",
         out.display()
     )?;
-    println!(
-        "4/4 recommend: {} hogels; wrote {}/renderer.json",
-        row.hogels,
-        out.display()
-    );
+    println!("4/4 recommend: {} on {} hogels at {} px/deg; wrote {}/renderer.json", row.label, row.hogels, row.ppd, out.display());
     Ok(Outcome::Success)
 }
 
-/// The study's table in the summary.
-fn hogel_table(study: &HogelStudy, rows: &[HogelRow], summary: &mut String) -> anyhow::Result<()> {
-    writeln!(summary, "## 3. Hogel sizes, predicted and measured\n")?;
-    let reference = &measured_reference(rows);
+/// What the eye sees for the recommendation and each validated cheaper neighbour.
+fn pictures(
+    found: &Found,
+    r: usize,
+    report: &validate::Report,
+    out: &Path,
+    summary: &mut String,
+) -> anyhow::Result<()> {
+    let mut shown = vec![r];
+    shown.extend(
+        found
+            .neighbours
+            .iter()
+            .map(|&(n, _)| n)
+            .filter(|&n| found.measured[n].is_some()),
+    );
+    let names: Vec<String> = shown
+        .iter()
+        .map(|&i| {
+            let row = &found.rows[i];
+            format!(
+                "{}{} {} {}ppd",
+                if i == r { "recommended: " } else { "" },
+                row.label,
+                row.hogels,
+                row.ppd
+            )
+        })
+        .collect();
+    let columns: Vec<Column> = shown
+        .iter()
+        .zip(&names)
+        .map(|(&i, name)| {
+            let s = &found.measured[i].as_ref().expect("validated").report.methods[0];
+            Column {
+                name,
+                psnr_db: s.worst_psnr_db,
+                images: &s.images,
+            }
+        })
+        .collect();
+    let title = format!("{}, {}", report.design, report.scene);
+    write_pictures(&out.join("pictures"), &report.pictures, &title, &columns)?;
     writeln!(
         summary,
-        "Validated with light-field/f32 on the {} scene, every grid on the same pixels (a crop as wide as the pupil's footprint, centred on a hogel corner all the grids share) against one reference made from the scene alone (id {}, converged to {} dB at half its pupil sampling): the ideal image of the diffuse scene through those pixels and the eye's pupil, at the eye-box centre and toward its edge, every wavelength of the design; each grid's expected (speckle-free) intensity from its own kernel, both blurred by the eye's 1 arcmin acuity; tolerance {} dB. Chart: hogels.png; data: hogels.csv.\n",
-        study.scene.name,
-        reference.0,
-        format_db(reference.1),
-        study.tolerance_db
-    )?;
-    writeln!(
-        summary,
-        "| hogels | size mm | error-free w3/w2 | λ/w_h arcmin | pairs/frame | worst PSNR dB | worst SSIM | s/frame | result |\n|---|---|---|---|---|---|---|---|---|"
-    )?;
-    for r in rows {
-        writeln!(
-            summary,
-            "| {} | {:.2} | {:.3} | {:.2} | {:.3e} | {} | {:.3} | {:.1} | {} |",
-            r.hogels,
-            r.hogel_mm,
-            r.error_free_fraction,
-            r.subaperture_arcmin,
-            r.pairs_per_frame as f64,
-            format_db(r.worst_psnr_db),
-            r.worst_ssim,
-            r.frame_s,
-            if r.passed { "pass" } else { "fail" }
-        )?;
-    }
-    writeln!(summary, "\n{}", explain(rows))?;
-    writeln!(
-        summary,
-        "\nPSNR and SSIM are taken where the reference is lit (above 1% of its peak, the box grown by a tenth), the same pixels for every grid, so the figures are over what the eye sees, not diluted by the image window's dark margin."
+        "What the eye at the eye-box centre sees at each focus depth: the ideal image (the reference), the recommendation's expected intensity and each cheaper neighbour's, and their differences from the reference, ×{} (a difference at full brightness is {:.0}% of the reference's peak). Each image is also in `pictures/`.\n\n![validation pictures](pictures/contact_sheet.png)",
+        validate::pictures::DIFFERENCE_GAIN,
+        100.0 / validate::pictures::DIFFERENCE_GAIN
     )?;
     Ok(())
-}
-
-/// The reference every row was measured against (its id and convergence).
-fn measured_reference(rows: &[HogelRow]) -> (String, f64) {
-    rows.first()
-        .map(|r| (r.reference_id.clone(), r.reference_converged_db))
-        .unwrap_or_default()
-}
-
-/// What the measured curve says, against the two effects that pull the hogel size apart:
-/// eq. 16's occlusion error, which grows with the hogel, and the sub-aperture spread λ/w_h of a
-/// sample that radiates only through its own hogel, which grows as the hogel shrinks below the
-/// pupil's footprint.
-fn explain(rows: &[HogelRow]) -> String {
-    if rows.is_empty() {
-        return String::new();
-    }
-    let best = (0..rows.len())
-        .max_by(|&a, &b| rows[a].worst_psnr_db.total_cmp(&rows[b].worst_psnr_db))
-        .expect("rows");
-    let shape = if best == 0 {
-        "best at the largest hogel: the error falls as the hogel grows, so here the sub-aperture spread of small hogels outweighs the occlusion error of large ones"
-    } else if best == rows.len() - 1 {
-        "best at the smallest hogel: the error grows with the hogel, as eq. 16's occlusion error predicts"
-    } else {
-        "best in between: the U-shape the two effects predict"
-    };
-    let foot = rows[0].footprint_arcmin;
-    format!(
-        "Measured: {shape} ({} hogels, {} dB). The pupil's footprint spreads a sample by λ/footprint = {:.2} arcmin; a hogel narrower than the footprint spreads it by λ/w_h instead ({}), against the 1 arcmin acuity; eq. 16's error-free fraction falls from {:.3} to {:.3} as the hogel grows.",
-        rows[best].hogels,
-        format_db(rows[best].worst_psnr_db),
-        foot,
-        rows.iter()
-            .map(|r| format!("{}: {:.2}", r.hogels, r.subaperture_arcmin))
-            .collect::<Vec<_>>()
-            .join(", "),
-        rows.iter()
-            .map(|r| r.error_free_fraction)
-            .fold(0.0, f64::max),
-        rows.iter()
-            .map(|r| r.error_free_fraction)
-            .fold(1.0, f64::min),
-    )
 }

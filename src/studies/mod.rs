@@ -20,6 +20,7 @@ pub mod hogel;
 pub mod occlusion;
 pub mod phase_models;
 pub mod precision;
+pub mod search;
 mod scene;
 
 pub use fig10::{EncodingRow, Fig10Config, low_resolution_amplitude};

@@ -2012,7 +2012,7 @@ fn eye_centre_view(
 /// The median seconds of a run: `first_s` (a run already made) and as many more runs of `run`
 /// as last at least `budget_s` in all and make at least three, unless ten budgets have passed
 /// (a slow kernel is not run three times over); at most 1000 runs.
-fn median_seconds(
+pub fn median_seconds(
     first_s: f64,
     budget_s: f64,
     mut run: impl FnMut() -> Result<f64, ValidateError>,

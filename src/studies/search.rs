@@ -1,0 +1,974 @@
+//! The cheapest configuration a scene needs (`explore`): a search over method, hogel grid,
+//! angular sampling, precision and encoding, each configuration's frame predicted by the cost
+//! model calibrated on this machine, validated in order of that prediction against one
+//! reference made from the scene alone, until one passes; then its cheaper neighbours along
+//! every axis are validated, so that the answer is shown to be tight.
+//!
+//! **The cost model.** A configuration's frame is its light-field samples (views × elemental
+//! pixels) times a render cost per sample, plus its kernel's work times a cost per unit: the
+//! point-pixel pairs of the per-pair kernels ([`pipeline::pairs_of`]), N²·log₂N² per window
+//! for the FFT stereograms and OLAS (N the window's frequency bins), and for the layer kernel
+//! its planes' SLM-sized transforms. Each kernel class (kernel, compensation and precision)
+//! is **calibrated** once, on its cheapest configuration: a whole frame for the FFT and layer
+//! kernels ([`pipeline::frame`]), one hogel for the per-pair kernels, each the median of runs
+//! lasting at least [`CALIBRATION_S`]. Every other configuration of the class is predicted
+//! from those two costs; the validated ones carry their measured frame beside the prediction.
+//!
+//! **The order.** Configurations are taken cheapest first. A configuration is decided by
+//! validating, first, the member of its family (same method, grid, precision, encoding) at
+//! the finest angular sampling not yet validated: a coarser sampling is predicted to be no
+//! better, so when the finer one fails the coarser ones are **predicted to fail** and skipped;
+//! when it passes, the next coarser one is validated. The search stops at the first pass once
+//! nothing cheaper is undecided, then validates every cheaper neighbour one step away along
+//! each axis (a skipped one included): should one pass, it becomes the answer and its own
+//! neighbours are checked. The budget bounds the validations; a search that runs out says so.
+
+use std::collections::BTreeMap;
+use std::str::FromStr;
+
+use serde::Serialize;
+
+use super::StudyError;
+use super::hogel::Measured;
+use crate::cgh::encode::Encoding;
+use crate::cgh::method::{Kernel, Method};
+use crate::cgh::{PhaseModel, Precision};
+use crate::display::{Design, DesignSpec};
+use crate::lightfield::HogelRect;
+use crate::pipeline;
+use crate::plot::{Curve, Figure, Marker, Panel, PanelAxes, Scatter, Series};
+use crate::scene::Scene;
+use crate::validate::{self, MethodScore, Plan, Reference, Request, Site};
+
+/// Seconds each calibration runs for, at least (the median of its runs is taken).
+pub const CALIBRATION_S: f64 = 1.0;
+
+/// The axes of the search, in the order a configuration names them.
+pub const AXES: [&str; 5] = ["method", "hogels", "ppd", "precision", "encoding"];
+
+/// The values along each axis. Methods are label templates: a label of the grammar without a
+/// precision or an encoding (those are axes of their own), where `hop:w/N` is OLAS's hop as a
+/// fraction of the hogel (`olas/hop:w/2`: half the hogel's pixels).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Axes {
+    /// Method templates, cheapest first by their usual cost.
+    pub methods: Vec<String>,
+    /// Hogel grids (columns, rows), coarsest first.
+    pub grids: Vec<(u32, u32)>,
+    /// Angular samplings, px/deg, coarsest first.
+    pub ppd: Vec<f64>,
+    /// Precisions of the per-pair kernels, cheapest first (the FFT and layer kernels have
+    /// their own, f64).
+    pub precisions: Vec<Precision>,
+    /// Encodings, best first (the SLM's own first).
+    pub encodings: Vec<Encoding>,
+}
+
+impl Default for Axes {
+    /// The stereogram, OLAS at half and a quarter of the hogel and the paper's kernel; the
+    /// prototype's 16x9 hogels and three finer grids; 20 and the prototype's 30 px/deg; f32
+    /// and f64; the complex field the prototype's SLMs show.
+    fn default() -> Self {
+        Axes {
+            methods: ["stereogram", "olas/hop:w/2", "olas/hop:w/4", "light-field"]
+                .map(String::from)
+                .to_vec(),
+            grids: vec![(16, 9), (32, 18), (48, 27), (64, 36)],
+            ppd: vec![20.0, 30.0],
+            precisions: vec![Precision::F32, Precision::F64],
+            encodings: vec![Encoding::Complex],
+        }
+    }
+}
+
+/// Whether a kernel takes a precision (the per-pair kernels) or has its own (f64).
+fn takes_precision(kernel: Kernel) -> bool {
+    !(kernel.is_stereogram() || kernel == Kernel::Layer)
+}
+
+/// Whether a kernel's work depends on the hogel grid and the sampling (the layer kernel
+/// computes one view of the whole SLM, refined to its pixels, whatever they are).
+fn uses_grid(kernel: Kernel) -> bool {
+    kernel != Kernel::Layer && kernel != Kernel::SingleHogel
+}
+
+impl Axes {
+    /// The axes' own checks: something along each, methods that parse, samplings that are
+    /// numbers.
+    pub fn check(&self) -> Result<(), StudyError> {
+        let empty = |field: &'static str, n: usize| {
+            if n == 0 {
+                Err(super::config(field, "needs at least one value"))
+            } else {
+                Ok(())
+            }
+        };
+        empty("methods", self.methods.len())?;
+        empty("grids", self.grids.len())?;
+        empty("ppd", self.ppd.len())?;
+        empty("precisions", self.precisions.len())?;
+        empty("encodings", self.encodings.len())?;
+        for t in &self.methods {
+            let m = template_method(t, 240)?;
+            if m.encoding != Encoding::Complex || t.split('/').any(|s| s == "f32" || s == "f64") {
+                return Err(super::config(
+                    "methods",
+                    format!("{t}: give the precision and the encoding as axes of their own"),
+                ));
+            }
+        }
+        if let Some(p) = self.ppd.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
+            return Err(super::config("ppd", format!("{p} is not a positive sampling")));
+        }
+        if let Some(g) = self.grids.iter().find(|g| g.0 == 0 || g.1 == 0) {
+            return Err(super::config("grids", format!("{}x{} has no hogels", g.0, g.1)));
+        }
+        Ok(())
+    }
+}
+
+/// A template's method for a hogel of `hogel_px` pixels (its `hop:w/N` made a hop in pixels).
+fn template_method(template: &str, hogel_px: u32) -> Result<Method, StudyError> {
+    // `hop:w/N` is one setting split in two by the `/`: joined before the label is split.
+    let label = template
+        .replace("hop:w/", "hop:w")
+        .split('/')
+        .map(|part| match part.strip_prefix("hop:w") {
+            Some(rest) => {
+                let n = rest.strip_prefix('/').unwrap_or(rest);
+                n.parse::<u32>()
+                    .ok()
+                    .filter(|&n| n > 0)
+                    .map_or_else(|| part.to_string(), |n| format!("hop:{}", hogel_px / n))
+            }
+            None => part.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("/");
+    Method::from_str(&label).map_err(|e| super::config("methods", format!("{template}: {e}")))
+}
+
+/// One configuration of the search.
+#[derive(Debug, Clone)]
+pub struct Candidate {
+    /// Its index along each of [`AXES`].
+    pub at: [usize; 5],
+    /// The method.
+    pub method: Method,
+    /// The design's spec (the base with this grid and sampling).
+    pub spec: DesignSpec,
+    /// The design.
+    pub design: Design,
+    /// The cost model's work.
+    pub work: Work,
+    /// The predicted seconds per RGB frame.
+    pub predicted_frame_s: f64,
+}
+
+impl Candidate {
+    /// The family: everything but the sampling.
+    fn family(&self) -> [usize; 4] {
+        [self.at[0], self.at[1], self.at[3], self.at[4]]
+    }
+}
+
+/// What a configuration's frame costs, in the cost model's units.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Work {
+    /// Light-field samples rendered per frame (views × elemental pixels).
+    pub samples: f64,
+    /// The kernel's units per frame, every wavelength (see the module notes).
+    pub units: f64,
+}
+
+/// The cost model's work for `method` on `design`: its whole SLM's cameras, counted before
+/// anything is rendered.
+pub fn work(design: &Design, method: &Method) -> Result<Work, pipeline::PipelineError> {
+    let views = pipeline::views(design, method, None)?;
+    let e = views.elemental_px;
+    let samples = views.views.len() as f64 * e.x as f64 * e.y as f64;
+    let wavelengths = design.wavelengths_m.len() as f64;
+    let units = match method.kernel {
+        Kernel::Stereogram | Kernel::Olas => {
+            let over = if method.compensation == crate::cgh::stereogram::Compensation::Depth {
+                crate::cgh::stereogram::COMPENSATED_OVERSAMPLING
+            } else {
+                1
+            };
+            let w = pipeline::hogel_px(design, method.kernel);
+            let n = |hogel: u32, elemental: u32| (hogel.max(elemental) * over) as f64;
+            let bins = n(w.x, e.x) * n(w.y, e.y);
+            views.views.len() as f64 * bins * bins.log2()
+        }
+        Kernel::Layer => {
+            let slm = crate::cgh::SlmGrid::of(design).pixels;
+            let px = 4.0 * slm.x as f64 * slm.y as f64;
+            method.layers as f64 * px * px.log2()
+        }
+        _ => pipeline::pairs_of(&views, method) as f64,
+    };
+    Ok(Work {
+        samples,
+        units: units * wavelengths,
+    })
+}
+
+/// A kernel class's costs on this machine: seconds per light-field sample and per unit of
+/// kernel work, from one calibration run.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ClassCost {
+    /// The class (the method's label less its grid-dependent settings).
+    pub class: String,
+    /// The configuration it was measured on.
+    pub measured_on: String,
+    /// What was timed: `frame` (the whole SLM) or `hogel` (one hogel at the SLM's centre).
+    pub timed: &'static str,
+    /// Seconds rendering, per light-field sample.
+    pub render_s_per_sample: f64,
+    /// Seconds computing, per unit of kernel work.
+    pub kernel_s_per_unit: f64,
+    /// Seconds the timed run took (render + kernel, the median).
+    pub seconds: f64,
+}
+
+/// The class a method's cost is calibrated in: its kernel, compensation and precision (an
+/// OLAS hop or a layer count changes the work, not the cost of a unit of it).
+fn class_of(method: &Method) -> String {
+    let mut m = *method;
+    m.hop = None;
+    m.layers = 1;
+    m.encoding = Encoding::Complex;
+    m.phase = None;
+    m.label()
+}
+
+/// Calibrate `class`'s costs on `c`: a whole frame (the FFT and layer kernels) or one hogel
+/// at the SLM's centre (the per-pair kernels), the median of runs over [`CALIBRATION_S`].
+fn calibrate(
+    c: &Candidate,
+    scene: &Scene,
+    phases: PhaseModel,
+    label: &str,
+) -> Result<ClassCost, StudyError> {
+    let whole = !takes_precision(c.method.kernel) || !c.method.kernel.tiles();
+    let mut last = (0.0, 0.0, Work { samples: 0.0, units: 0.0 });
+    let mut run = || -> Result<f64, validate::ValidateError> {
+        if whole {
+            let cost =
+                pipeline::frame(&c.design, scene, &c.method, phases, |_, h| {
+                    std::hint::black_box(h);
+                    Ok::<(), validate::ValidateError>(())
+                })?;
+            last = (cost.render_s, cost.cgh_s, c.work);
+        } else {
+            let g = pipeline::hogel_px(&c.design, c.method.kernel);
+            let (hx, hy) = (c.design.hogels.x, c.design.hogels.y);
+            let tile = HogelRect {
+                x0: hx / 2 * g.x,
+                y0: hy / 2 * g.y,
+                width: g.x,
+                height: g.y,
+            };
+            let h = pipeline::holograms(&c.design, scene, &c.method, phases, Some(tile))?;
+            let views = pipeline::views(&c.design, &c.method, Some(tile))?;
+            let e = views.elemental_px;
+            let samples = views.views.len() as f64 * e.x as f64 * e.y as f64;
+            last = (
+                h.render_s,
+                h.cgh_s,
+                Work {
+                    samples,
+                    units: h.pairs as f64,
+                },
+            );
+        }
+        Ok(last.0 + last.1)
+    };
+    let first = run()?;
+    let seconds = validate::median_seconds(first, CALIBRATION_S, &mut run)?;
+    let (render_s, cgh_s, w) = last;
+    // The last run's split, scaled to the median's total.
+    let scale = seconds / (render_s + cgh_s).max(1e-12);
+    Ok(ClassCost {
+        class: class_of(&c.method),
+        measured_on: label.to_string(),
+        timed: if whole { "frame" } else { "hogel" },
+        render_s_per_sample: render_s * scale / w.samples.max(1.0),
+        kernel_s_per_unit: cgh_s * scale / w.units.max(1.0),
+        seconds,
+    })
+}
+
+/// One configuration as `configurations.csv` has it.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct ConfigRow {
+    /// The method's template (its axis value).
+    pub method: String,
+    /// The hogel grid, `COLUMNSxROWS`.
+    pub hogels: String,
+    /// Angular sampling, px/deg.
+    pub ppd: f64,
+    /// The kernel's precision.
+    pub precision: String,
+    /// The encoding.
+    pub encoding: String,
+    /// The method's full label on this grid.
+    pub label: String,
+    /// The cost model's seconds per RGB frame.
+    pub predicted_frame_s: f64,
+    /// Measured seconds per RGB frame (whole frames for the FFT kernels, extrapolated from
+    /// the validation's crop for the per-pair ones); empty when not validated.
+    pub frame_s: Option<f64>,
+    /// Whether `frame_s` was measured on whole frames.
+    pub frame_measured: Option<bool>,
+    /// The worst PSNR against the reference, dB; empty when not validated.
+    pub worst_psnr_db: Option<f64>,
+    /// The lowest SSIM; empty when not validated.
+    pub worst_ssim: Option<f64>,
+    /// Whether it met the tolerance (with its expected intensity known well enough); empty
+    /// when not validated.
+    pub passed: Option<bool>,
+    /// The recommendation (exactly one row, when one passed).
+    pub recommended: bool,
+    /// The order it was validated in (1 first); empty when not validated.
+    pub validated: Option<u32>,
+    /// Why it was validated or not, and what it showed.
+    pub note: String,
+}
+
+/// What the search found.
+#[derive(Debug, Clone)]
+pub struct Outcome {
+    /// One row per configuration, cheapest predicted first.
+    pub rows: Vec<ConfigRow>,
+    /// Each row's candidate (same order).
+    pub candidates: Vec<Candidate>,
+    /// The validated rows' validations (same order; `None` where not validated).
+    pub measured: Vec<Option<Measured>>,
+    /// The recommended row.
+    pub recommended: Option<usize>,
+    /// The cheaper neighbours of the recommendation (rows), each with the axis it steps along.
+    pub neighbours: Vec<(usize, &'static str)>,
+    /// Whether every cheaper neighbour was validated and failed.
+    pub tight: bool,
+    /// Whether the budget ran out before the search was done.
+    pub budget_ran_out: bool,
+    /// The calibrations.
+    pub costs: Vec<ClassCost>,
+    /// The configurations refused by the pipeline (label, reason).
+    pub refused: Vec<(String, String)>,
+    /// The reference every row was measured against.
+    pub reference: validate::ReferenceRecord,
+}
+
+/// The search: the base design, the scene, the axes, the tolerance and the budget.
+#[derive(Debug, Clone)]
+pub struct Search {
+    /// The base design; a configuration changes its grid and sampling.
+    pub spec: DesignSpec,
+    /// The scene's name or path, as the record keeps it.
+    pub scene_name: String,
+    /// The scene, fitted to the design's viewing volume.
+    pub scene: Scene,
+    /// The axes.
+    pub axes: Axes,
+    /// Pass when the worst PSNR against the reference is at least this, dB.
+    pub tolerance_db: f64,
+    /// The most validations.
+    pub budget: u32,
+    /// The compared crop's side, pixels (`None`: the pupil's footprint).
+    pub reference_px: Option<u32>,
+}
+
+/// What the search reports as it goes.
+pub enum Step<'a> {
+    /// Calibrating a kernel class on a configuration.
+    Calibrating(&'a str),
+    /// The reference is being made.
+    Reference,
+    /// Validating a configuration (its description).
+    Validating(&'a str),
+    /// A step of a validation.
+    Within(&'a str),
+}
+
+impl Search {
+    /// The validation plan every configuration runs: the centre site, its crop on a hogel
+    /// corner every grid of the search shares.
+    pub fn plan(&self) -> Plan {
+        let slm = Design::from_spec(&self.spec)
+            .ok()
+            .and_then(|d| d.effective().ok())
+            .map(|e| (e.pixels.x, e.pixels.y));
+        let align = slm.map(|(w, h)| {
+            self.axes.grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
+                (validate::lcm(ax, w / hx), validate::lcm(ay, h / hy))
+            })
+        });
+        Plan {
+            // Each validation names its own; the reference does not depend on it.
+            methods: vec![Method::paper()],
+            tolerance_psnr_db: self.tolerance_db,
+            sites: vec![Site::Centre],
+            reference_px: self.reference_px,
+            align_px: align,
+            ..Plan::default()
+        }
+    }
+
+    /// Every configuration the pipeline takes (predicted later), and those it refuses.
+    fn candidates(&self) -> Result<(Vec<Candidate>, Vec<(String, String)>), StudyError> {
+        let a = &self.axes;
+        let mut out = Vec::new();
+        let mut refused = Vec::new();
+        for (mi, t) in a.methods.iter().enumerate() {
+            for (gi, &(hx, hy)) in a.grids.iter().enumerate() {
+                for (si, &ppd) in a.ppd.iter().enumerate() {
+                    let spec = DesignSpec {
+                        hogels: Some(format!("{hx}x{hy}")),
+                        angular_sampling_ppd: Some(ppd),
+                        ..self.spec.clone()
+                    };
+                    let design = Design::from_spec(&spec).map_err(|e| {
+                        super::config("grids", format!("{hx}x{hy} at {ppd} px/deg: {e}"))
+                    })?;
+                    // The kernel and its settings; any hogel that a hop of w/N divides.
+                    let base = template_method(t, 720_720)?;
+                    if matches!(base.kernel, Kernel::Reference | Kernel::SingleHogel) {
+                        return Err(super::config(
+                            "methods",
+                            format!("{t}: computes every pixel from the whole light field, no candidate for a frame"),
+                        ));
+                    }
+                    if !uses_grid(base.kernel) && (gi > 0 || si + 1 < a.ppd.len()) {
+                        continue;
+                    }
+                    let w = pipeline::hogel_px(&design, base.kernel).x;
+                    let precisions: Vec<(usize, Option<Precision>)> = if takes_precision(base.kernel) {
+                        a.precisions.iter().copied().map(Some).enumerate().collect()
+                    } else {
+                        vec![(0, None)]
+                    };
+                    for &(pi, precision) in &precisions {
+                        for (ei, &encoding) in a.encodings.iter().enumerate() {
+                            let mut method = template_method(t, w)?;
+                            if let Some(p) = precision {
+                                method.precision = p;
+                            }
+                            method.encoding = encoding;
+                            let name = format!("{} on {hx}x{hy} at {ppd} px/deg", method.label());
+                            match work(&design, &method) {
+                                Ok(work) => out.push(Candidate {
+                                    at: [mi, gi, si, pi, ei],
+                                    method,
+                                    spec: spec.clone(),
+                                    design: design.clone(),
+                                    work,
+                                    predicted_frame_s: f64::NAN,
+                                }),
+                                Err(e) => refused.push((name, e.to_string())),
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        if out.is_empty() {
+            return Err(super::config("methods", "no configuration of the axes is one the pipeline takes"));
+        }
+        Ok((out, refused))
+    }
+
+    /// Calibrate every kernel class on its cheapest configuration and predict every
+    /// configuration's frame.
+    fn predict(
+        &self,
+        candidates: &mut [Candidate],
+        phases: PhaseModel,
+        progress: &mut dyn FnMut(Step),
+    ) -> Result<Vec<ClassCost>, StudyError> {
+        let mut cheapest: BTreeMap<String, usize> = BTreeMap::new();
+        for (i, c) in candidates.iter().enumerate() {
+            let class = class_of(&c.method);
+            let key = |c: &Candidate| c.work.units + c.work.samples;
+            match cheapest.get(&class) {
+                Some(&j) if key(&candidates[j]) <= key(c) => {}
+                _ => {
+                    cheapest.insert(class, i);
+                }
+            }
+        }
+        let mut costs = Vec::new();
+        for &i in cheapest.values() {
+            let c = &candidates[i];
+            let label = describe(c);
+            progress(Step::Calibrating(&label));
+            costs.push(calibrate(c, &self.scene, phases, &label)?);
+        }
+        for c in candidates.iter_mut() {
+            let class = class_of(&c.method);
+            let cost = costs.iter().find(|k| k.class == class).expect("every class calibrated");
+            let seconds =
+                cost.render_s_per_sample * c.work.samples + cost.kernel_s_per_unit * c.work.units;
+            c.predicted_frame_s = seconds * 3.0 / c.design.wavelengths_m.len() as f64;
+        }
+        Ok(costs)
+    }
+
+    /// Run the search.
+    pub fn run(&self, progress: &mut dyn FnMut(Step)) -> Result<Outcome, StudyError> {
+        self.axes.check()?;
+        if self.budget == 0 {
+            return Err(super::config("budget", "must allow at least one validation"));
+        }
+        let plan = self.plan();
+        let phases = plan.phases();
+        let (mut candidates, refused) = self.candidates()?;
+        let costs = self.predict(&mut candidates, phases, progress)?;
+        candidates.sort_by(|a, b| a.predicted_frame_s.total_cmp(&b.predicted_frame_s));
+        progress(Step::Reference);
+        let reference = validate::reference(&candidates[0].design, &self.scene, &plan)?;
+        let mut state = State {
+            search: self,
+            plan,
+            reference: &reference,
+            candidates: &candidates,
+            measured: vec![None; candidates.len()],
+            notes: vec![String::new(); candidates.len()],
+            order: vec![None; candidates.len()],
+            done: 0,
+            ran_out: false,
+        };
+        let mut recommended = state.cheapest_pass(progress)?;
+        let mut neighbours = Vec::new();
+        let mut tight = false;
+        while let Some(r) = recommended {
+            neighbours = cheaper_neighbours(&candidates, r);
+            for &(n, axis) in &neighbours {
+                if state.measured[n].is_none() {
+                    state.notes[n] = format!("the recommendation's cheaper neighbour along {axis}");
+                    state.validate(n, progress)?;
+                }
+            }
+            let better = neighbours
+                .iter()
+                .map(|&(n, _)| n)
+                .filter(|&n| state.passed(n) == Some(true))
+                .min_by(|&a, &b| {
+                    candidates[a].predicted_frame_s.total_cmp(&candidates[b].predicted_frame_s)
+                });
+            match better {
+                Some(n) => recommended = Some(n),
+                None => {
+                    tight = neighbours.iter().all(|&(n, _)| state.passed(n) == Some(false));
+                    break;
+                }
+            }
+        }
+        Ok(state.outcome(recommended, neighbours, tight, costs, refused, &reference))
+    }
+}
+
+/// A configuration in words.
+pub fn describe(c: &Candidate) -> String {
+    format!(
+        "{} on {} hogels at {} px/deg",
+        c.method.label(),
+        c.spec.hogels.as_deref().unwrap_or("?"),
+        c.spec.angular_sampling_ppd.unwrap_or(f64::NAN)
+    )
+}
+
+/// The configurations one step from `r` along one axis and cheaper by the prediction, each
+/// with its axis. Along the method axis the neighbour keeps the precision where it takes one
+/// (else its own).
+pub fn cheaper_neighbours(candidates: &[Candidate], r: usize) -> Vec<(usize, &'static str)> {
+    let at = candidates[r].at;
+    let mut out = Vec::new();
+    for (k, axis) in AXES.iter().enumerate() {
+        for step in [-1i64, 1] {
+            let v = at[k] as i64 + step;
+            if v < 0 {
+                continue;
+            }
+            let found = candidates.iter().position(|c| {
+                (0..5).all(|j| {
+                    if j == k {
+                        c.at[j] as i64 == v
+                    } else if k == 0 && j == 3 {
+                        // A kernel without a precision has index 0 along it.
+                        c.at[j] == at[j] || !takes_precision(c.method.kernel)
+                            || !takes_precision(candidates[r].method.kernel)
+                    } else {
+                        c.at[j] == at[j]
+                    }
+                })
+            });
+            if let Some(n) = found
+                && candidates[n].predicted_frame_s < candidates[r].predicted_frame_s
+                && !out.iter().any(|&(m, _)| m == n)
+            {
+                out.push((n, *axis));
+            }
+        }
+    }
+    out
+}
+
+/// The search as it goes.
+struct State<'a> {
+    search: &'a Search,
+    plan: Plan,
+    reference: &'a Reference,
+    candidates: &'a [Candidate],
+    measured: Vec<Option<Measured>>,
+    notes: Vec<String>,
+    order: Vec<Option<u32>>,
+    done: u32,
+    ran_out: bool,
+}
+
+impl State<'_> {
+    /// Whether row `i` passed (`None`: not validated).
+    fn passed(&self, i: usize) -> Option<bool> {
+        self.measured[i].as_ref().map(|m| m.report.methods[0].passed)
+    }
+
+    /// Validate row `i`, unless the budget is spent (then `false`).
+    fn validate(&mut self, i: usize, progress: &mut dyn FnMut(Step)) -> Result<bool, StudyError> {
+        if self.done >= self.search.budget {
+            self.ran_out = true;
+            return Ok(false);
+        }
+        let c = &self.candidates[i];
+        progress(Step::Validating(&describe(c)));
+        let plan = Plan {
+            methods: vec![c.method],
+            ..self.plan.clone()
+        };
+        let report = validate::validate_against(&c.design, &self.search.scene, &plan, self.reference, |s| {
+            progress(Step::Within(s))
+        })?;
+        self.done += 1;
+        self.order[i] = Some(self.done);
+        self.measured[i] = Some(Measured {
+            request: Request {
+                spec: c.spec.clone(),
+                scene: self.search.scene_name.clone(),
+                fit: true,
+                plan,
+            },
+            design: c.design.clone(),
+            report,
+        });
+        Ok(true)
+    }
+
+    /// Take the configurations cheapest first, each decided by its family's finest sampling
+    /// first (see the module notes), until one passes and nothing cheaper is undecided: the
+    /// cheapest that passed.
+    fn cheapest_pass(&mut self, progress: &mut dyn FnMut(Step)) -> Result<Option<usize>, StudyError> {
+        let n = self.candidates.len();
+        let mut best: Option<usize> = None;
+        for i in 0..n {
+            if best.is_some_and(|b| b < i) {
+                break;
+            }
+            if self.measured[i].is_some() || !self.notes[i].is_empty() {
+                continue;
+            }
+            // The family's samplings, finest first, down to this one.
+            let family = self.candidates[i].family();
+            let mut members: Vec<usize> = (0..n)
+                .filter(|&j| self.candidates[j].family() == family)
+                .filter(|&j| self.candidates[j].at[2] >= self.candidates[i].at[2])
+                .collect();
+            members.sort_by_key(|&j| std::cmp::Reverse(self.candidates[j].at[2]));
+            for &j in &members {
+                if self.measured[j].is_none() {
+                    if self.notes[j].is_empty() {
+                        self.notes[j] = if j == i {
+                            "the cheapest undecided".into()
+                        } else {
+                            format!("the finest sampling of the family of row {}", i + 1)
+                        };
+                    }
+                    if !self.validate(j, progress)? {
+                        return Ok(best);
+                    }
+                }
+                if self.passed(j) == Some(false) {
+                    // Coarser samplings of the family are predicted to fail.
+                    for &k in members.iter().filter(|&&k| self.candidates[k].at[2] < self.candidates[j].at[2]) {
+                        if self.measured[k].is_none() {
+                            self.notes[k] = format!(
+                                "predicted to fail: the same at {} px/deg failed",
+                                self.search.axes.ppd[self.candidates[j].at[2]]
+                            );
+                        }
+                    }
+                    break;
+                }
+                if self.passed(j) == Some(true) && best.is_none_or(|b| j < b) {
+                    best = Some(j);
+                }
+            }
+        }
+        Ok(best)
+    }
+
+    fn outcome(
+        self,
+        recommended: Option<usize>,
+        neighbours: Vec<(usize, &'static str)>,
+        tight: bool,
+        costs: Vec<ClassCost>,
+        refused: Vec<(String, String)>,
+        reference: &Reference,
+    ) -> Outcome {
+        let axes = &self.search.axes;
+        let rows = self
+            .candidates
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                let score = self.measured[i].as_ref().map(|m| &m.report.methods[0]);
+                let note = match (score, &self.notes[i]) {
+                    (_, n) if !n.is_empty() => n.clone(),
+                    (None, _) => "not reached: a cheaper configuration passed".into(),
+                    (Some(_), _) => String::new(),
+                };
+                ConfigRow {
+                    method: axes.methods[c.at[0]].clone(),
+                    hogels: c.spec.hogels.clone().unwrap_or_default(),
+                    ppd: axes.ppd[c.at[2]],
+                    precision: if takes_precision(c.method.kernel) {
+                        c.method.precision.to_string()
+                    } else {
+                        "f64".into()
+                    },
+                    encoding: c.method.encoding.to_string(),
+                    label: c.method.label(),
+                    predicted_frame_s: c.predicted_frame_s,
+                    frame_s: score.map(|s| s.frame_s),
+                    frame_measured: score.map(|s| s.frame_measured),
+                    worst_psnr_db: score.map(|s| s.worst_psnr_db),
+                    worst_ssim: score.map(|s| s.worst_ssim),
+                    passed: score.map(|s| s.passed),
+                    recommended: recommended == Some(i),
+                    validated: self.order[i],
+                    note,
+                }
+            })
+            .collect();
+        Outcome {
+            rows,
+            candidates: self.candidates.to_vec(),
+            measured: self.measured,
+            recommended,
+            neighbours,
+            tight,
+            budget_ran_out: self.ran_out,
+            costs,
+            refused,
+            reference: reference.record.clone(),
+        }
+    }
+}
+
+/// The chart of a search: every validated configuration's measured frame against its worst
+/// PSNR, one series per method, the tolerance, the front of the configurations no other beats
+/// on both, and the recommendation ringed; beside it, the cost model's prediction against
+/// the measured frame.
+pub fn chart(outcome: &Outcome, tolerance_db: f64, title: &str) -> Figure {
+    let validated: Vec<usize> = (0..outcome.rows.len())
+        .filter(|&i| outcome.rows[i].worst_psnr_db.is_some())
+        .collect();
+    let point = |i: usize| {
+        let r = &outcome.rows[i];
+        (
+            r.frame_s.unwrap_or(f64::NAN),
+            r.worst_psnr_db.unwrap_or(f64::NAN).min(99.0),
+        )
+    };
+    let mut methods: Vec<&str> = Vec::new();
+    for &i in &validated {
+        if !methods.contains(&outcome.rows[i].method.as_str()) {
+            methods.push(&outcome.rows[i].method);
+        }
+    }
+    let series = methods
+        .iter()
+        .map(|m| Series {
+            label: m.to_string(),
+            points: validated
+                .iter()
+                .filter(|&&i| outcome.rows[i].method == *m)
+                .map(|&i| point(i))
+                .collect(),
+        })
+        .collect();
+    let costs: Vec<[f64; 2]> = validated
+        .iter()
+        .map(|&i| {
+            let (s, db) = point(i);
+            [s, -db]
+        })
+        .collect();
+    let mut front: Vec<(f64, f64)> = crate::optimize::non_dominated(&costs)
+        .into_iter()
+        .map(|k| point(validated[k]))
+        .collect();
+    front.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let xs: Vec<f64> = validated.iter().map(|&i| point(i).0).collect();
+    let (lo, hi) = xs
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(a, b), &x| (a.min(x), b.max(x)));
+    let short = |i: usize| {
+        let r = &outcome.rows[i];
+        format!("{} {} {}ppd", r.label, r.hogels, r.ppd)
+    };
+    let mut markers: Vec<Marker> = outcome
+        .neighbours
+        .iter()
+        .filter(|(n, _)| outcome.rows[*n].worst_psnr_db.is_some())
+        .map(|&(n, axis)| {
+            let (x, y) = point(n);
+            Marker {
+                label: format!("{} ({axis})", short(n)),
+                x,
+                y,
+            }
+        })
+        .collect();
+    markers.dedup();
+    let highlights = outcome
+        .recommended
+        .map(|r| {
+            let (x, y) = point(r);
+            vec![Marker {
+                label: format!("recommended: {}", short(r)),
+                x,
+                y,
+            }]
+        })
+        .unwrap_or_default();
+    let errors = Panel::Scatter(Scatter {
+        axes: PanelAxes::new(
+            "cost against error, every configuration validated",
+            "seconds per RGB frame, measured (log)",
+            "worst PSNR against the reference (dB)",
+        )
+        .log_x(true),
+        series,
+        curves: vec![
+            Curve {
+                label: format!("tolerance {tolerance_db} dB"),
+                points: vec![(lo * 0.8, tolerance_db), (hi * 1.25, tolerance_db)],
+                dashed: true,
+            },
+            Curve {
+                label: "front: nothing both cheaper and better".into(),
+                points: front,
+                dashed: false,
+            },
+        ],
+        markers,
+        highlights,
+    });
+    let predicted = Panel::Scatter(Scatter {
+        axes: PanelAxes::new(
+            "the cost model against the measured frame",
+            "seconds per RGB frame, predicted (log)",
+            "seconds per RGB frame, measured (log)",
+        )
+        .log_x(true)
+        .log_y(true),
+        series: vec![Series {
+            label: "validated configurations".into(),
+            points: validated
+                .iter()
+                .map(|&i| (outcome.rows[i].predicted_frame_s, point(i).0))
+                .collect(),
+        }],
+        curves: vec![Curve {
+            label: "measured = predicted".into(),
+            points: vec![(lo * 0.8, lo * 0.8), (hi * 1.25, hi * 1.25)],
+            dashed: true,
+        }],
+        markers: Vec::new(),
+        highlights: Vec::new(),
+    });
+    Figure {
+        title: title.to_string(),
+        panels: vec![errors, predicted],
+        panel_width: 640,
+        height: 480,
+    }
+}
+
+/// Where a validated score is worst, and by wavelength and pupil: what dominates its error.
+pub fn worst_place(score: &MethodScore) -> String {
+    let mut worst = (f64::INFINITY, 0.0, 0.0, [0.0, 0.0]);
+    let mut by_wavelength: Vec<(f64, f64)> = Vec::new();
+    let mut by_pupil: Vec<([f64; 2], f64)> = Vec::new();
+    for t in &score.tiles {
+        let mut pupil = f64::INFINITY;
+        for w in &t.depths {
+            let mut channel = f64::INFINITY;
+            for d in &w.per_depth {
+                channel = channel.min(d.psnr_db);
+                if d.psnr_db < worst.0 {
+                    worst = (d.psnr_db, w.wavelength_nm, d.focus_depth_m * 1e3, t.pupil_mm);
+                }
+            }
+            pupil = pupil.min(channel);
+            match by_wavelength.iter_mut().find(|(l, _)| *l == w.wavelength_nm) {
+                Some(e) => e.1 = e.1.min(channel),
+                None => by_wavelength.push((w.wavelength_nm, channel)),
+            }
+        }
+        by_pupil.push((t.pupil_mm, pupil));
+    }
+    if !worst.0.is_finite() {
+        return "no depth was compared".into();
+    }
+    format!(
+        "worst {} dB at {:.0} nm, focus {:.0} mm, pupil at ({:.1}, {:.1}) mm; by wavelength {}; by pupil {}",
+        crate::format::db(worst.0),
+        worst.1,
+        worst.2,
+        worst.3[0],
+        worst.3[1],
+        by_wavelength
+            .iter()
+            .map(|(l, db)| format!("{l:.0} nm {}", crate::format::db(*db)))
+            .collect::<Vec<_>>()
+            .join(", "),
+        by_pupil
+            .iter()
+            .map(|(p, db)| format!("({:.1}, {:.1}) mm {}", p[0], p[1], crate::format::db(*db)))
+            .collect::<Vec<_>>()
+            .join(", ")
+    )
+}
+
+/// Why a validated configuration failed: its score under the tolerance, or its expected
+/// intensity not known to 10 dB beyond it.
+pub fn why_failed(score: &MethodScore, tolerance_db: f64) -> String {
+    if score.worst_psnr_db < tolerance_db {
+        format!(
+            "{} dB, {} dB under the tolerance ({})",
+            crate::format::db(score.worst_psnr_db),
+            crate::format::db(tolerance_db - score.worst_psnr_db),
+            worst_place(score)
+        )
+    } else {
+        format!(
+            "{} dB, but its expected intensity is known only to {} dB (a score is trusted at {} dB)",
+            crate::format::db(score.worst_psnr_db),
+            crate::format::db(score.subsets_agree_db),
+            crate::format::db(tolerance_db + 10.0)
+        )
+    }
+}
