@@ -23,6 +23,7 @@ use holodesign::studies::search::{self, Axes, Outcome as Found, Search, Step};
 use holodesign::validate::{self, pictures::Column};
 
 use super::Outcome;
+use super::design_args::DesignArgs;
 use super::hogel::HogelStudyArgs;
 use super::output::{progress_bar, write_atomic, write_csv, write_pictures};
 use super::render::load_scene;
@@ -35,17 +36,20 @@ pub struct ExploreArgs {
     #[arg(short, long, default_value = "results/explore", value_name = "DIR")]
     output: PathBuf,
     #[command(flatten)]
+    design: DesignArgs,
+    #[command(flatten)]
     study: HogelStudyArgs,
     /// Method templates to search, cheapest first, comma-separated: labels without a
     /// precision or an encoding, `hop:w/N` for OLAS's hop as a fraction of the hogel
     /// [default: stereogram,olas/hop:w/2,olas/hop:w/4,light-field].
     #[arg(long, value_delimiter = ',', value_name = "TEMPLATE")]
     methods: Option<Vec<String>>,
-    /// Hogel grids to search, coarsest first [default: 16x9,32x18,48x27,64x36, and the
-    /// optimizer's].
+    /// Hogel grids to search, coarsest first [default: the design's and its multiples by 2 and 4
+    /// that divide the SLM (16x9,32x18,64x36 on the prototype), and the optimizer's].
     #[arg(long, value_delimiter = ',', value_name = "COLSxROWS")]
     grids: Option<Vec<String>>,
-    /// Angular samplings to search, px/deg, coarsest first [default: 20,30].
+    /// Angular samplings to search, px/deg, coarsest first [default: two thirds of the
+    /// design's and its own: 20,30 on the prototype].
     #[arg(long, value_delimiter = ',', value_name = "PPD")]
     ppd: Option<Vec<f64>>,
     /// Precisions of the per-pair kernels, cheapest first [default: f32,f64].
@@ -61,8 +65,8 @@ pub struct ExploreArgs {
 
 impl ExploreArgs {
     /// The axes the flags give, the defaults where they are silent.
-    fn axes(&self, optimizer: Option<(u32, u32)>) -> anyhow::Result<Axes> {
-        let mut axes = Axes::default();
+    fn axes(&self, design: &Design, optimizer: Option<(u32, u32)>) -> anyhow::Result<Axes> {
+        let mut axes = Axes::for_design(design);
         if let Some(m) = &self.methods {
             axes.methods = m.clone();
         }
@@ -110,18 +114,22 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
     if args.budget == 0 {
         anyhow::bail!("budget: must allow at least one validation");
     }
-    args.axes(None)?;
-    std::fs::create_dir_all(out).with_context(|| format!("output: creating {}", out.display()))?;
-    let base = DesignSpec::prototype();
+    let base = args.design.spec()?;
     let design = Design::from_spec(&base)?;
+    args.axes(&design, None)?;
+    std::fs::create_dir_all(out).with_context(|| format!("output: creating {}", out.display()))?;
     let report = evaluate(&design);
     let mut summary = String::new();
-    writeln!(summary, "# holodesign explore: {}, {}\n", design.name, args.study.scene)?;
+    writeln!(
+        summary,
+        "# holodesign explore: {}, {}\n",
+        design.name, args.study.scene
+    )?;
     writeln!(summary, "## 1. The analytic model\n")?;
     writeln!(summary, "```\n{}```\n", super::model::table(&report))?;
     println!("1/4 model: {}", design.name);
     let optimizer = optimize(&base, &design, &mut summary)?;
-    let axes = args.axes(optimizer)?;
+    let axes = args.axes(&design, optimizer)?;
     let search = Search {
         scene_name: args.study.scene.clone(),
         scene: load_scene(&args.study.scene, true, &design)?,
@@ -140,6 +148,7 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
             progress.set_message(format!("validating {c}"));
         }
         Step::Within(_) => progress.tick(),
+        Step::Timing(c) => progress.set_message(format!("timing the frame of {c} again")),
     })?;
     progress.finish_and_clear();
     let validated = found.rows.iter().filter(|r| r.validated.is_some()).count();
@@ -158,6 +167,14 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         &render_png(&search::chart(&found, search.tolerance_db, &title))?,
     )?;
     search_section(&search, &found, &mut summary)?;
+    writeln!(
+        summary,
+        "The search took {:.0} s on this machine: {:.0} s calibrating the cost model, {:.0} s making the reference, {:.0} s validating {validated} configurations and timing the recommendation's frame again.\n",
+        found.seconds.calibration + found.seconds.reference + found.seconds.search,
+        found.seconds.calibration,
+        found.seconds.reference,
+        found.seconds.search
+    )?;
     let outcome = recommendation(&search, &found, out, &mut summary)?;
     write_atomic(&out.join("summary.md"), summary.as_bytes())?;
     println!(
@@ -165,6 +182,11 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         out.display()
     );
     Ok(outcome)
+}
+
+/// Seconds as the summary writes them: three significant digits.
+fn secs(s: f64) -> String {
+    holodesign::format::significant(s, 3, 1e5, false)
 }
 
 /// The optimizer's section: the cost model's cheapest hogel grid under the default
@@ -238,11 +260,11 @@ fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyho
     for c in &found.costs {
         writeln!(
             summary,
-            "| `{}` | {} | {} | {:.3} | {:.2} | {:.4} |",
+            "| `{}` | {} | {} | {} | {:.2} | {:.4} |",
             c.class,
             c.measured_on,
             c.timed,
-            c.seconds,
+            secs(c.seconds),
             c.render_s_per_sample * 1e9,
             c.kernel_s_per_unit * 1e9
         )?;
@@ -267,17 +289,22 @@ fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyho
         };
         writeln!(
             summary,
-            "| {} | `{}` | {} | {} | {} | {} | {:.2} | {} | {} | {} | {} |",
+            "| {} | `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.validated.map_or(String::new(), |v| v.to_string()),
             r.label,
             r.hogels,
             r.ppd,
             r.precision,
             r.encoding,
-            r.predicted_frame_s,
+            secs(r.predicted_frame_s),
             r.frame_s.map_or(String::new(), |s| format!(
-                "{s:.2}{}",
-                if r.frame_measured == Some(true) { " (frame)" } else { " (crop)" }
+                "{}{}",
+                secs(s),
+                if r.frame_measured == Some(true) {
+                    " (frame)"
+                } else {
+                    " (crop)"
+                }
             )),
             r.worst_psnr_db.map_or(String::new(), format_db),
             result,
@@ -311,35 +338,58 @@ fn recommendation(
             "No configuration validated meets {} dB on this scene{}: no renderer configuration is written. The best reached {} dB.",
             search.tolerance_db,
             if found.budget_ran_out {
-                format!(" within the budget of {} validations (raise --budget)", search.budget)
+                format!(
+                    " within the budget of {} validations (raise --budget)",
+                    search.budget
+                )
             } else {
                 String::new()
             },
             format_db(best)
         )?;
-        println!("4/4 recommend: nothing meets {} dB; no renderer.json written (see {}/summary.md)", search.tolerance_db, out.display());
+        println!(
+            "4/4 recommend: nothing meets {} dB; no renderer.json written (see {}/summary.md)",
+            search.tolerance_db,
+            out.display()
+        );
         return Ok(Outcome::CheckFailed);
     };
     let row = &found.rows[r];
-    let m = found.measured[r].as_ref().expect("the recommendation was validated");
+    let m = found.measured[r]
+        .as_ref()
+        .expect("the recommendation was validated");
     let score = &m.report.methods[0];
     writeln!(
         summary,
-        "**`{}` on {} hogels at {} px/deg** ({} precision, {} encoding): {} dB worst against the reference, {:.2} s per RGB frame {} on this machine (predicted {:.2} s).\n",
+        "**`{}` on {} hogels at {} px/deg** ({} precision, {} encoding): {} dB worst against the reference, {} s per RGB frame {} on this machine (predicted {} s).\n",
         row.label,
         row.hogels,
         row.ppd,
         row.precision,
         row.encoding,
         format_db(score.worst_psnr_db),
-        score.frame_s,
-        if score.frame_measured { "measured on whole frames" } else { "extrapolated from the crop" },
-        row.predicted_frame_s
+        secs(score.frame_s),
+        if score.frame_measured {
+            "measured on whole frames"
+        } else {
+            "extrapolated from the crop"
+        },
+        secs(row.predicted_frame_s)
     )?;
-    writeln!(summary, "What dominates its error: {}.\n", search::worst_place(score))?;
-    writeln!(summary, "Its cheaper neighbours, one step along each axis:\n")?;
+    writeln!(
+        summary,
+        "What dominates its error: {}.\n",
+        search::worst_place(score)
+    )?;
+    writeln!(
+        summary,
+        "Its cheaper neighbours, one step along each axis:\n"
+    )?;
     if found.neighbours.is_empty() {
-        writeln!(summary, "- none: nothing one step away along any axis is cheaper by the prediction.")?;
+        writeln!(
+            summary,
+            "- none: nothing one step away along any axis is cheaper by the prediction."
+        )?;
     }
     for &(n, axis) in &found.neighbours {
         let nr = &found.rows[n];
@@ -349,8 +399,11 @@ fn recommendation(
         };
         writeln!(
             summary,
-            "- along {axis}: `{}` on {} at {} px/deg ({:.2} s predicted): {why}",
-            nr.label, nr.hogels, nr.ppd, nr.predicted_frame_s
+            "- along {axis}: `{}` on {} at {} px/deg ({} s predicted): {why}",
+            nr.label,
+            nr.hogels,
+            nr.ppd,
+            secs(nr.predicted_frame_s)
         )?;
     }
     writeln!(
@@ -364,7 +417,12 @@ fn recommendation(
     )?;
     pictures(found, r, &m.report, out, summary)?;
     print_report(&m.report);
-    let config = export::config(&m.request, &m.design, &m.report, &found.candidates[r].method)?;
+    let config = export::config(
+        &m.request,
+        &m.design,
+        &m.report,
+        &found.candidates[r].method,
+    )?;
     write_atomic(
         &out.join("renderer.json"),
         serde_json::to_string_pretty(&config)?.as_bytes(),
@@ -374,7 +432,13 @@ fn recommendation(
         "\nWritten: renderer.json (re-check with `holodesign validate --config {}/renderer.json`).",
         out.display()
     )?;
-    println!("4/4 recommend: {} on {} hogels at {} px/deg; wrote {}/renderer.json", row.label, row.hogels, row.ppd, out.display());
+    println!(
+        "4/4 recommend: {} on {} hogels at {} px/deg; wrote {}/renderer.json",
+        row.label,
+        row.hogels,
+        row.ppd,
+        out.display()
+    );
     Ok(Outcome::Success)
 }
 
@@ -411,7 +475,11 @@ fn pictures(
         .iter()
         .zip(&names)
         .map(|(&i, name)| {
-            let s = &found.measured[i].as_ref().expect("validated").report.methods[0];
+            let s = &found.measured[i]
+                .as_ref()
+                .expect("validated")
+                .report
+                .methods[0];
             Column {
                 name,
                 psnr_db: s.worst_psnr_db,

@@ -20,8 +20,8 @@ pub mod hogel;
 pub mod occlusion;
 pub mod phase_models;
 pub mod precision;
-pub mod search;
 mod scene;
+pub mod search;
 
 pub use fig10::{EncodingRow, Fig10Config, low_resolution_amplitude};
 pub use fig14::{Fig14Config, SpotRow};

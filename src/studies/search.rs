@@ -14,11 +14,12 @@
 //! lasting at least [`CALIBRATION_S`]. Every other configuration of the class is predicted
 //! from those two costs; the validated ones carry their measured frame beside the prediction.
 //!
-//! **The order.** Configurations are taken cheapest first. A configuration is decided by
-//! validating, first, the member of its family (same method, grid, precision, encoding) at
-//! the finest angular sampling not yet validated: a coarser sampling is predicted to be no
-//! better, so when the finer one fails the coarser ones are **predicted to fail** and skipped;
-//! when it passes, the next coarser one is validated. The search stops at the first pass once
+//! **The order.** Configurations are taken cheapest first. Until one has passed, a
+//! configuration is decided by validating, first, the member of its family (same method,
+//! grid, precision, encoding) at the finest angular sampling not yet validated: a coarser
+//! sampling is predicted to be no better, so when the finer one fails the coarser ones are
+//! **predicted to fail** and skipped; when it passes, the next coarser one is validated.
+//! Once one has passed, a configuration cheaper than it is validated itself. The search stops at the first pass once
 //! nothing cheaper is undecided, then validates every cheaper neighbour one step away along
 //! each axis (a skipped one included): should one pass, it becomes the answer and its own
 //! neighbours are checked. The budget bounds the validations; a search that runs out says so.
@@ -66,17 +67,39 @@ pub struct Axes {
 
 impl Default for Axes {
     /// The stereogram, OLAS at half and a quarter of the hogel and the paper's kernel; the
-    /// prototype's 16x9 hogels and three finer grids; 20 and the prototype's 30 px/deg; f32
-    /// and f64; the complex field the prototype's SLMs show.
+    /// prototype's 16x9 hogels, halved and halved again; 20 and the prototype's 30 px/deg;
+    /// f32 and f64; the complex field the prototype's SLMs show.
     fn default() -> Self {
         Axes {
             methods: ["stereogram", "olas/hop:w/2", "olas/hop:w/4", "light-field"]
                 .map(String::from)
                 .to_vec(),
-            grids: vec![(16, 9), (32, 18), (48, 27), (64, 36)],
+            grids: vec![(16, 9), (32, 18), (64, 36)],
             ppd: vec![20.0, 30.0],
             precisions: vec![Precision::F32, Precision::F64],
             encodings: vec![Encoding::Complex],
+        }
+    }
+}
+
+impl Axes {
+    /// The default axes on `design`: its own grid and the multiples of it by 2 and 4 that
+    /// divide its SLM (the hogel halved, then halved again); two thirds of its sampling and
+    /// its own.
+    pub fn for_design(design: &Design) -> Axes {
+        let slm = crate::cgh::SlmGrid::of(design).pixels;
+        let (hx, hy) = (design.hogels.x, design.hogels.y);
+        let grids = [1, 2, 4]
+            .map(|k| (hx * k, hy * k))
+            .into_iter()
+            .filter(|&(x, y)| slm.x.is_multiple_of(x) && slm.y.is_multiple_of(y))
+            .collect();
+        let ppd = design.angular_sampling_per_rad.to_radians();
+        let coarse = (ppd * 2.0 / 3.0 * 100.0).round() / 100.0;
+        Axes {
+            grids,
+            ppd: vec![coarse, (ppd * 100.0).round() / 100.0],
+            ..Axes::default()
         }
     }
 }
@@ -118,10 +141,16 @@ impl Axes {
             }
         }
         if let Some(p) = self.ppd.iter().find(|p| !(p.is_finite() && **p > 0.0)) {
-            return Err(super::config("ppd", format!("{p} is not a positive sampling")));
+            return Err(super::config(
+                "ppd",
+                format!("{p} is not a positive sampling"),
+            ));
         }
         if let Some(g) = self.grids.iter().find(|g| g.0 == 0 || g.1 == 0) {
-            return Err(super::config("grids", format!("{}x{} has no hogels", g.0, g.1)));
+            return Err(super::config(
+                "grids",
+                format!("{}x{} has no hogels", g.0, g.1),
+            ));
         }
         Ok(())
     }
@@ -147,6 +176,9 @@ fn template_method(template: &str, hogel_px: u32) -> Result<Method, StudyError> 
         .join("/");
     Method::from_str(&label).map_err(|e| super::config("methods", format!("{template}: {e}")))
 }
+
+/// A configuration the pipeline refuses: its description and why.
+pub type Refused = (String, String);
 
 /// One configuration of the search.
 #[derive(Debug, Clone)]
@@ -242,6 +274,12 @@ fn class_of(method: &Method) -> String {
     m.label()
 }
 
+/// Whether a kernel is calibrated on whole frames (the FFT and layer kernels, fast enough),
+/// else on one hogel (the per-pair kernels).
+fn whole_frame(kernel: Kernel) -> bool {
+    !takes_precision(kernel) || !kernel.tiles()
+}
+
 /// Calibrate `class`'s costs on `c`: a whole frame (the FFT and layer kernels) or one hogel
 /// at the SLM's centre (the per-pair kernels), the median of runs over [`CALIBRATION_S`].
 fn calibrate(
@@ -250,15 +288,21 @@ fn calibrate(
     phases: PhaseModel,
     label: &str,
 ) -> Result<ClassCost, StudyError> {
-    let whole = !takes_precision(c.method.kernel) || !c.method.kernel.tiles();
-    let mut last = (0.0, 0.0, Work { samples: 0.0, units: 0.0 });
+    let whole = whole_frame(c.method.kernel);
+    let mut last = (
+        0.0,
+        0.0,
+        Work {
+            samples: 0.0,
+            units: 0.0,
+        },
+    );
     let mut run = || -> Result<f64, validate::ValidateError> {
         if whole {
-            let cost =
-                pipeline::frame(&c.design, scene, &c.method, phases, |_, h| {
-                    std::hint::black_box(h);
-                    Ok::<(), validate::ValidateError>(())
-                })?;
+            let cost = pipeline::frame(&c.design, scene, &c.method, phases, |_, h| {
+                std::hint::black_box(h);
+                Ok::<(), validate::ValidateError>(())
+            })?;
             last = (cost.render_s, cost.cgh_s, c.work);
         } else {
             let g = pipeline::hogel_px(&c.design, c.method.kernel);
@@ -284,8 +328,13 @@ fn calibrate(
         }
         Ok(last.0 + last.1)
     };
-    let first = run()?;
-    let seconds = validate::median_seconds(first, CALIBRATION_S, &mut run)?;
+    // Runs until they last CALIBRATION_S in all (one run of a frame longer than that).
+    let mut times = vec![run()?];
+    while times.iter().sum::<f64>() < CALIBRATION_S && times.len() < 1000 {
+        times.push(run()?);
+    }
+    times.sort_by(f64::total_cmp);
+    let seconds = times[times.len() / 2];
     let (render_s, cgh_s, w) = last;
     // The last run's split, scaled to the median's total.
     let scale = seconds / (render_s + cgh_s).max(1e-12);
@@ -356,9 +405,11 @@ pub struct Outcome {
     /// The calibrations.
     pub costs: Vec<ClassCost>,
     /// The configurations refused by the pipeline (label, reason).
-    pub refused: Vec<(String, String)>,
+    pub refused: Vec<Refused>,
     /// The reference every row was measured against.
     pub reference: validate::ReferenceRecord,
+    /// Where the time went.
+    pub seconds: Seconds,
 }
 
 /// The search: the base design, the scene, the axes, the tolerance and the budget.
@@ -390,6 +441,19 @@ pub enum Step<'a> {
     Validating(&'a str),
     /// A step of a validation.
     Within(&'a str),
+    /// Timing the recommendation's whole frame again.
+    Timing(&'a str),
+}
+
+/// Where the search's time went, seconds.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Seconds {
+    /// Enumerating and calibrating the cost model.
+    pub calibration: f64,
+    /// Making the reference.
+    pub reference: f64,
+    /// Validating, and timing the recommendation again.
+    pub search: f64,
 }
 
 impl Search {
@@ -412,12 +476,15 @@ impl Search {
             sites: vec![Site::Centre],
             reference_px: self.reference_px,
             align_px: align,
+            // One frame per validation (at least a second on the prototype); the
+            // recommendation's is timed again over several ([`Search::run`]).
+            timing_s: 0.0,
             ..Plan::default()
         }
     }
 
     /// Every configuration the pipeline takes (predicted later), and those it refuses.
-    fn candidates(&self) -> Result<(Vec<Candidate>, Vec<(String, String)>), StudyError> {
+    fn candidates(&self) -> Result<(Vec<Candidate>, Vec<Refused>), StudyError> {
         let a = &self.axes;
         let mut out = Vec::new();
         let mut refused = Vec::new();
@@ -437,18 +504,21 @@ impl Search {
                     if matches!(base.kernel, Kernel::Reference | Kernel::SingleHogel) {
                         return Err(super::config(
                             "methods",
-                            format!("{t}: computes every pixel from the whole light field, no candidate for a frame"),
+                            format!(
+                                "{t}: computes every pixel from the whole light field, no candidate for a frame"
+                            ),
                         ));
                     }
                     if !uses_grid(base.kernel) && (gi > 0 || si + 1 < a.ppd.len()) {
                         continue;
                     }
                     let w = pipeline::hogel_px(&design, base.kernel).x;
-                    let precisions: Vec<(usize, Option<Precision>)> = if takes_precision(base.kernel) {
-                        a.precisions.iter().copied().map(Some).enumerate().collect()
-                    } else {
-                        vec![(0, None)]
-                    };
+                    let precisions: Vec<(usize, Option<Precision>)> =
+                        if takes_precision(base.kernel) {
+                            a.precisions.iter().copied().map(Some).enumerate().collect()
+                        } else {
+                            vec![(0, None)]
+                        };
                     for &(pi, precision) in &precisions {
                         for (ei, &encoding) in a.encodings.iter().enumerate() {
                             let mut method = template_method(t, w)?;
@@ -474,7 +544,10 @@ impl Search {
             }
         }
         if out.is_empty() {
-            return Err(super::config("methods", "no configuration of the axes is one the pipeline takes"));
+            return Err(super::config(
+                "methods",
+                "no configuration of the axes is one the pipeline takes",
+            ));
         }
         Ok((out, refused))
     }
@@ -487,12 +560,32 @@ impl Search {
         phases: PhaseModel,
         progress: &mut dyn FnMut(Step),
     ) -> Result<Vec<ClassCost>, StudyError> {
+        // Each class on one configuration: the per-pair kernels on one hogel of the finest
+        // grid (the least work a hogel holds), the others on whole frames of the base
+        // design's grid (nearest it), both at the finest sampling; ties to the cheapest.
+        let base =
+            Design::from_spec(&self.spec).map_err(|e| super::config("design", e.to_string()))?;
+        let base_hogels = base.hogels.x as f64 * base.hogels.y as f64;
+        let rank = |c: &Candidate| {
+            let hogels = c.design.hogels.x as f64 * c.design.hogels.y as f64;
+            let grid = if whole_frame(c.method.kernel) {
+                (hogels / base_hogels).ln().abs()
+            } else {
+                -hogels
+            };
+            (
+                grid,
+                std::cmp::Reverse(c.at[2]),
+                c.work.units + c.work.samples,
+            )
+        };
         let mut cheapest: BTreeMap<String, usize> = BTreeMap::new();
         for (i, c) in candidates.iter().enumerate() {
             let class = class_of(&c.method);
-            let key = |c: &Candidate| c.work.units + c.work.samples;
             match cheapest.get(&class) {
-                Some(&j) if key(&candidates[j]) <= key(c) => {}
+                Some(&j)
+                    if rank(&candidates[j]).partial_cmp(&rank(c))
+                        != Some(std::cmp::Ordering::Greater) => {}
                 _ => {
                     cheapest.insert(class, i);
                 }
@@ -507,7 +600,10 @@ impl Search {
         }
         for c in candidates.iter_mut() {
             let class = class_of(&c.method);
-            let cost = costs.iter().find(|k| k.class == class).expect("every class calibrated");
+            let cost = costs
+                .iter()
+                .find(|k| k.class == class)
+                .expect("every class calibrated");
             let seconds =
                 cost.render_s_per_sample * c.work.samples + cost.kernel_s_per_unit * c.work.units;
             c.predicted_frame_s = seconds * 3.0 / c.design.wavelengths_m.len() as f64;
@@ -519,15 +615,21 @@ impl Search {
     pub fn run(&self, progress: &mut dyn FnMut(Step)) -> Result<Outcome, StudyError> {
         self.axes.check()?;
         if self.budget == 0 {
-            return Err(super::config("budget", "must allow at least one validation"));
+            return Err(super::config(
+                "budget",
+                "must allow at least one validation",
+            ));
         }
         let plan = self.plan();
         let phases = plan.phases();
+        let start = std::time::Instant::now();
         let (mut candidates, refused) = self.candidates()?;
         let costs = self.predict(&mut candidates, phases, progress)?;
         candidates.sort_by(|a, b| a.predicted_frame_s.total_cmp(&b.predicted_frame_s));
+        let calibration_s = start.elapsed().as_secs_f64();
         progress(Step::Reference);
         let reference = validate::reference(&candidates[0].design, &self.scene, &plan)?;
+        let reference_s = start.elapsed().as_secs_f64() - calibration_s;
         let mut state = State {
             search: self,
             plan,
@@ -555,17 +657,31 @@ impl Search {
                 .map(|&(n, _)| n)
                 .filter(|&n| state.passed(n) == Some(true))
                 .min_by(|&a, &b| {
-                    candidates[a].predicted_frame_s.total_cmp(&candidates[b].predicted_frame_s)
+                    candidates[a]
+                        .predicted_frame_s
+                        .total_cmp(&candidates[b].predicted_frame_s)
                 });
             match better {
                 Some(n) => recommended = Some(n),
                 None => {
-                    tight = neighbours.iter().all(|&(n, _)| state.passed(n) == Some(false));
+                    tight = neighbours
+                        .iter()
+                        .all(|&(n, _)| state.passed(n) == Some(false));
                     break;
                 }
             }
         }
-        Ok(state.outcome(recommended, neighbours, tight, costs, refused, &reference))
+        if let Some(r) = recommended {
+            progress(Step::Timing(&describe(&candidates[r])));
+            state.retime(r, phases)?;
+        }
+        let mut outcome = state.outcome(recommended, neighbours, tight, costs, refused, &reference);
+        outcome.seconds = Seconds {
+            calibration: calibration_s,
+            reference: reference_s,
+            search: start.elapsed().as_secs_f64() - calibration_s - reference_s,
+        };
+        Ok(outcome)
     }
 }
 
@@ -597,7 +713,8 @@ pub fn cheaper_neighbours(candidates: &[Candidate], r: usize) -> Vec<(usize, &'s
                         c.at[j] as i64 == v
                     } else if k == 0 && j == 3 {
                         // A kernel without a precision has index 0 along it.
-                        c.at[j] == at[j] || !takes_precision(c.method.kernel)
+                        c.at[j] == at[j]
+                            || !takes_precision(c.method.kernel)
                             || !takes_precision(candidates[r].method.kernel)
                     } else {
                         c.at[j] == at[j]
@@ -631,7 +748,9 @@ struct State<'a> {
 impl State<'_> {
     /// Whether row `i` passed (`None`: not validated).
     fn passed(&self, i: usize) -> Option<bool> {
-        self.measured[i].as_ref().map(|m| m.report.methods[0].passed)
+        self.measured[i]
+            .as_ref()
+            .map(|m| m.report.methods[0].passed)
     }
 
     /// Validate row `i`, unless the budget is spent (then `false`).
@@ -646,9 +765,13 @@ impl State<'_> {
             methods: vec![c.method],
             ..self.plan.clone()
         };
-        let report = validate::validate_against(&c.design, &self.search.scene, &plan, self.reference, |s| {
-            progress(Step::Within(s))
-        })?;
+        let report = validate::validate_against(
+            &c.design,
+            &self.search.scene,
+            &plan,
+            self.reference,
+            |s| progress(Step::Within(s)),
+        )?;
         self.done += 1;
         self.order[i] = Some(self.done);
         self.measured[i] = Some(Measured {
@@ -667,7 +790,10 @@ impl State<'_> {
     /// Take the configurations cheapest first, each decided by its family's finest sampling
     /// first (see the module notes), until one passes and nothing cheaper is undecided: the
     /// cheapest that passed.
-    fn cheapest_pass(&mut self, progress: &mut dyn FnMut(Step)) -> Result<Option<usize>, StudyError> {
+    fn cheapest_pass(
+        &mut self,
+        progress: &mut dyn FnMut(Step),
+    ) -> Result<Option<usize>, StudyError> {
         let n = self.candidates.len();
         let mut best: Option<usize> = None;
         for i in 0..n {
@@ -679,9 +805,12 @@ impl State<'_> {
             }
             // The family's samplings, finest first, down to this one.
             let family = self.candidates[i].family();
+            // Once something passed, a finer member costlier than it could not be the answer:
+            // this one is validated itself.
             let mut members: Vec<usize> = (0..n)
                 .filter(|&j| self.candidates[j].family() == family)
                 .filter(|&j| self.candidates[j].at[2] >= self.candidates[i].at[2])
+                .filter(|&j| j == i || best.is_none_or(|b| j < b))
                 .collect();
             members.sort_by_key(|&j| std::cmp::Reverse(self.candidates[j].at[2]));
             for &j in &members {
@@ -690,7 +819,10 @@ impl State<'_> {
                         self.notes[j] = if j == i {
                             "the cheapest undecided".into()
                         } else {
-                            format!("the finest sampling of the family of row {}", i + 1)
+                            format!(
+                                "its family's finest sampling, tried before {} px/deg",
+                                self.search.axes.ppd[self.candidates[i].at[2]]
+                            )
                         };
                     }
                     if !self.validate(j, progress)? {
@@ -699,7 +831,10 @@ impl State<'_> {
                 }
                 if self.passed(j) == Some(false) {
                     // Coarser samplings of the family are predicted to fail.
-                    for &k in members.iter().filter(|&&k| self.candidates[k].at[2] < self.candidates[j].at[2]) {
+                    for &k in members
+                        .iter()
+                        .filter(|&&k| self.candidates[k].at[2] < self.candidates[j].at[2])
+                    {
                         if self.measured[k].is_none() {
                             self.notes[k] = format!(
                                 "predicted to fail: the same at {} px/deg failed",
@@ -723,7 +858,7 @@ impl State<'_> {
         neighbours: Vec<(usize, &'static str)>,
         tight: bool,
         costs: Vec<ClassCost>,
-        refused: Vec<(String, String)>,
+        refused: Vec<Refused>,
         reference: &Reference,
     ) -> Outcome {
         let axes = &self.search.axes;
@@ -772,7 +907,33 @@ impl State<'_> {
             costs,
             refused,
             reference: reference.record.clone(),
+            seconds: Seconds::default(),
         }
+    }
+
+    /// Time row `r`'s whole frame again, the median of frames over [`CALIBRATION_S`] and at
+    /// least three, where it was measured on one (the FFT kernels); the per-pair kernels'
+    /// frame stays the validation's extrapolation.
+    fn retime(&mut self, r: usize, phases: PhaseModel) -> Result<(), StudyError> {
+        let c = &self.candidates[r];
+        let Some(m) = self.measured[r].as_mut() else {
+            return Ok(());
+        };
+        let score = &mut m.report.methods[0];
+        if !score.frame_measured {
+            return Ok(());
+        }
+        let frame = || -> Result<f64, validate::ValidateError> {
+            let start = std::time::Instant::now();
+            pipeline::frame(&c.design, &self.search.scene, &c.method, phases, |_, h| {
+                std::hint::black_box(h);
+                Ok::<(), validate::ValidateError>(())
+            })?;
+            Ok(start.elapsed().as_secs_f64())
+        };
+        let seconds = validate::median_seconds(frame()?, CALIBRATION_S, frame)?;
+        score.frame_s = seconds * 3.0 / c.design.wavelengths_m.len() as f64;
+        Ok(())
     }
 }
 
@@ -919,11 +1080,19 @@ pub fn worst_place(score: &MethodScore) -> String {
             for d in &w.per_depth {
                 channel = channel.min(d.psnr_db);
                 if d.psnr_db < worst.0 {
-                    worst = (d.psnr_db, w.wavelength_nm, d.focus_depth_m * 1e3, t.pupil_mm);
+                    worst = (
+                        d.psnr_db,
+                        w.wavelength_nm,
+                        d.focus_depth_m * 1e3,
+                        t.pupil_mm,
+                    );
                 }
             }
             pupil = pupil.min(channel);
-            match by_wavelength.iter_mut().find(|(l, _)| *l == w.wavelength_nm) {
+            match by_wavelength
+                .iter_mut()
+                .find(|(l, _)| *l == w.wavelength_nm)
+            {
                 Some(e) => e.1 = e.1.min(channel),
                 None => by_wavelength.push((w.wavelength_nm, channel)),
             }
