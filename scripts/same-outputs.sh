@@ -120,7 +120,7 @@ bad = 0
 for extra in sorted(set(new_files) ^ set(files)):
     print(f"only in one: {extra}")
     bad += 1
-timed_charts = {"explore/hogels.png", "sweeps/speed_vs_error/chart.png"}
+timed_charts = {"explore/search.png", "sweeps/speed_vs_error/chart.png"}
 files = [f for f in files if str(f) != "explore.txt"]  # stdout of older runs
 for rel in files:
     a, b = old / rel, new / rel

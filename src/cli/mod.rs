@@ -33,7 +33,8 @@ pub struct Cli {
 #[allow(clippy::large_enum_variant)] // parsed once per run
 enum Command {
     /// The whole path on the built-in default (the prototype and the bunny): model, optimize,
-    /// validate hogel sizes, recommend one, export results/explore/renderer.json.
+    /// search for the cheapest configuration that passes (method, hogels, sampling,
+    /// precision, encoding), export results/explore/renderer.json.
     Explore(explore::ExploreArgs),
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
     #[command(allow_negative_numbers = true)]

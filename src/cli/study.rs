@@ -53,8 +53,8 @@ enum Name {
     /// Hogel size against occlusion error on the occluders scene (eq. 16).
     #[value(name = OcclusionConfig::NAME)]
     Occlusion,
-    /// Hogel size on the prototype and the bunny: predicted (eq. 16, the cost model) and
-    /// measured (validation), as `explore` runs it.
+    /// Hogel size on the prototype and the bunny: the paper's kernel on three grids,
+    /// predicted (eq. 16, the cost model) and measured (validation).
     #[value(name = HogelStudy::NAME)]
     Hogel,
     /// Each method (the paper's kernel, the stereograms, OLAS) with independent phases per

@@ -1141,3 +1141,121 @@ pub fn why_failed(score: &MethodScore, tolerance_db: f64) -> String {
         )
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_hop_template_is_a_fraction_of_the_hogel() {
+        assert_eq!(template_method("olas/hop:w/2", 240).unwrap().hop, Some(120));
+        assert_eq!(template_method("olas/hop:w/4", 60).unwrap().hop, Some(15));
+        assert_eq!(template_method("olas/hop:8", 60).unwrap().hop, Some(8));
+        assert_eq!(
+            template_method("light-field", 60).unwrap().label(),
+            "light-field/f32"
+        );
+        // Not a fraction: left as it is, and refused by the grammar by name.
+        let e = template_method("olas/hop:w/x", 60).unwrap_err().to_string();
+        assert!(e.contains("methods") && e.contains("hop:w/x"), "{e}");
+    }
+
+    #[test]
+    fn the_axes_refuse_what_belongs_to_another_axis() {
+        let bad = |axes: Axes, field: &str| {
+            let e = axes.check().unwrap_err().to_string();
+            assert!(e.starts_with(field), "{e}");
+        };
+        let methods = |m: &str| Axes {
+            methods: vec![m.into()],
+            ..Axes::default()
+        };
+        bad(methods("light-field/f64"), "methods");
+        bad(methods("stereogram/phase-only"), "methods");
+        bad(methods("no-such-kernel"), "methods");
+        bad(
+            Axes {
+                ppd: vec![f64::NAN],
+                ..Axes::default()
+            },
+            "ppd",
+        );
+        bad(
+            Axes {
+                grids: vec![(0, 9)],
+                ..Axes::default()
+            },
+            "grids",
+        );
+        bad(
+            Axes {
+                encodings: Vec::new(),
+                ..Axes::default()
+            },
+            "encodings",
+        );
+        assert!(Axes::default().check().is_ok());
+    }
+
+    #[test]
+    fn the_default_axes_halve_the_prototypes_hogel_twice() {
+        let design = Design::from_spec(&DesignSpec::prototype()).unwrap();
+        let axes = Axes::for_design(&design);
+        assert_eq!(axes.grids, vec![(16, 9), (32, 18), (64, 36)]);
+        assert_eq!(axes.ppd, vec![20.0, 30.0]);
+    }
+
+    /// On a grid of configurations whose prediction falls toward index 0 along every axis,
+    /// the cheaper neighbours of an inner one are the three one step down, and none of the
+    /// corner's.
+    #[test]
+    fn the_cheaper_neighbours_are_one_step_along_one_axis() {
+        let spec = DesignSpec {
+            pitch_um: Some(8.0),
+            resolution: Some("160x120".into()),
+            hogels: Some("2x2".into()),
+            ..DesignSpec::default()
+        };
+        let design = Design::from_spec(&spec).unwrap();
+        let methods = [Method::from_str("stereogram").unwrap(), Method::paper()];
+        let mut candidates = Vec::new();
+        for (m, &method) in methods.iter().enumerate() {
+            for g in 0..3 {
+                for s in 0..2 {
+                    candidates.push(Candidate {
+                        at: [m, g, s, 0, 0],
+                        method,
+                        spec: spec.clone(),
+                        design: design.clone(),
+                        work: Work {
+                            samples: 0.0,
+                            units: 0.0,
+                        },
+                        predicted_frame_s: (m * 100 + g * 10 + s) as f64,
+                    });
+                }
+            }
+        }
+        // Positions depend only on the loop order above.
+        let find = |at: [usize; 5]| at[0] * 6 + at[1] * 2 + at[2];
+        let mut got: Vec<(usize, &str)> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0]));
+        got.sort();
+        let mut want = vec![
+            (find([0, 1, 1, 0, 0]), "method"),
+            (find([1, 0, 1, 0, 0]), "hogels"),
+            (find([1, 1, 0, 0, 0]), "ppd"),
+        ];
+        want.sort();
+        assert_eq!(got, want);
+        assert!(cheaper_neighbours(&candidates, find([0, 0, 0, 0, 0])).is_empty());
+        // A costlier step is not a cheaper neighbour, whatever its direction: make the finer
+        // grid the cheaper one and it is the neighbour along the grid instead.
+        candidates[find([1, 2, 1, 0, 0])].predicted_frame_s = 0.5;
+        let along: Vec<usize> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0]))
+            .into_iter()
+            .filter(|n| n.1 == "hogels")
+            .map(|n| n.0)
+            .collect();
+        assert_eq!(along, vec![find([1, 0, 1, 0, 0]), find([1, 2, 1, 0, 0])]);
+    }
+}
