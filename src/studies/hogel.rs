@@ -98,15 +98,7 @@ impl HogelStudy {
     /// The validation plan every candidate runs: the paper's method at the centre, its crop
     /// on a hogel corner every grid of the study shares.
     pub fn plan(&self) -> Plan {
-        let slm = Design::from_spec(&self.spec)
-            .ok()
-            .and_then(|d| d.effective().ok())
-            .map(|e| (e.pixels.x, e.pixels.y));
-        let align = slm.map(|(w, h)| {
-            self.grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
-                (validate::lcm(ax, w / hx), validate::lcm(ay, h / hy))
-            })
-        });
+        let align = super::shared_corners(&self.spec, &self.grids);
         Plan {
             methods: vec![Method::paper()],
             tolerance_psnr_db: self.tolerance_db,

@@ -101,6 +101,19 @@ fn check_depths(field: &'static str, depths_m: &[f64]) -> Result<(), StudyError>
     Ok(())
 }
 
+/// The period of the hogel corners every grid of `grids` shares on `spec`'s SLM (pixels per
+/// axis, [`crate::validate::Plan::align_px`]); `None` when the spec is not a design.
+pub fn shared_corners(spec: &DesignSpec, grids: &[(u32, u32)]) -> Option<(u32, u32)> {
+    let e = Design::from_spec(spec).ok()?.effective().ok()?;
+    let (w, h) = (e.pixels.x, e.pixels.y);
+    Some(grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
+        (
+            crate::validate::lcm(ax, w / hx),
+            crate::validate::lcm(ay, h / hy),
+        )
+    }))
+}
+
 /// A finite, positive value.
 fn check_positive(field: &'static str, value: f64) -> Result<(), StudyError> {
     if !(value.is_finite() && value > 0.0) {

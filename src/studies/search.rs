@@ -460,15 +460,7 @@ impl Search {
     /// The validation plan every configuration runs: the centre site, its crop on a hogel
     /// corner every grid of the search shares.
     pub fn plan(&self) -> Plan {
-        let slm = Design::from_spec(&self.spec)
-            .ok()
-            .and_then(|d| d.effective().ok())
-            .map(|e| (e.pixels.x, e.pixels.y));
-        let align = slm.map(|(w, h)| {
-            self.axes.grids.iter().fold((1, 1), |(ax, ay), &(hx, hy)| {
-                (validate::lcm(ax, w / hx), validate::lcm(ay, h / hy))
-            })
-        });
+        let align = super::shared_corners(&self.spec, &self.axes.grids);
         Plan {
             // Each validation names its own; the reference does not depend on it.
             methods: vec![Method::paper()],
