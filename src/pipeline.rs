@@ -312,27 +312,37 @@ pub fn compute(
     phases: PhaseModel,
     pixels: Option<HogelRect>,
 ) -> Result<Computed, PipelineError> {
-    let lf = &rendered.light_field;
     let start = Instant::now();
-    let holograms = design
-        .wavelengths_m
-        .iter()
-        .map(|&l| {
-            let h = encode_owned(
-                kernel_within(design, method, lf, l, phases, pixels)?,
-                method.encoding,
-            );
-            Ok(match pixels {
-                Some(px) if !covers_exactly(&h, px) => crop(&h, px),
-                _ => h,
-            })
-        })
+    let holograms = (0..design.wavelengths_m.len())
+        .map(|l| compute_one(design, rendered, method, phases, pixels, l))
         .collect::<Result<Vec<_>, PipelineError>>()?;
     Ok(Computed {
         holograms,
         render_s: rendered.render_s,
         cgh_s: start.elapsed().as_secs_f64(),
-        pairs: computed_pairs(lf, method, pixels) * design.wavelengths_m.len() as u64,
+        pairs: computed_pairs(&rendered.light_field, method, pixels)
+            * design.wavelengths_m.len() as u64,
+    })
+}
+
+/// [`compute`] at one wavelength (`design.wavelengths_m[l]`) only: its hologram, over
+/// `pixels` (`None`: the whole SLM). Its pairs are [`compute`]'s divided by the wavelengths.
+pub fn compute_one(
+    design: &Design,
+    rendered: &Rendered,
+    method: &Method,
+    phases: PhaseModel,
+    pixels: Option<HogelRect>,
+    l: usize,
+) -> Result<Hologram, PipelineError> {
+    let lf = &rendered.light_field;
+    let h = encode_owned(
+        kernel_within(design, method, lf, design.wavelengths_m[l], phases, pixels)?,
+        method.encoding,
+    );
+    Ok(match pixels {
+        Some(px) if !covers_exactly(&h, px) => crop(&h, px),
+        _ => h,
     })
 }
 
@@ -364,7 +374,7 @@ pub fn crop(full: &Hologram, px: HogelRect) -> Hologram {
 }
 
 /// The pairs a run over `pixels` evaluates: the fast kernels compute only those pixels.
-fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -> u64 {
+pub(crate) fn computed_pairs(lf: &LightField, method: &Method, pixels: Option<HogelRect>) -> u64 {
     let all = pairs(lf, method);
     match pixels {
         Some(px) if method.runs_fast() && method.kernel.tiles() => {

@@ -146,6 +146,40 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
     for file in ["search.png", "pictures/contact_sheet.png", "renderer.json"] {
         assert!(out.join(file).is_file(), "no {file}");
     }
+    // Run again into the same folder: every validation comes from the journal, the rows
+    // are the same, and only what the outputs show is validated again.
+    let journal = std::fs::read_to_string(out.join(".journal.jsonl")).unwrap();
+    let validated = rows.iter().filter(|r| !r["validated"].is_empty()).count();
+    assert_eq!(journal.lines().count(), validated, "{journal}");
+    // A line cut off by a killed run is dropped, not an error.
+    std::fs::write(out.join(".journal.jsonl"), format!("{journal}{{\"key\": \"cut")).unwrap();
+    let resumed = holodesign()
+        .args([
+            "explore",
+            "--scene",
+            "occluders",
+            "-q",
+            "--tolerance-db",
+            TOLERANCE_PASS,
+        ])
+        .args(DESIGN)
+        .args(AXES)
+        .arg("-o")
+        .arg(&out)
+        .output()
+        .unwrap();
+    assert_eq!(resumed.status.code(), Some(0));
+    let again = self::rows(&out.join("configurations.csv"));
+    for (a, b) in rows.iter().zip(&again) {
+        for column in ["label", "hogels", "worst_psnr_db", "passed", "recommended", "validated"] {
+            assert_eq!(a[column], b[column], "{column}: {a:?} then {b:?}");
+        }
+    }
+    let summary = std::fs::read_to_string(out.join("summary.md")).unwrap();
+    assert!(
+        summary.contains(&format!("Resumed: {validated} of the {validated}")),
+        "{summary}"
+    );
     // The exported configuration validates again.
     let again = holodesign()
         .args(["validate", "-q", "--config"])
@@ -197,7 +231,7 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
         budget: 1,
         reference_px: None,
     };
-    let found = search.run(&mut |_| {}).unwrap();
+    let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
     assert_eq!(found.recommended, None);
     assert!(found.budget_ran_out);
     let validated: Vec<_> = found

@@ -19,7 +19,8 @@ use holodesign::export;
 use holodesign::format::db as format_db;
 use holodesign::optimize::{Objective, Problem, ProblemSpec, solve};
 use holodesign::plot::render_png;
-use holodesign::studies::search::{self, Axes, Outcome as Found, Search, Step};
+use holodesign::studies::StudyError;
+use holodesign::studies::search::{self, Axes, Journal, Journaled, Outcome as Found, Search, Step};
 use holodesign::validate::{self, pictures::Column};
 
 use super::Outcome;
@@ -61,6 +62,62 @@ pub struct ExploreArgs {
     /// The most validations the search runs (each about 20 s on the prototype here).
     #[arg(long, default_value_t = 14, value_name = "N")]
     budget: u32,
+    /// Validate every configuration again instead of taking an earlier run's results from the
+    /// output folder's journal (`.journal.jsonl`).
+    #[arg(long)]
+    fresh: bool,
+}
+
+/// The search's journal in the output folder: one JSON line per validation, appended as it
+/// finishes, so that an interrupted `explore` resumes where it stopped. A cut-off last line
+/// (the run killed while writing it) is dropped on reading.
+struct FileJournal {
+    path: PathBuf,
+    entries: Vec<Journaled>,
+}
+
+impl FileJournal {
+    fn open(out: &Path, fresh: bool) -> anyhow::Result<FileJournal> {
+        let path = out.join(".journal.jsonl");
+        let entries = if fresh {
+            Vec::new()
+        } else {
+            match std::fs::read_to_string(&path) {
+                Ok(text) => text
+                    .lines()
+                    .filter_map(|l| serde_json::from_str(l).ok())
+                    .collect(),
+                Err(e) if e.kind() == std::io::ErrorKind::NotFound => Vec::new(),
+                Err(e) => return Err(e).with_context(|| format!("reading {}", path.display())),
+            }
+        };
+        // Start the file afresh with the lines kept, so that a cut-off line never sits in
+        // the middle.
+        let mut text = String::new();
+        for e in &entries {
+            text.push_str(&serde_json::to_string(e)?);
+            text.push('\n');
+        }
+        write_atomic(&path, text.as_bytes())?;
+        Ok(FileJournal { path, entries })
+    }
+}
+
+impl Journal for FileJournal {
+    fn find(&self, key: &str) -> Option<Journaled> {
+        self.entries.find(key)
+    }
+
+    fn record(&mut self, entry: &Journaled) -> Result<(), StudyError> {
+        use std::io::Write;
+        let line = serde_json::to_string(entry).map_err(|e| StudyError::Journal(e.to_string()))? + "\n";
+        std::fs::OpenOptions::new()
+            .append(true)
+            .open(&self.path)
+            .and_then(|mut f| f.write_all(line.as_bytes()))
+            .map_err(|e| StudyError::Journal(format!("{}: {e}", self.path.display())))?;
+        self.entries.record(entry)
+    }
 }
 
 impl ExploreArgs {
@@ -139,6 +196,14 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         budget: args.budget,
         reference_px: args.study.reference_px,
     };
+    let mut journal = FileJournal::open(out, args.fresh)?;
+    if !journal.entries.is_empty() && !args.study.quiet {
+        eprintln!(
+            "explore: {} earlier validations in {} (--fresh validates them again)",
+            journal.entries.len(),
+            journal.path.display()
+        );
+    }
     let progress = progress_bar(1 + args.budget as u64, "validations", args.study.quiet);
     let found = search.run(&mut |step| match step {
         Step::Calibrating(c) => progress.set_message(format!("calibrating the cost model on {c}")),
@@ -149,7 +214,11 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         }
         Step::Within(_) => progress.tick(),
         Step::Timing(c) => progress.set_message(format!("timing the frame of {c} again")),
-    })?;
+        Step::Resumed(c) => {
+            progress.inc(1);
+            progress.set_message(format!("{c}: taken from the journal"));
+        }
+    }, &mut journal)?;
     progress.finish_and_clear();
     let validated = found.rows.iter().filter(|r| r.validated.is_some()).count();
     println!(
@@ -169,11 +238,19 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
     search_section(&search, &found, &mut summary)?;
     writeln!(
         summary,
-        "The search took {:.0} s on this machine: {:.0} s calibrating the cost model, {:.0} s making the reference, {:.0} s validating {validated} configurations and timing the recommendation's frame again.\n",
+        "The search took {:.0} s on this machine: {:.0} s calibrating the cost model, {:.0} s making the reference, {:.0} s validating {validated} configurations and timing the recommendation's frame again.{}\n",
         found.seconds.calibration + found.seconds.reference + found.seconds.search,
         found.seconds.calibration,
         found.seconds.reference,
-        found.seconds.search
+        found.seconds.search,
+        if found.resumed > 0 {
+            format!(
+                " Resumed: {} of the {validated} were taken from an earlier run's journal (`.journal.jsonl`; `--fresh` validates them again), and the recommendation and its validated neighbours among them validated again for their pictures and the export.",
+                found.resumed
+            )
+        } else {
+            String::new()
+        }
     )?;
     let outcome = recommendation(&search, &found, out, &mut summary)?;
     write_atomic(&out.join("summary.md"), summary.as_bytes())?;

@@ -69,6 +69,9 @@ pub enum StudyError {
     /// A validation failed.
     #[error(transparent)]
     Validate(#[from] crate::validate::ValidateError),
+    /// A journal could not be kept (the file and the reason).
+    #[error("journal: {0}")]
+    Journal(String),
 }
 
 fn config(field: &'static str, reason: impl Into<String>) -> StudyError {

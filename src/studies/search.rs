@@ -23,11 +23,19 @@
 //! nothing cheaper is undecided, then validates every cheaper neighbour one step away along
 //! each axis (a skipped one included): should one pass, it becomes the answer and its own
 //! neighbours are checked. The budget bounds the validations; a search that runs out says so.
+//!
+//! **Resuming.** Each validation's result goes to a [`Journal`] as it finishes, under a key
+//! of the tool's version, the reference, the tolerance, the configuration and its design
+//! ([`Search::key`]); a search finds there what an earlier run of the same search measured
+//! and takes it instead of validating again (it still counts against the budget, so a resumed
+//! search makes the same decisions). What the outputs show beyond the scores (the pictures,
+//! the export) is not journaled: the recommendation and its validated neighbours are validated
+//! again at the end when they came from the journal.
 
 use std::collections::BTreeMap;
 use std::str::FromStr;
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::StudyError;
 use super::hogel::Measured;
@@ -402,6 +410,8 @@ pub struct Outcome {
     pub tight: bool,
     /// Whether the budget ran out before the search was done.
     pub budget_ran_out: bool,
+    /// How many validations were taken from the journal (an earlier run's).
+    pub resumed: u32,
     /// The calibrations.
     pub costs: Vec<ClassCost>,
     /// The configurations refused by the pipeline (label, reason).
@@ -410,6 +420,66 @@ pub struct Outcome {
     pub reference: validate::ReferenceRecord,
     /// Where the time went.
     pub seconds: Seconds,
+}
+
+/// One validation's result as a [`Journal`] keeps it: what the search decides on and what
+/// its row and summary show.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Journaled {
+    /// [`Search::key`] of the configuration.
+    pub key: String,
+    /// Measured seconds per RGB frame.
+    pub frame_s: f64,
+    /// Whether `frame_s` was measured on whole frames.
+    pub frame_measured: bool,
+    /// The worst PSNR against the reference, dB.
+    #[serde(with = "crate::metrics::db_serde")]
+    pub worst_psnr_db: f64,
+    /// The lowest SSIM.
+    pub worst_ssim: f64,
+    /// Whether it passed.
+    pub passed: bool,
+    /// Why it failed ([`why_failed`]), or where its error is worst when it passed
+    /// ([`worst_place`]).
+    pub why: String,
+}
+
+impl Journaled {
+    fn of(key: String, score: &MethodScore, tolerance_db: f64) -> Journaled {
+        Journaled {
+            key,
+            frame_s: score.frame_s,
+            frame_measured: score.frame_measured,
+            worst_psnr_db: score.worst_psnr_db,
+            worst_ssim: score.worst_ssim,
+            passed: score.passed,
+            why: if score.passed {
+                worst_place(score)
+            } else {
+                why_failed(score, tolerance_db)
+            },
+        }
+    }
+}
+
+/// Where a search keeps its validations as they finish, and finds an earlier run's.
+pub trait Journal {
+    /// An earlier validation under `key`.
+    fn find(&self, key: &str) -> Option<Journaled>;
+    /// Keep a validation that just finished.
+    fn record(&mut self, entry: &Journaled) -> Result<(), StudyError>;
+}
+
+/// A journal in memory (a search that is not resumed: start it empty).
+impl Journal for Vec<Journaled> {
+    fn find(&self, key: &str) -> Option<Journaled> {
+        self.iter().rev().find(|e| e.key == key).cloned()
+    }
+
+    fn record(&mut self, entry: &Journaled) -> Result<(), StudyError> {
+        self.push(entry.clone());
+        Ok(())
+    }
 }
 
 /// The search: the base design, the scene, the axes, the tolerance and the budget.
@@ -443,6 +513,8 @@ pub enum Step<'a> {
     Within(&'a str),
     /// Timing the recommendation's whole frame again.
     Timing(&'a str),
+    /// A configuration's validation taken from the journal (its description).
+    Resumed(&'a str),
 }
 
 /// Where the search's time went, seconds.
@@ -603,8 +675,26 @@ impl Search {
         Ok(costs)
     }
 
-    /// Run the search.
-    pub fn run(&self, progress: &mut dyn FnMut(Step)) -> Result<Outcome, StudyError> {
+    /// The key a configuration's validation is journaled under: the tool's version, the
+    /// reference's id, the tolerance, the configuration and a hash of its design.
+    pub fn key(&self, reference_id: &str, c: &Candidate) -> String {
+        let spec = serde_json::to_string(&c.spec).unwrap_or_default();
+        format!(
+            "{} | reference {reference_id} | {} dB | {} | design {}",
+            env!("CARGO_PKG_VERSION"),
+            self.tolerance_db,
+            describe(c),
+            crate::sweep::table::fnv1a_hex(spec.as_bytes())
+        )
+    }
+
+    /// Run the search, keeping each validation in `journal` as it finishes and taking from it
+    /// what an earlier run of the same search measured.
+    pub fn run(
+        &self,
+        progress: &mut dyn FnMut(Step),
+        journal: &mut dyn Journal,
+    ) -> Result<Outcome, StudyError> {
         self.axes.check()?;
         if self.budget == 0 {
             return Err(super::config(
@@ -628,6 +718,9 @@ impl Search {
             reference: &reference,
             candidates: &candidates,
             measured: vec![None; candidates.len()],
+            journal,
+            journaled: vec![None; candidates.len()],
+            resumed: 0,
             notes: vec![String::new(); candidates.len()],
             order: vec![None; candidates.len()],
             done: 0,
@@ -639,7 +732,7 @@ impl Search {
         while let Some(r) = recommended {
             neighbours = cheaper_neighbours(&candidates, r);
             for &(n, axis) in &neighbours {
-                if state.measured[n].is_none() {
+                if !state.decided(n) {
                     state.notes[n] = format!("the recommendation's cheaper neighbour along {axis}");
                     state.validate(n, progress)?;
                 }
@@ -664,6 +757,12 @@ impl Search {
             }
         }
         if let Some(r) = recommended {
+            // What the outputs show of the journaled rows: their pictures and the export.
+            for i in std::iter::once(r).chain(neighbours.iter().map(|&(n, _)| n)) {
+                if state.measured[i].is_none() && state.journaled[i].is_some() {
+                    state.validate_fresh(i, progress)?;
+                }
+            }
             progress(Step::Timing(&describe(&candidates[r])));
             state.retime(r, phases)?;
         }
@@ -731,6 +830,11 @@ struct State<'a> {
     reference: &'a Reference,
     candidates: &'a [Candidate],
     measured: Vec<Option<Measured>>,
+    journal: &'a mut dyn Journal,
+    /// Rows taken from the journal (an earlier run's validation).
+    journaled: Vec<Option<Journaled>>,
+    /// How many.
+    resumed: u32,
     notes: Vec<String>,
     order: Vec<Option<u32>>,
     done: u32,
@@ -743,14 +847,43 @@ impl State<'_> {
         self.measured[i]
             .as_ref()
             .map(|m| m.report.methods[0].passed)
+            .or_else(|| self.journaled[i].as_ref().map(|j| j.passed))
     }
 
-    /// Validate row `i`, unless the budget is spent (then `false`).
+    /// Whether row `i` was validated, in this run or an earlier one.
+    fn decided(&self, i: usize) -> bool {
+        self.measured[i].is_some() || self.journaled[i].is_some()
+    }
+
+    /// Validate row `i` (or take it from the journal), unless the budget is spent (then
+    /// `false`).
     fn validate(&mut self, i: usize, progress: &mut dyn FnMut(Step)) -> Result<bool, StudyError> {
         if self.done >= self.search.budget {
             self.ran_out = true;
             return Ok(false);
         }
+        let key = self.search.key(&self.reference.record.id, &self.candidates[i]);
+        if let Some(entry) = self.journal.find(&key) {
+            progress(Step::Resumed(&describe(&self.candidates[i])));
+            self.journaled[i] = Some(entry);
+            self.resumed += 1;
+        } else {
+            self.validate_fresh(i, progress)?;
+            let score = &self.measured[i].as_ref().expect("just validated").report.methods[0];
+            self.journal
+                .record(&Journaled::of(key, score, self.search.tolerance_db))?;
+        }
+        self.done += 1;
+        self.order[i] = Some(self.done);
+        Ok(true)
+    }
+
+    /// Validate row `i` now, whatever the budget and the journal say.
+    fn validate_fresh(
+        &mut self,
+        i: usize,
+        progress: &mut dyn FnMut(Step),
+    ) -> Result<(), StudyError> {
         let c = &self.candidates[i];
         progress(Step::Validating(&describe(c)));
         let plan = Plan {
@@ -764,8 +897,6 @@ impl State<'_> {
             self.reference,
             |s| progress(Step::Within(s)),
         )?;
-        self.done += 1;
-        self.order[i] = Some(self.done);
         self.measured[i] = Some(Measured {
             request: Request {
                 spec: c.spec.clone(),
@@ -776,7 +907,7 @@ impl State<'_> {
             design: c.design.clone(),
             report,
         });
-        Ok(true)
+        Ok(())
     }
 
     /// Take the configurations cheapest first, each decided by its family's finest sampling
@@ -792,7 +923,7 @@ impl State<'_> {
             if best.is_some_and(|b| b < i) {
                 break;
             }
-            if self.measured[i].is_some() || !self.notes[i].is_empty() {
+            if self.decided(i) || !self.notes[i].is_empty() {
                 continue;
             }
             // The family's samplings, finest first, down to this one.
@@ -806,7 +937,7 @@ impl State<'_> {
                 .collect();
             members.sort_by_key(|&j| std::cmp::Reverse(self.candidates[j].at[2]));
             for &j in &members {
-                if self.measured[j].is_none() {
+                if !self.decided(j) {
                     if self.notes[j].is_empty() {
                         self.notes[j] = if j == i {
                             "the cheapest undecided".into()
@@ -827,7 +958,7 @@ impl State<'_> {
                         .iter()
                         .filter(|&&k| self.candidates[k].at[2] < self.candidates[j].at[2])
                     {
-                        if self.measured[k].is_none() {
+                        if !self.decided(k) {
                             self.notes[k] = format!(
                                 "predicted to fail: the same at {} px/deg failed",
                                 self.search.axes.ppd[self.candidates[j].at[2]]
@@ -859,7 +990,17 @@ impl State<'_> {
             .iter()
             .enumerate()
             .map(|(i, c)| {
-                let score = self.measured[i].as_ref().map(|m| &m.report.methods[0]);
+                let score = self.measured[i]
+                    .as_ref()
+                    .map(|m| {
+                        let s = &m.report.methods[0];
+                        (s.frame_s, s.frame_measured, s.worst_psnr_db, s.worst_ssim, s.passed)
+                    })
+                    .or_else(|| {
+                        self.journaled[i].as_ref().map(|j| {
+                            (j.frame_s, j.frame_measured, j.worst_psnr_db, j.worst_ssim, j.passed)
+                        })
+                    });
                 let note = match (score, &self.notes[i]) {
                     (_, n) if !n.is_empty() => n.clone(),
                     (None, _) => "not reached: a cheaper configuration passed".into(),
@@ -877,11 +1018,11 @@ impl State<'_> {
                     encoding: c.method.encoding.to_string(),
                     label: c.method.label(),
                     predicted_frame_s: c.predicted_frame_s,
-                    frame_s: score.map(|s| s.frame_s),
-                    frame_measured: score.map(|s| s.frame_measured),
-                    worst_psnr_db: score.map(|s| s.worst_psnr_db),
-                    worst_ssim: score.map(|s| s.worst_ssim),
-                    passed: score.map(|s| s.passed),
+                    frame_s: score.map(|s| s.0),
+                    frame_measured: score.map(|s| s.1),
+                    worst_psnr_db: score.map(|s| s.2),
+                    worst_ssim: score.map(|s| s.3),
+                    passed: score.map(|s| s.4),
                     recommended: recommended == Some(i),
                     validated: self.order[i],
                     note,
@@ -896,6 +1037,7 @@ impl State<'_> {
             neighbours,
             tight,
             budget_ran_out: self.ran_out,
+            resumed: self.resumed,
             costs,
             refused,
             reference: reference.record.clone(),

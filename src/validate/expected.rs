@@ -157,9 +157,10 @@ pub struct Look<'a> {
 pub struct Expected {
     /// `images[pupil][wavelength][depth]`.
     pub images: Vec<Vec<Vec<Image>>>,
-    /// Seconds in the kernel and encoding, all classes.
+    /// Seconds in the kernel and encoding, summed over the classes (several run at once).
     pub cgh_s: f64,
-    /// Seconds reconstructing.
+    /// Seconds of the whole expected intensity, wall clock: every class's kernel run and
+    /// reconstruction.
     pub reconstruct_s: f64,
     /// Kernel pairs evaluated, all classes and wavelengths.
     pub pairs: u64,
@@ -179,26 +180,41 @@ pub fn expected(
     let lf = &rendered.light_field;
     let classes: Vec<u32> = (0..lf.len()).map(|s| partition.class_of(lf, s)).collect();
     let hogel_px = pipeline::hogel_px(design, method.kernel);
-    let (mut cgh_s, mut reconstruct_s, mut pairs) = (0.0, 0.0, 0u64);
+    let (mut cgh_s, mut pairs) = (0.0, 0u64);
+    let wall = Instant::now();
     let mut sums: Option<Vec<Vec<Vec<Sum>>>> = None;
-    for a in 0..partition.angular() {
+    // Classes are computed a few at a time, kernel and reconstruction together, so that both
+    // cores stay busy when a class has few parts (no split by hogel: one per wavelength) or
+    // its kernel is a small FFT; their images are added in class order, so the sums do not
+    // depend on the chunking.
+    let lit = look.wavelength.map_or(design.wavelengths_m.len(), |_| 1);
+    let per_class = lit * (partition.hogel * partition.hogel) as usize;
+    let chunk = (4 * rayon::current_num_threads()).div_ceil(per_class.max(1)) as u32;
+    let classes_n = partition.angular();
+    let pixels = method.kernel.tiles().then_some(crop);
+    let class_views = |a: u32| -> Result<(f64, u64, Vec<(usize, Vec<Vec<Image>>)>), ValidateError> {
+        let start = Instant::now();
         let subset = Rendered {
             light_field: only(lf, &classes, a),
             render_s: 0.0,
         };
-        let start = Instant::now();
-        let pixels = method.kernel.tiles().then_some(crop);
-        let computed = pipeline::compute(design, &subset, method, phases, pixels)?;
-        cgh_s += start.elapsed().as_secs_f64();
-        pairs += computed.pairs;
-        let start = Instant::now();
-        let parts: Vec<(usize, Hologram)> = computed
-            .holograms
-            .iter()
-            .enumerate()
-            .filter(|(l, _)| look.wavelength.is_none_or(|w| w == *l))
+        // Through one wavelength only (the residual's look): only its hologram.
+        let (holograms, class_pairs) = match look.wavelength {
+            Some(w) => (
+                vec![(w, pipeline::compute_one(design, &subset, method, phases, pixels, w)?)],
+                pipeline::computed_pairs(&subset.light_field, method, pixels),
+            ),
+            None => {
+                let computed = pipeline::compute(design, &subset, method, phases, pixels)?;
+                let pairs = computed.pairs;
+                (computed.holograms.into_iter().enumerate().collect(), pairs)
+            }
+        };
+        let kernel_s = start.elapsed().as_secs_f64();
+        let parts: Vec<(usize, Hologram)> = holograms
+            .into_iter()
             .flat_map(|(l, h)| {
-                let h = pipeline::crop(h, crop);
+                let h = pipeline::crop(&h, crop);
                 split(&h, hogel_px, partition.hogel)
                     .into_iter()
                     .map(move |p| (l, p))
@@ -207,6 +223,13 @@ pub fn expected(
         let per_part = parts
             .par_iter()
             .map(|(l, h)| Ok((*l, views(h, look)?)))
+            .collect::<Result<Vec<_>, ValidateError>>()?;
+        Ok((kernel_s, class_pairs, per_part))
+    };
+    for first in (0..classes_n).step_by(chunk.max(1) as usize) {
+        let done = (first..(first + chunk).min(classes_n))
+            .into_par_iter()
+            .map(class_views)
             .collect::<Result<Vec<_>, ValidateError>>()?;
         let acc = sums.get_or_insert_with(|| {
             (0..look.focused)
@@ -219,13 +242,17 @@ pub fn expected(
                 })
                 .collect()
         });
-        for (l, per_eye) in per_part {
-            for (e, stack) in per_eye.into_iter().enumerate() {
-                add(&mut acc[e][l], stack);
+        for (kernel_s, class_pairs, per_part) in done {
+            cgh_s += kernel_s;
+            pairs += class_pairs;
+            for (l, per_eye) in per_part {
+                for (e, stack) in per_eye.into_iter().enumerate() {
+                    add(&mut acc[e][l], stack);
+                }
             }
         }
-        reconstruct_s += start.elapsed().as_secs_f64();
     }
+    let reconstruct_s = wall.elapsed().as_secs_f64();
     let sums = sums.expect("at least one class");
     let mut images = Vec::new();
     for (e, per_eye) in sums.into_iter().enumerate() {
