@@ -539,13 +539,7 @@ fn pictures(
         .iter()
         .map(|&i| {
             let row = &found.rows[i];
-            format!(
-                "{}{} {} {}ppd",
-                if i == r { "recommended: " } else { "" },
-                row.label,
-                row.hogels,
-                row.ppd
-            )
+            format!("{} {} {}ppd", row.label, row.hogels, row.ppd)
         })
         .collect();
     let columns: Vec<Column> = shown
@@ -564,7 +558,10 @@ fn pictures(
             }
         })
         .collect();
-    let title = format!("{}, {}", report.design, report.scene);
+    let title = format!(
+        "{}, {}, recommended {} then its cheaper neighbours",
+        report.design, report.scene, names[0]
+    );
     write_pictures(&out.join("pictures"), &report.pictures, &title, &columns)?;
     writeln!(
         summary,
