@@ -152,7 +152,11 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
     let validated = rows.iter().filter(|r| !r["validated"].is_empty()).count();
     assert_eq!(journal.lines().count(), validated, "{journal}");
     // A line cut off by a killed run is dropped, not an error.
-    std::fs::write(out.join(".journal.jsonl"), format!("{journal}{{\"key\": \"cut")).unwrap();
+    std::fs::write(
+        out.join(".journal.jsonl"),
+        format!("{journal}{{\"key\": \"cut"),
+    )
+    .unwrap();
     let resumed = holodesign()
         .args([
             "explore",
@@ -171,7 +175,14 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
     assert_eq!(resumed.status.code(), Some(0));
     let again = self::rows(&out.join("configurations.csv"));
     for (a, b) in rows.iter().zip(&again) {
-        for column in ["label", "hogels", "worst_psnr_db", "passed", "recommended", "validated"] {
+        for column in [
+            "label",
+            "hogels",
+            "worst_psnr_db",
+            "passed",
+            "recommended",
+            "validated",
+        ] {
             assert_eq!(a[column], b[column], "{column}: {a:?} then {b:?}");
         }
     }
@@ -230,6 +241,7 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
         tolerance_db: 27.0,
         budget: 1,
         reference_px: None,
+        max_classes: None,
     };
     let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
     assert_eq!(found.recommended, None);
@@ -246,4 +258,48 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
     assert_eq!(found.rows[0].method, "stereogram");
     assert!(found.rows[0].predicted_frame_s < found.rows[1].predicted_frame_s);
     assert!(found.rows.iter().all(|r| !r.recommended));
+}
+
+/// A bound on the classes below what any configuration needs (each needs at least 2x2
+/// angular classes) validates nothing, recommends nothing and says why in every row; it is
+/// not the budget that stopped it.
+#[test]
+fn a_class_bound_nothing_fits_validates_nothing_and_says_why() {
+    let spec = DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some("160x120".into()),
+        hogels: Some("2x2".into()),
+        angular_sampling_ppd: Some(5.0),
+        ..DesignSpec::default()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let params = holodesign::scene::SceneParams::for_design(&design);
+    let scene = holodesign::scene::fit(
+        &holodesign::scene::builtin("occluders", &params).unwrap(),
+        &params,
+    );
+    let search = Search {
+        spec,
+        scene_name: "occluders".into(),
+        scene,
+        axes: Axes {
+            methods: vec!["stereogram".into(), "light-field".into()],
+            grids: vec![(2, 2)],
+            ppd: vec![5.0],
+            precisions: vec![holodesign::cgh::Precision::F32],
+            ..Axes::default()
+        },
+        tolerance_db: 12.2,
+        budget: 4,
+        reference_px: None,
+        max_classes: Some(3),
+    };
+    let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
+    assert_eq!(found.recommended, None);
+    assert!(!found.budget_ran_out);
+    assert_eq!(found.too_costly as usize, found.rows.len());
+    for row in &found.rows {
+        assert_eq!(row.validated, None, "{row:?}");
+        assert!(row.note.contains("over the bound of 3"), "{row:?}");
+    }
 }

@@ -62,6 +62,11 @@ pub struct ExploreArgs {
     /// The most validations the search runs (each about 20 s on the prototype here).
     #[arg(long, default_value_t = 14, value_name = "N")]
     budget: u32,
+    /// The most classes a validation may compute its expected intensity in: its cost grows
+    /// with them (about 0.1 to 0.4 s a class on the prototype here), and a configuration that
+    /// needs more is not validated (its note says so). 0: no bound.
+    #[arg(long, default_value_t = 1000, value_name = "N")]
+    max_classes: u32,
     /// Validate every configuration again instead of taking an earlier run's results from the
     /// output folder's journal (`.journal.jsonl`).
     #[arg(long)]
@@ -110,7 +115,8 @@ impl Journal for FileJournal {
 
     fn record(&mut self, entry: &Journaled) -> Result<(), StudyError> {
         use std::io::Write;
-        let line = serde_json::to_string(entry).map_err(|e| StudyError::Journal(e.to_string()))? + "\n";
+        let line =
+            serde_json::to_string(entry).map_err(|e| StudyError::Journal(e.to_string()))? + "\n";
         std::fs::OpenOptions::new()
             .append(true)
             .open(&self.path)
@@ -195,6 +201,7 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         tolerance_db: args.study.tolerance_db,
         budget: args.budget,
         reference_px: args.study.reference_px,
+        max_classes: (args.max_classes > 0).then_some(args.max_classes),
     };
     let mut journal = FileJournal::open(out, args.fresh)?;
     if !journal.entries.is_empty() && !args.study.quiet {
@@ -205,20 +212,25 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
         );
     }
     let progress = progress_bar(1 + args.budget as u64, "validations", args.study.quiet);
-    let found = search.run(&mut |step| match step {
-        Step::Calibrating(c) => progress.set_message(format!("calibrating the cost model on {c}")),
-        Step::Reference => progress.set_message("making the reference from the scene"),
-        Step::Validating(c) => {
-            progress.inc(1);
-            progress.set_message(format!("validating {c}"));
-        }
-        Step::Within(_) => progress.tick(),
-        Step::Timing(c) => progress.set_message(format!("timing the frame of {c} again")),
-        Step::Resumed(c) => {
-            progress.inc(1);
-            progress.set_message(format!("{c}: taken from the journal"));
-        }
-    }, &mut journal)?;
+    let found = search.run(
+        &mut |step| match step {
+            Step::Calibrating(c) => {
+                progress.set_message(format!("calibrating the cost model on {c}"))
+            }
+            Step::Reference => progress.set_message("making the reference from the scene"),
+            Step::Validating(c) => {
+                progress.inc(1);
+                progress.set_message(format!("validating {c}"));
+            }
+            Step::Within(_) => progress.tick(),
+            Step::Timing(c) => progress.set_message(format!("timing the frame of {c} again")),
+            Step::Resumed(c) => {
+                progress.inc(1);
+                progress.set_message(format!("{c}: taken from the journal"));
+            }
+        },
+        &mut journal,
+    )?;
     progress.finish_and_clear();
     let validated = found.rows.iter().filter(|r| r.validated.is_some()).count();
     println!(
@@ -238,11 +250,20 @@ pub fn run(args: ExploreArgs) -> anyhow::Result<Outcome> {
     search_section(&search, &found, &mut summary)?;
     writeln!(
         summary,
-        "The search took {:.0} s on this machine: {:.0} s calibrating the cost model, {:.0} s making the reference, {:.0} s validating {validated} configurations and timing the recommendation's frame again.{}\n",
+        "The search took {:.0} s on this machine: {:.0} s calibrating the cost model, {:.0} s making the reference, {:.0} s validating {validated} configurations and timing the recommendation's frame again.{}{}\n",
         found.seconds.calibration + found.seconds.reference + found.seconds.search,
         found.seconds.calibration,
         found.seconds.reference,
         found.seconds.search,
+        if found.too_costly > 0 {
+            format!(
+                " {} configurations were not validated: their expected intensity needs more than {} classes (`--max-classes`; the note column says how many each needs).",
+                found.too_costly,
+                search.max_classes.unwrap_or(0)
+            )
+        } else {
+            String::new()
+        },
         if found.resumed > 0 {
             format!(
                 " Resumed: {} of the {validated} were taken from an earlier run's journal (`.journal.jsonl`; `--fresh` validates them again), and the recommendation and its validated neighbours among them validated again for their pictures and the export.",
@@ -458,6 +479,32 @@ fn recommendation(
         "What dominates its error: {}.\n",
         search::worst_place(score)
     )?;
+    let skipped: Vec<String> = found
+        .rows
+        .iter()
+        .filter(|x| x.predicted_frame_s < row.predicted_frame_s && x.note.contains("--max-classes"))
+        .map(|x| {
+            format!(
+                "`{}` on {} at {} px/deg ({} s predicted)",
+                x.label,
+                x.hogels,
+                x.ppd,
+                secs(x.predicted_frame_s)
+            )
+        })
+        .collect();
+    if !skipped.is_empty() {
+        writeln!(
+            summary,
+            "**Not shown to be the cheapest:** {} cheaper by the prediction {} not validated, {} expected intensity needing more classes than `--max-classes` {}: {}. Raise the bound to decide {} (each such validation takes about a class count times 0.1 to 0.4 s here).\n",
+            skipped.len(),
+            if skipped.len() == 1 { "was" } else { "were" },
+            if skipped.len() == 1 { "its" } else { "their" },
+            search.max_classes.unwrap_or(0),
+            skipped.join(", "),
+            if skipped.len() == 1 { "it" } else { "them" }
+        )?;
+    }
     writeln!(
         summary,
         "Its cheaper neighbours, one step along each axis:\n"
@@ -472,6 +519,7 @@ fn recommendation(
         let nr = &found.rows[n];
         let why = match &found.measured[n] {
             Some(nm) => search::why_failed(&nm.report.methods[0], search.tolerance_db),
+            None if nr.note.contains("--max-classes") => nr.note.clone(),
             None => "not validated: the budget ran out".into(),
         };
         writeln!(
@@ -489,7 +537,7 @@ fn recommendation(
         if found.tight {
             "Every cheaper neighbour was validated and fails: the answer is tight along every axis."
         } else {
-            "Not every cheaper neighbour was validated (the budget ran out): the answer is not shown to be tight."
+            "Not every cheaper neighbour was validated (the budget ran out, or its validation needs more classes than --max-classes): the answer is not shown to be tight."
         }
     )?;
     pictures(found, r, &m.report, out, summary)?;

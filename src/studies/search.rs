@@ -412,6 +412,8 @@ pub struct Outcome {
     pub budget_ran_out: bool,
     /// How many validations were taken from the journal (an earlier run's).
     pub resumed: u32,
+    /// How many configurations were not validated for needing more classes than the bound.
+    pub too_costly: u32,
     /// The calibrations.
     pub costs: Vec<ClassCost>,
     /// The configurations refused by the pipeline (label, reason).
@@ -499,6 +501,21 @@ pub struct Search {
     pub budget: u32,
     /// The compared crop's side, pixels (`None`: the pupil's footprint).
     pub reference_px: Option<u32>,
+    /// The most classes a validation may compute its expected intensity in
+    /// ([`validate::classes`]; its cost grows with them): a configuration that needs more is
+    /// not validated, and the note says so (`None`: no bound).
+    pub max_classes: Option<u32>,
+}
+
+/// Whether a configuration was validated.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Validated {
+    /// Validated (or taken from the journal).
+    Yes,
+    /// The budget is spent.
+    BudgetSpent,
+    /// Its validation needs more classes than the bound: skipped (the note says why).
+    TooCostly,
 }
 
 /// What the search reports as it goes.
@@ -721,6 +738,7 @@ impl Search {
             journal,
             journaled: vec![None; candidates.len()],
             resumed: 0,
+            too_costly: 0,
             notes: vec![String::new(); candidates.len()],
             order: vec![None; candidates.len()],
             done: 0,
@@ -835,6 +853,8 @@ struct State<'a> {
     journaled: Vec<Option<Journaled>>,
     /// How many.
     resumed: u32,
+    /// Configurations not validated for needing more classes than the bound.
+    too_costly: u32,
     notes: Vec<String>,
     order: Vec<Option<u32>>,
     done: u32,
@@ -855,27 +875,54 @@ impl State<'_> {
         self.measured[i].is_some() || self.journaled[i].is_some()
     }
 
-    /// Validate row `i` (or take it from the journal), unless the budget is spent (then
-    /// `false`).
-    fn validate(&mut self, i: usize, progress: &mut dyn FnMut(Step)) -> Result<bool, StudyError> {
+    /// Validate row `i` (or take it from the journal), unless the budget is spent or its
+    /// validation needs more classes than the bound.
+    fn validate(
+        &mut self,
+        i: usize,
+        progress: &mut dyn FnMut(Step),
+    ) -> Result<Validated, StudyError> {
         if self.done >= self.search.budget {
             self.ran_out = true;
-            return Ok(false);
+            return Ok(Validated::BudgetSpent);
         }
-        let key = self.search.key(&self.reference.record.id, &self.candidates[i]);
-        if let Some(entry) = self.journal.find(&key) {
+        let key = self
+            .search
+            .key(&self.reference.record.id, &self.candidates[i]);
+        let found = self.journal.find(&key);
+        if let (None, Some(max)) = (&found, self.search.max_classes) {
+            let c = &self.candidates[i];
+            let classes = validate::classes(&c.design, &self.search.scene, &self.plan, &c.method)?;
+            if classes > max {
+                let why = format!(
+                    "not validated: its expected intensity needs {classes} classes, over the bound of {max} (--max-classes)"
+                );
+                self.notes[i] = if self.notes[i].is_empty() {
+                    why
+                } else {
+                    format!("{}; {why}", self.notes[i])
+                };
+                self.too_costly += 1;
+                return Ok(Validated::TooCostly);
+            }
+        }
+        if let Some(entry) = found {
             progress(Step::Resumed(&describe(&self.candidates[i])));
             self.journaled[i] = Some(entry);
             self.resumed += 1;
         } else {
             self.validate_fresh(i, progress)?;
-            let score = &self.measured[i].as_ref().expect("just validated").report.methods[0];
+            let score = &self.measured[i]
+                .as_ref()
+                .expect("just validated")
+                .report
+                .methods[0];
             self.journal
                 .record(&Journaled::of(key, score, self.search.tolerance_db))?;
         }
         self.done += 1;
         self.order[i] = Some(self.done);
-        Ok(true)
+        Ok(Validated::Yes)
     }
 
     /// Validate row `i` now, whatever the budget and the journal say.
@@ -948,8 +995,11 @@ impl State<'_> {
                             )
                         };
                     }
-                    if !self.validate(j, progress)? {
-                        return Ok(best);
+                    match self.validate(j, progress)? {
+                        Validated::Yes => {}
+                        Validated::BudgetSpent => return Ok(best),
+                        // Undecided: the family's coarser samplings are taken on their own.
+                        Validated::TooCostly => continue,
                     }
                 }
                 if self.passed(j) == Some(false) {
@@ -994,11 +1044,23 @@ impl State<'_> {
                     .as_ref()
                     .map(|m| {
                         let s = &m.report.methods[0];
-                        (s.frame_s, s.frame_measured, s.worst_psnr_db, s.worst_ssim, s.passed)
+                        (
+                            s.frame_s,
+                            s.frame_measured,
+                            s.worst_psnr_db,
+                            s.worst_ssim,
+                            s.passed,
+                        )
                     })
                     .or_else(|| {
                         self.journaled[i].as_ref().map(|j| {
-                            (j.frame_s, j.frame_measured, j.worst_psnr_db, j.worst_ssim, j.passed)
+                            (
+                                j.frame_s,
+                                j.frame_measured,
+                                j.worst_psnr_db,
+                                j.worst_ssim,
+                                j.passed,
+                            )
                         })
                     });
                 let note = match (score, &self.notes[i]) {
@@ -1038,6 +1100,7 @@ impl State<'_> {
             tight,
             budget_ran_out: self.ran_out,
             resumed: self.resumed,
+            too_costly: self.too_costly,
             costs,
             refused,
             reference: reference.record.clone(),

@@ -201,7 +201,10 @@ pub fn expected(
         // Through one wavelength only (the residual's look): only its hologram.
         let (holograms, class_pairs) = match look.wavelength {
             Some(w) => (
-                vec![(w, pipeline::compute_one(design, &subset, method, phases, pixels, w)?)],
+                vec![(
+                    w,
+                    pipeline::compute_one(design, &subset, method, phases, pixels, w)?,
+                )],
                 pipeline::computed_pairs(&subset.light_field, method, pixels),
             ),
             None => {

@@ -2353,6 +2353,19 @@ fn ideal_record(
 /// record of every site asked for (a site is skipped when the eye-box centre sees nothing of
 /// the scene through it, when it has no depth step, or when its pixels are a site's before
 /// it).
+/// The classes `method`'s expected intensity is computed in at the centre site of `plan`
+/// ([`expected::Partition`]): what a validation's cost grows with (each class is one run of
+/// the kernel and one reconstruction per part), known before it runs.
+pub fn classes(
+    design: &Design,
+    scene: &Scene,
+    plan: &Plan,
+    method: &Method,
+) -> Result<u32, ValidateError> {
+    let centre = Context::new(design, scene, plan)?;
+    Ok(centre.partition(method, false).classes())
+}
+
 fn contexts<'a>(
     design: &'a Design,
     scene: &'a Scene,
