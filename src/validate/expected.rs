@@ -192,7 +192,7 @@ pub fn expected(
     let chunk = (4 * rayon::current_num_threads()).div_ceil(per_class.max(1)) as u32;
     let classes_n = partition.angular();
     let pixels = method.kernel.tiles().then_some(crop);
-    let class_views = |a: u32| -> Result<(f64, u64, Vec<(usize, Vec<Vec<Image>>)>), ValidateError> {
+    let class_views = |a: u32| -> Result<ClassViews, ValidateError> {
         let start = Instant::now();
         let subset = Rendered {
             light_field: only(lf, &classes, a),
@@ -227,7 +227,11 @@ pub fn expected(
             .par_iter()
             .map(|(l, h)| Ok((*l, views(h, look)?)))
             .collect::<Result<Vec<_>, ValidateError>>()?;
-        Ok((kernel_s, class_pairs, per_part))
+        Ok(ClassViews {
+            kernel_s,
+            pairs: class_pairs,
+            parts: per_part,
+        })
     };
     for first in (0..classes_n).step_by(chunk.max(1) as usize) {
         let done = (first..(first + chunk).min(classes_n))
@@ -245,10 +249,10 @@ pub fn expected(
                 })
                 .collect()
         });
-        for (kernel_s, class_pairs, per_part) in done {
-            cgh_s += kernel_s;
-            pairs += class_pairs;
-            for (l, per_eye) in per_part {
+        for class in done {
+            cgh_s += class.kernel_s;
+            pairs += class.pairs;
+            for (l, per_eye) in class.parts {
                 for (e, stack) in per_eye.into_iter().enumerate() {
                     add(&mut acc[e][l], stack);
                 }
@@ -330,6 +334,14 @@ pub fn crop_grid(grid: &SlmGrid, crop: HogelRect) -> SlmGrid {
         },
         ..*grid
     }
+}
+
+/// One class's images: its kernel's seconds, its pairs, and per part (wavelength index, the
+/// images through each eye at each depth).
+struct ClassViews {
+    kernel_s: f64,
+    pairs: u64,
+    parts: Vec<(usize, Vec<Vec<Image>>)>,
 }
 
 /// A running sum of images: width, height, data.
