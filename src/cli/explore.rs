@@ -59,7 +59,8 @@ pub struct ExploreArgs {
     /// Encodings, the SLM's best first [default: complex].
     #[arg(long, value_delimiter = ',', value_name = "ENCODING")]
     encodings: Option<Vec<String>>,
-    /// The most validations the search runs (each about 20 s on the prototype here).
+    /// The most validations the search runs (each 0.5 to 3 minutes on the prototype here, with
+    /// the default --max-classes).
     #[arg(long, default_value_t = 14, value_name = "N")]
     budget: u32,
     /// The most classes a validation may compute its expected intensity in: its cost grows
