@@ -211,8 +211,9 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
 /// `tests/validate_cli.rs`).
 const TOLERANCE_PASS: &str = "12.2";
 
-#[test]
-fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
+/// A search on the CLI tests' small design with the occluders: the stereogram and the paper's
+/// kernel on 2x2 hogels at 5 px/deg, f32.
+fn small_search(tolerance_db: f64, budget: u32, max_classes: Option<u32>) -> Search {
     let spec = DesignSpec {
         pitch_um: Some(8.0),
         resolution: Some("160x120".into()),
@@ -226,7 +227,7 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
         &holodesign::scene::builtin("occluders", &params).unwrap(),
         &params,
     );
-    let search = Search {
+    Search {
         spec,
         scene_name: "occluders".into(),
         scene,
@@ -237,12 +238,17 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
             precisions: vec![holodesign::cgh::Precision::F32],
             ..Axes::default()
         },
-        // The reference converges to about 38 dB here: it ranks up to 28 dB.
-        tolerance_db: 27.0,
-        budget: 1,
+        tolerance_db,
+        budget,
         reference_px: None,
-        max_classes: None,
-    };
+        max_classes,
+    }
+}
+
+#[test]
+fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
+    // The reference converges to about 38 dB here: it ranks up to 28 dB.
+    let search = small_search(27.0, 1, None);
     let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
     assert_eq!(found.recommended, None);
     assert!(found.budget_ran_out);
@@ -265,35 +271,7 @@ fn a_tolerance_nothing_meets_recommends_nothing_within_the_budget() {
 /// not the budget that stopped it.
 #[test]
 fn a_class_bound_nothing_fits_validates_nothing_and_says_why() {
-    let spec = DesignSpec {
-        pitch_um: Some(8.0),
-        resolution: Some("160x120".into()),
-        hogels: Some("2x2".into()),
-        angular_sampling_ppd: Some(5.0),
-        ..DesignSpec::default()
-    };
-    let design = Design::from_spec(&spec).unwrap();
-    let params = holodesign::scene::SceneParams::for_design(&design);
-    let scene = holodesign::scene::fit(
-        &holodesign::scene::builtin("occluders", &params).unwrap(),
-        &params,
-    );
-    let search = Search {
-        spec,
-        scene_name: "occluders".into(),
-        scene,
-        axes: Axes {
-            methods: vec!["stereogram".into(), "light-field".into()],
-            grids: vec![(2, 2)],
-            ppd: vec![5.0],
-            precisions: vec![holodesign::cgh::Precision::F32],
-            ..Axes::default()
-        },
-        tolerance_db: 12.2,
-        budget: 4,
-        reference_px: None,
-        max_classes: Some(3),
-    };
+    let search = small_search(12.2, 4, Some(3));
     let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
     assert_eq!(found.recommended, None);
     assert!(!found.budget_ran_out);

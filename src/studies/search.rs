@@ -425,7 +425,7 @@ pub struct Outcome {
 }
 
 /// One validation's result as a [`Journal`] keeps it: what the search decides on and what
-/// its row and summary show.
+/// its row shows.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Journaled {
     /// [`Search::key`] of the configuration.
@@ -441,13 +441,10 @@ pub struct Journaled {
     pub worst_ssim: f64,
     /// Whether it passed.
     pub passed: bool,
-    /// Why it failed ([`why_failed`]), or where its error is worst when it passed
-    /// ([`worst_place`]).
-    pub why: String,
 }
 
 impl Journaled {
-    fn of(key: String, score: &MethodScore, tolerance_db: f64) -> Journaled {
+    fn of(key: String, score: &MethodScore) -> Journaled {
         Journaled {
             key,
             frame_s: score.frame_s,
@@ -455,11 +452,6 @@ impl Journaled {
             worst_psnr_db: score.worst_psnr_db,
             worst_ssim: score.worst_ssim,
             passed: score.passed,
-            why: if score.passed {
-                worst_place(score)
-            } else {
-                why_failed(score, tolerance_db)
-            },
         }
     }
 }
@@ -917,8 +909,7 @@ impl State<'_> {
                 .expect("just validated")
                 .report
                 .methods[0];
-            self.journal
-                .record(&Journaled::of(key, score, self.search.tolerance_db))?;
+            self.journal.record(&Journaled::of(key, score))?;
         }
         self.done += 1;
         self.order[i] = Some(self.done);
