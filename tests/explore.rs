@@ -281,3 +281,77 @@ fn a_class_bound_nothing_fits_validates_nothing_and_says_why() {
         assert!(row.note.contains("over the bound of 3"), "{row:?}");
     }
 }
+
+/// The phase model is an axis of the search: each setting is a configuration of its own,
+/// named in its row and its label, and validated under its own model. A zero phase makes the
+/// diffuse bunny a mirror, so the axis ranks: it fails where the paper's independent phases
+/// pass. The prototype at 515 nm, its 16x9 hogels at 30 px/deg, the stereogram (the cheapest
+/// kernel), a 128-px crop at the centre.
+#[test]
+fn the_phase_model_is_an_axis_that_ranks() {
+    use holodesign::cgh::method::PhaseSetting;
+    let spec = DesignSpec {
+        wavelength_nm: Some(vec![515.0]),
+        ..DesignSpec::prototype()
+    };
+    let design = Design::from_spec(&spec).unwrap();
+    let params = holodesign::scene::SceneParams::for_design(&design);
+    let scene = holodesign::scene::fit(
+        &holodesign::scene::builtin("bunny", &params).unwrap(),
+        &params,
+    );
+    let search = Search {
+        spec,
+        scene_name: "bunny".into(),
+        scene,
+        axes: Axes {
+            methods: vec!["stereogram".into()],
+            grids: vec![(16, 9)],
+            ppd: vec![30.0],
+            phases: vec![PhaseSetting::Zero, PhaseSetting::Sample],
+            ..Axes::default()
+        },
+        tolerance_db: 20.0,
+        budget: 4,
+        reference_px: Some(128),
+        max_classes: None,
+    };
+    // The zero phase alone: validated under its own model, and it fails (measured 17.4 dB).
+    let zero = Search {
+        axes: Axes {
+            phases: vec![PhaseSetting::Zero],
+            ..search.axes.clone()
+        },
+        budget: 1,
+        ..search.clone()
+    };
+    let found = zero.run(&mut |_| {}, &mut Vec::new()).unwrap();
+    let row = &found.rows[0];
+    assert_eq!(
+        (row.label.as_str(), row.phase.as_str()),
+        ("stereogram/phase:zero", "zero")
+    );
+    let score = &found.measured[0].as_ref().unwrap().report.methods[0];
+    assert_eq!(score.phase, "zero");
+    assert!(score.worst_psnr_db < 20.0, "{}", score.worst_psnr_db);
+    assert_eq!(found.recommended, None);
+    // Both: two configurations, and the paper's phases are the answer (measured 23.2 dB).
+    let found = search.run(&mut |_| {}, &mut Vec::new()).unwrap();
+    assert_eq!(found.rows.len(), 2);
+    let r = found.recommended.expect("the paper's phases pass");
+    assert_eq!(
+        (found.rows[r].label.as_str(), found.rows[r].phase.as_str()),
+        ("stereogram", "sample")
+    );
+    let score = &found.measured[r].as_ref().unwrap().report.methods[0];
+    assert_eq!(score.phase, "sample");
+    assert!(score.worst_psnr_db > 20.0, "{}", score.worst_psnr_db);
+    // The zero phase, validated or not, is not the answer: where it was predicted cheaper it
+    // was validated first and failed.
+    let z = 1 - r;
+    assert!(
+        !found.rows[z].passed.unwrap_or(false),
+        "{:?}",
+        found.rows[z]
+    );
+}

@@ -1,6 +1,7 @@
 //! `holodesign explore`: the whole path on the built-in default, the paper's prototype and the
 //! bunny: the analytic model, the optimizer, and the search for the cheapest configuration the
-//! scene needs (method, hogel grid, angular sampling, precision, encoding; predicted by the
+//! scene needs (method, hogel grid, angular sampling, precision, encoding, phase model;
+//! predicted by the
 //! cost model calibrated on this machine, validated in that order against one reference made
 //! from the scene alone, its cheaper neighbours validated), with the chart, the pictures, the
 //! summary and the validated renderer configuration. Writes `results/explore/`.
@@ -13,6 +14,7 @@ use anyhow::Context;
 use clap::Args;
 use holodesign::cgh::Precision;
 use holodesign::cgh::encode::Encoding;
+use holodesign::cgh::method::PhaseSetting;
 use holodesign::display::design::parse_grid;
 use holodesign::display::{Design, DesignSpec, evaluate};
 use holodesign::export;
@@ -59,6 +61,11 @@ pub struct ExploreArgs {
     /// Encodings, the SLM's best first [default: complex].
     #[arg(long, value_delimiter = ',', value_name = "ENCODING")]
     encodings: Option<Vec<String>>,
+    /// Phase models a light-field sample may carry: sample (the paper's independent phases),
+    /// surface (one per surface cell, shared by the views that see it), smooth, zero
+    /// [default: sample].
+    #[arg(long, value_delimiter = ',', value_name = "PHASE")]
+    phases: Option<Vec<String>>,
     /// The most validations the search runs (each 0.5 to 3 minutes on the prototype here, with
     /// the default --max-classes).
     #[arg(long, default_value_t = 14, value_name = "N")]
@@ -164,6 +171,20 @@ impl ExploreArgs {
             axes.encodings = e
                 .iter()
                 .map(|s| Encoding::from_str(s).map_err(|e| anyhow::anyhow!("encodings: {e}")))
+                .collect::<anyhow::Result<_>>()?;
+        }
+        if let Some(p) = &self.phases {
+            axes.phases = p
+                .iter()
+                .map(|s| {
+                    PhaseSetting::NAMES
+                        .iter()
+                        .find(|(name, _)| name == s)
+                        .map(|&(_, p)| p)
+                        .ok_or_else(|| {
+                            anyhow::anyhow!("phases: '{s}' is not sample, surface, smooth or zero")
+                        })
+                })
                 .collect::<anyhow::Result<_>>()?;
         }
         axes.check()?;
@@ -335,12 +356,13 @@ fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyho
     writeln!(summary, "## 3. The search\n")?;
     writeln!(
         summary,
-        "Axes: method {}; hogels {}; {} px/deg; precision {} (the per-pair kernels; the FFT and layer kernels compute in f64); encoding {}. {} configurations, at most {} validations.\n",
+        "Axes: method {}; hogels {}; {} px/deg; precision {} (the per-pair kernels; the FFT and layer kernels compute in f64); encoding {}; phase model {}. {} configurations, at most {} validations.\n",
         list(a.methods.clone()),
         list(a.grids.iter().map(|g| format!("{}x{}", g.0, g.1)).collect()),
         list(a.ppd.iter().map(|p| p.to_string()).collect()),
         list(a.precisions.iter().map(|p| p.to_string()).collect()),
         list(a.encodings.iter().map(|e| e.to_string()).collect()),
+        list(a.phases.iter().map(|p| p.name().to_string()).collect()),
         found.rows.len(),
         search.budget
     )?;
@@ -370,14 +392,14 @@ fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyho
     }
     writeln!(
         summary,
-        "\n**Validation**: every configuration against one reference made from the scene alone (id {}, converged to {} dB at half its pupil sampling): the ideal image of the diffuse scene through the compared pixels (a crop as wide as the pupil's footprint, on a hogel corner every grid shares) and the eye's pupil, at the eye-box centre and toward its edge, every wavelength, the focus depths where the eye sees the scene; tolerance {} dB, a score trusted when its expected intensity is known to 10 dB beyond it. Configurations are taken cheapest first by the prediction; a family (method, grid, precision, encoding) is tried at its finest sampling first, and a coarser sampling of a family that failed is predicted to fail.\n",
+        "\n**Validation**: every configuration against one reference made from the scene alone (id {}, converged to {} dB at half its pupil sampling): the ideal image of the diffuse scene through the compared pixels (a crop as wide as the pupil's footprint, on a hogel corner every grid shares) and the eye's pupil, at the eye-box centre and toward its edge, every wavelength, the focus depths where the eye sees the scene; tolerance {} dB, a score trusted when its expected intensity is known to 10 dB beyond it. Configurations are taken cheapest first by the prediction; a family (method, grid, precision, encoding, phase model) is tried at its finest sampling first, and a coarser sampling of a family that failed is predicted to fail.\n",
         found.reference.id,
         format_db(found.reference.converged_db),
         search.tolerance_db
     )?;
     writeln!(
         summary,
-        "| # | method | hogels | px/deg | precision | encoding | predicted s/frame | measured s/frame | worst PSNR dB | result | note |\n|---|---|---|---|---|---|---|---|---|---|---|"
+        "| # | method | hogels | px/deg | precision | encoding | phase | predicted s/frame | measured s/frame | worst PSNR dB | result | note |\n|---|---|---|---|---|---|---|---|---|---|---|---|"
     )?;
     for r in &found.rows {
         let result = match (r.passed, r.recommended) {
@@ -388,13 +410,14 @@ fn search_section(search: &Search, found: &Found, summary: &mut String) -> anyho
         };
         writeln!(
             summary,
-            "| {} | `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
+            "| {} | `{}` | {} | {} | {} | {} | {} | {} | {} | {} | {} | {} |",
             r.validated.map_or(String::new(), |v| v.to_string()),
             r.label,
             r.hogels,
             r.ppd,
             r.precision,
             r.encoding,
+            r.phase,
             secs(r.predicted_frame_s),
             r.frame_s.map_or(String::new(), |s| format!(
                 "{}{}",

@@ -1,5 +1,5 @@
 //! The cheapest configuration a scene needs (`explore`): a search over method, hogel grid,
-//! angular sampling, precision and encoding, each configuration's frame predicted by the cost
+//! angular sampling, precision, encoding and phase model, each configuration's frame predicted by the cost
 //! model calibrated on this machine, validated in order of that prediction against one
 //! reference made from the scene alone, until one passes; then its cheaper neighbours along
 //! every axis are validated, so that the answer is shown to be tight.
@@ -16,7 +16,7 @@
 //!
 //! **The order.** Configurations are taken cheapest first. Until one has passed, a
 //! configuration is decided by validating, first, the member of its family (same method,
-//! grid, precision, encoding) at the finest angular sampling not yet validated: a coarser
+//! grid, precision, encoding, phase model) at the finest angular sampling not yet validated: a coarser
 //! sampling is predicted to be no better, so when the finer one fails the coarser ones are
 //! **predicted to fail** and skipped; when it passes, the next coarser one is validated.
 //! Once one has passed, a configuration cheaper than it is validated itself. The search stops at the first pass once
@@ -40,7 +40,7 @@ use serde::{Deserialize, Serialize};
 use super::StudyError;
 use super::hogel::Measured;
 use crate::cgh::encode::Encoding;
-use crate::cgh::method::{Kernel, Method};
+use crate::cgh::method::{Kernel, Method, PhaseSetting};
 use crate::cgh::{PhaseModel, Precision};
 use crate::display::{Design, DesignSpec};
 use crate::lightfield::HogelRect;
@@ -53,7 +53,7 @@ use crate::validate::{self, MethodScore, Plan, Reference, Request, Site};
 pub const CALIBRATION_S: f64 = 1.0;
 
 /// The axes of the search, in the order a configuration names them.
-pub const AXES: [&str; 5] = ["method", "hogels", "ppd", "precision", "encoding"];
+pub const AXES: [&str; 6] = ["method", "hogels", "ppd", "precision", "encoding", "phase"];
 
 /// The values along each axis. Methods are label templates: a label of the grammar without a
 /// precision or an encoding (those are axes of their own), where `hop:w/N` is OLAS's hop as a
@@ -71,12 +71,15 @@ pub struct Axes {
     pub precisions: Vec<Precision>,
     /// Encodings, best first (the SLM's own first).
     pub encodings: Vec<Encoding>,
+    /// What phase a light-field sample carries ([`PhaseSetting`]); `sample`, the paper's
+    /// independent phases, leaves the label as it is.
+    pub phases: Vec<PhaseSetting>,
 }
 
 impl Default for Axes {
     /// The stereogram, OLAS at half and a quarter of the hogel and the paper's kernel; the
     /// prototype's 16x9 hogels, halved and halved again; 20 and the prototype's 30 px/deg;
-    /// f32 and f64; the complex field the prototype's SLMs show.
+    /// f32 and f64; the complex field the prototype's SLMs show; the paper's independent phases.
     fn default() -> Self {
         Axes {
             methods: ["stereogram", "olas/hop:w/2", "olas/hop:w/4", "light-field"]
@@ -86,6 +89,7 @@ impl Default for Axes {
             ppd: vec![20.0, 30.0],
             precisions: vec![Precision::F32, Precision::F64],
             encodings: vec![Encoding::Complex],
+            phases: vec![PhaseSetting::Sample],
         }
     }
 }
@@ -139,12 +143,18 @@ impl Axes {
         empty("ppd", self.ppd.len())?;
         empty("precisions", self.precisions.len())?;
         empty("encodings", self.encodings.len())?;
+        empty("phases", self.phases.len())?;
         for t in &self.methods {
             let m = template_method(t, 240)?;
-            if m.encoding != Encoding::Complex || t.split('/').any(|s| s == "f32" || s == "f64") {
+            if m.encoding != Encoding::Complex
+                || m.phase.is_some()
+                || t.split('/').any(|s| s == "f32" || s == "f64")
+            {
                 return Err(super::config(
                     "methods",
-                    format!("{t}: give the precision and the encoding as axes of their own"),
+                    format!(
+                        "{t}: give the precision, the encoding and the phase model as axes of their own"
+                    ),
                 ));
             }
         }
@@ -192,7 +202,7 @@ pub type Refused = (String, String);
 #[derive(Debug, Clone)]
 pub struct Candidate {
     /// Its index along each of [`AXES`].
-    pub at: [usize; 5],
+    pub at: [usize; 6],
     /// The method.
     pub method: Method,
     /// The design's spec (the base with this grid and sampling).
@@ -207,8 +217,8 @@ pub struct Candidate {
 
 impl Candidate {
     /// The family: everything but the sampling.
-    fn family(&self) -> [usize; 4] {
-        [self.at[0], self.at[1], self.at[3], self.at[4]]
+    fn family(&self) -> [usize; 5] {
+        [self.at[0], self.at[1], self.at[3], self.at[4], self.at[5]]
     }
 }
 
@@ -271,14 +281,14 @@ pub struct ClassCost {
     pub seconds: f64,
 }
 
-/// The class a method's cost is calibrated in: its kernel, compensation and precision (an
-/// OLAS hop or a layer count changes the work, not the cost of a unit of it).
+/// The class a method's cost is calibrated in: its kernel, compensation, precision and phase
+/// model (an OLAS hop or a layer count changes the work, not the cost of a unit of it; the
+/// shared phases of `phase:surface` cost a lookup per sample).
 fn class_of(method: &Method) -> String {
     let mut m = *method;
     m.hop = None;
     m.layers = 1;
     m.encoding = Encoding::Complex;
-    m.phase = None;
     m.label()
 }
 
@@ -369,6 +379,8 @@ pub struct ConfigRow {
     pub precision: String,
     /// The encoding.
     pub encoding: String,
+    /// The phase model ([`PhaseSetting`]'s name).
+    pub phase: String,
     /// The method's full label on this grid.
     pub label: String,
     /// The cost model's seconds per RGB frame.
@@ -592,25 +604,31 @@ impl Search {
                         } else {
                             vec![(0, None)]
                         };
-                    for &(pi, precision) in &precisions {
-                        for (ei, &encoding) in a.encodings.iter().enumerate() {
-                            let mut method = template_method(t, w)?;
-                            if let Some(p) = precision {
-                                method.precision = p;
-                            }
-                            method.encoding = encoding;
-                            let name = format!("{} on {hx}x{hy} at {ppd} px/deg", method.label());
-                            match work(&design, &method) {
-                                Ok(work) => out.push(Candidate {
-                                    at: [mi, gi, si, pi, ei],
-                                    method,
-                                    spec: spec.clone(),
-                                    design: design.clone(),
-                                    work,
-                                    predicted_frame_s: f64::NAN,
-                                }),
-                                Err(e) => refused.push((name, e.to_string())),
-                            }
+                    let settings = precisions.iter().flat_map(|&p| {
+                        a.encodings
+                            .iter()
+                            .enumerate()
+                            .flat_map(move |e| a.phases.iter().enumerate().map(move |f| (p, e, f)))
+                    });
+                    for ((pi, precision), (ei, &encoding), (fi, &phase)) in settings {
+                        let mut method = template_method(t, w)?;
+                        if let Some(p) = precision {
+                            method.precision = p;
+                        }
+                        method.encoding = encoding;
+                        // The paper's phases are the run's default: the label stays the same.
+                        method.phase = (phase != PhaseSetting::Sample).then_some(phase);
+                        let name = format!("{} on {hx}x{hy} at {ppd} px/deg", method.label());
+                        match work(&design, &method) {
+                            Ok(work) => out.push(Candidate {
+                                at: [mi, gi, si, pi, ei, fi],
+                                method,
+                                spec: spec.clone(),
+                                design: design.clone(),
+                                work,
+                                predicted_frame_s: f64::NAN,
+                            }),
+                            Err(e) => refused.push((name, e.to_string())),
                         }
                     }
                 }
@@ -809,7 +827,7 @@ pub fn cheaper_neighbours(candidates: &[Candidate], r: usize) -> Vec<(usize, &'s
                 continue;
             }
             let found = candidates.iter().position(|c| {
-                (0..5).all(|j| {
+                (0..AXES.len()).all(|j| {
                     if j == k {
                         c.at[j] as i64 == v
                     } else if k == 0 && j == 3 {
@@ -1069,6 +1087,7 @@ impl State<'_> {
                         "f64".into()
                     },
                     encoding: c.method.encoding.to_string(),
+                    phase: axes.phases[c.at[5]].name().to_string(),
                     label: c.method.label(),
                     predicted_frame_s: c.predicted_frame_s,
                     frame_s: score.map(|s| s.0),
@@ -1140,19 +1159,25 @@ pub fn chart(outcome: &Outcome, tolerance_db: f64, title: &str) -> Figure {
             r.worst_psnr_db.unwrap_or(f64::NAN).min(99.0),
         )
     };
-    let mut methods: Vec<&str> = Vec::new();
+    // One series per method template and phase model (the paper's phases unnamed).
+    let series_of = |r: &ConfigRow| match r.phase.as_str() {
+        "sample" => r.method.clone(),
+        phase => format!("{}/phase:{phase}", r.method),
+    };
+    let mut methods: Vec<String> = Vec::new();
     for &i in &validated {
-        if !methods.contains(&outcome.rows[i].method.as_str()) {
-            methods.push(&outcome.rows[i].method);
+        let m = series_of(&outcome.rows[i]);
+        if !methods.contains(&m) {
+            methods.push(m);
         }
     }
     let series = methods
         .iter()
         .map(|m| Series {
-            label: m.to_string(),
+            label: m.clone(),
             points: validated
                 .iter()
-                .filter(|&&i| outcome.rows[i].method == *m)
+                .filter(|&&i| series_of(&outcome.rows[i]) == *m)
                 .map(|&i| point(i))
                 .collect(),
         })
@@ -1360,6 +1385,7 @@ mod tests {
         };
         bad(methods("light-field/f64"), "methods");
         bad(methods("stereogram/phase-only"), "methods");
+        bad(methods("olas/phase:surface"), "methods");
         bad(methods("no-such-kernel"), "methods");
         bad(
             Axes {
@@ -1381,6 +1407,13 @@ mod tests {
                 ..Axes::default()
             },
             "encodings",
+        );
+        bad(
+            Axes {
+                phases: Vec::new(),
+                ..Axes::default()
+            },
+            "phases",
         );
         assert!(Axes::default().check().is_ok());
     }
@@ -1411,7 +1444,7 @@ mod tests {
             for g in 0..3 {
                 for s in 0..2 {
                     candidates.push(Candidate {
-                        at: [m, g, s, 0, 0],
+                        at: [m, g, s, 0, 0, 0],
                         method,
                         spec: spec.clone(),
                         design: design.clone(),
@@ -1425,25 +1458,28 @@ mod tests {
             }
         }
         // Positions depend only on the loop order above.
-        let find = |at: [usize; 5]| at[0] * 6 + at[1] * 2 + at[2];
-        let mut got: Vec<(usize, &str)> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0]));
+        let find = |at: [usize; 6]| at[0] * 6 + at[1] * 2 + at[2];
+        let mut got: Vec<(usize, &str)> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0, 0]));
         got.sort();
         let mut want = vec![
-            (find([0, 1, 1, 0, 0]), "method"),
-            (find([1, 0, 1, 0, 0]), "hogels"),
-            (find([1, 1, 0, 0, 0]), "ppd"),
+            (find([0, 1, 1, 0, 0, 0]), "method"),
+            (find([1, 0, 1, 0, 0, 0]), "hogels"),
+            (find([1, 1, 0, 0, 0, 0]), "ppd"),
         ];
         want.sort();
         assert_eq!(got, want);
-        assert!(cheaper_neighbours(&candidates, find([0, 0, 0, 0, 0])).is_empty());
+        assert!(cheaper_neighbours(&candidates, find([0, 0, 0, 0, 0, 0])).is_empty());
         // A costlier step is not a cheaper neighbour, whatever its direction: make the finer
         // grid the cheaper one and it is the neighbour along the grid instead.
-        candidates[find([1, 2, 1, 0, 0])].predicted_frame_s = 0.5;
-        let along: Vec<usize> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0]))
+        candidates[find([1, 2, 1, 0, 0, 0])].predicted_frame_s = 0.5;
+        let along: Vec<usize> = cheaper_neighbours(&candidates, find([1, 1, 1, 0, 0, 0]))
             .into_iter()
             .filter(|n| n.1 == "hogels")
             .map(|n| n.0)
             .collect();
-        assert_eq!(along, vec![find([1, 0, 1, 0, 0]), find([1, 2, 1, 0, 0])]);
+        assert_eq!(
+            along,
+            vec![find([1, 0, 1, 0, 0, 0]), find([1, 2, 1, 0, 0, 0])]
+        );
     }
 }
