@@ -16,7 +16,7 @@
 use std::time::Instant;
 
 use crate::cgh::encode::encode_owned;
-use crate::cgh::method::{Kernel, Method, default_hop};
+use crate::cgh::method::{Hop, Kernel, Method, default_hop};
 use crate::cgh::{self, Hologram, PhaseModel, SlmGrid};
 use crate::display::Design;
 use crate::display::design::Grid;
@@ -35,12 +35,12 @@ pub enum PipelineError {
     Propagation(#[from] PropagationError),
     /// OLAS's hop does not fit the hogel.
     #[error(
-        "method: hop:{hop} must divide the {}x{} px hogel and leave an even remainder (each window is centred on its cell)",
+        "method: {hop} must divide the {}x{} px hogel and leave an even remainder (each window is centred on its cell)",
         hogel.x, hogel.y
     )]
     Hop {
-        /// The hop asked for.
-        hop: u32,
+        /// The hop asked for, as the label gives it (`hop:N`, `hop:w/N`).
+        hop: String,
         /// The hogel, pixels.
         hogel: Grid,
     },
@@ -136,10 +136,22 @@ pub fn views(
 /// hogel and leave an even remainder, so that each window is centred on its cell.
 pub fn olas_hop(design: &Design, method: &Method) -> Result<u32, PipelineError> {
     let w = hogel_px(design, Kernel::Olas);
-    let hop = method.hop.unwrap_or_else(|| default_hop(w.x, w.y));
+    let hop = match method.hop {
+        // A fraction that does not divide the hogel: refused below as no hop fits.
+        Some(h) => h.px(w.x).unwrap_or(0),
+        None => default_hop(w.x, w.y),
+    };
     let fits = |w: u32| w.is_multiple_of(hop) && (w - hop).is_multiple_of(2);
     if hop == 0 || !fits(w.x) || !fits(w.y) {
-        return Err(PipelineError::Hop { hop, hogel: w });
+        let asked = method.hop.map_or(format!("hop:{hop}"), |h| match h {
+            Hop::Px(_) => h.to_string(),
+            Hop::PerHogel(_) if hop > 0 => format!("{h} ({hop} px)"),
+            Hop::PerHogel(_) => format!("{h} (not a whole number of pixels)"),
+        });
+        return Err(PipelineError::Hop {
+            hop: asked,
+            hogel: w,
+        });
     }
     Ok(hop)
 }

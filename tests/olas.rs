@@ -4,6 +4,7 @@
 //! reconstructed where it is. Designs are small crops (64×48 pixels, 16-pixel hogels) with
 //! coarse elemental sampling so that each test takes seconds in a debug build.
 
+use holodesign::cgh::method::Hop;
 use holodesign::cgh::olas;
 use holodesign::cgh::{Hologram, Method, PhaseModel, SlmGrid};
 use holodesign::display::{Design, DesignSpec};
@@ -91,7 +92,7 @@ fn the_fft_olas_equals_its_direct_sum() {
             let method: Method = label.parse().unwrap();
             let rendered = pipeline::render(&d, &scene(), &method, None).unwrap();
             let lf = &rendered.light_field;
-            assert_eq!(lf.views.hogel_px.x, method.hop.unwrap());
+            assert_eq!(Some(Hop::Px(lf.views.hogel_px.x)), method.hop);
             let phases = PhaseModel::Random { seed: 11 };
             for (within, scaled) in [(None, false), (Some(tile), false), (Some(tile), true)] {
                 let fft = olas::olas(lf, &grid, 532e-9, phases, (16, 16), within, scaled);
@@ -125,6 +126,9 @@ fn olas_with_one_window_per_pixel_is_the_stereogram() {
         // And it is not the stereogram with overlapping windows.
         let err = max_relative_difference(&run("olas/hop:4"), &run("stereogram"));
         assert!(err > 0.1, "spherical {spherical}: {err:e}");
+        // A hop as a fraction of the 16-px hogel is that many pixels, bit for bit.
+        assert_eq!(run("olas/hop:w/4").field, run("olas/hop:4").field);
+        assert_eq!(run("olas/hop:w/1").field, run("olas/hop:16").field);
     }
 }
 
@@ -193,6 +197,19 @@ fn a_hop_that_does_not_fit_the_hogel_is_refused() {
         let text = err.unwrap_err().to_string();
         assert!(
             text.contains(&label[5..]) && text.contains("16x16 px hogel"),
+            "{text}"
+        );
+    }
+    // As fractions of the hogel: 16/5 is no whole number of pixels; 16/16 is the one pixel.
+    for (label, says) in [
+        ("olas/hop:w/5", "hop:w/5 (not a whole number of pixels)"),
+        ("olas/hop:w/16", "hop:w/16 (1 px)"),
+    ] {
+        let m: Method = label.parse().unwrap();
+        let err = pipeline::holograms(&d, &scene(), &m, PhaseModel::Zero, None);
+        let text = err.unwrap_err().to_string();
+        assert!(
+            text.contains(says) && text.contains("16x16 px hogel"),
             "{text}"
         );
     }

@@ -151,8 +151,10 @@ pub struct Method {
     pub amplitude: Amplitude,
     /// The stereogram's depth compensation ([`Compensation`]; the stereogram only).
     pub compensation: Compensation,
-    /// OLAS's hop, SLM pixels (`None`: [`default_hop`] of the hogel).
-    pub hop: Option<u32>,
+    /// OLAS's hop ([`Hop`]: SLM pixels or a fraction of the hogel; `None`: [`default_hop`]
+    /// of the hogel).
+    #[serde(serialize_with = "serialize_hop")]
+    pub hop: Option<Hop>,
     /// OLAS's depth scaling (`olas/depth-scaled`): each sample's amplitude times w_h/√(λr),
     /// undoing the coherent overlap of a surface point's windows, which grows as λr/w_h²
     /// under `phase:surface`.
@@ -160,6 +162,45 @@ pub struct Method {
     /// What phase a sample carries ([`PhaseSetting`]; `None`: the run's `--phases`).
     #[serde(serialize_with = "serialize_phase")]
     pub phase: Option<PhaseSetting>,
+}
+
+/// OLAS's hop as a label gives it: `hop:N`, N SLM pixels, or `hop:w/N`, the hogel's width
+/// over N (half the hogel: `hop:w/2`), which a sweep over hogel sizes keeps in proportion.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Hop {
+    /// SLM pixels.
+    Px(u32),
+    /// The hogel's width over this.
+    PerHogel(u32),
+}
+
+impl Hop {
+    /// The hop in SLM pixels on a hogel `hogel_px` wide (`None`: a fraction that does not
+    /// divide it).
+    pub fn px(self, hogel_px: u32) -> Option<u32> {
+        match self {
+            Hop::Px(h) => Some(h),
+            Hop::PerHogel(n) => hogel_px.is_multiple_of(n).then(|| hogel_px / n),
+        }
+    }
+}
+
+impl fmt::Display for Hop {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            Hop::Px(h) => write!(f, "hop:{h}"),
+            Hop::PerHogel(n) => write!(f, "hop:w/{n}"),
+        }
+    }
+}
+
+/// A hop in JSON: its pixels as a number, a fraction of the hogel as `"w/N"`.
+fn serialize_hop<S: serde::Serializer>(hop: &Option<Hop>, s: S) -> Result<S::Ok, S::Error> {
+    match hop {
+        Some(Hop::Px(h)) => s.serialize_some(h),
+        Some(Hop::PerHogel(n)) => s.serialize_some(&format!("w/{n}")),
+        None => s.serialize_none(),
+    }
 }
 
 /// A method's phase model, `phase:NAME` in its label.
@@ -313,7 +354,7 @@ impl fmt::Display for Method {
             }
             Kernel::Olas => {
                 if let Some(h) = self.hop {
-                    write!(f, "/hop:{h}")?;
+                    write!(f, "/{h}")?;
                 }
                 if self.depth_scaled {
                     f.write_str("/depth-scaled")?;
@@ -366,7 +407,7 @@ impl FromStr for Method {
                 ))
             })?;
         let mut m = Method::of(kernel);
-        for part in parts {
+        while let Some(part) = parts.next() {
             if kernel.is_stereogram() && per_pair_setting(part) {
                 return Err(MethodError(format!(
                     "'{part}' in '{label}': the {kernel} is an FFT in f64 with its hogel's band as the angle limit; it takes no precision, distance, window or angle-test setting"
@@ -378,11 +419,25 @@ impl FromStr for Method {
                         "'{part}' in '{label}': a hop belongs to the olas kernel"
                     )));
                 }
-                m.hop = Some(n.parse::<u32>().ok().filter(|&h| h >= 1).ok_or_else(|| {
-                    MethodError(format!(
-                        "'{part}': the hop is a whole number of SLM pixels, at least 1"
-                    ))
-                })?);
+                // `hop:w/N`: the label's `/` splits it in two.
+                let (text, fraction) = match n {
+                    "w" => (format!("{part}/{}", parts.next().unwrap_or_default()), true),
+                    _ => (part.to_string(), false),
+                };
+                let whole = |n: &str| n.parse::<u32>().ok().filter(|&h| h >= 1);
+                m.hop = Some(if fraction {
+                    Hop::PerHogel(whole(&text["hop:w/".len()..]).ok_or_else(|| {
+                        MethodError(format!(
+                            "'{text}': a hop as a fraction of the hogel is hop:w/N, N a whole number, at least 1"
+                        ))
+                    })?)
+                } else {
+                    Hop::Px(whole(n).ok_or_else(|| {
+                        MethodError(format!(
+                            "'{part}': the hop is a whole number of SLM pixels (or hop:w/N, the hogel over N), at least 1"
+                        ))
+                    })?)
+                });
                 continue;
             }
             match part {
@@ -618,6 +673,8 @@ mod tests {
             "olas",
             "olas/hop:8",
             "olas/hop:60/quantized:8",
+            "olas/hop:w/2",
+            "olas/hop:w/4/depth-scaled/phase:surface",
             "light-field/f32/phase:sample",
             "light-field/f32/amplitude:colour/phase:surface",
             "olas/hop:8/phase:surface",
@@ -662,7 +719,19 @@ mod tests {
         assert!(err("stereogram/hop:8").contains("a hop belongs to the olas kernel"));
         assert!(err("olas/hop:0").contains("the hop is a whole number of SLM pixels"));
         assert!(err("olas/hop:x").contains("the hop is a whole number of SLM pixels"));
-        assert_eq!("olas/hop:12".parse::<Method>().unwrap().hop, Some(12));
+        assert_eq!(
+            "olas/hop:12".parse::<Method>().unwrap().hop,
+            Some(Hop::Px(12))
+        );
+        assert_eq!(
+            "olas/hop:w/2/phase:surface".parse::<Method>().unwrap().hop,
+            Some(Hop::PerHogel(2))
+        );
+        assert!(err("olas/hop:w/0").contains("hop:w/N"));
+        assert!(err("olas/hop:w").contains("hop:w/N"));
+        assert!(err("olas/hop:w/x").contains("'hop:w/x'"));
+        assert_eq!(Hop::PerHogel(4).px(240), Some(60));
+        assert_eq!(Hop::PerHogel(7).px(240), None);
         assert_eq!(default_hop(240, 240), 60);
         assert_eq!(default_hop(8, 8), 2);
         assert_eq!(default_hop(3, 3), 3);

@@ -8,10 +8,11 @@
 //! pixels) times a render cost per sample, plus its kernel's work times a cost per unit: the
 //! point-pixel pairs of the per-pair kernels ([`pipeline::pairs_of`]), N²·log₂N² per window
 //! for the FFT stereograms and OLAS (N the window's frequency bins), and for the layer kernel
-//! its planes' SLM-sized transforms. Each kernel class (kernel, compensation and precision)
-//! is **calibrated** once, on its cheapest configuration: a whole frame for the FFT and layer
-//! kernels ([`pipeline::frame`]), one hogel for the per-pair kernels, each the median of runs
-//! lasting at least [`CALIBRATION_S`]. Every other configuration of the class is predicted
+//! its planes' SLM-sized transforms. Each kernel class (kernel, compensation, precision and
+//! phase model) is **calibrated** once, on its cheapest configuration: a whole frame for the
+//! FFT and layer kernels ([`pipeline::frame`]), one hogel for the per-pair kernels, each the
+//! median of runs lasting at least [`CALIBRATION_S`], and at least three within ten times
+//! that ([`validate::median_seconds`]). Every other configuration of the class is predicted
 //! from those two costs; the validated ones carry their measured frame beside the prediction.
 //!
 //! **The order.** Configurations are taken cheapest first. Until one has passed, a
@@ -40,7 +41,7 @@ use serde::{Deserialize, Serialize};
 use super::StudyError;
 use super::hogel::Measured;
 use crate::cgh::encode::Encoding;
-use crate::cgh::method::{Kernel, Method, PhaseSetting};
+use crate::cgh::method::{Hop, Kernel, Method, PhaseSetting};
 use crate::cgh::{PhaseModel, Precision};
 use crate::display::{Design, DesignSpec};
 use crate::lightfield::HogelRect;
@@ -174,25 +175,18 @@ impl Axes {
     }
 }
 
-/// A template's method for a hogel of `hogel_px` pixels (its `hop:w/N` made a hop in pixels).
+/// A template's method for a hogel of `hogel_px` pixels, its `hop:w/N` made a hop in pixels
+/// (what the recommendation and its export name; one that does not divide the hogel is
+/// left for the pipeline to refuse).
 fn template_method(template: &str, hogel_px: u32) -> Result<Method, StudyError> {
-    // `hop:w/N` is one setting split in two by the `/`: joined before the label is split.
-    let label = template
-        .replace("hop:w/", "hop:w")
-        .split('/')
-        .map(|part| match part.strip_prefix("hop:w") {
-            Some(rest) => {
-                let n = rest.strip_prefix('/').unwrap_or(rest);
-                n.parse::<u32>()
-                    .ok()
-                    .filter(|&n| n > 0)
-                    .map_or_else(|| part.to_string(), |n| format!("hop:{}", hogel_px / n))
-            }
-            None => part.to_string(),
-        })
-        .collect::<Vec<_>>()
-        .join("/");
-    Method::from_str(&label).map_err(|e| super::config("methods", format!("{template}: {e}")))
+    let mut m = Method::from_str(template)
+        .map_err(|e| super::config("methods", format!("{template}: {e}")))?;
+    if let Some(h @ Hop::PerHogel(_)) = m.hop
+        && let Some(px) = h.px(hogel_px)
+    {
+        m.hop = Some(Hop::Px(px));
+    }
+    Ok(m)
 }
 
 /// A configuration the pipeline refuses: its description and why.
@@ -299,7 +293,8 @@ fn whole_frame(kernel: Kernel) -> bool {
 }
 
 /// Calibrate `class`'s costs on `c`: a whole frame (the FFT and layer kernels) or one hogel
-/// at the SLM's centre (the per-pair kernels), the median of runs over [`CALIBRATION_S`].
+/// at the SLM's centre (the per-pair kernels), the median of runs over [`CALIBRATION_S`]
+/// (at least three within ten times that).
 fn calibrate(
     c: &Candidate,
     scene: &Scene,
@@ -346,13 +341,10 @@ fn calibrate(
         }
         Ok(last.0 + last.1)
     };
-    // Runs until they last CALIBRATION_S in all (one run of a frame longer than that).
-    let mut times = vec![run()?];
-    while times.iter().sum::<f64>() < CALIBRATION_S && times.len() < 1000 {
-        times.push(run()?);
-    }
-    times.sort_by(f64::total_cmp);
-    let seconds = times[times.len() / 2];
+    // Runs until they last CALIBRATION_S in all, and at least three within ten times that:
+    // the first frame of a class is its slowest (measured: OLAS 4.1 s cold, 2.3 s after).
+    let first = run()?;
+    let seconds = validate::median_seconds(first, CALIBRATION_S, &mut run)?;
     let (render_s, cgh_s, w) = last;
     // The last run's split, scaled to the median's total.
     let scale = seconds / (render_s + cgh_s).max(1e-12);
@@ -1361,9 +1353,12 @@ mod tests {
 
     #[test]
     fn a_hop_template_is_a_fraction_of_the_hogel() {
-        assert_eq!(template_method("olas/hop:w/2", 240).unwrap().hop, Some(120));
-        assert_eq!(template_method("olas/hop:w/4", 60).unwrap().hop, Some(15));
-        assert_eq!(template_method("olas/hop:8", 60).unwrap().hop, Some(8));
+        let hop = |t: &str, w: u32| template_method(t, w).unwrap().hop;
+        assert_eq!(hop("olas/hop:w/2", 240), Some(Hop::Px(120)));
+        assert_eq!(hop("olas/hop:w/4", 60), Some(Hop::Px(15)));
+        assert_eq!(hop("olas/hop:8", 60), Some(Hop::Px(8)));
+        // Not dividing the hogel: kept as a fraction, for the pipeline to refuse by name.
+        assert_eq!(hop("olas/hop:w/7", 60), Some(Hop::PerHogel(7)));
         assert_eq!(
             template_method("light-field", 60).unwrap().label(),
             "light-field/f32"
