@@ -1,7 +1,7 @@
 //! Reconstruction: the intensity image an eye sees when it looks at a hologram through its
 //! pupil and focuses at a depth, and focal stacks of such images (the simulations behind the
 //! paper's Figs. 10, 14, 15, 17 and 18; the resolution analysis of secs. 7.4–7.5 and
-//! appendix A is what they are checked against in `tests/reconstruct.rs`).
+//! appendix A is what they are checked against in `tests/it/reconstruct.rs`).
 //!
 //! **Frame.** The SLM lies in z = 0, the scene behind it (z < 0), the eye on +z, as in
 //! [`crate::cgh`]. A focus depth `focus_depth_m` = z_f is measured from the (virtual) SLM

@@ -1,7 +1,7 @@
 //! The fast light-field kernel: Algorithm 1 in f32 over structure-of-arrays data, branch-free,
 //! vectorised for the widest SIMD the CPU has (AVX-512, else AVX2 with FMA, else one lane),
 //! chosen at run time, and parallel over rows of pixels. Checked against the slow kernel in
-//! `super::light_field` by the shared checker in `tests/cgh.rs`.
+//! `super::light_field` by the shared checker in `tests/it/cgh.rs`.
 //!
 //! **Precision.** Each hogel's points are reduced once in f64: a point at depth Δz behind the
 //! SLM, at (X, Y) from the hogel's centre pixel, keeps Δz/λ + φ/2π reduced to [0, 1) (in half

@@ -24,7 +24,7 @@
 //! (the cells form a grid over the SLM), so it is the same for a tile as for the whole SLM,
 //! and a tile equals the crop of the whole.
 //!
-//! [`olas_direct`] evaluates the same sum pixel by pixel; `tests/olas.rs` checks the FFT form
+//! [`olas_direct`] evaluates the same sum pixel by pixel; `tests/it/olas.rs` checks the FFT form
 //! against it.
 
 use num_complex::Complex64;

@@ -44,7 +44,7 @@
 //!   centre, so a sample's position needs no correction: it is the point the centre sees.
 //!
 //! The direct-sum twins ([`stereogram_direct`]) evaluate the same sum pixel by pixel, with the
-//! same bins and phases; `tests/stereogram.rs` checks the FFT against them.
+//! same bins and phases; `tests/it/stereogram.rs` checks the FFT against them.
 
 use std::sync::Arc;
 

@@ -42,8 +42,10 @@ pub struct SweepArgs {
     #[arg(long, default_value = "results", value_name = "DIR")]
     results: PathBuf,
     /// Compute only the points whose index is K modulo N (K from 0 to N−1), into
-    /// `shard-K-of-N.csv`; join the shards with `merge`.
-    #[arg(long, value_name = "K/N")]
+    /// `shard-K-of-N.csv`; join the shards with `merge`. `auto` takes K and N from a Slurm job
+    /// array (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT); `auto/N` takes K from a Kubernetes
+    /// indexed job's JOB_COMPLETION_INDEX (or Slurm's) with N given.
+    #[arg(long, value_name = "K/N|auto|auto/N")]
     shard: Option<String>,
     /// Ignore an interrupted run's rows and start over.
     #[arg(long)]
@@ -136,6 +138,9 @@ fn check_record_keys(plan: &Plan) -> anyhow::Result<()> {
 const MAX_RUN_ROWS: usize = 10_000_000;
 
 fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
+    if text.starts_with("auto") {
+        return shard_from_env(text, |name| std::env::var(name).ok());
+    }
     let bad = || anyhow::anyhow!("shard: '{text}' is not K/N with 0 <= K < N");
     let (k, n) = text.split_once('/').ok_or_else(bad)?;
     let (k, n): (usize, usize) = (
@@ -149,12 +154,20 @@ fn parse_shard(text: &str) -> anyhow::Result<(usize, usize)> {
 }
 
 /// Test hook: after this many rows a run stops writing and hangs, so that a test can kill it
-/// at a known point (`HOLODESIGN_TEST_HALT_AFTER`). Unset in normal use.
+/// at a known point (`HOLODESIGN_TEST_HALT_AFTER`). Compiled only with the `test-hooks`
+/// feature, which `cargo test` turns on and a build for use never has.
+#[cfg(feature = "test-hooks")]
 fn halt_after() -> Option<usize> {
     std::env::var("HOLODESIGN_TEST_HALT_AFTER")
         .ok()?
         .parse()
         .ok()
+}
+
+/// Without the `test-hooks` feature a run never halts.
+#[cfg(not(feature = "test-hooks"))]
+fn halt_after() -> Option<usize> {
+    None
 }
 
 /// Beside a validating sweep's `data.csv`: the spec hash and the SHA-256 of the `data.csv`
@@ -438,6 +451,72 @@ fn run_one(path: &Path, args: &SweepArgs, shard: Option<(usize, usize)>) -> anyh
     Ok(())
 }
 
+/// `--shard auto` or `auto/N`: this task's K and N from the scheduler's environment (`var`
+/// reads it). A Slurm job array gives K as (SLURM_ARRAY_TASK_ID − SLURM_ARRAY_TASK_MIN) /
+/// SLURM_ARRAY_TASK_STEP (a minimum of 0 and a step of 1 when unset) and N as
+/// SLURM_ARRAY_TASK_COUNT; a Kubernetes indexed job gives K as JOB_COMPLETION_INDEX, and N
+/// must be given (`auto/N`). Refused when neither is set, or when a given N disagrees with
+/// Slurm's count.
+fn shard_from_env(
+    text: &str,
+    var: impl Fn(&str) -> Option<String>,
+) -> anyhow::Result<(usize, usize)> {
+    let given = match text.strip_prefix("auto").unwrap_or(text) {
+        "" => None,
+        rest => Some(
+            rest.strip_prefix('/')
+                .and_then(|n| n.trim().parse::<usize>().ok())
+                .filter(|&n| n > 0)
+                .ok_or_else(|| {
+                    anyhow::anyhow!("shard: '{text}' is not auto or auto/N with N at least 1")
+                })?,
+        ),
+    };
+    let number = |name: &str| -> anyhow::Result<Option<usize>> {
+        var(name)
+            .map(|v| {
+                v.trim().parse::<usize>().map_err(|_| {
+                    anyhow::anyhow!("shard: {name}='{v}' is not a whole number (--shard {text})")
+                })
+            })
+            .transpose()
+    };
+    let (k, n) = if let Some(id) = number("SLURM_ARRAY_TASK_ID")? {
+        let min = number("SLURM_ARRAY_TASK_MIN")?.unwrap_or(0);
+        let step = number("SLURM_ARRAY_TASK_STEP")?.unwrap_or(1).max(1);
+        let count = number("SLURM_ARRAY_TASK_COUNT")?;
+        let n = match (count, given) {
+            (Some(c), Some(g)) if c != g => bail!(
+                "shard: --shard {text} gives {g} shards, but the Slurm array has SLURM_ARRAY_TASK_COUNT={c}"
+            ),
+            (Some(c), _) => c,
+            (None, Some(g)) => g,
+            (None, None) => bail!(
+                "shard: SLURM_ARRAY_TASK_ID is set but not SLURM_ARRAY_TASK_COUNT; give the count with --shard auto/N"
+            ),
+        };
+        let offset = id.checked_sub(min).ok_or_else(|| {
+            anyhow::anyhow!("shard: SLURM_ARRAY_TASK_ID={id} is below SLURM_ARRAY_TASK_MIN={min}")
+        })?;
+        (offset / step, n)
+    } else if let Some(index) = number("JOB_COMPLETION_INDEX")? {
+        let n = given.ok_or_else(|| {
+            anyhow::anyhow!(
+                "shard: JOB_COMPLETION_INDEX={index} gives this task's index but not the count: use --shard auto/N (N the job's completions)"
+            )
+        })?;
+        (index, n)
+    } else {
+        bail!(
+            "shard: --shard {text} needs a scheduler's task index, and neither SLURM_ARRAY_TASK_ID (a Slurm job array) nor JOB_COMPLETION_INDEX (a Kubernetes indexed job) is set; give --shard K/N"
+        )
+    };
+    if n == 0 || k >= n {
+        bail!("shard: the scheduler gives shard {k} of {n} (--shard {text}): K must be below N");
+    }
+    Ok((k, n))
+}
+
 pub fn run(args: SweepArgs) -> anyhow::Result<Outcome> {
     let shard = args.shard.as_deref().map(parse_shard).transpose()?;
     for spec in &args.specs {
@@ -536,4 +615,80 @@ pub fn merge(args: MergeArgs) -> anyhow::Result<Outcome> {
             .join(", ")
     );
     Ok(Outcome::Success)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::shard_from_env;
+
+    fn with(vars: &[(&str, &str)], text: &str) -> Result<(usize, usize), String> {
+        let vars: Vec<(String, String)> = vars
+            .iter()
+            .map(|(k, v)| (k.to_string(), v.to_string()))
+            .collect();
+        shard_from_env(text, |name| {
+            vars.iter().find(|(k, _)| k == name).map(|(_, v)| v.clone())
+        })
+        .map_err(|e| e.to_string())
+    }
+
+    #[test]
+    fn auto_takes_the_shard_from_slurm_or_a_kubernetes_indexed_job() {
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ];
+        assert_eq!(with(&slurm, "auto"), Ok((1, 3)));
+        assert_eq!(with(&slurm, "auto/3"), Ok((1, 3)));
+        // `--array=1-5:2` (tasks 1, 3, 5): task 5 is the third.
+        let stepped = [
+            ("SLURM_ARRAY_TASK_ID", "5"),
+            ("SLURM_ARRAY_TASK_MIN", "1"),
+            ("SLURM_ARRAY_TASK_STEP", "2"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ];
+        assert_eq!(with(&stepped, "auto"), Ok((2, 3)));
+        assert_eq!(with(&[("JOB_COMPLETION_INDEX", "7")], "auto/8"), Ok((7, 8)));
+    }
+
+    #[test]
+    fn auto_refuses_what_the_environment_does_not_give() {
+        let refused = |vars: &[(&str, &str)], text: &str, says: &str| {
+            let e = with(vars, text).unwrap_err();
+            assert!(e.starts_with("shard: ") && e.contains(says), "{e}");
+        };
+        refused(&[], "auto", "neither SLURM_ARRAY_TASK_ID");
+        refused(&[("JOB_COMPLETION_INDEX", "2")], "auto", "--shard auto/N");
+        refused(
+            &[("JOB_COMPLETION_INDEX", "8")],
+            "auto/8",
+            "K must be below N",
+        );
+        refused(
+            &[("JOB_COMPLETION_INDEX", "x")],
+            "auto/8",
+            "JOB_COMPLETION_INDEX='x'",
+        );
+        let slurm = [
+            ("SLURM_ARRAY_TASK_ID", "1"),
+            ("SLURM_ARRAY_TASK_COUNT", "3"),
+        ];
+        refused(&slurm, "auto/4", "SLURM_ARRAY_TASK_COUNT=3");
+        refused(&slurm, "auto/0", "N at least 1");
+        refused(&slurm, "automatic", "is not auto or auto/N");
+        refused(
+            &[("SLURM_ARRAY_TASK_ID", "2")],
+            "auto",
+            "SLURM_ARRAY_TASK_COUNT",
+        );
+        refused(
+            &[
+                ("SLURM_ARRAY_TASK_ID", "0"),
+                ("SLURM_ARRAY_TASK_MIN", "1"),
+                ("SLURM_ARRAY_TASK_COUNT", "3"),
+            ],
+            "auto",
+            "below SLURM_ARRAY_TASK_MIN",
+        );
+    }
 }

@@ -2,7 +2,7 @@
 //! and 3840×2160 at 4 um, against eqs. 25/26.
 //!
 //! **Sizes.** Reconstructing the paper's full SLMs takes minutes, so the SLMs are cropped
-//! proportionally as in `tests/reconstruct.rs`: pixels and every distance along z divided by
+//! proportionally as in `tests/it/reconstruct.rs`: pixels and every distance along z divided by
 //! the same factor, which keeps z0/z_min (eq. 22), Δp and eq. 25's z0·λ/w_s unchanged. Depths
 //! in the rows are the paper's (uncropped) depths; the crop's are beside them.
 

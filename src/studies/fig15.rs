@@ -11,7 +11,7 @@
 //! its image is the sampling grid. (Random or smooth phases would add speckle, and comparing
 //! two samplings pixel by pixel would measure the interference of different point sets.) The
 //! hologram is Algorithm 1 (the fast kernel, f32, whose sums equal the f64 kernel's, see
-//! `tests/cgh.rs`), reconstructed through a 4 mm pupil on the axis at the crop's eq. 3 eye
+//! `tests/it/cgh.rs`), reconstructed through a 4 mm pupil on the axis at the crop's eq. 3 eye
 //! relief, focused on the plane.
 //!
 //! **Measure.** Over the central half of the image of the SLM's area (Hann-windowed): the

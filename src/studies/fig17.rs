@@ -6,7 +6,7 @@
 //! SLM's Nyquist limit 1/(2Δp) and folds back by 1/Δp: a copy of the point displaced by
 //! Δs = z0·λ/Δp (sec. 7.4). The paper's kernel (window and angle test) sums only the cone.
 //!
-//! **Setting** (that of `tests/reconstruct.rs`'s aliasing test): an 8 um SLM of 240×120
+//! **Setting** (that of `tests/it/reconstruct.rs`'s aliasing test): an 8 um SLM of 240×120
 //! pixels (the 1920×1080 panel's width ÷8), plane wave, 532 nm, one point source at
 //! (0.2 mm, 0) and depth z0 rendered by the offset cameras at its exact position; the hologram
 //! by [`crate::cgh::light_field`] with zero initial phase; the eye on the axis at eq. 3's

@@ -5,6 +5,7 @@
 //! 8 um) with a coarse elemental sampling, so that the one-pixel-hogel light field stays small;
 //! the geometry per pixel is the paper's.
 
+use crate::util::max_relative_difference;
 use holodesign::cgh::{self, Emitter, KernelOptions, PhaseModel, SlmGrid};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::lightfield::{self, CameraLayout, HogelRect};
@@ -24,19 +25,6 @@ fn design(spherical: bool) -> Design {
         ..DesignSpec::default()
     })
     .unwrap()
-}
-
-fn max_relative_difference(a: &cgh::Hologram, b: &cgh::Hologram) -> f64 {
-    assert_eq!(
-        (a.x0, a.y0, a.width, a.height),
-        (b.x0, b.y0, b.width, b.height)
-    );
-    let scale = b.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    a.field
-        .iter()
-        .zip(&b.field)
-        .map(|(x, y)| (x - y).norm() / scale)
-        .fold(0.0, f64::max)
 }
 
 fn one_point(spherical: bool) {

@@ -14,6 +14,7 @@
 //! per-pixel views of a whole tile render in seconds while each hogel keeps the cone and
 //! camera geometry of the full panel.
 
+use crate::util::max_rel_peak;
 use holodesign::cgh::{self, KernelOptions, PhaseModel, Precision, SlmGrid, reference};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::lightfield::{self, CameraLayout, HogelRect, LightField};
@@ -45,16 +46,6 @@ fn pixel_views(d: &Design, scene: &Scene, rect: HogelRect) -> LightField {
         scene,
         lightfield::views(d, CameraLayout::PixelHogels, Some(rect)).unwrap(),
     )
-}
-
-/// max |a − b| / max |b|.
-fn rel(a: &[Complex64], b: &[Complex64]) -> f64 {
-    let peak = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).norm())
-        .fold(0.0, f64::max)
-        / peak
 }
 
 fn exact() -> KernelOptions {
@@ -108,7 +99,7 @@ fn unoccluded_plane_equals_the_windowless_kernel(spherical: bool) {
         .flat_map(|j| (50..70).map(move |i| (i, j)))
         .map(|(i, j)| kernel.field[(j - 40) * 40 + (i - 40)])
         .collect();
-    let e = rel(&fields[0], &crop);
+    let e = max_rel_peak(&fields[0], &crop);
     assert!(e < 1e-9, "spherical {spherical}: {e}");
 }
 
@@ -136,7 +127,7 @@ fn with_one_pixel_hogels_the_reference_is_the_per_pixel_kernel() {
     let (fields, _) = reference::reference(&pixels, &pixels, &grid, &d.wavelengths_m, phases)
         .expect("the pixels are their own hogels");
     let kernel = cgh::light_field(&pixels, &grid, d.wavelengths_m[0], phases, exact());
-    let e = rel(&fields[0], &kernel.field);
+    let e = max_rel_peak(&fields[0], &kernel.field);
     assert!(e < 1e-9, "{e}");
 }
 

@@ -1,5 +1,5 @@
 //! The search for the cheapest configuration a scene needs (`explore`, `studies::search`), on
-//! the small plane-wave design of `tests/validate_cli.rs` (160×120 pixels of 8 um, 5 px/deg)
+//! the small plane-wave design of `tests/it/validate_cli.rs` (160×120 pixels of 8 um, 5 px/deg)
 //! so that each validation takes seconds; the physics per pixel is the full design's.
 //!
 //! What the search must show, checked from what it writes and independently of how it found
@@ -10,13 +10,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::util::holodesign;
 use holodesign::display::{Design, DesignSpec};
 use holodesign::studies::search::{Axes, Search};
-
-fn holodesign() -> Command {
-    Command::cargo_bin("holodesign").unwrap()
-}
 
 /// The design's flags.
 const DESIGN: [&str; 8] = [
@@ -208,7 +204,7 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
 /// The tolerance the recommendation meets and the cheapest configuration does not: measured
 /// here, the stereogram scores 11.94 dB on 2x2 hogels and 12.05 on 4x2, the paper's kernel
 /// 12.32 on 2x2 (0.64 mm hogels widen each sample by about λz/w_h = 0.4 mm at 495 mm; see
-/// `tests/validate_cli.rs`).
+/// `tests/it/validate_cli.rs`).
 const TOLERANCE_PASS: &str = "12.2";
 
 /// A search on the CLI tests' small design with the occluders: the stereogram and the paper's

@@ -2,6 +2,7 @@
 //! independent derivation: brute-force geometry of every pixel's cone, the closed forms the
 //! general formulas reduce to, and world-space hogel corners through eq. 14.
 
+use crate::util::rel;
 use holodesign::display::layout::{HogelLayout, LayoutInputs};
 use holodesign::display::optics::{self, ResolutionCase, ZoneSide};
 use holodesign::display::{Design, DesignSpec, Grid, evaluate};
@@ -11,10 +12,6 @@ use proptest::prelude::*;
 const UM: f64 = 1e-6;
 const MM: f64 = 1e-3;
 const NM: f64 = 1e-9;
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs().max(1e-300)
-}
 
 /// The lateral footprint, at distance `z` toward the eye, of the cone of the pixel at `x` lit
 /// by a wave converging at `d_f`: [lo, hi]. Its central ray points at the focus; in sine space

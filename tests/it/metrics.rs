@@ -3,6 +3,7 @@
 //! (eq. 25), energy outside a known rectangle, the spacing of a comb of aliased copies
 //! (Δs = z0·λ/Δp, sec. 7.4); the separable SSIM against its direct twin; bad input.
 
+use crate::util::{Rng, rel};
 use holodesign::metrics::{
     CompareOptions, FocalSlice, FocalStack, Gain, Image, PeakValue, PixelRect,
     compare_focal_stacks, energy_outside_mask, energy_outside_rect, find_peaks, find_peaks_1d,
@@ -14,19 +15,6 @@ use proptest::prelude::*;
 const UM: f64 = 1e-6;
 const MM: f64 = 1e-3;
 const NM: f64 = 1e-9;
-
-/// SplitMix64: seeded, repeatable uniform numbers in [0, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 fn random_image(w: usize, h: usize, seed: u64) -> Image {
     let mut r = Rng(seed);
@@ -56,10 +44,6 @@ fn sinc(t: f64) -> f64 {
     } else {
         (std::f64::consts::PI * t).sin() / (std::f64::consts::PI * t)
     }
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 // --- PSNR ------------------------------------------------------------------------------------

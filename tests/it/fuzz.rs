@@ -8,8 +8,8 @@
 //! hang, no allocation sized by a count nobody checked, and no NaN or infinity where the tool
 //! promises finite numbers.
 //!
-//! `cargo test --test fuzz` runs `HOLODESIGN_FUZZ_CASES` cases per target (default 1000);
-//! `cargo test --release --test fuzz -- --ignored --nocapture` runs [`LONG_CASES`] per target
+//! `cargo test --test it fuzz::` runs `HOLODESIGN_FUZZ_CASES` cases per target (default 1000);
+//! `cargo test --release --test it fuzz:: -- --ignored --nocapture` runs [`LONG_CASES`] per target
 //! ([`LONG_BINARY_CASES`] through the binary) and prints cases, panics and seconds for each.
 //! Failures are not persisted (a CI run must not write into the source tree): the failing input
 //! is in the message, and an input that once failed is kept below as a named regression test.
@@ -41,7 +41,7 @@ use serde_json::{Value, json};
 
 /// The design flags of the binary, compiled into this test so that clap parses them in process
 /// exactly as `holodesign model` does (the binary's modules are not part of the library).
-#[path = "../src/cli/design_args.rs"]
+#[path = "../../src/cli/design_args.rs"]
 mod design_args;
 
 /// Cases per target in the long run.
@@ -717,8 +717,8 @@ fn check_spec(spec: &DesignSpec) -> Outcome {
 // 1. Design TOML and grids.
 
 const DESIGN_SEEDS: &[&str] = &[
-    include_str!("../designs/pluto_plane.toml"),
-    include_str!("../designs/tiled_gaea.toml"),
+    include_str!("../../designs/pluto_plane.toml"),
+    include_str!("../../designs/tiled_gaea.toml"),
     "pitch_um = 8.0\nresolution = \"1920x1080\"\n",
     "name = \"converging\"\npitch_um = 3.74\nresolution = \"3840x2160\"\nwavelength_nm = [642.0, 515.0, 442.0]\n\
      illumination = \"spherical\"\nfocal_length_mm = 100.0\neye_box_mm = 10.0\nhogels = \"16x9\"\n\
@@ -795,7 +795,7 @@ fn fuzz_design_toml() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_design_toml_long() {
     fuzz("design", LONG_CASES, design_text(), design_property);
 }
@@ -806,7 +806,7 @@ fn fuzz_grid() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_grid_long() {
     fuzz("grid", LONG_CASES, grid_text(), grid_property);
 }
@@ -815,11 +815,11 @@ fn fuzz_grid_long() {
 // 2. Sweep specs.
 
 const SWEEP_SEEDS: &[&str] = &[
-    include_str!("../sweeps/eye_box_vs_fov.toml"),
-    include_str!("../sweeps/hogel_size.toml"),
-    include_str!("../sweeps/pitch_vs_width.toml"),
-    include_str!("../sweeps/resolution_vs_depth.toml"),
-    include_str!("../sweeps/speed_vs_error.toml"),
+    include_str!("../../sweeps/eye_box_vs_fov.toml"),
+    include_str!("../../sweeps/hogel_size.toml"),
+    include_str!("../../sweeps/pitch_vs_width.toml"),
+    include_str!("../../sweeps/resolution_vs_depth.toml"),
+    include_str!("../../sweeps/speed_vs_error.toml"),
 ];
 
 const SWEEP_HEADERS: &[&str] = &[
@@ -989,7 +989,7 @@ fn fuzz_sweep_spec() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_sweep_spec_long() {
     fuzz("sweep", LONG_CASES, sweep_text(), sweep_property);
     report_non_finite_axis_rows();
@@ -1097,7 +1097,7 @@ fn fuzz_obj() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_obj_long() {
     fuzz("obj", LONG_CASES, obj_text(), obj_property);
 }
@@ -1418,7 +1418,7 @@ fn fuzz_npy() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_npy_long() {
     fuzz("npy", LONG_CASES, npy_bytes(), npy_property);
 }
@@ -1683,7 +1683,7 @@ fn fuzz_renderer_config() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_renderer_config_long() {
     fuzz("renderer", LONG_CASES, renderer_text(), renderer_property);
 }
@@ -1787,7 +1787,7 @@ fn fuzz_cli_flags() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_cli_flags_long() {
     fuzz("cli", LONG_CASES, model_args(), cli_property);
 }
@@ -1847,7 +1847,7 @@ fn fuzz_cli_binary() {
 }
 
 #[test]
-#[ignore = "long fuzz run: cargo test --release --test fuzz -- --ignored"]
+#[ignore = "long fuzz run: cargo test --release --test it fuzz:: -- --ignored"]
 fn fuzz_cli_binary_long() {
     fuzz(
         "cli-binary",

@@ -4,6 +4,7 @@
 
 use std::path::Path;
 
+use crate::util::rel;
 use holodesign::display::{Design, DesignSpec};
 use holodesign::scene::{
     self, BUILTIN_NAMES, Bounds, Colours, DEFAULT_OBJ_COLOUR, FIT_MARGIN, Mesh, PlaneSpec,
@@ -55,10 +56,6 @@ fn designs() -> Vec<(&'static str, SceneParams)> {
         ),
         ("prototype", SceneParams::for_design(&prototype())),
     ]
-}
-
-fn rel(a: f64, b: f64) -> f64 {
-    (a - b).abs() / b.abs()
 }
 
 fn world_points(scene: &Scene) -> Vec<Point3<f64>> {

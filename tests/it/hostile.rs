@@ -467,7 +467,7 @@ fn a_nan_tolerance_is_refused_before_the_study() {
     }
 }
 
-/// The small design of `tests/validate_cli.rs`: 160×120 px of 8 um, 2×2 hogels, 5 px/deg,
+/// The small design of `tests/it/validate_cli.rs`: 160×120 px of 8 um, 2×2 hogels, 5 px/deg,
 /// validated against a 10 dB tolerance (about half a minute).
 const EXPORTED: [&str; 10] = [
     "--pitch-um",

@@ -5,13 +5,9 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::util::{holodesign, rel_rms};
 use holodesign::cgh::npy::{self, NpyType};
 use num_complex::Complex64;
-
-fn holodesign() -> Command {
-    Command::cargo_bin("holodesign").unwrap()
-}
 
 /// A 64-column, 48-row field: an off-axis Gaussian (1/e² radius 40 um at 8 um pitch) with a
 /// tilt, well inside the window, so that padding keeps everything and the round trip is exact
@@ -24,12 +20,6 @@ fn field() -> Vec<Complex64> {
             Complex64::from_polar((-r2 / 1.6e-9).exp(), 2.0 * PI * 0.05 * x)
         })
         .collect()
-}
-
-fn rel_rms(a: &[Complex64], b: &[Complex64]) -> f64 {
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).norm_sqr()).sum();
-    let den: f64 = b.iter().map(|y| y.norm_sqr()).sum();
-    (num / den).sqrt()
 }
 
 fn propagate(input: &Path, output: &Path, distance_mm: &str) -> assert_cmd::assert::Assert {

@@ -17,7 +17,7 @@ fn tiny_scene() -> SceneConfig {
 
 /// Sec. 7.5, eq. 25: cropped ÷32 (60×34 at 8 um, 120×68 at 4 um), points at the paper's 1 m
 /// and 2 m lie beyond both DoFs; the main lobe is z0·λ/w_s for both SLMs. 15 %: the tests in
-/// tests/reconstruct.rs measure within 10 % on crops twice as large.
+/// tests/it/reconstruct.rs measure within 10 % on crops twice as large.
 #[test]
 fn fig14_spots_beyond_the_dof_follow_eq25() {
     let rows = Fig14Config {

@@ -5,8 +5,9 @@
 //! plane. Designs are small crops with coarse elemental sampling so that each test takes
 //! seconds in a debug build.
 
+use crate::util::max_relative_difference;
 use holodesign::cgh::stereogram::{self, Compensation};
-use holodesign::cgh::{Hologram, Method, PhaseModel, SlmGrid};
+use holodesign::cgh::{Method, PhaseModel, SlmGrid};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::lightfield::{self, CameraLayout, radiometry};
 use holodesign::metrics::Image;
@@ -37,21 +38,6 @@ fn triangle(corners: [[f64; 3]; 3], colour: f32, id: u32) -> Triangle {
         colours: [[colour; 3]; 3],
         id: (0, id),
     }
-}
-
-/// Largest |a − b| over the largest |b|.
-fn max_relative_difference(a: &Hologram, b: &Hologram) -> f64 {
-    assert_eq!(
-        (a.x0, a.y0, a.width, a.height),
-        (b.x0, b.y0, b.width, b.height)
-    );
-    let scale = b.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    assert!(scale > 0.0);
-    a.field
-        .iter()
-        .zip(&b.field)
-        .map(|(x, y)| (x - y).norm() / scale)
-        .fold(0.0, f64::max)
 }
 
 /// The FFT and the direct sum of the same plane waves agree to 1e-10 of the field's peak

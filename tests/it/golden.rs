@@ -4,7 +4,7 @@
 //! a tolerance: at most 0.5 % of pixels may differ by more than 8 levels (an edge pixel
 //! flipping between two triangles), and the mean difference must stay below 0.5 levels. A
 //! mismatch writes the actual image beside the expected one (`NAME.actual.png`) for
-//! inspection. `HOLODESIGN_BLESS=1 cargo test --test golden` rewrites the expected images
+//! inspection. `HOLODESIGN_BLESS=1 cargo test --test it golden::` rewrites the expected images
 //! after an intended change; look at them before committing.
 
 use std::path::PathBuf;

@@ -219,6 +219,80 @@ fn shards_merge_into_exactly_the_single_run_file() {
     );
 }
 
+/// `--shard auto` on a Slurm job array (the variables Slurm sets, here by hand: tasks 0–2 of
+/// 3) and `--shard auto/3` on a Kubernetes indexed job: the merged shards equal one run.
+#[test]
+fn shards_of_a_slurm_array_or_an_indexed_job_merge_into_the_single_run_file() {
+    let (_ref_dir, expected) = reference();
+    type Vars = fn(usize) -> Vec<(&'static str, String)>;
+    let schedulers: [(&str, Vars); 2] = [
+        ("auto", |k| {
+            vec![
+                ("SLURM_ARRAY_TASK_ID", k.to_string()),
+                ("SLURM_ARRAY_TASK_COUNT", "3".into()),
+            ]
+        }),
+        ("auto/3", |k| vec![("JOB_COMPLETION_INDEX", k.to_string())]),
+    ];
+    for (flag, vars) in schedulers {
+        let dir = tempfile::tempdir().unwrap();
+        write_spec(dir.path(), SPEC);
+        for k in 0..3 {
+            let mut cmd = Command::cargo_bin("holodesign").unwrap();
+            for v in [
+                "SLURM_ARRAY_TASK_ID",
+                "SLURM_ARRAY_TASK_MIN",
+                "SLURM_ARRAY_TASK_STEP",
+                "SLURM_ARRAY_TASK_COUNT",
+                "JOB_COMPLETION_INDEX",
+            ] {
+                cmd.env_remove(v);
+            }
+            cmd.envs(vars(k))
+                .current_dir(dir.path())
+                .args([
+                    "sweep",
+                    "t.toml",
+                    "--results",
+                    "out",
+                    "--no-charts",
+                    "--quiet",
+                ])
+                .args(["--shard", flag])
+                .assert()
+                .success();
+            assert!(
+                dir.path()
+                    .join(format!("out/t/shard-{k}-of-3.csv"))
+                    .exists()
+            );
+        }
+        Command::cargo_bin("holodesign")
+            .unwrap()
+            .current_dir(dir.path())
+            .args(["merge", "t.toml", "--results", "out", "--no-charts"])
+            .assert()
+            .success();
+        assert_eq!(data(dir.path()), expected, "--shard {flag}");
+    }
+    // Without a scheduler's variables, auto is refused by name.
+    let dir = tempfile::tempdir().unwrap();
+    write_spec(dir.path(), SPEC);
+    let out = Command::cargo_bin("holodesign")
+        .unwrap()
+        .env_remove("SLURM_ARRAY_TASK_ID")
+        .env_remove("JOB_COMPLETION_INDEX")
+        .current_dir(dir.path())
+        .args(["sweep", "t.toml", "--results", "out", "--shard", "auto"])
+        .assert()
+        .code(2);
+    assert!(
+        String::from_utf8_lossy(&out.get_output().stderr).contains("shard: --shard auto needs"),
+        "{:?}",
+        out.get_output()
+    );
+}
+
 #[test]
 fn merge_refuses_missing_or_foreign_shards() {
     let dir = tempfile::tempdir().unwrap();

@@ -6,6 +6,7 @@
 
 use std::f64::consts::PI;
 
+use crate::util::{Rng, rel_rms};
 use holodesign::propagation::{
     self, AngularSpectrum, Fresnel, Grid, Padding, Propagation, PropagationError, Propagator,
     Pupil, ThinLens, direct, energy,
@@ -16,27 +17,6 @@ use proptest::prelude::*;
 const UM: f64 = 1e-6;
 const MM: f64 = 1e-3;
 const NM: f64 = 1e-9;
-
-/// sqrt(Σ|a − b|² / Σ|b|²).
-fn rel_rms(a: &[Complex64], b: &[Complex64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).norm_sqr()).sum();
-    let den: f64 = b.iter().map(|y| y.norm_sqr()).sum();
-    (num / den).sqrt()
-}
-
-/// A seeded generator (SplitMix64), uniform in [0, 1).
-struct Rng(u64);
-
-impl Rng {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9e37_79b9_7f4a_7c15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-}
 
 /// Random amplitudes in [0, 1) and random phases: spectrum over the whole grid.
 fn random_field(grid: &Grid, seed: u64) -> Vec<Complex64> {

@@ -4,17 +4,13 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::util::holodesign;
 use holodesign::cgh::npy::{self, NpyType};
 use holodesign::cgh::{self, Emitter, SlmGrid};
 use holodesign::display::Grid;
 use holodesign::lightfield::HogelRect;
 use nalgebra::Point3;
 use serde_json::Value;
-
-fn holodesign() -> Command {
-    Command::cargo_bin("holodesign").unwrap()
-}
 
 /// A 240×135, 8 um SLM (the paper's 1920×1080 cropped by 8) at 532 nm.
 const POINT_DESIGN: &[&str] = &[

@@ -26,6 +26,7 @@
 //! ([`metrics::spot_size`]'s `peak_to_null_m`), measured on images oversampled enough that the
 //! lobe spans at least 3 pixels.
 
+use crate::util::rel;
 use holodesign::cgh::{self, Emitter, Hologram, SlmGrid};
 use holodesign::display::Grid;
 use holodesign::lightfield::HogelRect;
@@ -105,10 +106,6 @@ fn peak_at(view: &View) -> (f64, f64) {
         view.geometry.x_m(s.peak_x as f64),
         view.geometry.y_m(s.peak_y as f64),
     )
-}
-
-fn rel(measured: f64, expected: f64) -> f64 {
-    (measured - expected).abs() / expected
 }
 
 /// Sec. 7.5, eq. 26 and Fig. 14 e, f, h: points at 50, 75 and 100 mm from the 1920×1080, 8 um

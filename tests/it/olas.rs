@@ -4,9 +4,10 @@
 //! reconstructed where it is. Designs are small crops (64×48 pixels, 16-pixel hogels) with
 //! coarse elemental sampling so that each test takes seconds in a debug build.
 
+use crate::util::max_relative_difference;
 use holodesign::cgh::method::Hop;
 use holodesign::cgh::olas;
-use holodesign::cgh::{Hologram, Method, PhaseModel, SlmGrid};
+use holodesign::cgh::{Method, PhaseModel, SlmGrid};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::lightfield::HogelRect;
 use holodesign::metrics::Image;
@@ -56,21 +57,6 @@ fn scene() -> Scene {
             colour: [1.0; 3],
         }],
     }
-}
-
-/// Largest |a − b| over the largest |b|.
-fn max_relative_difference(a: &Hologram, b: &Hologram) -> f64 {
-    assert_eq!(
-        (a.x0, a.y0, a.width, a.height),
-        (b.x0, b.y0, b.width, b.height)
-    );
-    let scale = b.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-    assert!(scale > 0.0);
-    a.field
-        .iter()
-        .zip(&b.field)
-        .map(|(x, y)| (x - y).norm() / scale)
-        .fold(0.0, f64::max)
 }
 
 /// The FFT and the direct sum of the same windowed plane waves agree to 1e-10 of the peak

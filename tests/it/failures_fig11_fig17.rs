@@ -104,7 +104,7 @@ fn fig17_rows() -> Vec<Fig17Row> {
     .unwrap()
 }
 
-/// Sec. 7.4 and Fig. 17, in `tests/reconstruct.rs`'s aliasing geometry: 8 um, the point at
+/// Sec. 7.4 and Fig. 17, in `tests/it/reconstruct.rs`'s aliasing geometry: 8 um, the point at
 /// (0.2 mm, 0) and z0 = 10 mm, Δs = z0·λ/Δp = 0.665 mm, on 240×120 pixels (the 1080p panel's
 /// width ÷8; its cone, 0.67 mm across, is far smaller than the SLM). Cropped: 2 hogel sizes
 /// (15 and 120 px) and one depth, and 10 px/deg instead of 30: the point source is stored at

@@ -1,6 +1,6 @@
 //! `holodesign render` and `holodesign bench render` end to end.
 
-use assert_cmd::Command;
+use crate::util::holodesign;
 
 const SMALL: &[&str] = &[
     "--pitch-um",
@@ -12,10 +12,6 @@ const SMALL: &[&str] = &[
     "--wavelength-nm",
     "532",
 ];
-
-fn holodesign() -> Command {
-    Command::cargo_bin("holodesign").unwrap()
-}
 
 #[test]
 fn render_writes_colour_and_depth_mosaics() {

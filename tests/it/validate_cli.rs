@@ -3,7 +3,7 @@
 //! reference kernel's one-view-per-pixel tiles render in seconds; the physics per pixel is
 //! the full design's.
 
-use assert_cmd::Command;
+use crate::util::holodesign;
 use serde_json::Value;
 
 /// The tolerance the tests pass at. Against the reference made from the scene alone, compared
@@ -25,10 +25,6 @@ const DESIGN: [&str; 8] = [
     "--angular-sampling-ppd",
     "5",
 ];
-
-fn holodesign() -> Command {
-    Command::cargo_bin("holodesign").unwrap()
-}
 
 /// Every error `value` has against `schema/renderer.schema.json`, after checking the schema
 /// itself against the JSON Schema 2020-12 meta-schema (the `jsonschema` crate).
@@ -441,7 +437,7 @@ fn the_reference_hologram_is_reported_against_the_ideal_image() {
 /// under each of the four models, one validation; each record carries its model, the surface
 /// cell's size (half of the 5 px/deg sample angle: 6 arcmin), and a deterministic model
 /// (zero, smooth) its single class. (That the model changes the score is shown on the
-/// prototype in `tests/validation.rs`; this design's 12.3 dB is set by its 0.64 mm hogels.)
+/// prototype in `tests/it/validation.rs`; this design's 12.3 dB is set by its 0.64 mm hogels.)
 #[test]
 fn each_method_carries_its_phase_model_into_the_record() {
     let labels = [
