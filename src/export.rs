@@ -143,7 +143,7 @@ pub struct IlluminationConfig {
 pub struct KernelConfig {
     /// The method's label (`light-field/f32` …), which `validate --methods` reads.
     pub method: String,
-    /// `light-field`, `center-camera`, `single-hogel`, `layer` or `stereogram`.
+    /// `light-field`, `center-camera`, `single-hogel`, `layer`, `stereogram` or `olas`.
     pub kernel: String,
     /// `f32` or `f64`.
     pub precision: String,
@@ -155,7 +155,8 @@ pub struct KernelConfig {
     pub angle_test: bool,
     /// `complex`, `phase-only`, `quantized:BITS` or `double-phase`.
     pub encoding: String,
-    /// Initial phases: `smooth` (seeded, surface-anchored) or `zero`.
+    /// The run's initial phases: `random` (seeded), `smooth` (seeded, surface-anchored) or
+    /// `zero`; a `phase:NAME` setting in `method` takes precedence.
     pub phases: String,
     /// Their seed.
     pub seed: u64,

@@ -21,6 +21,7 @@ pub mod npy;
 pub mod olas;
 pub mod reference;
 mod simd;
+pub mod slm;
 pub mod stereogram;
 pub mod workload;
 

@@ -1,6 +1,7 @@
 //! `holodesign hologram`: render a scene's light field, compute the hologram per wavelength
 //! with a method, encode it, and write the complex field as `.npy` with amplitude and phase
-//! PNGs.
+//! PNGs; with `--slm NAME`, also the phase as the catalogue panel's driver takes it
+//! ([`holodesign::cgh::slm`]) and a sidecar that records how.
 
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
@@ -8,11 +9,13 @@ use std::time::{Duration, Instant};
 use anyhow::Context;
 use clap::Args;
 use holodesign::cgh::npy::{self, NpyType};
+use holodesign::cgh::slm::{self, PanelEncoding};
 use holodesign::cgh::{Hologram, Kernel, Method, PhaseModel, SlmGrid};
 use holodesign::display::Design;
 use holodesign::lightfield::HogelRect;
 use holodesign::pipeline;
 use holodesign::scene::Scene;
+use serde::Serialize;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -44,6 +47,29 @@ pub struct HologramArgs {
     /// Write complex64 instead of complex128.
     #[arg(long)]
     complex64: bool,
+    /// Also write each wavelength's phase as a phase panel of the catalogue takes it (PLUTO,
+    /// LETO, GAEA, ...): `slm_<nm>nm.png` at the panel's native resolution, the design's
+    /// pixels centred (refused when they do not fit or the pitch is not the panel's), and
+    /// `slm_<nm>nm.json` recording the panel, pitch, wavelength, origin and levels. The
+    /// field's amplitude is discarded, as a phase panel shows it.
+    #[arg(long, value_name = "NAME")]
+    slm: Option<String>,
+    /// Bits per level of --slm: 8, 10 or 12 (above 8, 16-bit grey PNGs holding the level).
+    #[arg(long, default_value_t = 8, value_name = "BITS")]
+    slm_bits: u8,
+    /// The level that shows 2π on the panel, one per wavelength in the design's order, or one
+    /// for all [default: 2^bits].
+    #[arg(long = "slm-2pi-level", value_delimiter = ',', value_name = "LEVEL")]
+    slm_2pi_level: Option<Vec<u32>>,
+    /// The panel's phase runs the other way: each phase is written as −φ.
+    #[arg(long)]
+    slm_invert: bool,
+    /// Mirror the --slm image: x (left to right), y (top to bottom) or xy, before rotating.
+    #[arg(long, value_name = "x|y|xy")]
+    slm_flip: Option<String>,
+    /// Rotate the --slm image clockwise by 0, 90, 180 or 270 degrees.
+    #[arg(long, default_value_t = 0, value_name = "DEG")]
+    slm_rotate: u16,
     /// Output folder.
     #[arg(short, long, default_value = "hologram", value_name = "DIR")]
     output: PathBuf,
@@ -55,6 +81,10 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     let phases = parse_phases(&args.phases, args.seed)?;
     let pixels = parse_tile(args.tile.as_deref())?
         .map(|hogels| pipeline::hogels_to_pixels(&design, Kernel::LightField, hogels));
+    let panel = slm_target(&args, &design)?;
+    if panel.is_some() && pixels.is_some() {
+        anyhow::bail!("slm: a panel's image is the whole frame; drop --tile");
+    }
     let scene = args.scene.load(&design)?;
     std::fs::create_dir_all(&args.output)
         .with_context(|| format!("creating {}", args.output.display()))?;
@@ -65,7 +95,15 @@ pub fn run(args: HologramArgs) -> anyhow::Result<Outcome> {
     };
     match pixels {
         Some(px) => tile(&args, &design, &scene, &method, phases, px, kind),
-        None => whole(&args, &design, &scene, &method, phases, kind),
+        None => whole(
+            &args,
+            &design,
+            &scene,
+            &method,
+            phases,
+            kind,
+            panel.as_ref(),
+        ),
     }
 }
 
@@ -117,14 +155,18 @@ fn whole(
     method: &Method,
     phases: PhaseModel,
     kind: NpyType,
+    panel: Option<&SlmTarget>,
 ) -> anyhow::Result<Outcome> {
     let slm = SlmGrid::of(design).pixels;
     let mut outputs = design
         .wavelengths_m
         .iter()
-        .map(|l| {
+        .enumerate()
+        .map(|(i, l)| {
             let nm = (l * 1e9).round() as u32;
-            Output::new(&args.output, nm, slm.x, slm.y, kind)
+            let mut out = Output::new(&args.output, nm, slm.x, slm.y, kind)?;
+            out.panel = panel.map(|p| (p.clone(), p.encodings[i], l * 1e9));
+            Ok(out)
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let start = Instant::now();
@@ -160,7 +202,136 @@ fn whole(
     for path in paths {
         println!("  -> {}", path.display());
     }
+    if let Some(p) = panel {
+        println!(
+            "  {}: {}x{} px phase images of {} bits, the design's {}x{} px centred (slm_<nm>nm.png and .json)",
+            p.slm.name, p.panel.x, p.panel.y, p.encodings[0].bits, slm.x, slm.y
+        );
+    }
     Ok(Outcome::Success)
+}
+
+/// The panel `--slm` names, checked against the design before anything is computed.
+#[derive(Debug, Clone)]
+struct SlmTarget {
+    slm: holodesign::catalogue::Slm,
+    panel: holodesign::display::design::Grid,
+    /// The method's label, for the sidecar.
+    method: String,
+    /// One per wavelength.
+    encodings: Vec<PanelEncoding>,
+}
+
+fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<SlmTarget>> {
+    let Some(name) = &args.slm else {
+        return Ok(None);
+    };
+    let catalogue = holodesign::catalogue::builtin();
+    let slm = holodesign::catalogue::find(&catalogue, name)
+        .ok_or_else(|| {
+            let names: Vec<&str> = catalogue.iter().map(|s| s.name.as_str()).collect();
+            anyhow::anyhow!(
+                "slm: '{name}' is not in the catalogue ({})",
+                names.join(", ")
+            )
+        })?
+        .clone();
+    if slm.modulation.as_deref().is_some_and(|m| m != "phase") {
+        anyhow::bail!(
+            "slm: {} modulates {}; --slm writes phase images for a phase panel",
+            slm.name,
+            slm.modulation.as_deref().unwrap_or_default()
+        );
+    }
+    let pitch_um = design.pitch_m * 1e6;
+    if (pitch_um - slm.pitch_um).abs() > 1e-6 * slm.pitch_um {
+        anyhow::bail!(
+            "slm: the design's pitch is {pitch_um} um, {}'s is {} um: the hologram's pixels are not the panel's",
+            slm.name,
+            slm.pitch_um
+        );
+    }
+    let (flip_x, flip_y) = match args.slm_flip.as_deref() {
+        None => (false, false),
+        Some("x") => (true, false),
+        Some("y") => (false, true),
+        Some("xy") | Some("yx") => (true, true),
+        Some(other) => anyhow::bail!("slm-flip: '{other}' is not x, y or xy"),
+    };
+    let base = PanelEncoding {
+        invert: args.slm_invert,
+        flip_x,
+        flip_y,
+        rotate_deg: args.slm_rotate,
+        ..PanelEncoding::bits(args.slm_bits)
+    };
+    base.check()?;
+    let n = design.wavelengths_m.len();
+    let levels = match &args.slm_2pi_level {
+        None => vec![base.two_pi_level; n],
+        Some(v) if v.len() == 1 => vec![v[0]; n],
+        Some(v) if v.len() == n => v.clone(),
+        Some(v) => anyhow::bail!(
+            "slm-2pi-level: {} levels for {n} wavelengths (give one for all, or one each)",
+            v.len()
+        ),
+    };
+    let encodings = levels
+        .into_iter()
+        .map(|two_pi_level| {
+            let e = PanelEncoding {
+                two_pi_level,
+                ..base
+            };
+            e.check().map(|()| e)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    let panel = slm.check()?;
+    // The fit, before any work: the placement of an empty image of the design's size.
+    let px = SlmGrid::of(design).pixels;
+    slm::place(
+        &vec![0; px.x as usize * px.y as usize],
+        px.x,
+        px.y,
+        panel,
+        &base,
+        &slm.name,
+    )?;
+    Ok(Some(SlmTarget {
+        slm,
+        panel,
+        method: args.method.one()?.label(),
+        encodings,
+    }))
+}
+
+/// What the sidecar `slm_<nm>nm.json` records of a panel image.
+#[derive(Serialize)]
+struct Sidecar<'a> {
+    /// The catalogue panel, its maker and model.
+    panel: &'a str,
+    maker: Option<&'a str>,
+    model: Option<&'a str>,
+    /// The image file beside it.
+    image: String,
+    /// The panel's pixels and pitch.
+    resolution: [u32; 2],
+    pitch_um: f64,
+    /// The wavelength this image is for.
+    wavelength_nm: f64,
+    /// The method that computed the hologram.
+    method: &'a str,
+    /// The design's pixels as placed (after any rotation), and the panel pixel of their
+    /// top-left corner.
+    placed_px: [u32; 2],
+    origin_px: [u32; 2],
+    /// How a phase became a level.
+    encoding: PanelEncoding,
+    mapping: &'static str,
+    /// Levels in use: 0 to `levels` − 1 (`two_pi_level`).
+    levels: u32,
+    /// How the PNG holds a level.
+    png: String,
 }
 
 /// One wavelength's files: the `.npy` written a strip at a time, the amplitude and phase kept
@@ -173,6 +344,10 @@ struct Output {
     npy: AtomicFile,
     amplitude: Vec<f32>,
     phase: Vec<u8>,
+    /// The panel, its encoding at this wavelength and the wavelength (nm), with `--slm`.
+    panel: Option<(SlmTarget, PanelEncoding, f64)>,
+    /// The panel's levels of the design's pixels, with `--slm`.
+    levels: Vec<u16>,
 }
 
 impl Output {
@@ -188,6 +363,8 @@ impl Output {
             npy,
             amplitude: Vec::with_capacity(n),
             phase: Vec::with_capacity(n),
+            panel: None,
+            levels: Vec::new(),
         })
     }
 
@@ -197,14 +374,15 @@ impl Output {
         let mut bytes = Vec::with_capacity(h.field.len() * 16);
         npy::append(&h.field, self.kind, &mut bytes);
         self.npy.write(&bytes)?;
-        let tau = std::f64::consts::TAU;
         self.amplitude
             .extend(h.field.iter().map(|z| z.norm() as f32));
-        self.phase.extend(
-            h.field
-                .iter()
-                .map(|z| (z.arg().rem_euclid(tau) / tau * 255.0).round() as u8),
-        );
+        // The preview: 256 levels, floor(φ/2π·256), as an 8-bit panel's.
+        let preview = PanelEncoding::bits(8);
+        self.phase
+            .extend(h.field.iter().map(|z| preview.level(z.arg()) as u8));
+        if let Some((_, e, _)) = &self.panel {
+            self.levels.extend(h.field.iter().map(|z| e.level(z.arg())));
+        }
         Ok(())
     }
 
@@ -224,8 +402,77 @@ impl Output {
         let nm = self.nm;
         write_png(&self.dir.join(format!("amplitude_{nm}nm.png")), amplitude)?;
         write_png(&self.dir.join(format!("phase_{nm}nm.png")), phase)?;
+        if let Some((target, encoding, wavelength_nm)) = &self.panel {
+            write_panel(
+                &self.dir,
+                nm,
+                w,
+                h,
+                &self.levels,
+                target,
+                encoding,
+                *wavelength_nm,
+            )?;
+        }
         let path = self.dir.join(format!("hologram_{nm}nm.npy"));
         self.npy.commit()?;
         Ok(path)
     }
+}
+
+/// One wavelength's panel image and its sidecar.
+#[allow(clippy::too_many_arguments)]
+fn write_panel(
+    dir: &Path,
+    nm: u32,
+    width: u32,
+    height: u32,
+    levels: &[u16],
+    target: &SlmTarget,
+    encoding: &PanelEncoding,
+    wavelength_nm: f64,
+) -> anyhow::Result<()> {
+    let placed = slm::place(
+        levels,
+        width,
+        height,
+        target.panel,
+        encoding,
+        &target.slm.name,
+    )?;
+    let (pw, ph) = (target.panel.x, target.panel.y);
+    let image = format!("slm_{nm}nm.png");
+    let png = if encoding.bits == 8 {
+        let bytes = placed.levels.iter().map(|&l| l as u8).collect();
+        write_png(
+            &dir.join(&image),
+            image::GrayImage::from_raw(pw, ph, bytes).context("the panel image")?,
+        )?;
+        "8-bit grey: the level".to_string()
+    } else {
+        write_png(
+            &dir.join(&image),
+            image::ImageBuffer::<image::Luma<u16>, Vec<u16>>::from_raw(pw, ph, placed.levels)
+                .context("the panel image")?,
+        )?;
+        format!("16-bit grey: the level, in the low {} bits", encoding.bits)
+    };
+    let sidecar = Sidecar {
+        panel: &target.slm.name,
+        maker: target.slm.maker.as_deref(),
+        model: target.slm.model.as_deref(),
+        image,
+        resolution: [pw, ph],
+        pitch_um: target.slm.pitch_um,
+        wavelength_nm,
+        method: &target.method,
+        placed_px: [placed.placed.x, placed.placed.y],
+        origin_px: placed.origin,
+        encoding: *encoding,
+        mapping: "level = floor(phase / 2pi * two_pi_level) mod two_pi_level, the phase of the hologram's field (its amplitude discarded), written as -phase when invert; the design's pixels flipped, then rotated clockwise, then centred; 0 outside them",
+        levels: encoding.two_pi_level,
+        png,
+    };
+    let json = serde_json::to_string_pretty(&sidecar)? + "\n";
+    super::output::write_atomic(&dir.join(format!("slm_{nm}nm.json")), json.as_bytes())
 }

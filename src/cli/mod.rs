@@ -34,7 +34,7 @@ pub struct Cli {
 enum Command {
     /// The whole path on the built-in default (the prototype and the bunny): model, optimize,
     /// search for the cheapest configuration that passes (method, hogels, sampling,
-    /// precision, encoding), export results/explore/renderer.json.
+    /// precision, encoding, phase model), export results/explore/renderer.json.
     Explore(explore::ExploreArgs),
     /// Evaluate one design with the analytic model (FoV, eye box, DoF, hogel layout, cost).
     #[command(allow_negative_numbers = true)]
@@ -66,10 +66,12 @@ enum Command {
     /// the SLM; recommend the cheapest that meets the tolerance.
     #[command(allow_negative_numbers = true)]
     Hogel(hogel::HogelArgs),
-    /// Run one of the paper's studies (fig14, fig18, fig10; failures: fig11, fig17, fresnel, precision, fig15, occlusion; hogel) into
-    /// results/<name>/: data.csv and chart.png.
+    /// Run one of the paper's studies (fig14, fig18, fig10; failures: fig11, fig17, fresnel,
+    /// precision, fig15, occlusion; hogel, phase-models) into results/<name>/: data.csv and
+    /// chart.png.
     Study(study::StudyArgs),
-    /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable.
+    /// Run sweep specs (sweeps/*.toml) into results/<name>/: CSV and charts; resumable, and
+    /// split over machines with --shard K/N or --shard auto (Slurm, Kubernetes).
     Sweep(sweep::SweepArgs),
     /// Join the shards of a sweep run with --shard into the file a single run writes.
     Merge(sweep::MergeArgs),

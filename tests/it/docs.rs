@@ -1,8 +1,9 @@
 //! `docs/json.md` lists every key the three JSON outputs write: `model --json --layout`,
 //! `validate --json` and `renderer.json` (`export`). Each key of each output must be named in
 //! the first column of one of its tables, so that a key added without its line fails here.
-//! The validation runs on a small SLM (160x120, 2x2 hogels, 5 px/deg: seconds) with every
-//! optional record asked for (the error budget, the reference hologram, draws).
+//! The validation runs on a small SLM (160x120, 2x2 hogels, 5 px/deg: seconds); the two
+//! records it leaves empty unless asked for (the reference hologram's, minutes, and the error
+//! budget's, one more validation per line) are checked as their types serialise.
 
 use std::collections::BTreeSet;
 
@@ -111,12 +112,35 @@ fn every_key_of_validate_json_and_renderer_json_is_documented() {
         holodesign()
             .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
             .args(DESIGN)
-            .args(["--tolerance-db", "10", "--timing-s", "0"])
-            .args(["--budget", "--reference-hologram", "2", "--draws", "2"]),
+            .args(["--tolerance-db", "10", "--timing-s", "0", "--draws", "2"]),
     );
-    assert!(record["ideal"].is_object() && !record["methods"][0]["budget"][0].is_null());
     let missing = undocumented(&record, &[]);
     assert!(missing.is_empty(), "not in docs/json.md: {missing:#?}");
+    let ideal = holodesign::validate::IdealRecord {
+        psnr_db: 40.0,
+        ssim: 0.9,
+        form: String::new(),
+        converged_db: 50.0,
+        spacing_px: 2.0,
+        emitters: 1,
+        classes: 1,
+        pairs: 1,
+        seconds: 1.0,
+    };
+    let line = holodesign::validate::BudgetEntry {
+        switched_off: String::new(),
+        label: String::new(),
+        worst_psnr_db: None,
+        gain_db: None,
+        why_not: None,
+    };
+    for part in [
+        serde_json::to_value(ideal).unwrap(),
+        serde_json::to_value(line).unwrap(),
+    ] {
+        let missing = undocumented(&part, &[]);
+        assert!(missing.is_empty(), "not in docs/json.md: {missing:#?}");
+    }
 
     let dir = tempfile::tempdir().unwrap();
     let path = dir.path().join("renderer.json");

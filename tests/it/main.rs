@@ -26,6 +26,7 @@ mod reconstruct_cli;
 mod reference;
 mod render_cli;
 mod scenes;
+mod slm_cli;
 mod stereogram;
 mod studies;
 mod sweep_cli;

@@ -1,0 +1,319 @@
+//! SLM-ready phase images: a hologram's phase as the levels a phase panel's driver takes, at
+//! the panel's native resolution. A level is floor(φ/2π·L) mod L, L the level that shows 2π
+//! (2^bits unless the panel is calibrated to another), so that every level is reachable and
+//! two phases 2π/L apart never share one (rounding onto 2^bits − 1 steps, the old preview's
+//! mapping, makes two neighbours collide). The design's pixels are flipped, rotated and then
+//! centred on the panel, the rest padded with level 0; a design that does not fit the panel,
+//! or whose pitch is not the panel's, is refused. Levels above 8 bits are written as 16-bit
+//! grey values (the level itself, in the low bits); a panel whose driver packs 10 bits into
+//! colour channels needs that packing done by its own tools.
+
+use std::f64::consts::TAU;
+
+use serde::Serialize;
+
+use crate::display::InputError;
+use crate::display::design::Grid;
+
+/// How a panel takes its phase image.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+pub struct PanelEncoding {
+    /// Bits per level: 8, 10 or 12.
+    pub bits: u8,
+    /// The level that shows 2π (at most 2^bits; 2^bits for a panel calibrated to its range).
+    pub two_pi_level: u32,
+    /// The panel's phase runs the other way: each phase is written as −φ.
+    pub invert: bool,
+    /// Mirror the image left to right (before the rotation).
+    pub flip_x: bool,
+    /// Mirror the image top to bottom (before the rotation).
+    pub flip_y: bool,
+    /// Rotate the image clockwise by this (0, 90, 180 or 270 degrees), after the flips.
+    pub rotate_deg: u16,
+}
+
+impl PanelEncoding {
+    /// The plain encoding at `bits`: 2π at 2^bits, no inversion, flip or rotation.
+    pub fn bits(bits: u8) -> PanelEncoding {
+        PanelEncoding {
+            bits,
+            two_pi_level: 1 << bits.min(16),
+            invert: false,
+            flip_x: false,
+            flip_y: false,
+            rotate_deg: 0,
+        }
+    }
+
+    /// Its own checks, each error naming its flag.
+    pub fn check(&self) -> Result<(), InputError> {
+        if ![8, 10, 12].contains(&self.bits) {
+            return Err(InputError::new(
+                "slm-bits",
+                format!("{} is not 8, 10 or 12", self.bits),
+            ));
+        }
+        let most = 1u32 << self.bits;
+        if !(2..=most).contains(&self.two_pi_level) {
+            return Err(InputError::new(
+                "slm-2pi-level",
+                format!(
+                    "{} is not between 2 and {most} (the levels of {} bits)",
+                    self.two_pi_level, self.bits
+                ),
+            ));
+        }
+        if ![0, 90, 180, 270].contains(&self.rotate_deg) {
+            return Err(InputError::new(
+                "slm-rotate",
+                format!("{} is not 0, 90, 180 or 270 degrees", self.rotate_deg),
+            ));
+        }
+        Ok(())
+    }
+
+    /// The level of phase `phase` (radians, any value): floor(φ/2π·L) mod L.
+    pub fn level(&self, phase: f64) -> u16 {
+        let phase = if self.invert { -phase } else { phase };
+        let l = self.two_pi_level as f64;
+        let turn = phase.rem_euclid(TAU) / TAU;
+        ((turn * l).floor() as u32 % self.two_pi_level) as u16
+    }
+}
+
+/// Where the design's image sits on the panel, and the panel's image.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PanelImage {
+    /// The panel's pixels (width, height).
+    pub panel: Grid,
+    /// The design's pixels as placed (after the rotation).
+    pub placed: Grid,
+    /// The panel pixel of the placed image's top-left corner.
+    pub origin: [u32; 2],
+    /// Levels, row-major over the panel, 0 outside the placed image.
+    pub levels: Vec<u16>,
+}
+
+/// Place `levels` (the design's `width`×`height` pixels, row-major from the top) on a panel of
+/// `panel` pixels as `encoding` says: flipped, rotated, centred. Refused (naming `slm`) when
+/// the rotated image is larger than the panel along either axis.
+pub fn place(
+    levels: &[u16],
+    width: u32,
+    height: u32,
+    panel: Grid,
+    encoding: &PanelEncoding,
+    panel_name: &str,
+) -> Result<PanelImage, InputError> {
+    assert_eq!(levels.len(), width as usize * height as usize);
+    let turned = encoding.rotate_deg % 180 == 90;
+    let placed = if turned {
+        Grid {
+            x: height,
+            y: width,
+        }
+    } else {
+        Grid {
+            x: width,
+            y: height,
+        }
+    };
+    if placed.x > panel.x || placed.y > panel.y {
+        return Err(InputError::new(
+            "slm",
+            format!(
+                "the design's {width}x{height} px{} do not fit {panel_name}'s {}x{} px",
+                if turned { ", rotated," } else { "" },
+                panel.x,
+                panel.y
+            ),
+        ));
+    }
+    let origin = [(panel.x - placed.x) / 2, (panel.y - placed.y) / 2];
+    let mut out = vec![0u16; panel.x as usize * panel.y as usize];
+    let (w, h) = (width as i64, height as i64);
+    for j in 0..h {
+        for i in 0..w {
+            // Flips first, in the design's frame.
+            let x = if encoding.flip_x { w - 1 - i } else { i };
+            let y = if encoding.flip_y { h - 1 - j } else { j };
+            // Then the clockwise rotation into the placed frame.
+            let (u, v) = match encoding.rotate_deg {
+                90 => (h - 1 - y, x),
+                180 => (w - 1 - x, h - 1 - y),
+                270 => (y, w - 1 - x),
+                _ => (x, y),
+            };
+            let at = (origin[1] as i64 + v) * panel.x as i64 + origin[0] as i64 + u;
+            out[at as usize] = levels[(j * w + i) as usize];
+        }
+    }
+    Ok(PanelImage {
+        panel,
+        placed,
+        origin,
+        levels: out,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Every one of the 256 levels is reached, by the phase at the middle of its step, and two
+    /// phases one step (2π/256) apart always land on neighbouring levels, never on one: just
+    /// either side of every step's edge and at 9,973 phases spread over the turn (a prime
+    /// count, so that none falls within rounding of an edge, where either level is right).
+    /// The preview's old mapping, round(φ/2π·255), fails the same check (its steps are 2π/255
+    /// wide).
+    #[test]
+    fn every_level_is_reachable_and_no_two_phases_a_step_apart_collide() {
+        let e = PanelEncoding::bits(8);
+        let step = TAU / 256.0;
+        let mut seen = [false; 256];
+        for k in 0..256 {
+            let l = e.level((k as f64 + 0.5) * step);
+            assert_eq!(l as usize, k);
+            seen[l as usize] = true;
+        }
+        assert!(seen.iter().all(|&s| s));
+        let mut phases: Vec<f64> = (0..9973).map(|n| n as f64 * TAU / 9973.0).collect();
+        for k in 0..256 {
+            for d in [1e-9, -1e-9] {
+                phases.push(k as f64 * step + d);
+            }
+        }
+        let old = |phase: f64| (phase.rem_euclid(TAU) / TAU * 255.0).round() as u16;
+        let mut old_collides = false;
+        for &phase in &phases {
+            let (a, b) = (e.level(phase), e.level(phase + step));
+            assert_eq!(b, (a + 1) % 256, "phase {phase}: levels {a} and {b}");
+            old_collides |= old(phase) == old(phase + step);
+        }
+        assert!(old_collides, "the rounded mapping must show the collision");
+        // 10 and 12 bits: every level reached too.
+        for bits in [10u8, 12] {
+            let e = PanelEncoding::bits(bits);
+            let n = 1usize << bits;
+            let step = TAU / n as f64;
+            assert!((0..n).all(|k| e.level((k as f64 + 0.5) * step) as usize == k));
+        }
+    }
+
+    /// A panel calibrated to show 2π at level 200 uses levels 0–199; inversion writes −φ.
+    #[test]
+    fn a_two_pi_level_and_an_inversion_map_the_turn() {
+        let e = PanelEncoding {
+            two_pi_level: 200,
+            ..PanelEncoding::bits(8)
+        };
+        assert_eq!(e.level(TAU - 1e-9), 199);
+        assert_eq!(e.level(TAU), 0);
+        assert_eq!(e.level(TAU * 0.25), 50);
+        let inverted = PanelEncoding {
+            invert: true,
+            ..PanelEncoding::bits(8)
+        };
+        assert_eq!(inverted.level(TAU * 0.25 + 1e-9), 191);
+    }
+
+    #[test]
+    fn the_encoding_refuses_what_a_panel_cannot_take() {
+        let bad = |e: PanelEncoding, field: &str| {
+            let err = e.check().unwrap_err().to_string();
+            assert!(err.starts_with(field), "{err}");
+        };
+        bad(PanelEncoding::bits(9), "slm-bits");
+        bad(
+            PanelEncoding {
+                two_pi_level: 257,
+                ..PanelEncoding::bits(8)
+            },
+            "slm-2pi-level",
+        );
+        bad(
+            PanelEncoding {
+                rotate_deg: 45,
+                ..PanelEncoding::bits(8)
+            },
+            "slm-rotate",
+        );
+        assert!(PanelEncoding::bits(12).check().is_ok());
+    }
+
+    /// A 3x2 image on a 5x4 panel: centred with the padding at 0; flipped and rotated, each
+    /// corner lands where the transform puts it; too large a design is refused by name.
+    #[test]
+    fn the_image_is_flipped_rotated_and_centred_on_the_panel() {
+        let levels = [1u16, 2, 3, 4, 5, 6];
+        let panel = Grid { x: 5, y: 4 };
+        let plain = place(&levels, 3, 2, panel, &PanelEncoding::bits(8), "P").unwrap();
+        assert_eq!(plain.origin, [1, 1]);
+        #[rustfmt::skip]
+        assert_eq!(plain.levels, vec![
+            0, 0, 0, 0, 0,
+            0, 1, 2, 3, 0,
+            0, 4, 5, 6, 0,
+            0, 0, 0, 0, 0,
+        ]);
+        let turned = place(
+            &levels,
+            3,
+            2,
+            panel,
+            &PanelEncoding {
+                rotate_deg: 90,
+                ..PanelEncoding::bits(8)
+            },
+            "P",
+        )
+        .unwrap();
+        // Clockwise: the bottom-left pixel (4) comes to the top-left.
+        assert_eq!((turned.placed.x, turned.placed.y), (2, 3));
+        assert_eq!(turned.origin, [1, 0]);
+        #[rustfmt::skip]
+        assert_eq!(turned.levels, vec![
+            0, 4, 1, 0, 0,
+            0, 5, 2, 0, 0,
+            0, 6, 3, 0, 0,
+            0, 0, 0, 0, 0,
+        ]);
+        let flipped = place(
+            &levels,
+            3,
+            2,
+            panel,
+            &PanelEncoding {
+                flip_x: true,
+                flip_y: true,
+                ..PanelEncoding::bits(8)
+            },
+            "P",
+        )
+        .unwrap();
+        let rotated = place(
+            &levels,
+            3,
+            2,
+            panel,
+            &PanelEncoding {
+                rotate_deg: 180,
+                ..PanelEncoding::bits(8)
+            },
+            "P",
+        )
+        .unwrap();
+        assert_eq!(flipped.levels, rotated.levels, "both flips are a half turn");
+        let e = place(
+            &levels,
+            3,
+            2,
+            Grid { x: 2, y: 4 },
+            &PanelEncoding::bits(8),
+            "P",
+        )
+        .unwrap_err()
+        .to_string();
+        assert!(e.starts_with("slm") && e.contains("do not fit P"), "{e}");
+    }
+}
