@@ -7,20 +7,9 @@
 
 use std::collections::BTreeSet;
 
-use crate::util::holodesign;
+use crate::util::{SMALL_DESIGN, holodesign};
 use assert_cmd::Command;
 use serde_json::Value;
-
-const DESIGN: [&str; 8] = [
-    "--pitch-um",
-    "8",
-    "--resolution",
-    "160x120",
-    "--hogels",
-    "2x2",
-    "--angular-sampling-ppd",
-    "5",
-];
 
 /// The key names `docs/json.md` documents: every backticked name in the first column of a
 /// table row, its last path component (`hogels[].projection` documents `projection`).
@@ -111,7 +100,7 @@ fn every_key_of_validate_json_and_renderer_json_is_documented() {
     let record = json(
         holodesign()
             .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
-            .args(DESIGN)
+            .args(SMALL_DESIGN)
             .args(["--tolerance-db", "10", "--timing-s", "0", "--draws", "2"]),
     );
     let missing = undocumented(&record, &[]);
@@ -147,7 +136,7 @@ fn every_key_of_validate_json_and_renderer_json_is_documented() {
     holodesign()
         .args(["export", "--scene", "occluders", "--fit", "-q", "-o"])
         .arg(&path)
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(["--tolerance-db", "10"])
         .assert()
         .success();

@@ -10,21 +10,9 @@
 use std::collections::HashMap;
 use std::path::Path;
 
-use crate::util::holodesign;
+use crate::util::{SMALL_DESIGN, holodesign};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::studies::search::{Axes, Search};
-
-/// The design's flags.
-const DESIGN: [&str; 8] = [
-    "--pitch-um",
-    "8",
-    "--resolution",
-    "160x120",
-    "--hogels",
-    "2x2",
-    "--angular-sampling-ppd",
-    "5",
-];
 
 /// The axes searched: two methods, two grids, the design's sampling, one precision (at 10
 /// px/deg each validation takes three times as long).
@@ -82,7 +70,7 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
             "--tolerance-db",
             TOLERANCE_PASS,
         ])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(AXES)
         .arg("-o")
         .arg(&out)
@@ -162,7 +150,7 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
             "--tolerance-db",
             TOLERANCE_PASS,
         ])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(AXES)
         .arg("-o")
         .arg(&out)

@@ -7,25 +7,13 @@ use std::f64::consts::TAU;
 use holodesign::cgh::npy;
 use serde_json::Value;
 
-use crate::util::holodesign;
-
-const DESIGN: [&str; 10] = [
-    "--pitch-um",
-    "8",
-    "--resolution",
-    "160x120",
-    "--hogels",
-    "2x2",
-    "--angular-sampling-ppd",
-    "5",
-    "--wavelength-nm",
-    "532",
-];
+use crate::util::{SMALL_DESIGN, holodesign};
 
 fn hologram(dir: &std::path::Path, extra: &[&str]) -> assert_cmd::assert::Assert {
     holodesign()
         .args(["hologram", "--scene", "occluders", "--fit"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
+        .args(["--wavelength-nm", "532"])
         .args(extra)
         .arg("-o")
         .arg(dir)

@@ -10,6 +10,19 @@ pub fn holodesign() -> Command {
     Command::cargo_bin("holodesign").expect("the holodesign binary is built")
 }
 
+/// The small plane-wave design the command tests run on: 160×120 px of 8 um, 2×2 hogels,
+/// 5 px/deg (a validation of the occluders in seconds: 16 expected-intensity classes).
+pub const SMALL_DESIGN: [&str; 8] = [
+    "--pitch-um",
+    "8",
+    "--resolution",
+    "160x120",
+    "--hogels",
+    "2x2",
+    "--angular-sampling-ppd",
+    "5",
+];
+
 /// SplitMix64: seeded, repeatable uniform numbers in [0, 1).
 pub struct Rng(pub u64);
 

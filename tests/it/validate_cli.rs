@@ -3,7 +3,7 @@
 //! reference kernel's one-view-per-pixel tiles render in seconds; the physics per pixel is
 //! the full design's.
 
-use crate::util::holodesign;
+use crate::util::{SMALL_DESIGN, holodesign};
 use serde_json::Value;
 
 /// The tolerance the tests pass at. Against the reference made from the scene alone, compared
@@ -14,17 +14,6 @@ use serde_json::Value;
 /// fail at 25. 5 px/deg keeps the expected intensity to 16 classes (64 at 10 px/deg, three
 /// times the run time).
 const TOLERANCE: [&str; 2] = ["--tolerance-db", "10"];
-
-const DESIGN: [&str; 8] = [
-    "--pitch-um",
-    "8",
-    "--resolution",
-    "160x120",
-    "--hogels",
-    "2x2",
-    "--angular-sampling-ppd",
-    "5",
-];
 
 /// Every error `value` has against `schema/renderer.schema.json`, after checking the schema
 /// itself against the JSON Schema 2020-12 meta-schema (the `jsonschema` crate).
@@ -51,7 +40,7 @@ fn schema_errors(value: &Value) -> Vec<String> {
 fn validate_passes_and_fails_with_the_tolerance() {
     let out = holodesign()
         .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(TOLERANCE)
         .output()
         .unwrap();
@@ -93,7 +82,7 @@ fn validate_passes_and_fails_with_the_tolerance() {
             "centre,nowhere",
             "-q",
         ])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .output()
         .unwrap();
     assert!(!out.status.success());
@@ -105,14 +94,14 @@ fn validate_passes_and_fails_with_the_tolerance() {
     holodesign()
         .args(["validate", "--scene", "occluders", "--fit", "-q"])
         .args(["--tolerance-db", "25"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .assert()
         .code(1);
     // A tolerance the reference cannot support is refused, naming the sampling to raise.
     let out = holodesign()
         .args(["validate", "--scene", "occluders", "--fit", "-q"])
         .args(["--tolerance-db", "200"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -126,7 +115,7 @@ fn export_writes_a_config_that_matches_the_schema_and_revalidates() {
     holodesign()
         .args(["export", "--scene", "occluders", "--fit", "-q", "-o"])
         .arg(&path)
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(TOLERANCE)
         .assert()
         .success();
@@ -194,7 +183,7 @@ fn export_refuses_a_design_that_did_not_pass() {
             "-o",
         ])
         .arg(&path)
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(1));
@@ -206,7 +195,7 @@ fn export_refuses_a_design_that_did_not_pass() {
 fn bad_methods_are_refused_by_name() {
     let out = holodesign()
         .args(["validate", "--methods", "light-field/f16", "-q"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .output()
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
@@ -272,7 +261,7 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
                 "--method",
                 label,
             ])
-            .args(DESIGN)
+            .args(SMALL_DESIGN)
             .arg("-o")
             .arg(&out)
             .assert()
@@ -288,7 +277,7 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
             ])
             .args(["--focus-mm", "60", "-o"])
             .arg(dir.path().join("r"))
-            .args(DESIGN)
+            .args(SMALL_DESIGN)
             .assert()
             .success();
         let index: Value =
@@ -316,7 +305,7 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
             "reference",
         ])
         .args(["--tolerance-db", "200"])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .output()
         .unwrap();
     assert!(String::from_utf8_lossy(&out.stderr).contains("has not converged"));
@@ -324,7 +313,7 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
     let out = holodesign()
         .args(["validate", "--json", "-q", "--scene", "occluders", "--fit"])
         .args(["--method", &labels.join(",")])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(TOLERANCE)
         .output()
         .unwrap();
@@ -350,7 +339,7 @@ fn one_label_list_runs_through_hologram_reconstruct_and_validate() {
                 "--method",
                 "light-field/f16",
             ])
-            .args(DESIGN)
+            .args(SMALL_DESIGN)
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(2), "{command}");
@@ -399,7 +388,7 @@ fn the_reference_hologram_is_reported_against_the_ideal_image() {
     let run = |extra: &[&str]| -> Value {
         let out = holodesign()
             .args(["validate", "--scene", "occluders", "--fit", "--json", "-q"])
-            .args(DESIGN)
+            .args(SMALL_DESIGN)
             .args(TOLERANCE)
             .args(extra)
             .output()
@@ -450,7 +439,7 @@ fn each_method_carries_its_phase_model_into_the_record() {
         .args(["validate", "--json", "-q", "--scene", "occluders", "--fit"])
         .args(["--sites", "centre", "--timing-s", "0"])
         .args(["--method", &labels.join(",")])
-        .args(DESIGN)
+        .args(SMALL_DESIGN)
         .args(TOLERANCE)
         .output()
         .unwrap();
