@@ -255,8 +255,16 @@ impl Pictures {
         }
         let mut captions = vec!["ideal image\n(the reference)".to_string()];
         for c in columns {
-            captions.push(format!("{}\nworst {:.1} dB", c.name, c.psnr_db));
-            captions.push(format!("{}\ndifference x{}", c.name, DIFFERENCE_GAIN));
+            // The label on its own line, so that a long one stays within its column; the
+            // difference beside it needs no name.
+            let caption = match c.name.split_once(' ') {
+                Some((label, rest)) => format!("{label}\n{rest}, worst {:.1} dB", c.psnr_db),
+                None => format!("{}\nworst {:.1} dB", c.name, c.psnr_db),
+            };
+            captions.push(caption);
+            captions.push(format!(
+                "its difference x{DIFFERENCE_GAIN}\nfrom the reference"
+            ));
         }
         files.push((
             "contact_sheet.png".into(),
