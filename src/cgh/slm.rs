@@ -94,18 +94,16 @@ pub struct PanelImage {
     pub levels: Vec<u16>,
 }
 
-/// Place `levels` (the design's `width`×`height` pixels, row-major from the top) on a panel of
-/// `panel` pixels as `encoding` says: flipped, rotated, centred. Refused (naming `slm`) when
-/// the rotated image is larger than the panel along either axis.
-pub fn place(
-    levels: &[u16],
+/// Where a design of `width`×`height` pixels sits on a panel of `panel` pixels as `encoding`
+/// turns it: its placed size and the panel pixel of its top-left corner. Refused (naming
+/// `slm`) when the turned image is larger than the panel along either axis.
+pub fn layout(
     width: u32,
     height: u32,
     panel: Grid,
     encoding: &PanelEncoding,
     panel_name: &str,
-) -> Result<PanelImage, InputError> {
-    assert_eq!(levels.len(), width as usize * height as usize);
+) -> Result<(Grid, [u32; 2]), InputError> {
     let turned = encoding.rotate_deg % 180 == 90;
     let placed = if turned {
         Grid {
@@ -129,7 +127,22 @@ pub fn place(
             ),
         ));
     }
-    let origin = [(panel.x - placed.x) / 2, (panel.y - placed.y) / 2];
+    Ok((placed, [(panel.x - placed.x) / 2, (panel.y - placed.y) / 2]))
+}
+
+/// Place `levels` (the design's `width`×`height` pixels, row-major from the top) on a panel of
+/// `panel` pixels as `encoding` says: flipped, rotated, centred. Refused (naming `slm`) when
+/// the rotated image is larger than the panel along either axis.
+pub fn place(
+    levels: &[u16],
+    width: u32,
+    height: u32,
+    panel: Grid,
+    encoding: &PanelEncoding,
+    panel_name: &str,
+) -> Result<PanelImage, InputError> {
+    assert_eq!(levels.len(), width as usize * height as usize);
+    let (placed, origin) = layout(width, height, panel, encoding, panel_name)?;
     let mut out = vec![0u16; panel.x as usize * panel.y as usize];
     let (w, h) = (width as i64, height as i64);
     for j in 0..h {

@@ -287,16 +287,9 @@ fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<Slm
         })
         .collect::<Result<Vec<_>, _>>()?;
     let panel = slm.check()?;
-    // The fit, before any work: the placement of an empty image of the design's size.
+    // The fit, before any work.
     let px = SlmGrid::of(design).pixels;
-    slm::place(
-        &vec![0; px.x as usize * px.y as usize],
-        px.x,
-        px.y,
-        panel,
-        &base,
-        &slm.name,
-    )?;
+    slm::layout(px.x, px.y, panel, &base, &slm.name)?;
     Ok(Some(SlmTarget {
         slm,
         panel,
