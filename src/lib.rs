@@ -17,6 +17,9 @@ pub mod lightfield;
 /// encodings, `.npy`.
 pub mod cgh;
 
+/// Inputs by name: a design, a scene, the initial phases, as the command line and Python name them.
+pub mod inputs;
+
 /// The one path from (design, scene, method, pixels) to holograms.
 pub mod pipeline;
 

@@ -154,6 +154,25 @@ pub struct Setup {
 }
 
 impl Setup {
+    /// Where `design` shows its holograms: its effective SLM, and under a plane wave its eye
+    /// relief (the design's, or the shortest at which its eye box forms at every wavelength).
+    pub fn of_design(design: &crate::display::Design, oversample: usize) -> Setup {
+        let slm = SlmGrid::of(design);
+        let eye_relief_m = match slm.focal_length_m {
+            None => Some(
+                design
+                    .eye_relief_m
+                    .unwrap_or_else(|| min_eye_relief_m(&slm, &design.wavelengths_m)),
+            ),
+            Some(_) => None,
+        };
+        Setup {
+            slm,
+            eye_relief_m,
+            oversample,
+        }
+    }
+
     /// A setup with `oversample` = 1.
     pub fn new(slm: SlmGrid, eye_relief_m: Option<f64>) -> Setup {
         Setup {

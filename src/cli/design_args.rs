@@ -1,9 +1,6 @@
 //! The design flags shared by every subcommand that takes a design, and how they combine with
 //! `--design`.
 
-use std::path::Path;
-
-use anyhow::{Context, bail};
 use clap::Args;
 use holodesign::display::design::EyepieceSpec;
 use holodesign::display::{Design, DesignSpec, InputError};
@@ -118,7 +115,7 @@ impl DesignArgs {
         let flags = self.flags()?;
         let any_flag = flags != DesignSpec::default() || self.no_eyepiece;
         let base = match self.design.as_deref() {
-            Some(name_or_path) => load(name_or_path)?,
+            Some(name_or_path) => holodesign::inputs::design_spec(name_or_path)?,
             None if any_flag => DesignSpec::default(),
             None => DesignSpec::prototype(),
         };
@@ -133,31 +130,4 @@ impl DesignArgs {
     pub fn design(&self) -> anyhow::Result<Design> {
         Ok(Design::from_spec(&self.spec()?)?)
     }
-}
-
-fn load(name_or_path: &str) -> anyhow::Result<DesignSpec> {
-    if let Some(spec) = DesignSpec::builtin(name_or_path) {
-        return Ok(spec);
-    }
-    let path = Path::new(name_or_path);
-    if !path.exists() {
-        bail!(
-            "design: '{name_or_path}' is neither a file nor a built-in design ({})",
-            DesignSpec::BUILTINS.join(", ")
-        );
-    }
-    let text = std::fs::read_to_string(path)
-        .with_context(|| format!("design: reading {}", path.display()))?;
-    if text.trim().is_empty() {
-        anyhow::bail!(
-            "design: {} is empty; a design file sets at least pitch_um and resolution (see designs/)",
-            path.display()
-        );
-    }
-    let mut spec =
-        DesignSpec::from_toml(&text).with_context(|| format!("design file {}", path.display()))?;
-    if spec.name.is_none() {
-        spec.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
-    }
-    Ok(spec)
 }

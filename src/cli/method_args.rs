@@ -64,10 +64,5 @@ impl MethodArgs {
 
 /// `--phases NAME` with `--seed`: random, smooth or zero.
 pub fn parse_phases(text: &str, seed: u64) -> anyhow::Result<PhaseModel> {
-    Ok(match text {
-        "random" => PhaseModel::Random { seed },
-        "zero" => PhaseModel::Zero,
-        "smooth" => PhaseModel::Smooth { seed },
-        other => bail!("phases: '{other}' is not random, smooth or zero"),
-    })
+    Ok(holodesign::inputs::phases(text, seed)?)
 }

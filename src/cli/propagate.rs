@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Context, bail};
 use clap::{Args, ValueEnum};
 use holodesign::cgh::npy;
-use holodesign::propagation::{self, AngularSpectrum, Grid, Padding, Propagation, Propagator};
+use holodesign::propagation::{self, AngularSpectrum, Padding, Propagation, Propagator};
 
 use super::Outcome;
 use super::output::write_atomic;
@@ -41,42 +41,6 @@ enum PaddingArg {
     None,
 }
 
-/// The numbers of a propagation as the user gave them, checked and in SI units.
-struct Numbers {
-    pitch_m: f64,
-    wavelength_m: f64,
-    distance_m: f64,
-    padding: Padding,
-}
-
-/// The one place the command's numbers are checked and converted to SI.
-fn numbers(args: &PropagateArgs) -> anyhow::Result<Numbers> {
-    if !(args.pitch_um.is_finite() && args.pitch_um > 0.0) {
-        bail!(
-            "pitch_um: {} is not a positive pitch; give the sample spacing in um",
-            args.pitch_um
-        );
-    }
-    if !(args.wavelength_nm.is_finite() && args.wavelength_nm > 0.0) {
-        bail!(
-            "wavelength_nm: {} is not a positive wavelength; give it in nm",
-            args.wavelength_nm
-        );
-    }
-    if !args.distance_mm.is_finite() {
-        bail!("distance_mm: {} is not a finite distance", args.distance_mm);
-    }
-    Ok(Numbers {
-        pitch_m: args.pitch_um * 1e-6,
-        wavelength_m: args.wavelength_nm * 1e-9,
-        distance_m: args.distance_mm * 1e-3,
-        padding: match args.padding {
-            PaddingArg::Double => Padding::Double,
-            PaddingArg::None => Padding::None,
-        },
-    })
-}
-
 /// The header of the `.npy` at `path`, read alone (a header is at most 4 GiB by the format,
 /// in practice a few hundred bytes: up to 64 KiB is read).
 fn read_header(path: &Path) -> anyhow::Result<npy::Header> {
@@ -96,20 +60,22 @@ fn read_field(path: &Path) -> anyhow::Result<(Vec<num_complex::Complex64>, usize
 }
 
 pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
-    let n = numbers(&args)?;
-    // The size is checked from the header, before the data is read.
+    // The numbers first, then the size from the header, before the data is read.
+    Propagation::in_user_units(1, 1, args.pitch_um, args.wavelength_nm, args.distance_mm)?;
     let header = read_header(&args.input)?;
     let kind = header.kind;
-    let setup = Propagation {
-        grid: Grid {
-            nx: header.columns,
-            ny: header.rows,
-            pitch_m: n.pitch_m,
-        },
-        wavelength_m: n.wavelength_m,
-        distance_m: n.distance_m,
+    let setup = Propagation::in_user_units(
+        header.columns,
+        header.rows,
+        args.pitch_um,
+        args.wavelength_nm,
+        args.distance_mm,
+    )?;
+    let padding = match args.padding {
+        PaddingArg::Double => Padding::Double,
+        PaddingArg::None => Padding::None,
     };
-    let plan = AngularSpectrum::new(&setup, n.padding)
+    let plan = AngularSpectrum::new(&setup, padding)
         .with_context(|| format!("IN.npy {}", args.input.display()))?;
     let (mut field, rows, columns) = read_field(&args.input)?;
     plan.propagate_with_scratch(&mut field, &mut plan.scratch())?;
@@ -125,7 +91,7 @@ pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
         );
     }
     write_atomic(&args.output, &npy::write(&field, rows, columns, kind))?;
-    let padding = match n.padding {
+    let padding = match padding {
         Padding::Double => "zero-padded x2",
         Padding::None => "no padding",
     };

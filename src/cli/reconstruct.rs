@@ -243,19 +243,8 @@ pub fn run(args: ReconstructArgs) -> anyhow::Result<Outcome> {
         (None, false) => read_holograms(&args.hologram, &design, &grid)?,
         (Some(scene), true) => compute_holograms(&args, scene, &design)?,
     };
-    let eye_relief_m = match grid.focal_length_m {
-        None => Some(
-            design
-                .eye_relief_m
-                .unwrap_or_else(|| reconstruct::min_eye_relief_m(&grid, &design.wavelengths_m)),
-        ),
-        Some(_) => None,
-    };
-    let setup = Setup {
-        slm: grid,
-        eye_relief_m,
-        oversample: n.oversample,
-    };
+    let setup = Setup::of_design(&design, n.oversample);
+    let eye_relief_m = setup.eye_relief_m;
     let eye = Eye {
         pupil_diameter_m: n.pupil_diameter_m,
         pupil_centre_m: n.pupil_centre_m,

@@ -1,14 +1,14 @@
 //! `holodesign render`: render a scene's holographic light field for a design and write it as
 //! colour and depth mosaics of the elemental images (PNG, like the paper's Fig. 4).
 
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, bail};
 use clap::Args;
 use holodesign::display::Design;
 use holodesign::lightfield::{self, CameraLayout, HogelRect, mosaic};
-use holodesign::scene::{self, Scene, SceneParams};
+use holodesign::scene::Scene;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -59,31 +59,7 @@ impl SceneArgs {
 
 /// The scene a `--scene` value names, for a design.
 pub fn load_scene(name: &str, fit: bool, design: &Design) -> anyhow::Result<Scene> {
-    let params = SceneParams::for_design(design);
-    let scene = if scene::BUILTIN_NAMES.contains(&name) {
-        scene::builtin(name, &params)?
-    } else {
-        let path = Path::new(name);
-        if !path.exists() {
-            bail!(
-                "scene: '{name}' is neither a built-in scene ({}) nor a file",
-                scene::BUILTIN_NAMES.join(", ")
-            );
-        }
-        let mesh = scene::load_obj(path)?;
-        Scene {
-            points: Vec::new(),
-            name: path
-                .file_stem()
-                .map_or("obj".into(), |s| s.to_string_lossy().into_owned()),
-            meshes: vec![mesh],
-        }
-    };
-    Ok(if fit {
-        scene::fit(&scene, &params)
-    } else {
-        scene
-    })
+    Ok(holodesign::inputs::scene(name, fit, design)?)
 }
 
 /// The `--tile X0,Y0,W,H` rectangle of hogels.

@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 use holodesign::export::RendererConfig;
 use holodesign::format::db as format_db;
-use holodesign::validate::{self, Plan, Report, Request, Site};
+use holodesign::validate::options::Options;
+use holodesign::validate::{self, Report, Request};
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -106,65 +107,30 @@ pub struct ValidateArgs {
     pub quiet: bool,
 }
 
-/// The most single draws `--draws` takes.
-const MAX_DRAWS: u32 = 4096;
-
 /// The validation the arguments describe.
 pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
-    if !(args.tolerance_db.is_finite()) {
-        anyhow::bail!("tolerance_db: {} is not a number of dB", args.tolerance_db);
-    }
-    if !(args.pupil_mm.is_finite() && args.pupil_mm > 0.0) {
-        anyhow::bail!("pupil_mm: {} must be a positive diameter", args.pupil_mm);
-    }
-    if let Some(d) = &args.focus_mm
-        && let Some(bad) = d.iter().find(|z| !(z.is_finite() && **z > 0.0))
-    {
-        anyhow::bail!("focus_mm: {bad} must be a depth behind the SLM (> 0)");
-    }
-    if args.draws > MAX_DRAWS {
-        anyhow::bail!(
-            "draws: {} is more than {MAX_DRAWS}: each draw is one more hologram and reconstruction per method",
-            args.draws
-        );
-    }
-    let mut sites = Vec::new();
-    for name in &args.sites {
-        if name == "all" {
-            sites.extend(Site::ALL);
-        } else {
-            sites.push(
-                name.parse::<Site>()
-                    .map_err(|why| anyhow::anyhow!("sites: {why}"))?,
-            );
-        }
-    }
-    let plan = Plan {
-        methods: args.method.methods(),
-        sites,
-        tolerance_psnr_db: args.tolerance_db,
+    let options = Options {
+        methods: args.method.methods.iter().map(ToString::to_string).collect(),
+        tolerance_db: args.tolerance_db,
+        sites: args.sites.clone(),
         tile_hogels: args.tile_hogels,
-        pupil_diameter_m: args.pupil_mm * 1e-3,
-        focus_depths_m: args
-            .focus_mm
-            .as_ref()
-            .map(|d| d.iter().map(|z| z * 1e-3).collect()),
+        focus_mm: args.focus_mm.clone(),
+        pupil_mm: args.pupil_mm,
         seed: args.seed,
-        phases: Some(super::method_args::parse_phases(&args.phases, args.seed)?),
         reference_px: args.reference_px,
+        phases: args.phases.clone(),
         acuity_arcmin: args.acuity_arcmin,
         pupil_samples: args.pupil_samples,
         budget: args.budget,
         draws: args.draws,
         timing_s: args.timing_s,
-        hologram_spacing_px: args.reference_hologram,
-        ..Plan::default()
+        reference_hologram: args.reference_hologram,
     };
     Ok(Request {
         spec: args.design.spec()?,
         scene: args.scene.name.clone(),
         fit: args.scene.fit,
-        plan,
+        plan: options.plan()?,
     })
 }
 

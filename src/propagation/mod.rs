@@ -112,6 +112,45 @@ pub struct Propagation {
 }
 
 impl Propagation {
+    /// A propagation of an `nx`×`ny` field as a user gives it (um, nm, mm), each number
+    /// checked under the name the user gave it.
+    pub fn in_user_units(
+        nx: usize,
+        ny: usize,
+        pitch_um: f64,
+        wavelength_nm: f64,
+        distance_mm: f64,
+    ) -> Result<Propagation, crate::display::InputError> {
+        use crate::display::InputError;
+        if !(pitch_um.is_finite() && pitch_um > 0.0) {
+            return Err(InputError::new(
+                "pitch_um",
+                format!("{pitch_um} is not a positive pitch; give the sample spacing in um"),
+            ));
+        }
+        if !(wavelength_nm.is_finite() && wavelength_nm > 0.0) {
+            return Err(InputError::new(
+                "wavelength_nm",
+                format!("{wavelength_nm} is not a positive wavelength; give it in nm"),
+            ));
+        }
+        if !distance_mm.is_finite() {
+            return Err(InputError::new(
+                "distance_mm",
+                format!("{distance_mm} is not a finite distance"),
+            ));
+        }
+        Ok(Propagation {
+            grid: Grid {
+                nx,
+                ny,
+                pitch_m: pitch_um * 1e-6,
+            },
+            wavelength_m: wavelength_nm * 1e-9,
+            distance_m: distance_mm * 1e-3,
+        })
+    }
+
     /// The one check of a propagation's numbers; every constructor here calls it.
     pub fn validate(&self) -> Result<(), PropagationError> {
         self.grid.validate()?;

@@ -44,6 +44,7 @@
 pub mod exact;
 pub mod expected;
 pub mod ideal;
+pub mod options;
 pub mod pictures;
 
 use std::time::Instant;
