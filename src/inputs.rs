@@ -36,9 +36,8 @@ pub fn design_spec(name_or_path: &str) -> Result<DesignSpec, InputError> {
             ),
         ));
     }
-    let mut spec = DesignSpec::from_toml(&text).map_err(|e| {
-        InputError::new("design", format!("{}: {e}", path.display()))
-    })?;
+    let mut spec = DesignSpec::from_toml(&text)
+        .map_err(|e| InputError::new("design", format!("{}: {e}", path.display())))?;
     if spec.name.is_none() {
         spec.name = path.file_stem().map(|s| s.to_string_lossy().into_owned());
     }
@@ -128,7 +127,12 @@ mod tests {
         assert_eq!(spec.name.as_deref(), Some("tiny"));
         assert_eq!(spec.pitch_um, Some(8.0));
         std::fs::write(&path, "  \n").unwrap();
-        assert!(design_spec(path.to_str().unwrap()).unwrap_err().reason.contains("is empty"));
+        assert!(
+            design_spec(path.to_str().unwrap())
+                .unwrap_err()
+                .reason
+                .contains("is empty")
+        );
         std::fs::remove_dir_all(&dir).unwrap();
     }
 }

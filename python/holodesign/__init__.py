@@ -163,11 +163,14 @@ def reconstruct(
     oversample: int = 1,
     **keys: Any,
 ) -> list[dict]:
-    """What an eye sees focused at ``focus_mm`` (mm behind the SLM): per wavelength in the
-    design's order, a dict with ``images`` (depth × rows × columns of |E|², row 0 at the top),
-    ``pitch_um``, ``x0_mm``/``y0_mm`` (the first pixel's centre) and the propagation methods.
-    The holograms are given (a dict from ``hologram``, or one array per wavelength in the
-    design's order) or computed from ``scene`` by ``method``.
+    """What an eye sees focused at ``focus_mm`` (mm behind the SLM), through a pupil of
+    ``pupil_mm`` at ``pupil_at_mm`` in the eye box: one dict per wavelength (in the design's
+    order) and depth (in the order given), the entries of ``reconstruct``'s ``index.json``:
+    ``image`` (|E|², rows × columns, row 0 at the top), ``wavelength_nm``, ``focus_mm``,
+    ``pitch_um``, ``x0_mm``/``y0_mm`` (the first pixel's centre; the pitch changes with the
+    depth on the Fresnel route), ``to_pupil``/``to_focus`` (the propagation methods) and
+    ``pupil_clipped``. The holograms are given (the dict ``hologram`` returns, or one array per
+    wavelength in the design's order) or computed from ``scene`` by ``method``.
     """
     base, keys_json = _design(design, keys)
     if isinstance(holograms, Mapping):

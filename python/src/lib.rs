@@ -12,7 +12,7 @@ use holodesign::sweep::{Plan, SweepSpec, run};
 use holodesign::validate::options::Options;
 use holodesign::{catalogue, inputs, pipeline};
 use num_complex::{Complex32, Complex64};
-use numpy::ndarray::{Array2, Array3};
+use numpy::ndarray::Array2;
 use numpy::{IntoPyArray, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -20,7 +20,7 @@ use pyo3::types::PyDict;
 use rayon::prelude::*;
 
 pyo3::create_exception!(
-    _native,
+    holodesign,
     HolodesignError,
     PyValueError,
     "An input holodesign refuses. `field` names the input (a design key such as `pitch_um`, \
@@ -58,11 +58,12 @@ fn input_error(py: Python<'_>, e: InputError) -> PyErr {
     refuse(py, Some(e.field), e.to_string())
 }
 
-/// Keys that do not deserialize: the unknown key named as the field, else `whole`.
+/// Keys that do not deserialize: the unknown or missing key named as the field, else `whole`.
 fn json_error(py: Python<'_>, e: &serde_json::Error, whole: &str) -> PyErr {
     let message = e.to_string();
-    let field = message
-        .strip_prefix("unknown field `")
+    let field = ["unknown field `", "missing field `"]
+        .iter()
+        .find_map(|p| message.strip_prefix(p))
         .and_then(|rest| rest.split('`').next())
         .unwrap_or(whole)
         .to_owned();
@@ -70,17 +71,26 @@ fn json_error(py: Python<'_>, e: &serde_json::Error, whole: &str) -> PyErr {
 }
 
 /// The design spec a call names: `base` (a built-in name or a TOML file) overlaid with the
-/// keys of `keys_json` (a design file's keys as JSON). Without a base: the prototype when no
+/// keys of `keys_json` (a design file's keys as JSON; `"eyepiece": null` removes the base's). Without a base: the prototype when no
 /// key is given, else plain defaults under the keys, as the command line's flags do.
 fn spec_of(py: Python<'_>, base: Option<&str>, keys_json: &str) -> PyResult<DesignSpec> {
     let keys: DesignSpec =
         serde_json::from_str(keys_json).map_err(|e| json_error(py, &e, "design"))?;
+    // `eyepiece: None` removes the base's eyepiece, as `--no-eyepiece` does.
+    let no_eyepiece = serde_json::from_str::<serde_json::Value>(keys_json)
+        .ok()
+        .and_then(|v| v.get("eyepiece").map(serde_json::Value::is_null))
+        .unwrap_or(false);
     let base = match base {
         Some(name_or_path) => inputs::design_spec(name_or_path).map_err(|e| input_error(py, e))?,
-        None if keys == DesignSpec::default() => DesignSpec::prototype(),
+        None if keys == DesignSpec::default() && !no_eyepiece => DesignSpec::prototype(),
         None => DesignSpec::default(),
     };
-    Ok(base.overlay(&keys))
+    let mut spec = base.overlay(&keys);
+    if no_eyepiece {
+        spec.eyepiece = None;
+    }
+    Ok(spec)
 }
 
 fn design_of(py: Python<'_>, base: Option<&str>, keys_json: &str) -> PyResult<Design> {
@@ -107,11 +117,16 @@ fn model(py: Python<'_>, base: Option<&str>, keys_json: &str) -> PyResult<String
 /// every row's cells, as `sweep` writes them to `data.csv`, in point order.
 #[pyfunction]
 #[pyo3(signature = (spec_text, is_json))]
-fn sweep(py: Python<'_>, spec_text: &str, is_json: bool) -> PyResult<(Vec<String>, Vec<Vec<String>>)> {
+fn sweep(
+    py: Python<'_>,
+    spec_text: &str,
+    is_json: bool,
+) -> PyResult<(Vec<String>, Vec<Vec<String>>)> {
     let spec: SweepSpec = if is_json {
-        serde_json::from_str(spec_text).map_err(|e| refuse(py, Some("sweep"), format!("sweep spec: {e}")))?
+        serde_json::from_str(spec_text).map_err(|e| json_error(py, &e, "sweep"))?
     } else {
-        toml::from_str(spec_text).map_err(|e| refuse(py, Some("sweep"), format!("sweep spec: {e}")))?
+        toml::from_str(spec_text)
+            .map_err(|e| refuse(py, Some("sweep"), format!("sweep spec: {e}")))?
     };
     let plan = Plan::new(spec, catalogue::builtin()).map_err(|e| error(py, e))?;
     let columns = plan.columns();
@@ -123,6 +138,12 @@ fn sweep(py: Python<'_>, spec_text: &str, is_json: bool) -> PyResult<(Vec<String
             .collect::<Vec<_>>()
     });
     Ok((columns, rows))
+}
+
+/// A wavelength in nm as the design gave it: metres back to nm, rounded to a femtometre (the
+/// conversion leaves 642.0000000000001 of 642).
+fn nm(wavelength_m: f64) -> f64 {
+    (wavelength_m * 1e15).round() / 1e6
 }
 
 /// One field as a 2-D array: complex64 or complex128.
@@ -162,7 +183,7 @@ fn hologram(
     let holograms = computed(py, &design, scene, method, phases, seed, fit)?;
     holograms
         .iter()
-        .map(|h| Ok((h.wavelength_m * 1e9, field_array(py, h, complex64)?)))
+        .map(|h| Ok((nm(h.wavelength_m), field_array(py, h, complex64)?)))
         .collect()
 }
 
@@ -188,7 +209,10 @@ fn computed(
 }
 
 /// A 2-D complex array read as complex128 samples, row-major; whether it was complex64.
-fn read_field(py: Python<'_>, field: &Bound<'_, PyAny>) -> PyResult<(Vec<Complex64>, usize, usize, bool)> {
+fn read_field(
+    py: Python<'_>,
+    field: &Bound<'_, PyAny>,
+) -> PyResult<(Vec<Complex64>, usize, usize, bool)> {
     if let Ok(a) = field.extract::<PyReadonlyArray2<'_, Complex64>>() {
         let [rows, columns] = [a.shape()[0], a.shape()[1]];
         return Ok((a.as_array().iter().copied().collect(), rows, columns, false));
@@ -205,7 +229,8 @@ fn read_field(py: Python<'_>, field: &Bound<'_, PyAny>) -> PyResult<(Vec<Complex
     Err(refuse(
         py,
         Some("field"),
-        "field: give a 2-D complex128 or complex64 NumPy array (rows along y, columns along x)".into(),
+        "field: give a 2-D complex128 or complex64 NumPy array (rows along y, columns along x)"
+            .into(),
     ))
 }
 
@@ -238,7 +263,10 @@ fn propagate(
     let plan = AngularSpectrum::new(&setup, padding).map_err(|e| error(py, e))?;
     py.detach(|| plan.propagate_with_scratch(&mut values, &mut plan.scratch()))
         .map_err(|e| error(py, e))?;
-    if let Some(k) = values.iter().position(|z| !(z.re.is_finite() && z.im.is_finite())) {
+    if let Some(k) = values
+        .iter()
+        .position(|z| !(z.re.is_finite() && z.im.is_finite()))
+    {
         return Err(refuse(
             py,
             Some("field"),
@@ -260,10 +288,11 @@ fn propagate(
     field_array(py, &h, was32)
 }
 
-/// What the eye sees, per wavelength in the design's order: a dict with the focused
-/// intensities (`images`, depth × rows × columns, |E|² in the focus plane, row 0 at the
-/// top), where they are (`pitch_um`, `x0_mm`, `y0_mm`: the first pixel's centre) and how they
-/// were made. The holograms are `holograms` (one 2-D complex array per wavelength, the SLM's
+/// What the eye sees: one dict per wavelength (in the design's order) and focus depth (in
+/// the order given), as `reconstruct` lists them in `index.json`: the intensity (`image`,
+/// |E|² in the focus plane, rows × columns, row 0 at the top), where it is (`pitch_um`,
+/// `x0_mm`, `y0_mm`: the first pixel's centre; the pitch changes with the depth on the
+/// Fresnel route) and how it was made. The holograms are `holograms` (one 2-D complex array per wavelength, the SLM's
 /// size) or computed from `scene`.
 #[pyfunction]
 #[pyo3(signature = (base, keys_json, holograms, scene, method, phases, seed, fit, focus_mm, pupil_mm, pupil_at_mm, oversample))]
@@ -317,33 +346,34 @@ fn reconstruct<'py>(
                 .collect::<Result<Vec<_>, _>>()
         })
         .map_err(|e| error(py, e))?;
-    stacks
-        .iter()
-        .map(|s| {
-            let first = &s.views[0];
-            let (w, h) = (first.image.width(), first.image.height());
-            let mut data = Vec::with_capacity(s.views.len() * w * h);
-            for v in &s.views {
-                data.extend_from_slice(v.image.data());
-            }
-            let images = Array3::from_shape_vec((s.views.len(), h, w), data).map_err(|e| error(py, e))?;
+    let mut out = Vec::new();
+    for s in &stacks {
+        for v in &s.views {
+            let (w, h) = (v.image.width(), v.image.height());
+            let image = Array2::from_shape_vec((h, w), v.image.data().to_vec())
+                .map_err(|e| error(py, e))?;
             let d = PyDict::new(py);
-            d.set_item("wavelength_nm", s.wavelength_m * 1e9)?;
-            d.set_item("focus_mm", &focus_mm)?;
-            d.set_item("images", images.into_pyarray(py))?;
-            d.set_item("pitch_um", first.geometry.pitch_m * 1e6)?;
-            d.set_item("x0_mm", first.geometry.x0_m * 1e3)?;
-            d.set_item("y0_mm", first.geometry.y0_m * 1e3)?;
-            d.set_item("to_pupil", first.to_pupil.to_string())?;
-            d.set_item("to_focus", first.to_focus.to_string())?;
-            d.set_item("pupil_clipped", first.pupil_clipped)?;
-            Ok(d)
-        })
-        .collect()
+            d.set_item("wavelength_nm", nm(s.wavelength_m))?;
+            d.set_item("focus_mm", v.focus_depth_m * 1e3)?;
+            d.set_item("image", image.into_pyarray(py))?;
+            d.set_item("pitch_um", v.geometry.pitch_m * 1e6)?;
+            d.set_item("x0_mm", v.geometry.x0_m * 1e3)?;
+            d.set_item("y0_mm", v.geometry.y0_m * 1e3)?;
+            d.set_item("to_pupil", v.to_pupil.key())?;
+            d.set_item("to_focus", v.to_focus.key())?;
+            d.set_item("pupil_clipped", v.pupil_clipped)?;
+            out.push(d);
+        }
+    }
+    Ok(out)
 }
 
 /// The given holograms, one per wavelength, each the SLM's size.
-fn read_holograms(py: Python<'_>, design: &Design, arrays: &[Bound<'_, PyAny>]) -> PyResult<Vec<Hologram>> {
+fn read_holograms(
+    py: Python<'_>,
+    design: &Design,
+    arrays: &[Bound<'_, PyAny>],
+) -> PyResult<Vec<Hologram>> {
     let wavelengths = &design.wavelengths_m;
     if arrays.len() != wavelengths.len() {
         return Err(refuse(

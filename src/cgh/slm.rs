@@ -10,13 +10,15 @@
 
 use std::f64::consts::TAU;
 
-use serde::Serialize;
+use num_complex::Complex64;
+use serde::{Deserialize, Serialize};
 
 use crate::display::InputError;
 use crate::display::design::Grid;
 
 /// How a panel takes its phase image.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct PanelEncoding {
     /// Bits per level: 8, 10 or 12.
     pub bits: u8,
@@ -78,6 +80,13 @@ impl PanelEncoding {
         let l = self.two_pi_level as f64;
         let turn = phase.rem_euclid(TAU) / TAU;
         ((turn * l).floor() as u32 % self.two_pi_level) as u16
+    }
+
+    /// The phase the panel shows at `level`: 2π·level/L (−that when inverted), the lower
+    /// edge of the phases [`level`](Self::level) maps to it.
+    pub fn phase(&self, level: u16) -> f64 {
+        let phase = TAU * level as f64 / self.two_pi_level as f64;
+        if self.invert { -phase } else { phase }
     }
 }
 
@@ -144,13 +153,39 @@ pub fn place(
     assert_eq!(levels.len(), width as usize * height as usize);
     let (placed, origin) = layout(width, height, panel, encoding, panel_name)?;
     let mut out = vec![0u16; panel.x as usize * panel.y as usize];
+    for_each_pixel(
+        width,
+        height,
+        panel,
+        origin,
+        encoding,
+        |design, on_panel| {
+            out[on_panel] = levels[design];
+        },
+    );
+    Ok(PanelImage {
+        panel,
+        placed,
+        origin,
+        levels: out,
+    })
+}
+
+/// Calls `f(design_index, panel_index)` for every design pixel: where the flips (first, in
+/// the design's frame), the clockwise rotation and the offset `origin` put it on the panel.
+fn for_each_pixel(
+    width: u32,
+    height: u32,
+    panel: Grid,
+    origin: [u32; 2],
+    encoding: &PanelEncoding,
+    mut f: impl FnMut(usize, usize),
+) {
     let (w, h) = (width as i64, height as i64);
     for j in 0..h {
         for i in 0..w {
-            // Flips first, in the design's frame.
             let x = if encoding.flip_x { w - 1 - i } else { i };
             let y = if encoding.flip_y { h - 1 - j } else { j };
-            // Then the clockwise rotation into the placed frame.
             let (u, v) = match encoding.rotate_deg {
                 90 => (h - 1 - y, x),
                 180 => (w - 1 - x, h - 1 - y),
@@ -158,15 +193,111 @@ pub fn place(
                 _ => (x, y),
             };
             let at = (origin[1] as i64 + v) * panel.x as i64 + origin[0] as i64 + u;
-            out[at as usize] = levels[(j * w + i) as usize];
+            f((j * w + i) as usize, at as usize);
         }
     }
-    Ok(PanelImage {
-        panel,
-        placed,
-        origin,
-        levels: out,
-    })
+}
+
+/// What the sidecar `slm_<nm>nm.json` beside a panel image records: the panel, the image, the
+/// wavelength, where the design's pixels are and how a phase became a level. `propagate` and
+/// `reconstruct` read it to turn the image back into the phase the panel shows.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Sidecar {
+    /// The catalogue panel, its maker and model.
+    pub panel: String,
+    pub maker: Option<String>,
+    pub model: Option<String>,
+    /// The image file beside the sidecar.
+    pub image: String,
+    /// The panel's pixels (width, height) and pitch.
+    pub resolution: [u32; 2],
+    pub pitch_um: f64,
+    /// The wavelength this image is for.
+    pub wavelength_nm: f64,
+    /// The method that computed the hologram.
+    pub method: String,
+    /// The design's pixels as placed (after any rotation), and the panel pixel of their
+    /// top-left corner.
+    pub placed_px: [u32; 2],
+    pub origin_px: [u32; 2],
+    /// How a phase became a level.
+    pub encoding: PanelEncoding,
+    pub mapping: String,
+    /// Levels in use: 0 to `levels` − 1 (`two_pi_level`).
+    pub levels: u32,
+    /// How the PNG holds a level.
+    pub png: String,
+}
+
+impl Sidecar {
+    /// The design's pixels (width, height), before the rotation.
+    pub fn design_px(&self) -> (u32, u32) {
+        let [x, y] = self.placed_px;
+        if self.encoding.rotate_deg % 180 == 90 {
+            (y, x)
+        } else {
+            (x, y)
+        }
+    }
+
+    /// The phase field the panel shows over the design's pixels, row-major from the design's
+    /// top row: unit amplitude, the phase of each level ([`PanelEncoding::phase`]), the flips
+    /// and rotation undone. `panel_levels` is the image, row-major, `resolution` in size.
+    pub fn field(&self, panel_levels: &[u16]) -> Result<Vec<Complex64>, InputError> {
+        self.encoding.check()?;
+        let panel = Grid {
+            x: self.resolution[0],
+            y: self.resolution[1],
+        };
+        if panel_levels.len() != panel.x as usize * panel.y as usize {
+            return Err(InputError::new(
+                "image",
+                format!(
+                    "{} holds {} pixels, not the {}x{} the sidecar records",
+                    self.image,
+                    panel_levels.len(),
+                    panel.x,
+                    panel.y
+                ),
+            ));
+        }
+        let (width, height) = self.design_px();
+        let (placed, origin) = layout(width, height, panel, &self.encoding, &self.panel)?;
+        if origin != self.origin_px || [placed.x, placed.y] != self.placed_px {
+            return Err(InputError::new(
+                "origin_px",
+                format!(
+                    "{:?} is not where {}x{} px are centred on {}x{} ({origin:?})",
+                    self.origin_px, width, height, panel.x, panel.y
+                ),
+            ));
+        }
+        if let Some(&bad) = panel_levels
+            .iter()
+            .find(|&&l| u32::from(l) >= self.encoding.two_pi_level)
+        {
+            return Err(InputError::new(
+                "image",
+                format!(
+                    "{} holds level {bad}, past the {} levels of its encoding",
+                    self.image, self.encoding.two_pi_level
+                ),
+            ));
+        }
+        let mut field = vec![Complex64::default(); width as usize * height as usize];
+        for_each_pixel(
+            width,
+            height,
+            panel,
+            origin,
+            &self.encoding,
+            |design, on_panel| {
+                field[design] =
+                    Complex64::from_polar(1.0, self.encoding.phase(panel_levels[on_panel]));
+            },
+        );
+        Ok(field)
+    }
 }
 
 #[cfg(test)]
@@ -328,5 +459,75 @@ mod tests {
         .unwrap_err()
         .to_string();
         assert!(e.starts_with("slm") && e.contains("do not fit P"), "{e}");
+    }
+
+    #[test]
+    fn a_sidecar_turns_the_panel_image_back_into_the_design_s_phases() {
+        // A 3x2 design, every orientation: placed, read back through the sidecar, each pixel
+        // shows the phase of its own level (the lower edge of its bin, so within one step).
+        let phases = [0.1, 1.0, 2.0, 3.0, 4.0, 6.2];
+        let panel = Grid { x: 5, y: 4 };
+        for (flip_x, flip_y, rotate_deg, invert) in [
+            (false, false, 0, false),
+            (true, false, 90, true),
+            (false, true, 270, false),
+            (true, true, 180, true),
+        ] {
+            let encoding = PanelEncoding {
+                flip_x,
+                flip_y,
+                rotate_deg,
+                invert,
+                ..PanelEncoding::bits(8)
+            };
+            let levels: Vec<u16> = phases.iter().map(|&p| encoding.level(p)).collect();
+            let placed = place(&levels, 3, 2, panel, &encoding, "P").unwrap();
+            let sidecar = Sidecar {
+                panel: "P".into(),
+                maker: None,
+                model: None,
+                image: "slm.png".into(),
+                resolution: [5, 4],
+                pitch_um: 8.0,
+                wavelength_nm: 532.0,
+                method: "stereogram".into(),
+                placed_px: [placed.placed.x, placed.placed.y],
+                origin_px: placed.origin,
+                encoding,
+                mapping: String::new(),
+                levels: 256,
+                png: String::new(),
+            };
+            assert_eq!(sidecar.design_px(), (3, 2));
+            let field = sidecar.field(&placed.levels).unwrap();
+            let step = TAU / 256.0;
+            for (z, &p) in field.iter().zip(&phases) {
+                let shown = z.arg().rem_euclid(TAU);
+                let lag = (p - shown).rem_euclid(TAU);
+                let lag = if invert { (TAU - lag) % TAU } else { lag };
+                assert!(
+                    lag < step + 1e-12,
+                    "{encoding:?}: phase {p} shown as {shown}"
+                );
+                assert!((z.norm() - 1.0).abs() < 1e-15);
+            }
+            // It can fail: a wrong origin, a level past the encoding, a short image.
+            let moved = Sidecar {
+                origin_px: [0, 0],
+                ..sidecar.clone()
+            };
+            assert_eq!(moved.field(&placed.levels).unwrap_err().field, "origin_px");
+            let mut past = placed.levels.clone();
+            past[0] = 256;
+            let narrow = Sidecar {
+                encoding: PanelEncoding {
+                    bits: 10,
+                    ..encoding
+                },
+                ..sidecar.clone()
+            };
+            assert_eq!(narrow.field(&past).unwrap_err().field, "image");
+            assert_eq!(sidecar.field(&past[1..]).unwrap_err().field, "image");
+        }
     }
 }

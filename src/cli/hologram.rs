@@ -15,7 +15,6 @@ use holodesign::display::Design;
 use holodesign::lightfield::HogelRect;
 use holodesign::pipeline;
 use holodesign::scene::Scene;
-use serde::Serialize;
 
 use super::Outcome;
 use super::design_args::DesignArgs;
@@ -298,35 +297,6 @@ fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<Slm
     }))
 }
 
-/// What the sidecar `slm_<nm>nm.json` records of a panel image.
-#[derive(Serialize)]
-struct Sidecar<'a> {
-    /// The catalogue panel, its maker and model.
-    panel: &'a str,
-    maker: Option<&'a str>,
-    model: Option<&'a str>,
-    /// The image file beside it.
-    image: String,
-    /// The panel's pixels and pitch.
-    resolution: [u32; 2],
-    pitch_um: f64,
-    /// The wavelength this image is for.
-    wavelength_nm: f64,
-    /// The method that computed the hologram.
-    method: &'a str,
-    /// The design's pixels as placed (after any rotation), and the panel pixel of their
-    /// top-left corner.
-    placed_px: [u32; 2],
-    origin_px: [u32; 2],
-    /// How a phase became a level.
-    encoding: PanelEncoding,
-    mapping: &'static str,
-    /// Levels in use: 0 to `levels` − 1 (`two_pi_level`).
-    levels: u32,
-    /// How the PNG holds a level.
-    png: String,
-}
-
 /// One wavelength's files: the `.npy` written a strip at a time, the amplitude and phase kept
 /// (4 and 1 bytes per pixel) for the PNGs, which need the whole frame's peak.
 struct Output {
@@ -450,19 +420,19 @@ fn write_panel(
         )?;
         format!("16-bit grey: the level, in the low {} bits", encoding.bits)
     };
-    let sidecar = Sidecar {
-        panel: &target.slm.name,
-        maker: target.slm.maker.as_deref(),
-        model: target.slm.model.as_deref(),
+    let sidecar = slm::Sidecar {
+        panel: target.slm.name.clone(),
+        maker: target.slm.maker.clone(),
+        model: target.slm.model.clone(),
         image,
         resolution: [pw, ph],
         pitch_um: target.slm.pitch_um,
         wavelength_nm,
-        method: &target.method,
+        method: target.method.clone(),
         placed_px: [placed.placed.x, placed.placed.y],
         origin_px: placed.origin,
         encoding: *encoding,
-        mapping: "level = floor(phase / 2pi * two_pi_level) mod two_pi_level, the phase of the hologram's field (its amplitude discarded), written as -phase when invert; the design's pixels flipped, then rotated clockwise, then centred; 0 outside them",
+        mapping: "level = floor(phase / 2pi * two_pi_level) mod two_pi_level, the phase of the hologram's field (its amplitude discarded), written as -phase when invert; the design's pixels flipped, then rotated clockwise, then centred; 0 outside them".into(),
         levels: encoding.two_pi_level,
         png,
     };

@@ -1,6 +1,8 @@
 //! `holodesign propagate IN.npy --distance-mm Z --pitch-um P --wavelength-nm L -o OUT.npy`:
 //! band-limited angular spectrum propagation of a complex field stored as `.npy`, written
-//! atomically in the input's dtype.
+//! atomically in the input's dtype. `IN` may instead be the sidecar `slm_<nm>nm.json` of
+//! `hologram --slm`: the field is then the phase its panel image shows over the design's
+//! pixels, at the sidecar's pitch and wavelength.
 
 use std::path::{Path, PathBuf};
 
@@ -15,18 +17,20 @@ use super::output::write_atomic;
 /// Arguments of `propagate`.
 #[derive(Debug, Args)]
 pub struct PropagateArgs {
-    /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x.
-    #[arg(value_name = "IN.npy")]
+    /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x; or
+    /// an SLM sidecar (`slm_<nm>nm.json` of `hologram --slm`), whose panel image is read as
+    /// the phase it shows over the design's pixels (written as complex128).
+    #[arg(value_name = "IN.npy|SIDECAR.json")]
     input: PathBuf,
     /// Distance to propagate (mm); negative propagates back toward −z.
     #[arg(long, value_name = "Z")]
     distance_mm: f64,
-    /// Sample pitch of the field (um), the same along x and y.
+    /// Sample pitch of the field (um), the same along x and y (a sidecar records it).
     #[arg(long, value_name = "P")]
-    pitch_um: f64,
-    /// Wavelength (nm).
+    pitch_um: Option<f64>,
+    /// Wavelength (nm) (a sidecar records it).
     #[arg(long, value_name = "L")]
-    wavelength_nm: f64,
+    wavelength_nm: Option<f64>,
     /// Zero padding against wrap-around: `double` pads to twice each side, `none` does not.
     #[arg(long, value_enum, default_value_t = PaddingArg::Double)]
     padding: PaddingArg,
@@ -59,25 +63,144 @@ fn read_field(path: &Path) -> anyhow::Result<(Vec<num_complex::Complex64>, usize
     Ok((values, rows, columns))
 }
 
-pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
+/// A number a sidecar records and a flag may repeat: the flag, if given, must agree.
+fn agreed(flag: &str, given: Option<f64>, recorded: f64, path: &Path) -> anyhow::Result<f64> {
+    match given {
+        Some(v) if (v - recorded).abs() > 1e-9 * recorded.abs() => bail!(
+            "{flag}: {v} differs from the {recorded} that {} records; drop the flag",
+            path.display()
+        ),
+        _ => Ok(recorded),
+    }
+}
+
+/// The field to propagate, its dtype, and the plan (made before an `.npy`'s data is read, so
+/// that a field too large is refused from its header).
+struct Input {
+    field: Vec<num_complex::Complex64>,
+    columns: usize,
+    kind: npy::NpyType,
+    setup: Propagation,
+    plan: AngularSpectrum,
+    /// The pitch (um) and wavelength (nm) as given, for the message.
+    pitch_um: f64,
+    wavelength_nm: f64,
+}
+
+fn input(args: &PropagateArgs, padding: Padding) -> anyhow::Result<Input> {
+    let path = &args.input;
+    let planned = |setup: Propagation| {
+        AngularSpectrum::new(&setup, padding).with_context(|| format!("IN {}", path.display()))
+    };
+    if path.extension().is_some_and(|e| e == "json") {
+        let (sidecar, field) = read_sidecar(path)?;
+        let (w, h) = sidecar.design_px();
+        let pitch_um = agreed("pitch_um", args.pitch_um, sidecar.pitch_um, path)?;
+        let wavelength_nm = agreed(
+            "wavelength_nm",
+            args.wavelength_nm,
+            sidecar.wavelength_nm,
+            path,
+        )?;
+        let setup = Propagation::in_user_units(
+            w as usize,
+            h as usize,
+            pitch_um,
+            wavelength_nm,
+            args.distance_mm,
+        )?;
+        return Ok(Input {
+            field,
+            columns: w as usize,
+            kind: npy::NpyType::Complex128,
+            plan: planned(setup)?,
+            setup,
+            pitch_um,
+            wavelength_nm,
+        });
+    }
+    let (Some(pitch_um), Some(wavelength_nm)) = (args.pitch_um, args.wavelength_nm) else {
+        bail!(
+            "{}: an .npy field needs --pitch-um and --wavelength-nm (an SLM sidecar .json records them)",
+            if args.pitch_um.is_none() {
+                "pitch_um"
+            } else {
+                "wavelength_nm"
+            }
+        );
+    };
     // The numbers first, then the size from the header, before the data is read.
-    Propagation::in_user_units(1, 1, args.pitch_um, args.wavelength_nm, args.distance_mm)?;
-    let header = read_header(&args.input)?;
-    let kind = header.kind;
+    Propagation::in_user_units(1, 1, pitch_um, wavelength_nm, args.distance_mm)?;
+    let header = read_header(path)?;
     let setup = Propagation::in_user_units(
         header.columns,
         header.rows,
-        args.pitch_um,
-        args.wavelength_nm,
+        pitch_um,
+        wavelength_nm,
         args.distance_mm,
     )?;
+    let plan = planned(setup)?;
+    let (field, _, columns) = read_field(path)?;
+    Ok(Input {
+        field,
+        columns,
+        kind: header.kind,
+        setup,
+        plan,
+        pitch_um,
+        wavelength_nm,
+    })
+}
+
+/// An SLM sidecar and the phase field its panel image shows over the design's pixels.
+pub fn read_sidecar(
+    path: &Path,
+) -> anyhow::Result<(holodesign::cgh::slm::Sidecar, Vec<num_complex::Complex64>)> {
+    let text =
+        std::fs::read_to_string(path).with_context(|| format!("sidecar {}", path.display()))?;
+    let sidecar: holodesign::cgh::slm::Sidecar =
+        serde_json::from_str(&text).with_context(|| {
+            format!(
+                "sidecar {}: not the sidecar of `hologram --slm`",
+                path.display()
+            )
+        })?;
+    let image_path = path.with_file_name(&sidecar.image);
+    let image = image::ImageReader::open(&image_path)
+        .and_then(|r| r.with_guessed_format())
+        .with_context(|| format!("image: {}", image_path.display()))?
+        .decode()
+        .with_context(|| format!("image: {}", image_path.display()))?;
+    let levels: Vec<u16> = match image {
+        image::DynamicImage::ImageLuma8(g) => g.into_raw().into_iter().map(u16::from).collect(),
+        image::DynamicImage::ImageLuma16(g) => g.into_raw(),
+        other => bail!(
+            "image: {} is {:?}, not the 8- or 16-bit grey image `hologram --slm` writes",
+            image_path.display(),
+            other.color()
+        ),
+    };
+    let field = sidecar
+        .field(&levels)
+        .with_context(|| format!("sidecar {}", path.display()))?;
+    Ok((sidecar, field))
+}
+
+pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
     let padding = match args.padding {
         PaddingArg::Double => Padding::Double,
         PaddingArg::None => Padding::None,
     };
-    let plan = AngularSpectrum::new(&setup, padding)
-        .with_context(|| format!("IN.npy {}", args.input.display()))?;
-    let (mut field, rows, columns) = read_field(&args.input)?;
+    let Input {
+        mut field,
+        columns,
+        kind,
+        setup,
+        plan,
+        pitch_um,
+        wavelength_nm,
+    } = input(&args, padding)?;
+    let rows = setup.grid.ny;
     plan.propagate_with_scratch(&mut field, &mut plan.scratch())?;
     if let Some(k) = field
         .iter()
@@ -99,9 +222,9 @@ pub fn run(args: PropagateArgs) -> anyhow::Result<Outcome> {
     println!(
         "propagated {} ({columns}x{rows}, pitch {} um) by {} mm at {} nm: {} ({padding}; band limit {:.1}/mm in x, {:.1}/mm in y) -> {}",
         args.input.display(),
-        args.pitch_um,
+        pitch_um,
         args.distance_mm,
-        args.wavelength_nm,
+        wavelength_nm,
         Propagator::AngularSpectrum,
         fx * 1e-3,
         fy * 1e-3,

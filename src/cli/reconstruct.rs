@@ -11,7 +11,6 @@ use holodesign::cgh::npy;
 use holodesign::cgh::{Hologram, SlmGrid};
 use holodesign::display::{Design, Illumination};
 use holodesign::pipeline;
-use holodesign::propagation::Propagator;
 use holodesign::reconstruct::{
     self, Eye, ReconstructError, RgbImage, Setup, ToneMap, ViewStack, gray8, rgb_composite,
 };
@@ -30,9 +29,10 @@ pub struct ReconstructArgs {
     #[command(flatten)]
     design: DesignArgs,
     /// Holograms to reconstruct: complex .npy files of the SLM's rows × columns (as
-    /// `holodesign hologram` writes them), one per design wavelength in the design's order,
-    /// comma-separated or repeated. Without it the holograms are computed from --scene.
-    #[arg(long, value_name = "FILE.npy", value_delimiter = ',', conflicts_with_all = ["scene", "fit"])]
+    /// `holodesign hologram` writes them), or the SLM sidecars `slm_<nm>nm.json` of
+    /// `hologram --slm` (the phase their panel images show), one per design wavelength in the
+    /// design's order, comma-separated or repeated. Without it the holograms are computed from --scene.
+    #[arg(long, value_name = "FILE.npy|SIDECAR.json", value_delimiter = ',', conflicts_with_all = ["scene", "fit"])]
     hologram: Vec<PathBuf>,
     /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file, turned into
     /// holograms as `holodesign hologram` does.
@@ -179,10 +179,13 @@ fn read_holograms(
         .iter()
         .zip(wavelengths)
         .map(|(path, &l)| {
-            let bytes = std::fs::read(path)
-                .with_context(|| format!("hologram: reading {}", path.display()))?;
-            let (field, rows, columns) =
-                npy::read(&bytes).with_context(|| format!("hologram: {}", path.display()))?;
+            let (field, rows, columns) = if path.extension().is_some_and(|e| e == "json") {
+                sidecar_field(path, l, grid)?
+            } else {
+                let bytes = std::fs::read(path)
+                    .with_context(|| format!("hologram: reading {}", path.display()))?;
+                npy::read(&bytes).with_context(|| format!("hologram: {}", path.display()))?
+            };
             if (rows, columns) != (h, w) {
                 bail!(
                     "hologram: {} holds {rows} rows × {columns} columns but the design's SLM is {h} × {w}",
@@ -201,6 +204,34 @@ fn read_holograms(
         .collect()
 }
 
+/// The phase field an SLM sidecar's panel image shows, checked against the design: the
+/// wavelength it was made for and the pitch.
+fn sidecar_field(
+    path: &std::path::Path,
+    wavelength_m: f64,
+    grid: &SlmGrid,
+) -> anyhow::Result<(Vec<num_complex::Complex64>, usize, usize)> {
+    let (sidecar, field) = super::propagate::read_sidecar(path)?;
+    if (sidecar.wavelength_nm - wavelength_m * 1e9).abs() > 1e-6 {
+        bail!(
+            "hologram: {} is for {} nm, but the design's wavelength in its place is {} nm",
+            path.display(),
+            sidecar.wavelength_nm,
+            nm(wavelength_m)
+        );
+    }
+    if (sidecar.pitch_um - grid.pitch_m * 1e6).abs() > 1e-9 * sidecar.pitch_um {
+        bail!(
+            "hologram: {} is for a {} um panel, but the design's pitch is {} um",
+            path.display(),
+            sidecar.pitch_um,
+            holodesign::format::shortest(grid.pitch_m * 1e6)
+        );
+    }
+    let (w, h) = sidecar.design_px();
+    Ok((field, h as usize, w as usize))
+}
+
 /// The holograms of `--scene`, computed as `holodesign hologram` computes them.
 fn compute_holograms(
     args: &ReconstructArgs,
@@ -215,14 +246,6 @@ fn compute_holograms(
 
 /// The display gamma of the PNGs: 8-bit = 255·(I/white)^(1/GAMMA).
 const GAMMA: f64 = 2.2;
-
-/// A method's name in `index.json`.
-fn method_key(m: Propagator) -> &'static str {
-    match m {
-        Propagator::AngularSpectrum => "angular-spectrum",
-        Propagator::Fresnel => "fresnel",
-    }
-}
 
 fn depth_name(depth_mm: f64) -> String {
     format!("{depth_mm}")
@@ -364,7 +387,7 @@ fn write_wavelengths(
         let share = if power > 0.0 { passed / power } else { 0.0 };
         wavelengths.push(json!({
             "wavelength_nm": nm(s.wavelength_m),
-            "to_pupil": method_key(first.to_pupil),
+            "to_pupil": first.to_pupil.key(),
             "pupil_clipped": first.pupil_clipped,
             "white": white,
             "light_share": share,
@@ -416,8 +439,8 @@ fn write_wavelengths(
                 "file": file,
                 "focus_mm": depth_mm,
                 "wavelength_nm": nm(s.wavelength_m),
-                "to_pupil": method_key(v.to_pupil),
-                "to_focus": method_key(v.to_focus),
+                "to_pupil": v.to_pupil.key(),
+                "to_focus": v.to_focus.key(),
                 "pitch_um": v.geometry.pitch_m * 1e6,
                 "width_px": w,
                 "height_px": h,

@@ -110,7 +110,12 @@ pub struct ValidateArgs {
 /// The validation the arguments describe.
 pub fn request(args: &ValidateArgs) -> anyhow::Result<Request> {
     let options = Options {
-        methods: args.method.methods.iter().map(ToString::to_string).collect(),
+        methods: args
+            .method
+            .methods
+            .iter()
+            .map(ToString::to_string)
+            .collect(),
         tolerance_db: args.tolerance_db,
         sites: args.sites.clone(),
         tile_hogels: args.tile_hogels,

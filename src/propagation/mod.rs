@@ -195,6 +195,17 @@ pub enum Propagator {
     Fresnel,
 }
 
+impl Propagator {
+    /// The propagator's name in files (`index.json`, the Python package): `angular-spectrum`
+    /// or `fresnel`.
+    pub fn key(self) -> &'static str {
+        match self {
+            Propagator::AngularSpectrum => "angular-spectrum",
+            Propagator::Fresnel => "fresnel",
+        }
+    }
+}
+
 impl fmt::Display for Propagator {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.write_str(match self {

@@ -119,7 +119,11 @@ impl Options {
         } else {
             self.methods
                 .iter()
-                .map(|label| label.parse::<Method>().map_err(|e| InputError::new("method", e.0)))
+                .map(|label| {
+                    label
+                        .parse::<Method>()
+                        .map_err(|e| InputError::new("method", e.0))
+                })
                 .collect::<Result<_, _>>()?
         };
         Ok(Plan {
@@ -164,11 +168,41 @@ mod tests {
     #[test]
     fn a_wrong_option_is_named() {
         let field = |o: Options| o.plan().unwrap_err().field;
-        assert_eq!(field(Options { pupil_mm: -1.0, ..Options::default() }), "pupil_mm");
-        assert_eq!(field(Options { sites: vec!["middle".into()], ..Options::default() }), "sites");
-        assert_eq!(field(Options { methods: vec!["nope".into()], ..Options::default() }), "method");
-        assert_eq!(field(Options { phases: "speckle".into(), ..Options::default() }), "phases");
-        assert_eq!(field(Options { draws: MAX_DRAWS + 1, ..Options::default() }), "draws");
+        assert_eq!(
+            field(Options {
+                pupil_mm: -1.0,
+                ..Options::default()
+            }),
+            "pupil_mm"
+        );
+        assert_eq!(
+            field(Options {
+                sites: vec!["middle".into()],
+                ..Options::default()
+            }),
+            "sites"
+        );
+        assert_eq!(
+            field(Options {
+                methods: vec!["nope".into()],
+                ..Options::default()
+            }),
+            "method"
+        );
+        assert_eq!(
+            field(Options {
+                phases: "speckle".into(),
+                ..Options::default()
+            }),
+            "phases"
+        );
+        assert_eq!(
+            field(Options {
+                draws: MAX_DRAWS + 1,
+                ..Options::default()
+            }),
+            "draws"
+        );
         let json: Result<Options, _> = serde_json::from_str(r#"{"pupil_size": 4}"#);
         assert!(json.unwrap_err().to_string().contains("pupil_size"));
     }

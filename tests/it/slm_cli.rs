@@ -157,3 +157,110 @@ fn a_panel_the_design_cannot_use_is_refused_by_name() {
     );
     assert!(!dir.path().join("slm_532nm.png").exists());
 }
+
+/// `propagate` and `reconstruct` read the sidecar instead of asking for its numbers: the field
+/// they take is the phase the panel shows, exp(i·2π·level/256) over the design's pixels, here
+/// written out from the `.npy` and the level rule, and propagated through the `.npy` route
+/// with the numbers given by hand: the two outputs agree bit for bit. Rotated 90° and inverted
+/// too, which the reading must undo.
+#[test]
+fn propagate_and_reconstruct_read_the_sidecar() {
+    for extra in [&[][..], &["--slm-rotate", "90", "--slm-invert"][..]] {
+        let dir = tempfile::tempdir().unwrap();
+        let mut args = vec!["--slm", "PLUTO"];
+        args.extend_from_slice(extra);
+        hologram(dir.path(), &args).success();
+        let (field, rows, cols) =
+            npy::read(&std::fs::read(dir.path().join("hologram_532nm.npy")).unwrap()).unwrap();
+        let invert = !extra.is_empty();
+        let shown: Vec<num_complex::Complex64> = field
+            .iter()
+            .map(|z| {
+                let phase = if invert { -z.arg() } else { z.arg() };
+                let l = level(phase, 256) as f64;
+                let back = TAU * l / 256.0;
+                num_complex::Complex64::from_polar(1.0, if invert { -back } else { back })
+            })
+            .collect();
+        let by_hand = dir.path().join("shown.npy");
+        std::fs::write(
+            &by_hand,
+            npy::write(&shown, rows, cols, npy::NpyType::Complex128),
+        )
+        .unwrap();
+        let sidecar = dir.path().join("slm_532nm.json");
+        let out_sidecar = dir.path().join("from_sidecar.npy");
+        let out_hand = dir.path().join("from_hand.npy");
+        holodesign()
+            .arg("propagate")
+            .arg(&sidecar)
+            .args(["--distance-mm", "20", "-o"])
+            .arg(&out_sidecar)
+            .assert()
+            .success();
+        holodesign()
+            .arg("propagate")
+            .arg(&by_hand)
+            .args([
+                "--distance-mm",
+                "20",
+                "--pitch-um",
+                "8",
+                "--wavelength-nm",
+                "532",
+                "-o",
+            ])
+            .arg(&out_hand)
+            .assert()
+            .success();
+        assert_eq!(
+            std::fs::read(&out_sidecar).unwrap(),
+            std::fs::read(&out_hand).unwrap(),
+            "{extra:?}"
+        );
+        // A flag that disagrees with the sidecar is refused by name.
+        let run = holodesign()
+            .arg("propagate")
+            .arg(&sidecar)
+            .args(["--distance-mm", "20", "--wavelength-nm", "515", "-o"])
+            .arg(dir.path().join("x.npy"))
+            .output()
+            .unwrap();
+        assert_eq!(run.status.code(), Some(2));
+        let stderr = String::from_utf8_lossy(&run.stderr);
+        assert!(stderr.contains("wavelength_nm: 515 differs"), "{stderr}");
+        // reconstruct: the sidecar and the hand-made field give the same index.
+        let recon = |input: &std::path::Path, out: &str| {
+            holodesign()
+                .arg("reconstruct")
+                .args(SMALL_DESIGN)
+                .args(["--wavelength-nm", "532", "--focus-mm", "300", "--hologram"])
+                .arg(input)
+                .arg("-o")
+                .arg(dir.path().join(out))
+                .assert()
+                .success();
+            let index: Value = serde_json::from_str(
+                &std::fs::read_to_string(dir.path().join(out).join("index.json")).unwrap(),
+            )
+            .unwrap();
+            index["images"].clone()
+        };
+        assert_eq!(recon(&sidecar, "r1"), recon(&by_hand, "r2"));
+    }
+    // A sidecar for another wavelength than the design's is refused.
+    let dir = tempfile::tempdir().unwrap();
+    hologram(dir.path(), &["--slm", "PLUTO"]).success();
+    let run = holodesign()
+        .arg("reconstruct")
+        .args(SMALL_DESIGN)
+        .args(["--wavelength-nm", "515", "--focus-mm", "300", "--hologram"])
+        .arg(dir.path().join("slm_532nm.json"))
+        .arg("-o")
+        .arg(dir.path().join("r"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("is for 532 nm"), "{stderr}");
+}
