@@ -143,9 +143,13 @@ def propagate(
     """Band-limited angular-spectrum propagation of a 2-D complex field (rows along y) by
     ``distance_mm`` (negative: back toward −z), zero-padded to twice each side against
     wrap-around (``padding="none"`` does not pad). The result has the input's dtype
-    (complex64 or complex128) and equals what ``holodesign propagate`` writes.
+    (complex64 or complex128) and equals what ``holodesign propagate`` writes. Any byte
+    order and memory order is taken.
     """
-    return _native.propagate(np.asarray(field), float(distance_mm), float(pitch_um), float(wavelength_nm), padding)
+    field = np.asarray(field)
+    if field.dtype.kind == "c" and not field.dtype.isnative:
+        field = field.astype(field.dtype.newbyteorder("="))
+    return _native.propagate(field, float(distance_mm), float(pitch_um), float(wavelength_nm), padding)
 
 
 def reconstruct(

@@ -195,6 +195,29 @@ def test_propagate_equals_the_command_bit_for_bit(tmp_path, dtype):
     assert same_bits(got, np.load(tmp_path / "out.npy"))
 
 
+def test_the_command_reads_what_other_tools_write(tmp_path):
+    # A big-endian, Fortran-ordered complex128 field, and a float32 phase map (exp(iφ)).
+    rng = np.random.default_rng(11)
+    u = rng.normal(size=(40, 56)) + 1j * rng.normal(size=(40, 56))
+    np.save(tmp_path / "fortran_be.npy", np.asfortranarray(u.astype(">c16")))
+    assert np.load(tmp_path / "fortran_be.npy").flags.f_contiguous
+    phi = rng.uniform(-np.pi, np.pi, size=(40, 56)).astype(np.float32)
+    np.save(tmp_path / "phase.npy", phi)
+    flags = ["--distance-mm", "3", "--pitch-um", "6", "--wavelength-nm", "515"]
+    cli("propagate", str(tmp_path / "fortran_be.npy"), *flags, "-o", str(tmp_path / "a.npy"))
+    cli("propagate", str(tmp_path / "phase.npy"), *flags, "-o", str(tmp_path / "b.npy"))
+    a = np.load(tmp_path / "a.npy")
+    assert a.dtype == np.complex128 and a.flags.c_contiguous
+    assert same_bits(a, hd.propagate(u, 3.0, 6.0, 515.0)), "the same field in C order"
+    assert same_bits(hd.propagate(np.asfortranarray(u.astype(">c16")), 3.0, 6.0, 515.0), a), "and from Python"
+    b = np.load(tmp_path / "b.npy")
+    assert b.dtype == np.complex64, "a float32 phase map is written back as complex64"
+    want = hd.propagate(np.exp(1j * phi.astype(np.float64)), 3.0, 6.0, 515.0)
+    # complex64 output: within its rounding (2^-24 relative) of the peak.
+    assert np.max(np.abs(b - want)) / np.max(np.abs(want)) < 1e-6
+    assert np.max(np.abs(b - hd.propagate(np.exp(1j * phi.astype(np.float64)), 3.1, 6.0, 515.0))) > 1e-3
+
+
 # --- reconstruct ---------------------------------------------------------------------------
 
 

@@ -1,6 +1,15 @@
-//! NumPy `.npy` files (format version 1.0) for complex holograms, so that users can load them
-//! with `numpy.load`: a little-endian complex128 (`<c16`) or complex64 (`<c8`) array of shape
-//! (rows, columns), C order. Bytes in, bytes out.
+//! NumPy `.npy` files for complex holograms, so that users can load them with `numpy.load`:
+//! written as format 1.0, a little-endian complex128 (`<c16`) or complex64 (`<c8`) array of
+//! shape (rows, columns), C order. Read as other tools write them too: either byte order, C or
+//! Fortran order, and real float64 or float32 arrays (`<f8`, `<f4`) as phase maps, each
+//! sample φ (radians) the unit field exp(iφ). Bytes in, bytes out.
+//!
+//! The reader is this module's own, not a general `.npy` crate's: it refuses what `numpy.load`
+//! refuses (a key other than the three, a key twice, text after the dictionary), checks a
+//! shape against the data before anything is sized by it, and is fuzzed against a strict twin
+//! (`tests/it/fuzz.rs`). npyz 0.9.1, the crate considered, takes the product of a header's
+//! dimensions unchecked (`shape.iter().product()` in `NpyHeader::from_parts`: a panic on a
+//! hostile header in a build with overflow checks) and ignores unknown keys.
 
 use num_complex::Complex64;
 
@@ -76,11 +85,50 @@ pub struct NpyError(pub String);
 /// the sums of an FFT over up to 2^40 samples overflow to infinity.
 pub const MAX_SAMPLE_ABS: f64 = 1e140;
 
-/// What a `.npy` header says: the element type, rows, columns and where the data starts.
+/// How a file stores its samples.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Element {
+    /// Complex, two f64 (`c16`).
+    Complex128,
+    /// Complex, two f32 (`c8`).
+    Complex64,
+    /// A phase map: one f64 phase in radians per sample (`f8`), read as exp(iφ).
+    Phase64,
+    /// A phase map of f32 phases (`f4`).
+    Phase32,
+}
+
+impl Element {
+    /// Bytes per sample.
+    pub fn size(self) -> usize {
+        match self {
+            Element::Complex128 => 16,
+            Element::Complex64 | Element::Phase64 => 8,
+            Element::Phase32 => 4,
+        }
+    }
+
+    /// The complex type the samples are written back as: the same precision.
+    pub fn kind(self) -> NpyType {
+        match self {
+            Element::Complex128 | Element::Phase64 => NpyType::Complex128,
+            Element::Complex64 | Element::Phase32 => NpyType::Complex64,
+        }
+    }
+}
+
+/// What a `.npy` header says: the element type, its byte order and axis order, rows, columns
+/// and where the data starts.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Header {
-    /// The element type.
+    /// The complex type the samples are read as and written back as.
     pub kind: NpyType,
+    /// How the file stores them.
+    pub element: Element,
+    /// Big-endian samples (`>`).
+    pub big_endian: bool,
+    /// Fortran (column-major) order.
+    pub fortran: bool,
     /// Rows (the first axis).
     pub rows: usize,
     /// Columns (the second axis).
@@ -92,12 +140,9 @@ pub struct Header {
 impl Header {
     /// Bytes of the data the header announces (`None` if that overflows).
     pub fn data_len(&self) -> Option<usize> {
-        let size = if self.kind == NpyType::Complex128 {
-            16
-        } else {
-            8
-        };
-        self.rows.checked_mul(self.columns)?.checked_mul(size)
+        self.rows
+            .checked_mul(self.columns)?
+            .checked_mul(self.element.size())
     }
 }
 
@@ -124,21 +169,51 @@ pub fn header(bytes: &[u8]) -> Result<Header, NpyError> {
             .ok_or_else(|| bad("short header"))?,
     )
     .map_err(|_| bad("header is not text"))?;
-    let (kind, rows, columns) = dictionary(header)?;
+    let Dictionary {
+        element,
+        big_endian,
+        fortran,
+        rows,
+        columns,
+    } = dictionary(header)?;
     Ok(Header {
-        kind,
+        kind: element.kind(),
+        element,
+        big_endian,
+        fortran,
         rows,
         columns,
         data_start: start + header_len,
     })
 }
 
+/// What a header's dictionary says.
+struct Dictionary {
+    element: Element,
+    big_endian: bool,
+    fortran: bool,
+    rows: usize,
+    columns: usize,
+}
+
+/// The dtypes read: either byte order of complex128, complex64, float64 and float32.
+const DESCRS: [(&str, Element, bool); 8] = [
+    ("<c16", Element::Complex128, false),
+    (">c16", Element::Complex128, true),
+    ("<c8", Element::Complex64, false),
+    (">c8", Element::Complex64, true),
+    ("<f8", Element::Phase64, false),
+    (">f8", Element::Phase64, true),
+    ("<f4", Element::Phase32, false),
+    (">f4", Element::Phase32, true),
+];
+
 /// The header's dictionary as numpy writes it and `numpy.load` evaluates it,
 /// `{'descr': '<c16', 'fortran_order': False, 'shape': (3, 4), }`: exactly these three keys,
 /// each once, in any order, with spaces between the parts and trailing commas allowed. A header
 /// that is anything else is refused rather than read in part (a second `shape`, or text after
 /// the first, was once taken as it came).
-fn dictionary(header: &str) -> Result<(NpyType, usize, usize), NpyError> {
+fn dictionary(header: &str) -> Result<Dictionary, NpyError> {
     let bad = |m: String| NpyError(m);
     let mut rest = skip(header.trim_end_matches(|c: char| c.is_ascii_whitespace()))
         .strip_prefix('{')
@@ -157,15 +232,17 @@ fn dictionary(header: &str) -> Result<(NpyType, usize, usize), NpyError> {
             "descr" if kind.is_none() => {
                 let (descr, after) = quoted(value)
                     .ok_or_else(|| bad("header: descr is not a quoted dtype".into()))?;
-                kind = Some(match descr {
-                    "<c16" => NpyType::Complex128,
-                    "<c8" => NpyType::Complex64,
-                    other => {
-                        return Err(bad(format!(
-                            "dtype '{other}' is not complex64 or complex128 ('<c8' or '<c16')"
-                        )));
-                    }
-                });
+                kind = Some(
+                    DESCRS
+                        .iter()
+                        .find(|(d, ..)| *d == descr)
+                        .map(|&(_, element, big)| (element, big))
+                        .ok_or_else(|| {
+                            bad(format!(
+                                "dtype '{descr}' is not complex128, complex64 or a float64 or float32 phase map ('<c16', '<c8', '<f8', '<f4', or '>' for big-endian)"
+                            ))
+                        })?,
+                );
                 after
             }
             "fortran_order" if fortran_order.is_none() => {
@@ -174,7 +251,7 @@ fn dictionary(header: &str) -> Result<(NpyType, usize, usize), NpyError> {
                     .unwrap_or(value.len());
                 match &value[..end] {
                     "False" => fortran_order = Some(false),
-                    "True" => return Err(bad("Fortran order".into())),
+                    "True" => fortran_order = Some(true),
                     other => {
                         return Err(bad(format!(
                             "header: fortran_order '{}' is not True or False",
@@ -206,13 +283,19 @@ fn dictionary(header: &str) -> Result<(NpyType, usize, usize), NpyError> {
                 .ok_or_else(|| bad(format!("header: ',' expected at '{}'", clip(after))))?,
         };
     }
-    let kind = kind.ok_or_else(|| bad("header: no descr (dtype)".into()))?;
-    fortran_order.ok_or_else(|| bad("header: no fortran_order".into()))?;
+    let (element, big_endian) = kind.ok_or_else(|| bad("header: no descr (dtype)".into()))?;
+    let fortran = fortran_order.ok_or_else(|| bad("header: no fortran_order".into()))?;
     let shape = shape.ok_or_else(|| bad("no shape".into()))?;
     let [rows, columns] = shape[..] else {
         return Err(bad("not two-dimensional".into()));
     };
-    Ok((kind, rows, columns))
+    Ok(Dictionary {
+        element,
+        big_endian,
+        fortran,
+        rows,
+        columns,
+    })
 }
 
 /// `text` without its leading ASCII whitespace (the only whitespace a Python literal has).
@@ -267,34 +350,50 @@ fn tuple(text: &str) -> Result<(Vec<usize>, &str), NpyError> {
     Ok((dims, after))
 }
 
-/// Read a C-order complex128 or complex64 matrix: (values, rows, columns). Every sample must
-/// be finite and within [`MAX_SAMPLE_ABS`]; the first that is not is named by its index.
+/// Read a complex matrix (or a phase map, as exp(iφ)) in C order: (values, rows, columns).
+/// Every sample must be finite and within [`MAX_SAMPLE_ABS`]; the first that is not is
+/// named by its index.
 pub fn read(bytes: &[u8]) -> Result<(Vec<Complex64>, usize, usize), NpyError> {
     let bad = |m: &str| NpyError(m.to_string());
-    let Header {
-        kind,
-        rows,
-        columns,
-        data_start,
-    } = header(bytes)?;
-    let data = &bytes[data_start..];
-    let size = if kind == NpyType::Complex128 { 16 } else { 8 };
-    if Some(data.len()) != rows.checked_mul(columns).and_then(|n| n.checked_mul(size)) {
+    let h = header(bytes)?;
+    let (rows, columns) = (h.rows, h.columns);
+    let data = &bytes[h.data_start..];
+    if Some(data.len()) != h.data_len() {
         return Err(bad("data length does not match the shape"));
     }
-    let values = data
-        .chunks_exact(size)
-        .map(|c| match kind {
-            NpyType::Complex128 => Complex64::new(
-                f64::from_le_bytes(c[..8].try_into().expect("8 bytes")),
-                f64::from_le_bytes(c[8..].try_into().expect("8 bytes")),
-            ),
-            NpyType::Complex64 => Complex64::new(
-                f32::from_le_bytes(c[..4].try_into().expect("4 bytes")) as f64,
-                f32::from_le_bytes(c[4..].try_into().expect("4 bytes")) as f64,
-            ),
+    let f64_of = |c: &[u8]| {
+        let b: [u8; 8] = c.try_into().expect("8 bytes");
+        if h.big_endian {
+            f64::from_be_bytes(b)
+        } else {
+            f64::from_le_bytes(b)
+        }
+    };
+    let f32_of = |c: &[u8]| {
+        let b: [u8; 4] = c.try_into().expect("4 bytes");
+        f64::from(if h.big_endian {
+            f32::from_be_bytes(b)
+        } else {
+            f32::from_le_bytes(b)
         })
-        .collect::<Vec<_>>();
+    };
+    let stored = data
+        .chunks_exact(h.element.size())
+        .map(|c| match h.element {
+            Element::Complex128 => Complex64::new(f64_of(&c[..8]), f64_of(&c[8..])),
+            Element::Complex64 => Complex64::new(f32_of(&c[..4]), f32_of(&c[4..])),
+            Element::Phase64 => Complex64::from_polar(1.0, f64_of(c)),
+            Element::Phase32 => Complex64::from_polar(1.0, f32_of(c)),
+        });
+    let values: Vec<Complex64> = if h.fortran {
+        // Column-major: sample (row j, column i) is stored at i·rows + j.
+        let stored: Vec<Complex64> = stored.collect();
+        (0..rows * columns)
+            .map(|k| stored[(k % columns) * rows + k / columns])
+            .collect()
+    } else {
+        stored.collect()
+    };
     if let Some((k, z)) = values
         .iter()
         .enumerate()
@@ -340,5 +439,84 @@ mod tests {
             assert_eq!(back, values, "values this simple are exact in both types");
         }
         assert!(read(b"not numpy").is_err());
+    }
+
+    /// The layouts other tools write, built byte by byte here: big-endian, Fortran order, and
+    /// float phase maps; each read as the same C-order complex matrix.
+    #[test]
+    fn other_tools_layouts_are_read_as_the_same_matrix() {
+        let file = |descr: &str, fortran: bool, data: Vec<u8>| {
+            let mut text = format!(
+                "{{'descr': '{descr}', 'fortran_order': {}, 'shape': (2, 3), }}",
+                if fortran { "True" } else { "False" }
+            );
+            while (10 + text.len() + 1) % 64 != 0 {
+                text.push(' ');
+            }
+            text.push('\n');
+            let mut out = b"\x93NUMPY\x01\x00".to_vec();
+            out.extend_from_slice(&(text.len() as u16).to_le_bytes());
+            out.extend_from_slice(text.as_bytes());
+            out.extend_from_slice(&data);
+            out
+        };
+        // The matrix [[0, 1, 2], [3, 4, 5]] + i·[[0, -1, ...]].
+        let want: Vec<Complex64> = (0..6)
+            .map(|k| Complex64::new(k as f64, -(k as f64)))
+            .collect();
+        let c_order: Vec<usize> = (0..6).collect();
+        let f_order = [0usize, 3, 1, 4, 2, 5];
+        for (fortran, order) in [(false, &c_order[..]), (true, &f_order[..])] {
+            let be: Vec<u8> = order
+                .iter()
+                .flat_map(|&k| [want[k].re.to_be_bytes(), want[k].im.to_be_bytes()].concat())
+                .collect();
+            let (got, rows, columns) = read(&file(">c16", fortran, be)).unwrap();
+            assert_eq!((rows, columns, &got), (2, 3, &want), "fortran {fortran}");
+            let be32: Vec<u8> = order
+                .iter()
+                .flat_map(|&k| {
+                    [
+                        (want[k].re as f32).to_be_bytes(),
+                        (want[k].im as f32).to_be_bytes(),
+                    ]
+                    .concat()
+                })
+                .collect();
+            assert_eq!(read(&file(">c8", fortran, be32)).unwrap().0, want);
+            assert_eq!(
+                header(&file(">c8", fortran, Vec::new())).unwrap().kind,
+                NpyType::Complex64
+            );
+        }
+        // A float32 phase map: exp(iφ) per sample, little- and big-endian.
+        let phases = [0.0f32, 0.5, 1.0, 2.0, -3.0, 6.0];
+        for big in [false, true] {
+            let data: Vec<u8> = phases
+                .iter()
+                .flat_map(|p| {
+                    if big {
+                        p.to_be_bytes()
+                    } else {
+                        p.to_le_bytes()
+                    }
+                })
+                .collect();
+            let (got, ..) = read(&file(if big { ">f4" } else { "<f4" }, false, data)).unwrap();
+            for (z, &p) in got.iter().zip(&phases) {
+                assert_eq!(*z, Complex64::from_polar(1.0, p as f64));
+            }
+        }
+        // What it still refuses: another dtype, a short phase map.
+        assert!(
+            read(&file("<i4", false, vec![0; 24]))
+                .unwrap_err()
+                .0
+                .contains("'<i4'")
+        );
+        assert!(
+            read(&file("<f8", false, vec![0; 24])).is_err(),
+            "6 f8 are 48 bytes"
+        );
     }
 }

@@ -90,6 +90,67 @@ impl PanelEncoding {
     }
 }
 
+/// A panel's lookup table: the value written for each level 0..L (L the level that shows
+/// 2π), read from text with one entry per line, `LEVEL VALUE` (or the value alone, in level
+/// order; commas or spaces between, `#` comments), as drivers' calibration files list them.
+/// Every level once; each value below 2^bits; no two levels on one value (a table that merges
+/// levels loses phases, and could not be read back).
+pub fn parse_lut(text: &str, two_pi_level: u32, bits: u8) -> Result<Vec<u16>, InputError> {
+    let bad = |why: String| InputError::new("slm-lut", why);
+    let mut table: Vec<Option<u16>> = vec![None; two_pi_level as usize];
+    let mut next = 0usize;
+    for (n, line) in text.lines().enumerate() {
+        let line = line.split('#').next().unwrap_or_default().trim();
+        if line.is_empty() {
+            continue;
+        }
+        let numbers: Vec<&str> = line
+            .split(|c: char| c == ',' || c.is_whitespace())
+            .filter(|w| !w.is_empty())
+            .collect();
+        let whole = |w: &str| {
+            w.parse::<u32>()
+                .map_err(|_| bad(format!("line {}: '{w}' is not a whole number", n + 1)))
+        };
+        let (level, value) = match numbers[..] {
+            [v] => (next, whole(v)?),
+            [l, v] => (whole(l)? as usize, whole(v)?),
+            _ => return Err(bad(format!("line {}: give LEVEL VALUE or VALUE", n + 1))),
+        };
+        next = level + 1;
+        if level >= table.len() {
+            return Err(bad(format!(
+                "line {}: level {level} is past the {two_pi_level} levels of 2π",
+                n + 1
+            )));
+        }
+        if value >= 1 << bits {
+            return Err(bad(format!(
+                "line {}: value {value} does not fit {bits} bits",
+                n + 1
+            )));
+        }
+        if table[level].replace(value as u16).is_some() {
+            return Err(bad(format!("line {}: level {level} is given twice", n + 1)));
+        }
+    }
+    let table: Vec<u16> = match table.iter().position(Option::is_none) {
+        Some(k) => {
+            return Err(bad(format!(
+                "level {k} has no value ({two_pi_level} needed)"
+            )));
+        }
+        None => table.into_iter().flatten().collect(),
+    };
+    let mut seen = std::collections::HashMap::new();
+    for (level, &v) in table.iter().enumerate() {
+        if let Some(first) = seen.insert(v, level) {
+            return Err(bad(format!("levels {first} and {level} both write {v}")));
+        }
+    }
+    Ok(table)
+}
+
 /// Where the design's image sits on the panel, and the panel's image.
 #[derive(Debug, Clone, PartialEq)]
 pub struct PanelImage {
@@ -227,6 +288,9 @@ pub struct Sidecar {
     pub levels: u32,
     /// How the PNG holds a level.
     pub png: String,
+    /// The panel's lookup table, when one was given: the value written for each level.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lut: Option<Vec<u16>>,
 }
 
 impl Sidecar {
@@ -272,6 +336,38 @@ impl Sidecar {
                 ),
             ));
         }
+        let mut levels = std::borrow::Cow::Borrowed(panel_levels);
+        if let Some(lut) = &self.lut {
+            let mut level_of = std::collections::HashMap::new();
+            for (l, &v) in lut.iter().enumerate() {
+                level_of.insert(v, l as u16);
+            }
+            let mut placed = vec![false; panel_levels.len()];
+            for_each_pixel(
+                width,
+                height,
+                panel,
+                origin,
+                &self.encoding,
+                |_, on_panel| {
+                    placed[on_panel] = true;
+                },
+            );
+            let mut mapped = panel_levels.to_vec();
+            for (k, v) in mapped.iter_mut().enumerate().filter(|(k, _)| placed[*k]) {
+                *v = *level_of.get(v).ok_or_else(|| {
+                    InputError::new(
+                        "image",
+                        format!(
+                            "{} holds {v} at panel pixel {k}, a value the sidecar's lookup table never writes",
+                            self.image
+                        ),
+                    )
+                })?;
+            }
+            levels = std::borrow::Cow::Owned(mapped);
+        }
+        let panel_levels: &[u16] = &levels;
         if let Some(&bad) = panel_levels
             .iter()
             .find(|&&l| u32::from(l) >= self.encoding.two_pi_level)
@@ -497,6 +593,7 @@ mod tests {
                 mapping: String::new(),
                 levels: 256,
                 png: String::new(),
+                lut: None,
             };
             assert_eq!(sidecar.design_px(), (3, 2));
             let field = sidecar.field(&placed.levels).unwrap();
@@ -529,5 +626,67 @@ mod tests {
             assert_eq!(narrow.field(&past).unwrap_err().field, "image");
             assert_eq!(sidecar.field(&past[1..]).unwrap_err().field, "image");
         }
+    }
+
+    #[test]
+    fn a_lookup_table_is_read_whole_and_undone_when_read_back() {
+        // 4 levels of 2π on an 8-bit panel, as LEVEL VALUE with comments, or values alone.
+        let lut = parse_lut("# level value\n0 10\n1, 60\n2 130  # mid\n3 250\n", 4, 8).unwrap();
+        assert_eq!(lut, vec![10, 60, 130, 250]);
+        assert_eq!(parse_lut("10\n60\n130\n250", 4, 8).unwrap(), lut);
+        let why = |text: &str| parse_lut(text, 4, 8).unwrap_err().to_string();
+        assert!(why("0 10\n1 60\n2 130").contains("level 3 has no value"));
+        assert!(why("0 10\n0 11\n1 60\n2 130\n3 250").contains("given twice"));
+        assert!(why("10\n60\n60\n250").contains("levels 1 and 2 both write 60"));
+        assert!(why("10\n60\n130\n256").contains("does not fit 8 bits"));
+        assert!(why("0 10\n4 60").contains("past the 4 levels"));
+        assert!(why("ten").starts_with("slm-lut: line 1"));
+        // Placed through the table, read back through its inverse: the same phases.
+        let encoding = PanelEncoding {
+            two_pi_level: 4,
+            ..PanelEncoding::bits(8)
+        };
+        let phases = [0.1, 1.7, 3.3, 4.9, 0.2, 6.0];
+        let levels: Vec<u16> = phases.iter().map(|&p| encoding.level(p)).collect();
+        let written: Vec<u16> = levels.iter().map(|&l| lut[l as usize]).collect();
+        let panel = Grid { x: 5, y: 4 };
+        let placed = place(&written, 3, 2, panel, &encoding, "P").unwrap();
+        let sidecar = Sidecar {
+            panel: "P".into(),
+            maker: None,
+            model: None,
+            image: "slm.png".into(),
+            resolution: [5, 4],
+            pitch_um: 8.0,
+            wavelength_nm: 532.0,
+            method: "stereogram".into(),
+            placed_px: [3, 2],
+            origin_px: placed.origin,
+            encoding,
+            mapping: String::new(),
+            levels: 4,
+            png: String::new(),
+            lut: Some(lut.clone()),
+        };
+        let field = sidecar.field(&placed.levels).unwrap();
+        for (z, &l) in field.iter().zip(&levels) {
+            assert!((z.arg().rem_euclid(TAU) - encoding.phase(l)).abs() < 1e-12);
+        }
+        // A value the table never writes is refused; without the table, the values are taken
+        // as levels and refused as past the encoding.
+        let mut stray = placed.levels.clone();
+        stray[(placed.origin[1] * 5 + placed.origin[0]) as usize] = 11;
+        assert!(
+            sidecar
+                .field(&stray)
+                .unwrap_err()
+                .reason
+                .contains("never writes")
+        );
+        let plain = Sidecar {
+            lut: None,
+            ..sidecar
+        };
+        assert_eq!(plain.field(&placed.levels).unwrap_err().field, "image");
     }
 }

@@ -60,6 +60,11 @@ pub struct HologramArgs {
     /// for all [default: 2^bits].
     #[arg(long = "slm-2pi-level", value_delimiter = ',', value_name = "LEVEL")]
     slm_2pi_level: Option<Vec<u32>>,
+    /// The panel's lookup tables, one per wavelength in the design's order or one for all: a
+    /// text file per table giving the value written for each level (`LEVEL VALUE` per line, or
+    /// the values in level order), every level below the 2π level once and no value twice.
+    #[arg(long, value_delimiter = ',', value_name = "FILE")]
+    slm_lut: Option<Vec<PathBuf>>,
     /// The panel's phase runs the other way: each phase is written as −φ.
     #[arg(long)]
     slm_invert: bool,
@@ -164,7 +169,12 @@ fn whole(
         .map(|(i, l)| {
             let nm = (l * 1e9).round() as u32;
             let mut out = Output::new(&args.output, nm, slm.x, slm.y, kind)?;
-            out.panel = panel.map(|p| (p.clone(), p.encodings[i], l * 1e9));
+            out.panel = panel.map(|p| PanelOut {
+                target: p.clone(),
+                encoding: p.encodings[i],
+                lut: p.luts[i].clone(),
+                wavelength_nm: l * 1e9,
+            });
             Ok(out)
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
@@ -219,6 +229,8 @@ struct SlmTarget {
     method: String,
     /// One per wavelength.
     encodings: Vec<PanelEncoding>,
+    /// The lookup table of each wavelength, with `--slm-lut`.
+    luts: Vec<Option<Vec<u16>>>,
 }
 
 fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<SlmTarget>> {
@@ -285,6 +297,24 @@ fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<Slm
             e.check().map(|()| e)
         })
         .collect::<Result<Vec<_>, _>>()?;
+    let luts = match &args.slm_lut {
+        None => vec![None; n],
+        Some(files) if files.len() == 1 || files.len() == n => (0..n)
+            .map(|i| {
+                let file = &files[i.min(files.len() - 1)];
+                let text = std::fs::read_to_string(file)
+                    .with_context(|| format!("slm-lut: reading {}", file.display()))?;
+                let e = encodings[i];
+                slm::parse_lut(&text, e.two_pi_level, e.bits)
+                    .map(Some)
+                    .with_context(|| format!("{}", file.display()))
+            })
+            .collect::<anyhow::Result<Vec<_>>>()?,
+        Some(files) => anyhow::bail!(
+            "slm-lut: {} tables for {n} wavelengths (give one for all, or one each)",
+            files.len()
+        ),
+    };
     let panel = slm.check()?;
     // The fit, before any work.
     let px = SlmGrid::of(design).pixels;
@@ -294,6 +324,7 @@ fn slm_target(args: &HologramArgs, design: &Design) -> anyhow::Result<Option<Slm
         panel,
         method: args.method.one()?.label(),
         encodings,
+        luts,
     }))
 }
 
@@ -307,8 +338,8 @@ struct Output {
     npy: AtomicFile,
     amplitude: Vec<f32>,
     phase: Vec<u8>,
-    /// The panel, its encoding at this wavelength and the wavelength (nm), with `--slm`.
-    panel: Option<(SlmTarget, PanelEncoding, f64)>,
+    /// The panel's image of this wavelength, with `--slm`.
+    panel: Option<PanelOut>,
     /// The panel's levels of the design's pixels, with `--slm`.
     levels: Vec<u16>,
 }
@@ -343,7 +374,8 @@ impl Output {
         let preview = PanelEncoding::bits(8);
         self.phase
             .extend(h.field.iter().map(|z| preview.level(z.arg()) as u8));
-        if let Some((_, e, _)) = &self.panel {
+        if let Some(p) = &self.panel {
+            let e = p.encoding;
             self.levels.extend(h.field.iter().map(|z| e.level(z.arg())));
         }
         Ok(())
@@ -365,17 +397,8 @@ impl Output {
         let nm = self.nm;
         write_png(&self.dir.join(format!("amplitude_{nm}nm.png")), amplitude)?;
         write_png(&self.dir.join(format!("phase_{nm}nm.png")), phase)?;
-        if let Some((target, encoding, wavelength_nm)) = &self.panel {
-            write_panel(
-                &self.dir,
-                nm,
-                w,
-                h,
-                &self.levels,
-                target,
-                encoding,
-                *wavelength_nm,
-            )?;
+        if let Some(p) = &self.panel {
+            write_panel(&self.dir, nm, w, h, &self.levels, p)?;
         }
         let path = self.dir.join(format!("hologram_{nm}nm.npy"));
         self.npy.commit()?;
@@ -383,20 +406,30 @@ impl Output {
     }
 }
 
+/// One wavelength's panel: the target, its encoding and lookup table, the wavelength (nm).
+struct PanelOut {
+    target: SlmTarget,
+    encoding: PanelEncoding,
+    lut: Option<Vec<u16>>,
+    wavelength_nm: f64,
+}
+
 /// One wavelength's panel image and its sidecar.
-#[allow(clippy::too_many_arguments)]
 fn write_panel(
     dir: &Path,
     nm: u32,
     width: u32,
     height: u32,
     levels: &[u16],
-    target: &SlmTarget,
-    encoding: &PanelEncoding,
-    wavelength_nm: f64,
+    p: &PanelOut,
 ) -> anyhow::Result<()> {
+    let (target, encoding) = (&p.target, &p.encoding);
+    let written: Vec<u16> = match &p.lut {
+        Some(lut) => levels.iter().map(|&l| lut[l as usize]).collect(),
+        None => levels.to_vec(),
+    };
     let placed = slm::place(
-        levels,
+        &written,
         width,
         height,
         target.panel,
@@ -427,14 +460,22 @@ fn write_panel(
         image,
         resolution: [pw, ph],
         pitch_um: target.slm.pitch_um,
-        wavelength_nm,
+        wavelength_nm: p.wavelength_nm,
         method: target.method.clone(),
         placed_px: [placed.placed.x, placed.placed.y],
         origin_px: placed.origin,
         encoding: *encoding,
-        mapping: "level = floor(phase / 2pi * two_pi_level) mod two_pi_level, the phase of the hologram's field (its amplitude discarded), written as -phase when invert; the design's pixels flipped, then rotated clockwise, then centred; 0 outside them".into(),
+        mapping: format!(
+            "level = floor(phase / 2pi * two_pi_level) mod two_pi_level, the phase of the hologram's field (its amplitude discarded), written as -phase when invert{}; the design's pixels flipped, then rotated clockwise, then centred; 0 outside them",
+            if p.lut.is_some() {
+                ", then as lut[level], the lookup table's value"
+            } else {
+                ""
+            }
+        ),
         levels: encoding.two_pi_level,
         png,
+        lut: p.lut.clone(),
     };
     let json = serde_json::to_string_pretty(&sidecar)? + "\n";
     super::output::write_atomic(&dir.join(format!("slm_{nm}nm.json")), json.as_bytes())

@@ -17,7 +17,8 @@ use super::output::write_atomic;
 /// Arguments of `propagate`.
 #[derive(Debug, Args)]
 pub struct PropagateArgs {
-    /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x; or
+    /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x (either
+    /// byte order, C or Fortran order; a float64 or float32 array is a phase map, exp(iφ)); or
     /// an SLM sidecar (`slm_<nm>nm.json` of `hologram --slm`), whose panel image is read as
     /// the phase it shows over the design's pixels (written as complex128).
     #[arg(value_name = "IN.npy|SIDECAR.json")]

@@ -1310,8 +1310,9 @@ fn tokens(text: &str) -> Option<Vec<Token<'_>>> {
 
 /// The slow twin of the header reader: the header text as the Python literal `numpy.load`
 /// evaluates, tokenized; `Some((type, rows, columns))` exactly when it is a dictionary of the
-/// keys `descr` (`<c16` or `<c8`), `fortran_order` (`False`) and `shape` (two whole numbers),
-/// each once, in any order, with or without trailing commas.
+/// keys `descr` (`c16`, `c8`, `f8` or `f4`, either byte order), `fortran_order` (`False` or
+/// `True`) and `shape` (two whole numbers), each once, in any order, with or without trailing
+/// commas.
 fn strict_header(text: &str) -> Option<(NpyType, usize, usize)> {
     use Token::{Mark, Quoted, Word};
     let t = tokens(text)?;
@@ -1328,9 +1329,16 @@ fn strict_header(text: &str) -> Option<(NpyType, usize, usize)> {
         };
         let value = &after[..value_len];
         match (*key, value) {
-            ("descr", [Quoted("<c16")]) if kind.is_none() => kind = Some(NpyType::Complex128),
-            ("descr", [Quoted("<c8")]) if kind.is_none() => kind = Some(NpyType::Complex64),
-            ("fortran_order", [Word("False")]) if fortran.is_none() => fortran = Some(false),
+            ("descr", [Quoted(d)]) if kind.is_none() => {
+                // Either byte order; complex128 and float64 phase maps read as complex128,
+                // complex64 and float32 as complex64.
+                kind = Some(match d.strip_prefix(['<', '>'])? {
+                    "c16" | "f8" => NpyType::Complex128,
+                    "c8" | "f4" => NpyType::Complex64,
+                    _ => return None,
+                });
+            }
+            ("fortran_order", [Word("False" | "True")]) if fortran.is_none() => fortran = Some(()),
             ("shape", [Mark('('), Word(r), Mark(','), Word(c), tail @ ..])
                 if shape.is_none() && matches!(tail, [Mark(')')] | [Mark(','), Mark(')')]) =>
             {
@@ -1938,7 +1946,8 @@ fn a_design_of_too_many_wavelengths_is_refused_by_count() {
 /// The `.npy` target, against its strict twin: the header reader took the first `shape` of a
 /// header that had two, a dictionary cut before its end, and junk after the shape; it took
 /// `'fortran_order':True` without its space as C order, and a complex dtype named under any
-/// key as the descr. Each is refused now; numpy's own layout is still read.
+/// key as the descr. Each is refused now; numpy's own layout is still read, and Fortran order
+/// is read as such.
 #[test]
 fn a_npy_header_is_read_whole_or_refused() {
     let with_header = |header: &str| {
@@ -1953,7 +1962,6 @@ fn a_npy_header_is_read_whole_or_refused() {
         "{'descr': '<c16', 'fortran_order': False, 'shape': (1, 1), 'shape': (2, 2)}",
         "{'descr': '<c16', 'fortran_order': False, 'shape': (1, 1",
         "{'descr': '<c16', 'fortran_order': False, 'shape': (1, 1)'<c16', }",
-        "{'descr': '<c16', 'fortran_order':True, 'shape': (1, 1), }",
         "{'descr': '<f8', 'kind': '<c16', 'fortran_order': False, 'shape': (1, 1), }",
         "{'descr': '<c16', 'fortran_order': False, 'shape': (1, abc, 1), }",
         "{'descr': '<c16', 'shape': (1, 1), }",
@@ -1968,6 +1976,9 @@ fn a_npy_header_is_read_whole_or_refused() {
         "{'descr': '<c16', 'fortran_order': False, 'shape': (1, 1), }          \n",
         "{\"shape\": (1,1), \"fortran_order\": False, \"descr\": \"<c16\"}",
         "{ 'fortran_order' : False , 'descr' : '<c16' , 'shape' : ( 1 , 1 , ) , }",
+        // Fortran order, read since other tools write it (once refused; before that, read
+        // as C order when written without its space).
+        "{'descr': '<c16', 'fortran_order':True, 'shape': (1, 1), }",
     ];
     for header in read {
         let bytes = with_header(header);

@@ -264,3 +264,75 @@ fn propagate_and_reconstruct_read_the_sidecar() {
     let stderr = String::from_utf8_lossy(&run.stderr);
     assert!(stderr.contains("is for 532 nm"), "{stderr}");
 }
+
+/// `--slm-lut`: each level written as its table's value (here a reversed table, 255 − level),
+/// recorded in the sidecar, and undone when the sidecar is read: the propagated field is the
+/// one without a table, bit for bit. A table that merges two levels is refused by name.
+#[test]
+fn a_lookup_table_writes_its_values_and_is_undone_when_read_back() {
+    let dir = tempfile::tempdir().unwrap();
+    let lut_file = dir.path().join("lut.txt");
+    let table: String = (0..256).map(|l| format!("{l} {}\n", 255 - l)).collect();
+    std::fs::write(&lut_file, format!("# reversed\n{table}")).unwrap();
+    let plain = dir.path().join("plain");
+    let tabled = dir.path().join("tabled");
+    hologram(&plain, &["--slm", "PLUTO"]).success();
+    hologram(
+        &tabled,
+        &["--slm", "PLUTO", "--slm-lut", lut_file.to_str().unwrap()],
+    )
+    .success();
+    let a = image::open(plain.join("slm_532nm.png")).unwrap().to_luma8();
+    let b = image::open(tabled.join("slm_532nm.png"))
+        .unwrap()
+        .to_luma8();
+    for (i, j) in [(880, 480), (900, 500), (1039, 599)] {
+        assert_eq!(
+            b.get_pixel(i, j).0[0],
+            255 - a.get_pixel(i, j).0[0],
+            "({i}, {j})"
+        );
+    }
+    let sidecar: Value =
+        serde_json::from_str(&std::fs::read_to_string(tabled.join("slm_532nm.json")).unwrap())
+            .unwrap();
+    assert_eq!(sidecar["lut"][0], 255);
+    assert_eq!(sidecar["lut"][255], 0);
+    let propagated = |from: &std::path::Path| {
+        let out = from.join("out.npy");
+        holodesign()
+            .arg("propagate")
+            .arg(from.join("slm_532nm.json"))
+            .args(["--distance-mm", "20", "-o"])
+            .arg(&out)
+            .assert()
+            .success();
+        std::fs::read(out).unwrap()
+    };
+    assert_eq!(propagated(&plain), propagated(&tabled));
+    // Two levels on one value.
+    std::fs::write(&lut_file, "0 0\n1 0\n").unwrap();
+    let run = holodesign()
+        .args(["hologram", "--scene", "occluders", "--fit"])
+        .args(SMALL_DESIGN)
+        .args([
+            "--wavelength-nm",
+            "532",
+            "--slm",
+            "PLUTO",
+            "--slm-2pi-level",
+            "2",
+            "--slm-lut",
+        ])
+        .arg(&lut_file)
+        .arg("-o")
+        .arg(dir.path().join("merged"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(
+        stderr.contains("slm-lut: levels 0 and 1 both write 0"),
+        "{stderr}"
+    );
+}
