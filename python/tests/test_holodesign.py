@@ -280,3 +280,21 @@ def test_a_sweep_spec_without_a_key_it_needs_names_it():
     with pytest.raises(hd.HolodesignError) as caught:
         hd.sweep({"record": ["fov_max_deg"], "axes": []})
     assert caught.value.field == "title"
+
+
+def test_the_bundle_loads_in_numpy_with_every_wavelength(tmp_path):
+    cli("hologram", *SMALL_FLAGS, "--wavelength-nm", "642,515,442", "--scene", "bunny", "--method", "stereogram", "--npz", "-o", str(tmp_path))
+    bundle = np.load(tmp_path / "hologram.npz")
+    assert sorted(bundle.files) == ["hologram_442nm", "hologram_515nm", "hologram_642nm", "pitch_um", "wavelength_nm"]
+    assert list(bundle["wavelength_nm"]) == [642.0, 515.0, 442.0] and list(bundle["pitch_um"]) == [8.0]
+    got = hd.hologram(SMALL, scene="bunny", method="stereogram", wavelength_nm=[642, 515, 442])
+    for nm, field in got.items():
+        assert same_bits(bundle[f"hologram_{round(nm)}nm"], field)
+    # A bundle numpy wrote itself (savez_compressed: deflated) reads in reconstruct too.
+    np.savez_compressed(tmp_path / "mine.npz", **{f"hologram_{round(nm)}nm": f for nm, f in got.items()}, pitch_um=np.array([8.0]))
+    flags = [*SMALL_FLAGS, "--wavelength-nm", "642,515,442", "--focus-mm", "300"]
+    cli("reconstruct", *flags, "--hologram", str(tmp_path / "mine.npz"), "-o", str(tmp_path / "a"))
+    cli("reconstruct", *flags, "--hologram", str(tmp_path / "hologram.npz"), "-o", str(tmp_path / "b"))
+    a = json.loads((tmp_path / "a" / "index.json").read_text())["images"]
+    b = json.loads((tmp_path / "b" / "index.json").read_text())["images"]
+    assert a == b

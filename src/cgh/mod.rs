@@ -18,6 +18,7 @@ pub mod fast;
 pub mod layer;
 pub mod method;
 pub mod npy;
+pub mod npz;
 pub mod olas;
 pub mod reference;
 mod simd;

@@ -43,10 +43,12 @@ pub fn write(values: &[Complex64], rows: usize, columns: usize, kind: NpyType) -
 /// The header of a rows × columns complex `.npy` array: what precedes its values, so that a
 /// file can be written a strip of rows at a time ([`append`]).
 pub fn header_bytes(rows: usize, columns: usize, kind: NpyType) -> Vec<u8> {
-    let mut header = format!(
-        "{{'descr': '{}', 'fortran_order': False, 'shape': ({rows}, {columns}), }}",
-        kind.descr()
-    );
+    header_of(kind.descr(), &format!("({rows}, {columns})"))
+}
+
+/// The header of an array of dtype `descr` and shape `shape` (a Python tuple's text).
+fn header_of(descr: &str, shape: &str) -> Vec<u8> {
+    let mut header = format!("{{'descr': '{descr}', 'fortran_order': False, 'shape': {shape}, }}");
     // Magic (6) + version (2) + length (2) + header, padded with spaces and a newline to a
     // multiple of 64 bytes.
     while (10 + header.len() + 1) % 64 != 0 {
@@ -57,6 +59,29 @@ pub fn header_bytes(rows: usize, columns: usize, kind: NpyType) -> Vec<u8> {
     out.extend_from_slice(b"\x93NUMPY\x01\x00");
     out.extend_from_slice(&(header.len() as u16).to_le_bytes());
     out.extend_from_slice(header.as_bytes());
+    out
+}
+
+/// Where the data of a one-dimensional `.npy` vector starts (its header's end), for a
+/// bundle's metadata; `None` when the bytes are not a `.npy` file.
+pub fn vector_data_start(bytes: &[u8]) -> Option<usize> {
+    if bytes.get(..6)? != b"\x93NUMPY" {
+        return None;
+    }
+    let len = match bytes.get(6)? {
+        1 => u16::from_le_bytes([*bytes.get(8)?, *bytes.get(9)?]) as usize + 10,
+        2 | 3 => u32::from_le_bytes(bytes.get(8..12)?.try_into().ok()?) as usize + 12,
+        _ => return None,
+    };
+    (len <= bytes.len()).then_some(len)
+}
+
+/// The `.npy` bytes of a float64 vector (a bundle's metadata: wavelengths, pitch).
+pub fn write_vector(values: &[f64]) -> Vec<u8> {
+    let mut out = header_of("<f8", &format!("({},)", values.len()));
+    for v in values {
+        out.extend_from_slice(&v.to_le_bytes());
+    }
     out
 }
 

@@ -46,6 +46,10 @@ pub struct HologramArgs {
     /// Write complex64 instead of complex128.
     #[arg(long)]
     complex64: bool,
+    /// Also bundle every wavelength's hologram with its metadata into `hologram.npz` (NumPy's
+    /// `savez`: entries `hologram_<nm>nm`, `wavelength_nm`, `pitch_um`).
+    #[arg(long)]
+    npz: bool,
     /// Also write each wavelength's phase as a phase panel of the catalogue takes it (PLUTO,
     /// LETO, GAEA, ...): `slm_<nm>nm.png` at the panel's native resolution, the design's
     /// pixels centred (refused when they do not fit or the pitch is not the panel's), and
@@ -133,11 +137,13 @@ fn tile(
     );
     let computed = pipeline::compute(design, &rendered, method, phases, Some(px))?;
     let seconds = computed.cgh_s / design.wavelengths_m.len() as f64;
+    let mut npy_paths = Vec::new();
     for h in &computed.holograms {
         let nm = (h.wavelength_m * 1e9).round() as u32;
         let mut out = Output::new(&args.output, nm, h.width, h.height, kind)?;
         out.strip(h)?;
         let npy_path = out.finish()?;
+        npy_paths.push(npy_path.clone());
         println!(
             "  {nm} nm: {}x{} px hologram (from pixel {}, {}) in {seconds:.3} s (the mean over wavelengths) -> {}",
             h.width,
@@ -145,6 +151,13 @@ fn tile(
             h.x0,
             h.y0,
             npy_path.display()
+        );
+    }
+    if args.npz {
+        let bundle = write_bundle(&args.output, design, &npy_paths)?;
+        println!(
+            "  -> {} (every wavelength, with its metadata)",
+            bundle.display()
         );
     }
     Ok(Outcome::Success)
@@ -208,8 +221,15 @@ fn whole(
         "  measured: {computed_s:.3} s per frame (render {:.3} s, hologram and encoding {:.3} s); writing {written_s:.3} s",
         cost.render_s, cost.cgh_s
     );
-    for path in paths {
+    for path in &paths {
         println!("  -> {}", path.display());
+    }
+    if args.npz {
+        let bundle = write_bundle(&args.output, design, &paths)?;
+        println!(
+            "  -> {} (every wavelength, with its metadata)",
+            bundle.display()
+        );
     }
     if let Some(p) = panel {
         println!(
@@ -404,6 +424,27 @@ impl Output {
         self.npy.commit()?;
         Ok(path)
     }
+}
+
+/// `hologram.npz` in `dir`: the `.npy` files just written (one per wavelength, in the
+/// design's order), stored as they are, with the wavelengths and the pitch.
+fn write_bundle(dir: &Path, design: &Design, npy_paths: &[PathBuf]) -> anyhow::Result<PathBuf> {
+    use holodesign::cgh::npz;
+    let holograms = design
+        .wavelengths_m
+        .iter()
+        .zip(npy_paths)
+        .map(|(l, path)| {
+            let bytes =
+                std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
+            Ok(((l * 1e9 * 1e6).round() / 1e6, bytes))
+        })
+        .collect::<anyhow::Result<Vec<_>>>()?;
+    let entries = npz::hologram_entries(holograms, (design.pitch_m * 1e15).round() / 1e9);
+    let bytes = npz::write(std::io::Cursor::new(Vec::new()), &entries)?.into_inner();
+    let path = dir.join("hologram.npz");
+    super::output::write_atomic(&path, &bytes)?;
+    Ok(path)
 }
 
 /// One wavelength's panel: the target, its encoding and lookup table, the wavelength (nm).

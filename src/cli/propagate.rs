@@ -20,8 +20,9 @@ pub struct PropagateArgs {
     /// The field: a 2-D complex128 or complex64 .npy, rows along y and columns along x (either
     /// byte order, C or Fortran order; a float64 or float32 array is a phase map, exp(iφ)); or
     /// an SLM sidecar (`slm_<nm>nm.json` of `hologram --slm`), whose panel image is read as
-    /// the phase it shows over the design's pixels (written as complex128).
-    #[arg(value_name = "IN.npy|SIDECAR.json")]
+    /// the phase it shows over the design's pixels (written as complex128); or an `.npz`
+    /// bundle of `hologram --npz`, its field of --wavelength-nm (or its only one) at its pitch.
+    #[arg(value_name = "IN.npy|SIDECAR.json|BUNDLE.npz")]
     input: PathBuf,
     /// Distance to propagate (mm); negative propagates back toward −z.
     #[arg(long, value_name = "Z")]
@@ -120,6 +121,20 @@ fn input(args: &PropagateArgs, padding: Padding) -> anyhow::Result<Input> {
             wavelength_nm,
         });
     }
+    if path.extension().is_some_and(|e| e == "npz") {
+        let (field, rows, columns, kind, pitch_um, wavelength_nm) = from_bundle(args, path)?;
+        let setup =
+            Propagation::in_user_units(columns, rows, pitch_um, wavelength_nm, args.distance_mm)?;
+        return Ok(Input {
+            field,
+            columns,
+            kind,
+            plan: planned(setup)?,
+            setup,
+            pitch_um,
+            wavelength_nm,
+        });
+    }
     let (Some(pitch_um), Some(wavelength_nm)) = (args.pitch_um, args.wavelength_nm) else {
         bail!(
             "{}: an .npy field needs --pitch-um and --wavelength-nm (an SLM sidecar .json records them)",
@@ -151,6 +166,62 @@ fn input(args: &PropagateArgs, padding: Padding) -> anyhow::Result<Input> {
         pitch_um,
         wavelength_nm,
     })
+}
+
+/// A field of an `.npz` bundle (`hologram --npz`): the wavelength `--wavelength-nm` names, or
+/// its only one; the pitch the bundle records. (values, rows, columns, dtype, pitch, nm).
+#[allow(clippy::type_complexity)]
+fn from_bundle(
+    args: &PropagateArgs,
+    path: &Path,
+) -> anyhow::Result<(
+    Vec<num_complex::Complex64>,
+    usize,
+    usize,
+    npy::NpyType,
+    f64,
+    f64,
+)> {
+    use holodesign::cgh::npz;
+    let context = || format!("IN {}", path.display());
+    let file = std::fs::File::open(path).with_context(context)?;
+    let mut bundle = npz::Bundle::open(std::io::BufReader::new(file)).with_context(context)?;
+    let recorded = bundle
+        .vector("wavelength_nm")
+        .with_context(context)?
+        .unwrap_or_default();
+    let wavelength_nm = match (args.wavelength_nm, recorded.as_slice()) {
+        (Some(l), _) => l,
+        (None, [l]) => *l,
+        (None, many) => bail!(
+            "wavelength_nm: {} holds {} wavelengths ({many:?} nm); name one with --wavelength-nm",
+            path.display(),
+            many.len()
+        ),
+    };
+    let pitch = bundle.vector("pitch_um").with_context(context)?;
+    let pitch_um = match (args.pitch_um, pitch.as_deref()) {
+        (given, Some([p])) => agreed("pitch_um", given, *p, path)?,
+        (Some(p), _) => p,
+        (None, _) => bail!(
+            "pitch_um: {} records no pitch; give --pitch-um",
+            path.display()
+        ),
+    };
+    let name = npz::entry_name(wavelength_nm);
+    let bytes = bundle
+        .bytes(&name)
+        .with_context(context)?
+        .with_context(|| {
+            format!(
+                "wavelength_nm: {} has no {name} (it holds {})",
+                path.display(),
+                bundle.names().join(", ")
+            )
+        })?;
+    let kind = npy::header(&bytes).with_context(context)?.kind;
+    let (field, rows, columns) = npy::read(&bytes).with_context(context)?;
+    Ok((field, rows, columns, kind, pitch_um, wavelength_nm))
 }
 
 /// An SLM sidecar and the phase field its panel image shows over the design's pixels.

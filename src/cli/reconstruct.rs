@@ -31,8 +31,9 @@ pub struct ReconstructArgs {
     /// Holograms to reconstruct: complex .npy files of the SLM's rows × columns (as
     /// `holodesign hologram` writes them), or the SLM sidecars `slm_<nm>nm.json` of
     /// `hologram --slm` (the phase their panel images show), one per design wavelength in the
-    /// design's order, comma-separated or repeated. Without it the holograms are computed from --scene.
-    #[arg(long, value_name = "FILE.npy|SIDECAR.json", value_delimiter = ',', conflicts_with_all = ["scene", "fit"])]
+    /// design's order, comma-separated or repeated; or one `.npz` bundle of them all
+    /// (`hologram --npz`). Without it the holograms are computed from --scene.
+    #[arg(long, value_name = "FILE.npy|SIDECAR.json|BUNDLE.npz", value_delimiter = ',', conflicts_with_all = ["scene", "fit"])]
     hologram: Vec<PathBuf>,
     /// A built-in scene (points, plane, spring, occluders, bunny) or an OBJ file, turned into
     /// holograms as `holodesign hologram` does.
@@ -162,6 +163,11 @@ fn read_holograms(
     grid: &SlmGrid,
 ) -> anyhow::Result<Vec<Hologram>> {
     let wavelengths = &design.wavelengths_m;
+    if let [path] = paths
+        && path.extension().is_some_and(|e| e == "npz")
+    {
+        return read_bundle(path, design, grid);
+    }
     if paths.len() != wavelengths.len() {
         bail!(
             "hologram: {} file(s) for {} wavelength(s) ({} nm); give one per wavelength, in the design's order",
@@ -197,6 +203,68 @@ fn read_holograms(
                 y0: 0,
                 width: w as u32,
                 height: h as u32,
+                wavelength_m: l,
+                field,
+            })
+        })
+        .collect()
+}
+
+/// The holograms of an `.npz` bundle (`hologram --npz`): each design wavelength's entry, the
+/// bundle's pitch checked against the design's.
+fn read_bundle(
+    path: &std::path::Path,
+    design: &Design,
+    grid: &SlmGrid,
+) -> anyhow::Result<Vec<Hologram>> {
+    use holodesign::cgh::npz;
+    let file = std::fs::File::open(path)
+        .with_context(|| format!("hologram: reading {}", path.display()))?;
+    let mut bundle = npz::Bundle::open(std::io::BufReader::new(file))
+        .with_context(|| format!("hologram: {}", path.display()))?;
+    if let Some(pitch) = bundle
+        .vector("pitch_um")
+        .with_context(|| format!("hologram: {}", path.display()))?
+        && pitch
+            .first()
+            .is_none_or(|p| (p - grid.pitch_m * 1e6).abs() > 1e-9 * p.abs())
+    {
+        bail!(
+            "hologram: {} is for a {:?} um pitch, but the design's is {} um",
+            path.display(),
+            pitch,
+            holodesign::format::shortest(grid.pitch_m * 1e6)
+        );
+    }
+    let (w, h) = (grid.pixels.x, grid.pixels.y);
+    design
+        .wavelengths_m
+        .iter()
+        .map(|&l| {
+            let (field, rows, columns) = bundle
+                .hologram(l * 1e9)
+                .with_context(|| format!("hologram: {}", path.display()))?
+                .with_context(|| {
+                    format!(
+                        "hologram: {} has no {} for the design's {} nm (it holds {})",
+                        path.display(),
+                        npz::entry_name(l * 1e9),
+                        nm(l),
+                        bundle.names().join(", ")
+                    )
+                })?;
+            if (rows, columns) != (h as usize, w as usize) {
+                bail!(
+                    "hologram: {}'s {} nm holds {rows} rows × {columns} columns but the design's SLM is {h} × {w}",
+                    path.display(),
+                    nm(l)
+                );
+            }
+            Ok(Hologram {
+                x0: 0,
+                y0: 0,
+                width: w,
+                height: h,
                 wavelength_m: l,
                 field,
             })

@@ -180,3 +180,129 @@ fn bad_input_exits_2_naming_the_field_or_file() {
         .assert()
         .code(2);
 }
+
+/// `hologram --npz` bundles every wavelength's `.npy` (byte for byte) with `wavelength_nm` and
+/// `pitch_um`; `reconstruct --hologram BUNDLE.npz` sees what the three `.npy` files give, and
+/// `propagate BUNDLE.npz --wavelength-nm 515` propagates that wavelength at the bundle's pitch
+/// as the `.npy` with the numbers given. The 160x120 design the command tests share, three
+/// wavelengths, the stereogram (a second).
+#[test]
+fn a_bundle_holds_every_wavelength_and_reads_as_its_files() {
+    use crate::util::SMALL_DESIGN;
+    use holodesign::cgh::npz;
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    holodesign()
+        .args([
+            "hologram",
+            "--scene",
+            "bunny",
+            "--method",
+            "stereogram",
+            "--npz",
+        ])
+        .args(SMALL_DESIGN)
+        .args(["--wavelength-nm", "642,515,442", "-o"])
+        .arg(d)
+        .assert()
+        .success();
+    let file = std::fs::File::open(d.join("hologram.npz")).unwrap();
+    let mut bundle = npz::Bundle::open(file).unwrap();
+    for nm in [642, 515, 442] {
+        let name = format!("hologram_{nm}nm");
+        assert_eq!(
+            bundle.bytes(&name).unwrap().unwrap(),
+            std::fs::read(d.join(format!("{name}.npy"))).unwrap(),
+            "{name}"
+        );
+    }
+    assert_eq!(
+        bundle.vector("wavelength_nm").unwrap(),
+        Some(vec![642.0, 515.0, 442.0])
+    );
+    assert_eq!(bundle.vector("pitch_um").unwrap(), Some(vec![8.0]));
+    let recon = |holograms: &str, out: &str| {
+        holodesign()
+            .arg("reconstruct")
+            .args(SMALL_DESIGN)
+            .args([
+                "--wavelength-nm",
+                "642,515,442",
+                "--focus-mm",
+                "300",
+                "--hologram",
+            ])
+            .arg(holograms)
+            .arg("-o")
+            .arg(d.join(out))
+            .assert()
+            .success();
+        let index: serde_json::Value =
+            serde_json::from_str(&std::fs::read_to_string(d.join(out).join("index.json")).unwrap())
+                .unwrap();
+        index["images"].clone()
+    };
+    let files: Vec<String> = [642, 515, 442]
+        .iter()
+        .map(|nm| d.join(format!("hologram_{nm}nm.npy")).display().to_string())
+        .collect();
+    assert_eq!(
+        recon(d.join("hologram.npz").to_str().unwrap(), "a"),
+        recon(&files.join(","), "b")
+    );
+    holodesign()
+        .arg("propagate")
+        .arg(d.join("hologram.npz"))
+        .args(["--distance-mm", "20", "--wavelength-nm", "515", "-o"])
+        .arg(d.join("p1.npy"))
+        .assert()
+        .success();
+    propagate(&d.join("hologram_515nm.npy"), &d.join("p2.npy"), "20").success();
+    // propagate() above uses 532 nm; the same at 515 nm by hand:
+    holodesign()
+        .arg("propagate")
+        .arg(d.join("hologram_515nm.npy"))
+        .args([
+            "--distance-mm",
+            "20",
+            "--pitch-um",
+            "8",
+            "--wavelength-nm",
+            "515",
+            "-o",
+        ])
+        .arg(d.join("p3.npy"))
+        .assert()
+        .success();
+    assert_eq!(
+        std::fs::read(d.join("p1.npy")).unwrap(),
+        std::fs::read(d.join("p3.npy")).unwrap()
+    );
+    assert_ne!(
+        std::fs::read(d.join("p1.npy")).unwrap(),
+        std::fs::read(d.join("p2.npy")).unwrap(),
+        "another wavelength differs: the comparison can fail"
+    );
+    // A bundle without the design's wavelength, or without naming one of three, is refused.
+    let run = holodesign()
+        .arg("propagate")
+        .arg(d.join("hologram.npz"))
+        .args(["--distance-mm", "20", "-o"])
+        .arg(d.join("p4.npy"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&run.stderr).contains("holds 3 wavelengths"));
+    let run = holodesign()
+        .arg("reconstruct")
+        .args(SMALL_DESIGN)
+        .args(["--wavelength-nm", "532", "--focus-mm", "300", "--hologram"])
+        .arg(d.join("hologram.npz"))
+        .arg("-o")
+        .arg(d.join("c"))
+        .output()
+        .unwrap();
+    assert_eq!(run.status.code(), Some(2));
+    let stderr = String::from_utf8_lossy(&run.stderr);
+    assert!(stderr.contains("has no hologram_532nm"), "{stderr}");
+}
