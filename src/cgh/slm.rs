@@ -557,6 +557,31 @@ mod tests {
         assert!(e.starts_with("slm") && e.contains("do not fit P"), "{e}");
     }
 
+    /// The sidecar `hologram --slm` would write for `placed` on the 5x4 panel "P".
+    fn test_sidecar(
+        placed: &PanelImage,
+        encoding: PanelEncoding,
+        lut: Option<Vec<u16>>,
+    ) -> Sidecar {
+        Sidecar {
+            panel: "P".into(),
+            maker: None,
+            model: None,
+            image: "slm.png".into(),
+            resolution: [placed.panel.x, placed.panel.y],
+            pitch_um: 8.0,
+            wavelength_nm: 532.0,
+            method: "stereogram".into(),
+            placed_px: [placed.placed.x, placed.placed.y],
+            origin_px: placed.origin,
+            encoding,
+            mapping: String::new(),
+            levels: encoding.two_pi_level,
+            png: String::new(),
+            lut,
+        }
+    }
+
     #[test]
     fn a_sidecar_turns_the_panel_image_back_into_the_design_s_phases() {
         // A 3x2 design, every orientation: placed, read back through the sidecar, each pixel
@@ -578,23 +603,7 @@ mod tests {
             };
             let levels: Vec<u16> = phases.iter().map(|&p| encoding.level(p)).collect();
             let placed = place(&levels, 3, 2, panel, &encoding, "P").unwrap();
-            let sidecar = Sidecar {
-                panel: "P".into(),
-                maker: None,
-                model: None,
-                image: "slm.png".into(),
-                resolution: [5, 4],
-                pitch_um: 8.0,
-                wavelength_nm: 532.0,
-                method: "stereogram".into(),
-                placed_px: [placed.placed.x, placed.placed.y],
-                origin_px: placed.origin,
-                encoding,
-                mapping: String::new(),
-                levels: 256,
-                png: String::new(),
-                lut: None,
-            };
+            let sidecar = test_sidecar(&placed, encoding, None);
             assert_eq!(sidecar.design_px(), (3, 2));
             let field = sidecar.field(&placed.levels).unwrap();
             let step = TAU / 256.0;
@@ -651,23 +660,7 @@ mod tests {
         let written: Vec<u16> = levels.iter().map(|&l| lut[l as usize]).collect();
         let panel = Grid { x: 5, y: 4 };
         let placed = place(&written, 3, 2, panel, &encoding, "P").unwrap();
-        let sidecar = Sidecar {
-            panel: "P".into(),
-            maker: None,
-            model: None,
-            image: "slm.png".into(),
-            resolution: [5, 4],
-            pitch_um: 8.0,
-            wavelength_nm: 532.0,
-            method: "stereogram".into(),
-            placed_px: [3, 2],
-            origin_px: placed.origin,
-            encoding,
-            mapping: String::new(),
-            levels: 4,
-            png: String::new(),
-            lut: Some(lut.clone()),
-        };
+        let sidecar = test_sidecar(&placed, encoding, Some(lut.clone()));
         let field = sidecar.field(&placed.levels).unwrap();
         for (z, &l) in field.iter().zip(&levels) {
             assert!((z.arg().rem_euclid(TAU) - encoding.phase(l)).abs() < 1e-12);
