@@ -1,6 +1,7 @@
-//! `docs/json.md` lists every key the three JSON outputs write: `model --json --layout`,
-//! `validate --json` and `renderer.json` (`export`). Each key of each output must be named in
-//! the first column of one of its tables, so that a key added without its line fails here.
+//! `docs/json.md` lists every key the JSON outputs write: `model --json --layout`,
+//! `validate --json`, `renderer.json` (`export`) and the SLM sidecar (`hologram --slm`). Each
+//! key of each output must be named in the first column of one of its tables, so that a key
+//! added without its line fails here.
 //! The validation runs on a small SLM (160x120, 2x2 hogels, 5 px/deg: seconds); the two
 //! records it leaves empty unless asked for (the reference hologram's, minutes, and the error
 //! budget's, one more validation per line) are checked as their types serialise.
@@ -144,5 +145,27 @@ fn every_key_of_validate_json_and_renderer_json_is_documented() {
     // The design spec's keys are the design file's (docs/commands.md); the timings are keyed
     // by their path in the record.
     let missing = undocumented(&config, &["design", "timing.report"]);
+    assert!(missing.is_empty(), "not in docs/json.md: {missing:#?}");
+}
+
+/// The SLM sidecar's keys too, with the lookup table that adds `lut`.
+#[test]
+fn every_key_of_the_slm_sidecar_is_documented() {
+    let dir = tempfile::tempdir().unwrap();
+    let lut = dir.path().join("lut.txt");
+    std::fs::write(&lut, (0..256).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
+    holodesign()
+        .args(["hologram", "--scene", "occluders", "--fit", "--method", "stereogram"])
+        .args(SMALL_DESIGN)
+        .args(["--slm", "PLUTO", "--slm-lut"])
+        .arg(&lut)
+        .arg("-o")
+        .arg(dir.path())
+        .assert()
+        .success();
+    let text = std::fs::read_to_string(dir.path().join("slm_532nm.json")).unwrap();
+    let sidecar: Value = serde_json::from_str(&text).unwrap();
+    assert!(sidecar["lut"].is_array(), "the table is recorded");
+    let missing = undocumented(&sidecar, &[]);
     assert!(missing.is_empty(), "not in docs/json.md: {missing:#?}");
 }
