@@ -155,7 +155,14 @@ fn every_key_of_the_slm_sidecar_is_documented() {
     let lut = dir.path().join("lut.txt");
     std::fs::write(&lut, (0..256).map(|l| format!("{l}\n")).collect::<String>()).unwrap();
     holodesign()
-        .args(["hologram", "--scene", "occluders", "--fit", "--method", "stereogram"])
+        .args([
+            "hologram",
+            "--scene",
+            "occluders",
+            "--fit",
+            "--method",
+            "stereogram",
+        ])
         .args(SMALL_DESIGN)
         .args(["--slm", "PLUTO", "--slm-lut"])
         .arg(&lut)
