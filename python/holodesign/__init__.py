@@ -92,6 +92,10 @@ def sweep(spec: Union[str, "os.PathLike[str]", Mapping[str, Any]], *, dataframe:
     the same keys): its ``data.csv`` columns as NumPy arrays, numeric columns float64 (an
     empty cell NaN), the others strings. With pandas installed (or ``dataframe=True``) a
     DataFrame of those columns; ``dataframe=False`` always gives the dict. No file is written.
+
+    The whole spec runs in one call, on all cores, without a progress bar or a journal: for a
+    spec that validates (minutes to hours), the command ``holodesign sweep SPEC`` shows its
+    progress, resumes when interrupted and shards over a cluster.
     """
     if isinstance(spec, Mapping):
         columns, rows = _native.sweep(json.dumps(dict(spec)), True)
