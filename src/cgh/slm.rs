@@ -336,63 +336,64 @@ impl Sidecar {
                 ),
             ));
         }
-        let mut levels = std::borrow::Cow::Borrowed(panel_levels);
-        if let Some(lut) = &self.lut {
-            let mut level_of = std::collections::HashMap::new();
-            for (l, &v) in lut.iter().enumerate() {
-                level_of.insert(v, l as u16);
-            }
-            let mut placed = vec![false; panel_levels.len()];
-            for_each_pixel(
-                width,
-                height,
-                panel,
-                origin,
-                &self.encoding,
-                |_, on_panel| {
-                    placed[on_panel] = true;
-                },
-            );
-            let mut mapped = panel_levels.to_vec();
-            for (k, v) in mapped.iter_mut().enumerate().filter(|(k, _)| placed[*k]) {
-                *v = *level_of.get(v).ok_or_else(|| {
-                    InputError::new(
-                        "image",
-                        format!(
-                            "{} holds {v} at panel pixel {k}, a value the sidecar's lookup table never writes",
-                            self.image
-                        ),
-                    )
-                })?;
-            }
-            levels = std::borrow::Cow::Owned(mapped);
-        }
-        let panel_levels: &[u16] = &levels;
-        if let Some(&bad) = panel_levels
-            .iter()
-            .find(|&&l| u32::from(l) >= self.encoding.two_pi_level)
-        {
-            return Err(InputError::new(
-                "image",
-                format!(
-                    "{} holds level {bad}, past the {} levels of its encoding",
-                    self.image, self.encoding.two_pi_level
-                ),
-            ));
-        }
-        let mut field = vec![Complex64::default(); width as usize * height as usize];
+        // The value at each design pixel, in the design's order.
+        let mut values = vec![0u16; width as usize * height as usize];
         for_each_pixel(
             width,
             height,
             panel,
             origin,
             &self.encoding,
-            |design, on_panel| {
-                field[design] =
-                    Complex64::from_polar(1.0, self.encoding.phase(panel_levels[on_panel]));
-            },
+            |design, on_panel| values[design] = panel_levels[on_panel],
         );
-        Ok(field)
+        let levels = match &self.lut {
+            // Through the table's inverse, each value back to its level (below L by the
+            // table's length).
+            Some(lut) => {
+                let level_of: std::collections::HashMap<u16, u16> = lut
+                    .iter()
+                    .enumerate()
+                    .map(|(l, &v)| (v, l as u16))
+                    .collect();
+                values
+                    .iter()
+                    .enumerate()
+                    .map(|(k, v)| {
+                        level_of.get(v).copied().ok_or_else(|| {
+                            InputError::new(
+                                "image",
+                                format!(
+                                    "{} holds {v} at the design's pixel (row {}, column {}), a value the sidecar's lookup table never writes",
+                                    self.image,
+                                    k / width as usize,
+                                    k % width as usize
+                                ),
+                            )
+                        })
+                    })
+                    .collect::<Result<Vec<_>, _>>()?
+            }
+            // The values are the levels: none of the image past the encoding.
+            None => {
+                if let Some(&bad) = panel_levels
+                    .iter()
+                    .find(|&&l| u32::from(l) >= self.encoding.two_pi_level)
+                {
+                    return Err(InputError::new(
+                        "image",
+                        format!(
+                            "{} holds level {bad}, past the {} levels of its encoding",
+                            self.image, self.encoding.two_pi_level
+                        ),
+                    ));
+                }
+                values
+            }
+        };
+        Ok(levels
+            .iter()
+            .map(|&l| Complex64::from_polar(1.0, self.encoding.phase(l)))
+            .collect())
     }
 }
 
@@ -496,18 +497,11 @@ mod tests {
             0, 4, 5, 6, 0,
             0, 0, 0, 0, 0,
         ]);
-        let turned = place(
-            &levels,
-            3,
-            2,
-            panel,
-            &PanelEncoding {
-                rotate_deg: 90,
-                ..PanelEncoding::bits(8)
-            },
-            "P",
-        )
-        .unwrap();
+        let placed_by = |e: PanelEncoding| place(&levels, 3, 2, panel, &e, "P").unwrap();
+        let turned = placed_by(PanelEncoding {
+            rotate_deg: 90,
+            ..PanelEncoding::bits(8)
+        });
         // Clockwise: the bottom-left pixel (4) comes to the top-left.
         assert_eq!((turned.placed.x, turned.placed.y), (2, 3));
         assert_eq!(turned.origin, [1, 0]);
@@ -518,31 +512,15 @@ mod tests {
             0, 6, 3, 0, 0,
             0, 0, 0, 0, 0,
         ]);
-        let flipped = place(
-            &levels,
-            3,
-            2,
-            panel,
-            &PanelEncoding {
-                flip_x: true,
-                flip_y: true,
-                ..PanelEncoding::bits(8)
-            },
-            "P",
-        )
-        .unwrap();
-        let rotated = place(
-            &levels,
-            3,
-            2,
-            panel,
-            &PanelEncoding {
-                rotate_deg: 180,
-                ..PanelEncoding::bits(8)
-            },
-            "P",
-        )
-        .unwrap();
+        let flipped = placed_by(PanelEncoding {
+            flip_x: true,
+            flip_y: true,
+            ..PanelEncoding::bits(8)
+        });
+        let rotated = placed_by(PanelEncoding {
+            rotate_deg: 180,
+            ..PanelEncoding::bits(8)
+        });
         assert_eq!(flipped.levels, rotated.levels, "both flips are a half turn");
         let e = place(
             &levels,

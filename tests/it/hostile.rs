@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
+use crate::util::SMALL_DESIGN;
 use holodesign::cgh::npy::{self, NpyType};
 use num_complex::Complex64;
 
@@ -467,20 +468,9 @@ fn a_nan_tolerance_is_refused_before_the_study() {
     }
 }
 
-/// The small design of `tests/it/validate_cli.rs`: 160×120 px of 8 um, 2×2 hogels, 5 px/deg,
-/// validated against a 10 dB tolerance (about half a minute).
-const EXPORTED: [&str; 10] = [
-    "--pitch-um",
-    "8",
-    "--resolution",
-    "160x120",
-    "--hogels",
-    "2x2",
-    "--angular-sampling-ppd",
-    "5",
-    "--tolerance-db",
-    "10",
-];
+/// The small design of the command tests, validated against a 10 dB tolerance (about half a
+/// minute).
+const EXPORTED_TOLERANCE: [&str; 2] = ["--tolerance-db", "10"];
 
 /// Item 1: an edited renderer.json passed `validate --config` with "All methods pass". Every
 /// field a renderer consumes is now derived again from the recorded design and kernel, and
@@ -498,7 +488,8 @@ fn an_edited_renderer_config_is_refused_by_field() {
         "-o",
         "a.json",
     ];
-    args.extend(EXPORTED);
+    args.extend(SMALL_DESIGN);
+    args.extend(EXPORTED_TOLERANCE);
     let r = run_work(dir.path(), &args);
     assert_eq!(r.code, Some(0), "{}", r.stderr);
     let config: Value =
@@ -567,7 +558,8 @@ fn two_exports_differ_only_in_timing_and_carry_their_hash() {
     };
     for out in ["a.json", "b.json"] {
         let mut args = vec!["export", "--scene", "occluders", "--fit", "-q", "-o", out];
-        args.extend(EXPORTED);
+        args.extend(SMALL_DESIGN);
+        args.extend(EXPORTED_TOLERANCE);
         let r = run_work(dir.path(), &args);
         assert_eq!(r.code, Some(0), "{}", r.stderr);
     }

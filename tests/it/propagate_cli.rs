@@ -5,7 +5,7 @@
 use std::f64::consts::PI;
 use std::path::Path;
 
-use crate::util::{holodesign, rel_rms};
+use crate::util::{holodesign, refusal, rel_rms};
 use holodesign::cgh::npy::{self, NpyType};
 use num_complex::Complex64;
 
@@ -284,25 +284,22 @@ fn a_bundle_holds_every_wavelength_and_reads_as_its_files() {
         "another wavelength differs: the comparison can fail"
     );
     // A bundle without the design's wavelength, or without naming one of three, is refused.
-    let run = holodesign()
-        .arg("propagate")
-        .arg(d.join("hologram.npz"))
-        .args(["--distance-mm", "20", "-o"])
-        .arg(d.join("p4.npy"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&run.stderr).contains("holds 3 wavelengths"));
-    let run = holodesign()
-        .arg("reconstruct")
-        .args(SMALL_DESIGN)
-        .args(["--wavelength-nm", "532", "--focus-mm", "300", "--hologram"])
-        .arg(d.join("hologram.npz"))
-        .arg("-o")
-        .arg(d.join("c"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    let stderr = refusal(
+        holodesign()
+            .arg("propagate")
+            .arg(d.join("hologram.npz"))
+            .args(["--distance-mm", "20", "-o"])
+            .arg(d.join("p4.npy")),
+    );
+    assert!(stderr.contains("holds 3 wavelengths"), "{stderr}");
+    let stderr = refusal(
+        holodesign()
+            .arg("reconstruct")
+            .args(SMALL_DESIGN)
+            .args(["--wavelength-nm", "532", "--focus-mm", "300", "--hologram"])
+            .arg(d.join("hologram.npz"))
+            .arg("-o")
+            .arg(d.join("c")),
+    );
     assert!(stderr.contains("has no hologram_532nm"), "{stderr}");
 }

@@ -7,7 +7,7 @@ use std::f64::consts::TAU;
 use holodesign::cgh::npy;
 use serde_json::Value;
 
-use crate::util::{SMALL_DESIGN, holodesign};
+use crate::util::{SMALL_DESIGN, holodesign, refusal};
 
 fn hologram(dir: &std::path::Path, extra: &[&str]) -> assert_cmd::assert::Assert {
     holodesign()
@@ -219,15 +219,13 @@ fn propagate_and_reconstruct_read_the_sidecar() {
             "{extra:?}"
         );
         // A flag that disagrees with the sidecar is refused by name.
-        let run = holodesign()
-            .arg("propagate")
-            .arg(&sidecar)
-            .args(["--distance-mm", "20", "--wavelength-nm", "515", "-o"])
-            .arg(dir.path().join("x.npy"))
-            .output()
-            .unwrap();
-        assert_eq!(run.status.code(), Some(2));
-        let stderr = String::from_utf8_lossy(&run.stderr);
+        let stderr = refusal(
+            holodesign()
+                .arg("propagate")
+                .arg(&sidecar)
+                .args(["--distance-mm", "20", "--wavelength-nm", "515", "-o"])
+                .arg(dir.path().join("x.npy")),
+        );
         assert!(stderr.contains("wavelength_nm: 515 differs"), "{stderr}");
         // reconstruct: the sidecar and the hand-made field give the same index.
         let recon = |input: &std::path::Path, out: &str| {
@@ -251,17 +249,15 @@ fn propagate_and_reconstruct_read_the_sidecar() {
     // A sidecar for another wavelength than the design's is refused.
     let dir = tempfile::tempdir().unwrap();
     hologram(dir.path(), &["--slm", "PLUTO"]).success();
-    let run = holodesign()
-        .arg("reconstruct")
-        .args(SMALL_DESIGN)
-        .args(["--wavelength-nm", "515", "--focus-mm", "300", "--hologram"])
-        .arg(dir.path().join("slm_532nm.json"))
-        .arg("-o")
-        .arg(dir.path().join("r"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    let stderr = refusal(
+        holodesign()
+            .arg("reconstruct")
+            .args(SMALL_DESIGN)
+            .args(["--wavelength-nm", "515", "--focus-mm", "300", "--hologram"])
+            .arg(dir.path().join("slm_532nm.json"))
+            .arg("-o")
+            .arg(dir.path().join("r")),
+    );
     assert!(stderr.contains("is for 532 nm"), "{stderr}");
 }
 
@@ -312,25 +308,23 @@ fn a_lookup_table_writes_its_values_and_is_undone_when_read_back() {
     assert_eq!(propagated(&plain), propagated(&tabled));
     // Two levels on one value.
     std::fs::write(&lut_file, "0 0\n1 0\n").unwrap();
-    let run = holodesign()
-        .args(["hologram", "--scene", "occluders", "--fit"])
-        .args(SMALL_DESIGN)
-        .args([
-            "--wavelength-nm",
-            "532",
-            "--slm",
-            "PLUTO",
-            "--slm-2pi-level",
-            "2",
-            "--slm-lut",
-        ])
-        .arg(&lut_file)
-        .arg("-o")
-        .arg(dir.path().join("merged"))
-        .output()
-        .unwrap();
-    assert_eq!(run.status.code(), Some(2));
-    let stderr = String::from_utf8_lossy(&run.stderr);
+    let stderr = refusal(
+        holodesign()
+            .args(["hologram", "--scene", "occluders", "--fit"])
+            .args(SMALL_DESIGN)
+            .args([
+                "--wavelength-nm",
+                "532",
+                "--slm",
+                "PLUTO",
+                "--slm-2pi-level",
+                "2",
+                "--slm-lut",
+            ])
+            .arg(&lut_file)
+            .arg("-o")
+            .arg(dir.path().join("merged")),
+    );
     assert!(
         stderr.contains("slm-lut: levels 0 and 1 both write 0"),
         "{stderr}"

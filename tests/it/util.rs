@@ -10,6 +10,14 @@ pub fn holodesign() -> Command {
     Command::cargo_bin("holodesign").expect("the holodesign binary is built")
 }
 
+/// Run `cmd`, which must refuse its input (exit status 2): its standard error.
+pub fn refusal(cmd: &mut Command) -> String {
+    let run = cmd.output().expect("the command runs");
+    let stderr = String::from_utf8_lossy(&run.stderr).into_owned();
+    assert_eq!(run.status.code(), Some(2), "{stderr}");
+    stderr
+}
+
 /// The small plane-wave design the command tests run on: 160×120 px of 8 um, 2×2 hogels,
 /// 5 px/deg (a validation of the occluders in seconds: 16 expected-intensity classes).
 pub const SMALL_DESIGN: [&str; 8] = [
