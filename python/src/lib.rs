@@ -5,6 +5,7 @@
 //! `holodesign.HolodesignError` (a `ValueError`) carrying the field they are about.
 
 use holodesign::cgh::{Hologram, Method, SlmGrid};
+use holodesign::display::metrics::to_nm as nm;
 use holodesign::display::{Design, DesignSpec, InputError, evaluate};
 use holodesign::propagation::{AngularSpectrum, Padding, Propagation};
 use holodesign::reconstruct::{Eye, Setup, view_stack};
@@ -138,12 +139,6 @@ fn sweep(
             .collect::<Vec<_>>()
     });
     Ok((columns, rows))
-}
-
-/// A wavelength in nm as the design gave it: metres back to nm, rounded to a femtometre (the
-/// conversion leaves 642.0000000000001 of 642).
-fn nm(wavelength_m: f64) -> f64 {
-    (wavelength_m * 1e15).round() / 1e6
 }
 
 /// One field as a 2-D array: complex64 or complex128.

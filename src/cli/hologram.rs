@@ -437,7 +437,7 @@ fn write_bundle(dir: &Path, design: &Design, npy_paths: &[PathBuf]) -> anyhow::R
         .map(|(l, path)| {
             let bytes =
                 std::fs::read(path).with_context(|| format!("reading {}", path.display()))?;
-            Ok(((l * 1e9 * 1e6).round() / 1e6, bytes))
+            Ok((holodesign::display::metrics::to_nm(*l), bytes))
         })
         .collect::<anyhow::Result<Vec<_>>>()?;
     let entries = npz::hologram_entries(holograms, (design.pitch_m * 1e15).round() / 1e9);

@@ -283,7 +283,7 @@ const MM: f64 = 1e3;
 
 /// A wavelength in nm as the user wrote it: the round trip through metres leaves digits like
 /// 642.0000000000001, so it is rounded to a millionth of a nanometre.
-fn to_nm(wavelength_m: f64) -> f64 {
+pub fn to_nm(wavelength_m: f64) -> f64 {
     (wavelength_m * 1e15).round() / 1e6
 }
 
