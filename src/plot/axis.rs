@@ -1,10 +1,10 @@
 //! One chart axis, linear or logarithmic (base 10), as a plotters coordinate.
 //!
-//! A single concrete type for both scales keeps one chart type for every combination of
-//! `log_x` and `log_y`. The overlays (cells, contours, curves, labels) are placed with
-//! [`Axis::px`], the same mapping plotters uses for the ticks through [`Ranged::map`].
-//! Log ticks follow 1-2-5 per decade, falling back to decades only, or to every 1..9 when
-//! the axis spans less than a decade.
+//! One concrete type for both scales keeps one chart type for every combination of `log_x`
+//! and `log_y`, and gives log axes 1-2-5 ticks: plotters' `LogCoord` labels only powers of
+//! ten below a few decades. Overlays are placed with [`Axis::px`], the mapping plotters uses
+//! for the ticks through [`Ranged::map`]. Log ticks fall back to decades when 1-2-5 is too
+//! dense, and to every 1..9 (or plain decimal ticks) when the axis spans about a decade.
 
 use std::ops::Range;
 
@@ -20,12 +20,22 @@ pub(crate) struct Axis {
     log: bool,
 }
 
+/// `v` in a scale's own units (log10 on a log scale), and back.
+pub(crate) fn to_scale(v: f64, log: bool) -> f64 {
+    if log { v.log10() } else { v }
+}
+
+pub(crate) fn from_scale(s: f64, log: bool) -> f64 {
+    if log { 10f64.powf(s) } else { s }
+}
+
+const DIGITS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
+
 impl Axis {
     /// The axis `lo..hi`; the caller guarantees `lo < hi`, both finite, and both positive
     /// when `log`.
     pub fn new(lo: f64, hi: f64, log: bool) -> Axis {
-        debug_assert!(lo < hi && lo.is_finite() && hi.is_finite());
-        debug_assert!(!log || lo > 0.0);
+        debug_assert!(lo < hi && lo.is_finite() && hi.is_finite() && (!log || lo > 0.0));
         Axis { lo, hi, log }
     }
 
@@ -33,41 +43,37 @@ impl Axis {
     /// axis' own scale) on both sides; a single value gets a span around it.
     pub fn padded(min: f64, max: f64, log: bool, pad: f64) -> Axis {
         let (a, b) = (to_scale(min, log), to_scale(max, log));
-        let (a, b) = if b > a {
-            let margin = (b - a) * pad;
-            (a - margin, b + margin)
-        } else if log {
-            (a - 0.3, b + 0.3)
-        } else {
-            let half = (a.abs() * 0.1)
-                .max(1e-9)
-                .max(if a == 0.0 { 1.0 } else { 0.0 });
-            (a - half, b + half)
+        let margin = match (b > a, log) {
+            (true, _) => (b - a) * pad,
+            (false, true) => 0.3,
+            (false, false) if a == 0.0 => 1.0,
+            (false, false) => (a.abs() * 0.1).max(1e-9),
         };
-        Axis::new(from_scale(a, log), from_scale(b, log), log)
+        Axis::new(
+            from_scale(a - margin, log),
+            from_scale(b + margin, log),
+            log,
+        )
     }
 
-    /// Lower end.
-    #[cfg(test)]
     pub fn lo(&self) -> f64 {
         self.lo
     }
 
-    /// Upper end.
-    #[cfg(test)]
     pub fn hi(&self) -> f64 {
         self.hi
     }
 
-    /// `v` in the axis' own scale (log10 for log axes).
-    pub fn scaled(&self, v: f64) -> f64 {
-        to_scale(v, self.log)
-    }
-
     /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
     pub fn frac(&self, v: f64) -> f64 {
-        let (a, b) = (self.scaled(self.lo), self.scaled(self.hi));
-        (self.scaled(v) - a) / (b - a)
+        let (a, b) = (to_scale(self.lo, self.log), to_scale(self.hi, self.log));
+        (to_scale(v, self.log) - a) / (b - a)
+    }
+
+    /// The value at fraction `t` along the axis (the inverse of [`Axis::frac`]).
+    pub fn value_at(&self, t: f64) -> f64 {
+        let (a, b) = (to_scale(self.lo, self.log), to_scale(self.hi, self.log));
+        from_scale(a + t * (b - a), self.log)
     }
 
     /// Pixel position of `v` when `lo` maps to `limit.0` and `hi` to `limit.1`.
@@ -78,26 +84,42 @@ impl Axis {
     /// At most `max` labelled tick values inside the axis.
     pub fn major_ticks(&self, max: usize) -> Vec<f64> {
         let max = max.max(2);
-        if self.log {
-            self.log_major(max)
-        } else {
-            linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max))
+        if !self.log {
+            return linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max));
+        }
+        let one_two_five = self.log_with(&[1.0, 2.0, 5.0], 1);
+        let all = self.log_with(&DIGITS, 1);
+        match one_two_five.len() {
+            n if n >= 5 && n <= max => one_two_five,
+            // About a decade: every digit reads better if it fits.
+            n if n >= 3 && n <= max => {
+                if all.len() <= max {
+                    all
+                } else {
+                    one_two_five
+                }
+            }
+            n if n < 3 && all.len() >= 2 && all.len() <= max => all,
+            // Less than a factor of two: plain decimal ticks read better.
+            n if n < 3 && all.len() < 2 => {
+                linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max))
+            }
+            _ => (1..=64)
+                .map(|every| self.log_with(&[1.0], every))
+                .find(|decades| decades.len() <= max)
+                .unwrap_or_default(),
         }
     }
 
     /// Unlabelled grid values (a superset of the major ticks where possible), at most `max`.
     pub fn minor_ticks(&self, major_max: usize, max: usize) -> Vec<f64> {
-        if self.log {
-            let all = self.log_with(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1);
-            if all.len() <= max {
-                return all;
-            }
-            return self.major_ticks(major_max);
-        }
-        let step = linear_step(self.lo, self.hi, major_max.max(2));
-        let (mantissa, _) = split_step(step);
-        let parts = if mantissa == 2.0 { 4.0 } else { 5.0 };
-        let minor = linear_ticks(self.lo, self.hi, step / parts);
+        let minor = if self.log {
+            self.log_with(&DIGITS, 1)
+        } else {
+            let step = linear_step(self.lo, self.hi, major_max.max(2));
+            let parts = if split_step(step).0 == 2.0 { 4.0 } else { 5.0 };
+            linear_ticks(self.lo, self.hi, step / parts)
+        };
         if minor.len() <= max {
             minor
         } else {
@@ -107,69 +129,34 @@ impl Axis {
 
     /// The tick label for `v`, as precise as the tick spacing needs.
     pub fn label(&self, v: f64) -> String {
+        let magnitude = self.lo.abs().max(self.hi.abs());
         if self.log {
             // Major log ticks are m·10^e with a one-digit m, except the linear fallback.
             let e = v.abs().log10().floor();
             let m = v / 10f64.powf(e);
             if (m - m.round()).abs() < 1e-6 {
-                return log_label(m.round(), e as i32);
+                let (m, e) = (m.round(), e as i32);
+                let (m, e) = if m >= 10.0 { (m / 10.0, e + 1) } else { (m, e) };
+                return if (-4..=5).contains(&e) {
+                    format!("{:.*}", (-e).max(0) as usize, m * 10f64.powi(e))
+                } else {
+                    format!("{m}e{e}")
+                };
             }
-            let step = linear_step(self.lo, self.hi, 6);
-            return linear_label(v, step, self.lo.abs().max(self.hi.abs()));
+            return linear_label(v, linear_step(self.lo, self.hi, 6), magnitude);
         }
-        let step = linear_step(self.lo, self.hi, 10);
-        linear_label(v, step, self.lo.abs().max(self.hi.abs()))
-    }
-
-    fn log_major(&self, max: usize) -> Vec<f64> {
-        let one_two_five = self.log_with(&[1.0, 2.0, 5.0], 1);
-        if one_two_five.len() >= 5 && one_two_five.len() <= max {
-            return one_two_five;
-        }
-        if one_two_five.len() >= 3 && one_two_five.len() <= max {
-            // About a decade: every digit reads better if it fits.
-            let all = self.log_with(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1);
-            return if all.len() <= max { all } else { one_two_five };
-        }
-        if one_two_five.len() < 3 {
-            let all = self.log_with(&[1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0], 1);
-            if all.len() >= 2 && all.len() <= max {
-                return all;
-            }
-            if all.len() < 2 {
-                // Less than a factor of two: plain decimal ticks read better.
-                return linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max));
-            }
-        }
-        let mut every = 1;
-        loop {
-            let decades = self.log_with(&[1.0], every);
-            if decades.len() <= max || every > 64 {
-                return decades;
-            }
-            every += 1;
-        }
+        linear_label(v, linear_step(self.lo, self.hi, 10), magnitude)
     }
 
     /// Values `m · 10^e` inside the axis for the mantissas given, every `every`-th decade.
     fn log_with(&self, mantissas: &[f64], every: i32) -> Vec<f64> {
-        let first = self.lo.log10().floor() as i32;
-        let last = self.hi.log10().ceil() as i32;
-        let tolerance = 1e-9 * (self.hi.log10() - self.lo.log10()).abs();
-        let mut out = Vec::new();
-        for e in first..=last {
-            if every > 1 && e.rem_euclid(every) != 0 {
-                continue;
-            }
-            for &m in mantissas {
-                let v = m * 10f64.powi(e);
-                let s = v.log10();
-                if s >= self.lo.log10() - tolerance && s <= self.hi.log10() + tolerance {
-                    out.push(v);
-                }
-            }
-        }
-        out
+        let (a, b) = (self.lo.log10(), self.hi.log10());
+        let tolerance = 1e-9 * (b - a).abs();
+        let decades = (a.floor() as i32..=b.ceil() as i32).filter(|e| e.rem_euclid(every) == 0);
+        let values = decades.flat_map(|e| mantissas.iter().map(move |m| m * 10f64.powi(e)));
+        values
+            .filter(|v| v.log10() >= a - tolerance && v.log10() <= b + tolerance)
+            .collect()
     }
 }
 
@@ -179,43 +166,39 @@ pub(crate) fn short_number(v: f64) -> String {
         return format!("{v:.0}");
     }
     if v.abs() >= 1e5 || v.abs() < 1e-3 {
-        let text = format!("{v:.3e}");
-        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        return format!("{}e{exponent}", trim_zeros(mantissa));
+        return exponent(v);
     }
     let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
     trim_zeros(&format!("{v:.decimals$}"))
 }
 
-fn to_scale(v: f64, log: bool) -> f64 {
-    if log { v.log10() } else { v }
-}
-
-fn from_scale(s: f64, log: bool) -> f64 {
-    if log { 10f64.powf(s) } else { s }
+/// `v` as `1.25e6`: four significant digits, zeros trimmed.
+fn exponent(v: f64) -> String {
+    let text = format!("{v:.3e}");
+    let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
+    format!("{}e{exponent}", trim_zeros(mantissa))
 }
 
 /// The 1-2-2.5-5 step that puts at most `max` ticks in `lo..hi`.
 fn linear_step(lo: f64, hi: f64, max: usize) -> f64 {
-    let span = hi - lo;
-    let raw = span / max.max(2) as f64;
-    let magnitude = 10f64.powf(raw.log10().floor());
-    for m in [1.0, 2.0, 2.5, 5.0, 10.0] {
-        let step = m * magnitude;
-        if linear_ticks(lo, hi, step).len() <= max {
-            return step;
-        }
-    }
-    20.0 * magnitude
+    let magnitude = 10f64.powf(((hi - lo) / max.max(2) as f64).log10().floor());
+    [1.0, 2.0, 2.5, 5.0, 10.0]
+        .map(|m| m * magnitude)
+        .into_iter()
+        .find(|&step| linear_ticks(lo, hi, step).len() <= max)
+        .unwrap_or(20.0 * magnitude)
 }
 
 /// Mantissa (1, 2, 2.5 or 5) and decimal exponent of a step from [`linear_step`].
 fn split_step(step: f64) -> (f64, i32) {
     let e = step.log10().floor();
-    let m = step / 10f64.powf(e);
     let m = [1.0, 2.0, 2.5, 5.0, 10.0]
         .into_iter()
-        .min_by(|a, b| (a - m).abs().total_cmp(&(b - m).abs()))
+        .min_by(|a, b| {
+            (a - step / 10f64.powf(e))
+                .abs()
+                .total_cmp(&(b - step / 10f64.powf(e)).abs())
+        })
         .unwrap_or(1.0);
     if m == 10.0 {
         (1.0, e as i32 + 1)
@@ -228,9 +211,8 @@ fn linear_ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
     if !step.is_finite() || step <= 0.0 {
         return Vec::new();
     }
-    let tolerance = step * 1e-9;
-    let first = ((lo - tolerance) / step).ceil() as i64;
-    let last = ((hi + tolerance) / step).floor() as i64;
+    let first = ((lo - step * 1e-9) / step).ceil() as i64;
+    let last = ((hi + step * 1e-9) / step).floor() as i64;
     if last - first > 10_000 {
         return Vec::new();
     }
@@ -242,24 +224,11 @@ fn linear_label(v: f64, step: f64, magnitude: f64) -> String {
         return "0".into();
     }
     if !(1e-3..1e5).contains(&magnitude) {
-        let text = format!("{v:.3e}");
-        let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
-        return format!("{}e{exponent}", trim_zeros(mantissa));
+        return exponent(v);
     }
     // One decimal more than the spacing needs, then trimmed: 0.25 keeps two, 0.2 one.
-    let (_, e) = split_step(step);
-    let decimals = ((-e).max(0) + 1) as usize;
+    let decimals = ((-split_step(step).1).max(0) + 1) as usize;
     trim_zeros(&format!("{v:.decimals$}"))
-}
-
-fn log_label(m: f64, e: i32) -> String {
-    let (m, e) = if m >= 10.0 { (m / 10.0, e + 1) } else { (m, e) };
-    if (-4..=5).contains(&e) {
-        let decimals = (-e).max(0) as usize;
-        format!("{:.decimals$}", m * 10f64.powi(e))
-    } else {
-        format!("{m}e{e}")
-    }
 }
 
 impl Ranged for Axis {
@@ -298,59 +267,48 @@ impl ValueFormatter<f64> for Axis {
 mod tests {
     use super::*;
 
+    fn labels(axis: Axis, max: usize) -> Vec<String> {
+        axis.major_ticks(max)
+            .iter()
+            .map(|&v| axis.label(v))
+            .collect()
+    }
+
     #[test]
-    fn linear_ticks_are_round_and_bounded() {
-        let axis = Axis::new(0.55, 10.45, false);
-        let ticks = axis.major_ticks(8);
-        assert_eq!(ticks, vec![2.0, 4.0, 6.0, 8.0, 10.0]);
-        let labels: Vec<_> = ticks.iter().map(|&v| axis.label(v)).collect();
-        assert_eq!(labels, ["2", "4", "6", "8", "10"]);
+    fn linear_ticks_are_round_and_labelled_as_precisely_as_their_spacing() {
+        assert_eq!(
+            labels(Axis::new(0.55, 10.45, false), 8),
+            ["2", "4", "6", "8", "10"]
+        );
         let fine = Axis::new(0.0, 1.0, false);
-        let labels: Vec<_> = fine.major_ticks(6).iter().map(|&v| fine.label(v)).collect();
-        assert_eq!(labels, ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
-        let quarter = Axis::new(0.0, 1.0, false);
-        assert_eq!(quarter.label(0.25), "0.25");
+        assert_eq!(labels(fine, 6), ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
+        assert_eq!(fine.label(0.25), "0.25");
         assert_eq!(Axis::new(0.0, 3e6, false).label(1.5e6), "1.5e6");
     }
 
     #[test]
-    fn log_ticks_follow_one_two_five() {
-        let axis = Axis::new(0.9, 120.0, true);
-        let ticks = axis.major_ticks(10);
-        assert_eq!(ticks, vec![1.0, 2.0, 5.0, 10.0, 20.0, 50.0, 100.0]);
-        let labels: Vec<_> = ticks.iter().map(|&v| axis.label(v)).collect();
-        assert_eq!(labels, ["1", "2", "5", "10", "20", "50", "100"]);
+    fn log_ticks_follow_one_two_five_then_decades_then_digits() {
+        let wide = Axis::new(0.9, 120.0, true);
+        assert_eq!(labels(wide, 10), ["1", "2", "5", "10", "20", "50", "100"]);
         // Eight decades do not fit 1-2-5 in six labels: decades, every other one.
-        let wide = Axis::new(1e-7, 2e1, true);
-        let ticks = wide.major_ticks(6);
-        assert!(ticks.len() <= 6 && ticks.len() >= 3, "{ticks:?}");
-        assert_eq!(wide.label(1e-6), "1e-6");
-        assert_eq!(wide.label(0.001), "0.001");
+        let eight = Axis::new(1e-7, 2e1, true);
+        assert!((3..=6).contains(&eight.major_ticks(6).len()));
+        assert_eq!(
+            (eight.label(1e-6), eight.label(0.001)),
+            ("1e-6".into(), "0.001".into())
+        );
+        let narrow = Axis::new(1.1, 1.9, true);
+        let ticks = narrow.major_ticks(6);
+        assert!(ticks.len() >= 2 && ticks.iter().all(|t| (1.1..=1.9).contains(t)));
     }
 
     #[test]
-    fn narrow_log_axis_falls_back_to_more_ticks() {
-        let axis = Axis::new(1.1, 1.9, true);
-        let ticks = axis.major_ticks(6);
-        assert!(ticks.len() >= 2, "{ticks:?}");
-        assert!(ticks.iter().all(|&t| (1.1..=1.9).contains(&t)));
-    }
-
-    #[test]
-    fn mapping_is_linear_in_the_scale() {
-        let axis = Axis::new(1.0, 100.0, true);
-        assert!((axis.px(10.0, (0, 200)) - 100.0).abs() < 1e-9);
-        let lin = Axis::new(-1.0, 1.0, false);
-        assert!((lin.px(0.0, (300, 100)) - 200.0).abs() < 1e-9);
-    }
-
-    #[test]
-    fn padding_handles_a_single_value() {
-        let axis = Axis::padded(5.0, 5.0, false, 0.05);
-        assert!(axis.lo() < 5.0 && axis.hi() > 5.0);
-        let axis = Axis::padded(0.0, 0.0, false, 0.05);
-        assert!(axis.lo() < 0.0 && axis.hi() > 0.0);
-        let axis = Axis::padded(3.0, 3.0, true, 0.05);
-        assert!(axis.lo() > 0.0 && axis.lo() < 3.0 && axis.hi() > 3.0);
+    fn mapping_is_linear_in_the_scale_and_padding_spans_a_single_value() {
+        assert!((Axis::new(1.0, 100.0, true).px(10.0, (0, 200)) - 100.0).abs() < 1e-9);
+        assert!((Axis::new(-1.0, 1.0, false).px(0.0, (300, 100)) - 200.0).abs() < 1e-9);
+        for (v, log) in [(5.0, false), (0.0, false), (3.0, true)] {
+            let axis = Axis::padded(v, v, log, 0.05);
+            assert!(axis.lo() < v && axis.hi() > v && (!log || axis.lo() > 0.0));
+        }
     }
 }

@@ -1,147 +1,157 @@
-//! The line-chart panel: curves y(x) in distinct colours with a legend, dashed vertical
-//! reference lines with their labels, and labelled markers, on linear or log axes.
+//! The line and scatter panels: curves y(x) in distinct colours with a legend, dashed
+//! vertical reference lines and labelled markers; or points in series (a colour and a shape
+//! each) with curves over them (a Pareto front), labelled markers and ringed highlights.
 //!
-//! The axes span every finite curve point, marker and reference line, with a small margin.
+//! The axes span every finite point, curve point, marker and reference line, with a margin
+//! (wider for scatter points, whose labels need room around them).
 
-use plotters::prelude::*;
-
-use super::draw::{self, Area, INK, Label, Legend, Pen, Placer, PxBox, backend};
-use super::font::Sizes;
-use super::layout::{Extent, Margins, open_panel};
-use super::{Lines, PlotError};
-
-/// Curve colours: Tableau 10, then black and goldenrod; distinguishable up to twelve.
-pub(crate) const PALETTE: [RGBColor; 12] = [
-    RGBColor(31, 119, 180),
-    RGBColor(255, 127, 14),
-    RGBColor(44, 160, 44),
-    RGBColor(214, 39, 40),
-    RGBColor(148, 103, 189),
-    RGBColor(140, 86, 75),
-    RGBColor(227, 119, 194),
-    RGBColor(127, 127, 127),
-    RGBColor(188, 189, 34),
-    RGBColor(23, 190, 207),
-    RGBColor(0, 0, 0),
-    RGBColor(184, 134, 11),
-];
-
-/// Reference lines.
-const VLINE: RGBColor = RGBColor(70, 70, 70);
+use super::axis::Axis;
+use super::canvas::{Area, DrawError, Sizes};
+use super::panel::{self, INK, Overlays, PALETTE, Pen, Placer};
+use super::{Lines, PanelAxes, Scatter, check};
 
 /// Why `l` cannot be drawn, if it cannot.
-pub(crate) fn check(l: &Lines) -> Result<(), String> {
+pub(crate) fn check_lines(l: &Lines) -> Result<(), String> {
     if l.curves.is_empty() {
         return Err("there are no curves to draw".into());
     }
-    for c in &l.curves {
-        draw::check_curve(c, l.axes.log_x, l.axes.log_y)?;
-    }
-    for m in &l.markers {
-        draw::check_marker("marker", m, l.axes.log_x, Some(l.axes.log_y))?;
-    }
-    for v in &l.vlines {
-        draw::check_marker("vertical line", v, l.axes.log_x, None)?;
-    }
-    if ranges(l).is_none() {
+    let (lx, ly) = (l.axes.log_x, l.axes.log_y);
+    l.curves.iter().try_for_each(|c| check::curve(c, lx, ly))?;
+    l.markers
+        .iter()
+        .try_for_each(|m| check::marker("marker", m, lx, Some(ly)))?;
+    l.vlines
+        .iter()
+        .try_for_each(|v| check::marker("vertical line", v, lx, None))?;
+    if lines_extent(l).is_none() {
         return Err("no curve has a point with finite x and y: there is nothing to draw".into());
     }
     Ok(())
 }
 
-/// The data extent over finite curve points and markers, x also over the vertical lines;
-/// `None` without a finite curve point.
-fn ranges(l: &Lines) -> Option<Extent> {
-    let mut e = Extent::of(
-        l.curves
+/// Why `s` cannot be drawn, if it cannot.
+pub(crate) fn check_scatter(s: &Scatter) -> Result<(), String> {
+    if s.series.is_empty() {
+        return Err("there are no series to draw".into());
+    }
+    let (lx, ly) = (s.axes.log_x, s.axes.log_y);
+    for series in &s.series {
+        let what = format!("series '{}'", series.label);
+        for &(x, y) in series.points.iter().filter(|p| finite(**p)) {
+            let m = super::Marker::new(series.label.clone(), x, y);
+            check::marker(&what, &m, lx, Some(ly))?;
+        }
+    }
+    s.curves.iter().try_for_each(|c| check::curve(c, lx, ly))?;
+    for m in s.markers.iter().chain(&s.highlights) {
+        check::marker("marker", m, lx, Some(ly))?;
+    }
+    if scatter_extent(s).is_none() {
+        return Err("no series has a point with finite x and y: there is nothing to draw".into());
+    }
+    Ok(())
+}
+
+fn finite((x, y): (f64, f64)) -> bool {
+    x.is_finite() && y.is_finite()
+}
+
+/// The extent (x0, x1, y0, y1) of finite `points`, `None` without one.
+fn extent(points: impl IntoIterator<Item = (f64, f64)>) -> Option<[f64; 4]> {
+    points
+        .into_iter()
+        .filter(|&p| finite(p))
+        .fold(None, |e, (x, y)| {
+            let [x0, x1, y0, y1] = e.unwrap_or([x, x, y, y]);
+            Some([x0.min(x), x1.max(x), y0.min(y), y1.max(y)])
+        })
+}
+
+fn lines_extent(l: &Lines) -> Option<[f64; 4]> {
+    let [x0, x1, y0, y1] = extent(l.curves.iter().flat_map(|c| c.points.iter().copied()))?;
+    let e = extent(
+        l.markers
+            .iter()
+            .map(|m| (m.x, m.y))
+            .chain([(x0, y0), (x1, y1)]),
+    )?;
+    let xs = l.vlines.iter().map(|v| v.x);
+    Some([
+        xs.clone().fold(e[0], f64::min),
+        xs.fold(e[1], f64::max),
+        e[2],
+        e[3],
+    ])
+}
+
+fn scatter_extent(s: &Scatter) -> Option<[f64; 4]> {
+    extent(s.series.iter().flat_map(|c| c.points.iter().copied()))?;
+    let curves = s.curves.iter().flat_map(|c| c.points.iter().copied());
+    let marks = s.markers.iter().chain(&s.highlights).map(|m| (m.x, m.y));
+    extent(
+        s.series
             .iter()
             .flat_map(|c| c.points.iter().copied())
-            .filter(|(x, y)| x.is_finite() && y.is_finite()),
-    )?;
-    l.markers.iter().for_each(|m| e.take((m.x, m.y)));
-    l.vlines.iter().for_each(|v| e.take_x(v.x));
-    Some(e)
+            .chain(curves)
+            .chain(marks),
+    )
+}
+
+/// The padded axes over `[x0, x1, y0, y1]`.
+fn axes_over([x0, x1, y0, y1]: [f64; 4], axes: &PanelAxes, (px, py): (f64, f64)) -> (Axis, Axis) {
+    (
+        Axis::padded(x0, x1, axes.log_x, px),
+        Axis::padded(y0, y1, axes.log_y, py),
+    )
 }
 
 /// Draws a checked line chart on `area`.
-pub(crate) fn draw(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), PlotError> {
-    let be = backend(&l.axes.title);
-    let extent = ranges(l).expect("a checked chart has a point with finite x and y");
-    let margins = Margins { x: 0.03, y: 0.05 };
-    let (plot, frame) = open_panel(area, &l.axes, margins, extent, sizes)?;
-
-    let runs: Vec<_> = l
-        .curves
-        .iter()
-        .map(|c| frame.curve_runs(&c.points))
-        .collect();
-    let pens = draw::curve_pens(&l.curves, &PALETTE, false, sizes);
-    let vline_px: Vec<f64> = l.vlines.iter().map(|v| frame.px_x(v.x)).collect();
-    let vline_runs: Vec<Vec<(f64, f64)>> = vline_px
-        .iter()
-        .map(|&x| vec![(x, 0.0), (x, f64::from(frame.h - 1))])
-        .filter(|r| frame.contains(r[0]))
-        .collect();
-
-    let mut legend = Legend::new(sizes);
-    legend.push_curves(&l.curves, &pens);
-    let mut placer = Placer::new(frame.bounds());
-    let legend_box = if legend.is_empty() {
-        None
-    } else {
-        let mut obstacles: Vec<(f64, f64)> =
-            runs.iter().flat_map(|r| draw::samples(r, 4.0)).collect();
-        obstacles.extend(draw::samples(&vline_runs, 4.0));
-        for m in &l.markers {
-            obstacles.extend(std::iter::repeat_n(frame.px((m.x, m.y)), 40));
-        }
-        let b = legend.place(&frame, &obstacles, sizes.px(8.0));
-        placer.reserve(b.grown(2));
-        Some(b)
+pub(crate) fn draw_lines(area: &Area, l: &Lines, sizes: &Sizes) -> Result<(), DrawError> {
+    let extent = lines_extent(l).expect("a checked chart has a finite point");
+    let (mut chart, frame) = panel::open(
+        area,
+        &l.axes,
+        axes_over(extent, &l.axes, (0.03, 0.05)),
+        sizes,
+        (0, true),
+    )?;
+    let colours = PALETTE.iter().cycle();
+    let overlays = Overlays {
+        curves: l
+            .curves
+            .iter()
+            .zip(colours)
+            .map(|(c, &colour)| (c, Pen::of(c, colour, false, sizes)))
+            .collect(),
+        vlines: &l.vlines,
+        markers: &l.markers,
+        ..Overlays::default()
     };
+    let placed = overlays.place(&frame, &mut Placer::new(frame.bounds()), sizes);
+    placed.draw(&mut chart, &overlays, sizes)
+}
 
-    // Reference-line labels near the top, beside their line, moving down when taken.
-    let mut vline_labels = Vec::new();
-    for (v, &x) in l.vlines.iter().zip(&vline_px) {
-        if v.label.is_empty() || !frame.contains((x, 0.0)) {
-            continue;
-        }
-        let label = Label::new(&v.label, sizes.note);
-        let step = label.h() + 3;
-        let gap = sizes.px(4.0);
-        let candidates: Vec<PxBox> = (0..12)
-            .flat_map(|k| {
-                let y = gap + k * step;
-                [
-                    PxBox::at(x.round() as i32 + gap, y, label.w(), label.h()),
-                    PxBox::at(x.round() as i32 - gap - label.w(), y, label.w(), label.h()),
-                ]
-            })
-            .collect();
-        if let Some(b) = placer.place_best(&candidates) {
-            vline_labels.push((label, b));
-        }
-    }
-    let markers = draw::place_markers(&l.markers, &frame, sizes, &mut placer);
-
-    let vline_pen = Pen {
-        color: VLINE,
+/// Draws a checked scatter panel on `area`.
+pub(crate) fn draw_scatter(area: &Area, s: &Scatter, sizes: &Sizes) -> Result<(), DrawError> {
+    let extent = scatter_extent(s).expect("a checked chart has a finite point");
+    let (mut chart, frame) = panel::open(
+        area,
+        &s.axes,
+        axes_over(extent, &s.axes, (0.06, 0.08)),
+        sizes,
+        (0, true),
+    )?;
+    let pen = |c: &super::Curve| Pen {
         width: sizes.px(1.5) as u32,
-        dashed: true,
-        halo: false,
+        ..Pen::of(c, INK, false, sizes)
     };
-    draw::draw_runs(&plot, &vline_runs, vline_pen, sizes).map_err(&be)?;
-    for (r, pen) in runs.iter().zip(&pens) {
-        draw::draw_runs(&plot, r, *pen, sizes).map_err(&be)?;
-    }
-    draw::draw_markers(&plot, &markers, sizes).map_err(&be)?;
-    for (label, b) in &vline_labels {
-        label
-            .draw(&plot, *b, INK, WHITE.mix(0.85), Some(VLINE))
-            .map_err(&be)?;
-    }
-    if let Some(b) = legend_box {
-        legend.draw(&plot, b, sizes).map_err(&be)?;
-    }
-    Ok(())
+    let overlays = Overlays {
+        curves: s.curves.iter().map(|c| (c, pen(c))).collect(),
+        series: &s.series,
+        markers: &s.markers,
+        highlights: &s.highlights,
+        ..Overlays::default()
+    };
+    let placed = overlays.place(&frame, &mut Placer::new(frame.bounds()), sizes);
+    placed.draw(&mut chart, &overlays, sizes)
 }

@@ -1,27 +1,24 @@
-//! Charts as PNG bytes (plotters, bitmap backend, a bundled DejaVu Sans font so that charts
-//! render on a machine with no system fonts). The caller decides where the bytes go.
+//! Charts as PNG bytes, drawn with plotters' chart builder, mesh and series labels on a
+//! pixel buffer whose text is laid out by ab_glyph from a bundled DejaVu Sans ([`canvas`]), so
+//! that charts render on a machine with no system fonts. The caller decides where the
+//! bytes go.
 //!
-//! A [`Figure`] is one PNG: one or more [`Panel`]s side by side, each a heatmap or a line
-//! chart. Values are plain numbers in the units their axis labels state.
+//! A [`Figure`] is one PNG: one or more [`Panel`]s side by side, each a heatmap, a line
+//! chart or a scatter chart. Values are plain numbers in the units their axis labels state.
 //!
 //! [`render_png`] checks every panel before drawing any, so bad data gives
 //! [`PlotError::Data`] naming the panel and the fault, never a half-drawn chart. Non-finite
 //! heatmap values are drawn as missing; non-finite curve points break the curve.
 
 mod axis;
+mod canvas;
 mod contour;
-mod draw;
-mod font;
 mod heatmap;
-mod layout;
 mod lines;
-mod scatter;
+mod panel;
 mod sheet;
 
-use plotters::prelude::*;
-
-use self::draw::backend;
-use self::font::Sizes;
+use self::canvas::{Canvas, Sizes, fitted, style};
 pub use self::sheet::{SheetRow, contact_sheet};
 
 /// Smallest panel that leaves room for titles, tick labels and axis labels, pixels.
@@ -32,15 +29,12 @@ pub const MAX_SIDE: u32 = 16_384;
 /// Draws `figure` and returns it encoded as PNG.
 pub fn render_png(figure: &Figure) -> Result<Vec<u8>, PlotError> {
     let (width, height) = check_figure(figure)?;
-    font::ensure_registered().map_err(|e| match e {
-        PlotError::Backend { reason, .. } => PlotError::Backend {
-            chart: figure.title.clone(),
-            reason,
-        },
-        other => other,
+    canvas::ensure_font(&figure.title)?;
+    let mut buffer = vec![255u8; width as usize * height as usize * 3];
+    draw_figure(figure, &mut buffer, (width, height)).map_err(|(chart, e)| PlotError::Backend {
+        chart,
+        reason: e.to_string(),
     })?;
-    let mut buffer = vec![0u8; width as usize * height as usize * 3];
-    draw_figure(figure, &mut buffer, (width, height))?;
     let image = image::RgbImage::from_raw(width, height, buffer)
         .expect("the buffer holds width x height RGB pixels");
     encode_png(&image.into()).map_err(|e| PlotError::Backend {
@@ -86,40 +80,41 @@ fn check_figure(figure: &Figure) -> Result<(u32, u32), PlotError> {
             ))
         })?;
     for (k, panel) in figure.panels.iter().enumerate() {
-        let (title, result) = match panel {
-            Panel::Heatmap(h) => (&h.axes.title, heatmap::check(h)),
-            Panel::Lines(l) => (&l.axes.title, lines::check(l)),
-            Panel::Scatter(s) => (&s.axes.title, scatter::check(s)),
-        };
-        result.map_err(|reason| PlotError::Data {
-            chart: match (title.is_empty(), figure.title.is_empty()) {
-                (false, _) => title.clone(),
-                (true, false) => format!("{}, panel {}", figure.title, k + 1),
-                (true, true) => format!("panel {}", k + 1),
-            },
+        panel.check().map_err(|reason| PlotError::Data {
+            chart: panel.name(figure, k),
             reason,
         })?;
     }
     Ok((width, figure.height))
 }
 
-/// Draws the checked `figure` into an RGB buffer of `size` pixels.
-fn draw_figure(figure: &Figure, buffer: &mut [u8], size: (u32, u32)) -> Result<(), PlotError> {
-    let be = backend(&figure.title);
-    let root = BitMapBackend::with_buffer(buffer, size).into_drawing_area();
-    root.fill(&WHITE).map_err(&be)?;
+/// Draws the checked `figure` into an RGB buffer of `size` pixels; a failure names the
+/// panel it happened in.
+fn draw_figure(
+    figure: &Figure,
+    buffer: &mut [u8],
+    size: (u32, u32),
+) -> Result<(), (String, canvas::DrawError)> {
+    let root = Canvas::area(buffer, size);
+    let at_figure = |e| (figure.title.clone(), e);
     let sizes = Sizes::for_panel(figure.panel_width, figure.height);
-    let body = layout::titled(&root, &figure.title, sizes.title * 1.15, &sizes).map_err(&be)?;
+    let body = if figure.title.is_empty() {
+        root.clone()
+    } else {
+        let size = fitted(&figure.title, sizes.title * 1.15, size.0 as i32 - 16);
+        root.titled(&figure.title, style(size, panel::INK))
+            .map_err(at_figure)?
+    };
     let areas = body.split_evenly((1, figure.panels.len()));
-    for (panel, area) in figure.panels.iter().zip(&areas) {
-        match panel {
-            Panel::Heatmap(h) => heatmap::draw(area, h, &sizes)?,
-            Panel::Lines(l) => lines::draw(area, l, &sizes)?,
-            Panel::Scatter(s) => scatter::draw(area, s, &sizes)?,
-        }
+    for (k, (panel, area)) in figure.panels.iter().zip(&areas).enumerate() {
+        let drawn = match panel {
+            Panel::Heatmap(h) => heatmap::draw(area, h, &sizes),
+            Panel::Lines(l) => lines::draw_lines(area, l, &sizes),
+            Panel::Scatter(s) => lines::draw_scatter(area, s, &sizes),
+        };
+        drawn.map_err(|e| (panel.name(figure, k), e))?;
     }
-    root.present().map_err(&be)?;
-    Ok(())
+    root.present().map_err(at_figure)
 }
 
 /// One PNG: panels laid out left to right.
@@ -296,418 +291,166 @@ pub enum PlotError {
     },
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// Eq. of the paper's Fig. 16 setting: the SLM at the distance `d` where a hologram of
-    /// pitch `p` diffracts 532 nm light over a 10 mm eye box, and the field of view an SLM
-    /// of width `w` subtends from there.
-    fn fov_deg(pitch_um: f64, width_mm: f64) -> Option<f64> {
-        let sin = 0.532 / (2.0 * pitch_um);
-        if sin >= 1.0 {
-            return None;
+impl Figure {
+    /// A figure of `panels` under `title`, each panel `panel_width` × `height` pixels.
+    pub fn new(
+        title: impl Into<String>,
+        panels: Vec<Panel>,
+        (panel_width, height): (u32, u32),
+    ) -> Figure {
+        Figure {
+            title: title.into(),
+            panels,
+            panel_width,
+            height,
         }
-        let d_mm = 10.0 / (2.0 * sin.asin().tan());
-        Some((2.0 * (width_mm / (2.0 * d_mm)).atan()).to_degrees())
+    }
+}
+
+impl Panel {
+    fn axes(&self) -> &PanelAxes {
+        match self {
+            Panel::Heatmap(h) => &h.axes,
+            Panel::Lines(l) => &l.axes,
+            Panel::Scatter(s) => &s.axes,
+        }
     }
 
-    fn linspace(lo: f64, hi: f64, n: usize) -> Vec<f64> {
-        (0..n)
-            .map(|k| lo + (hi - lo) * k as f64 / (n - 1) as f64)
-            .collect()
+    /// Why the panel cannot be drawn, if it cannot.
+    fn check(&self) -> Result<(), String> {
+        match self {
+            Panel::Heatmap(h) => heatmap::check_heatmap(h),
+            Panel::Lines(l) => lines::check_lines(l),
+            Panel::Scatter(s) => lines::check_scatter(s),
+        }
     }
 
-    fn fig16(n: usize, log_x: bool) -> Heatmap {
-        let x = if log_x {
-            linspace(0.0, 1.0, n)
-                .into_iter()
-                .map(|t| 10f64.powf(t))
-                .collect()
-        } else {
-            linspace(1.0, 10.0, n)
-        };
-        let y = linspace(5.0, 100.0, n);
-        let z = y
-            .iter()
-            .map(|&w| x.iter().map(|&p| fov_deg(p, w)).collect())
-            .collect();
-        // A divider: where the SLM is as wide as it is far from the eye box.
-        let divider = Curve {
-            label: "SLM width = distance".into(),
-            points: linspace(1.0, 10.0, 60)
-                .into_iter()
-                .map(|p| {
-                    let sin: f64 = 0.532 / (2.0 * p);
-                    (p, 10.0 / (2.0 * sin.asin().tan()))
-                })
-                .collect(),
-            dashed: true,
-        };
-        let marker = |label: &str, x: f64, y: f64| Marker {
+    /// The panel's title, or its place in `figure` (panel `k`) when it has none.
+    fn name(&self, figure: &Figure, k: usize) -> String {
+        match (self.axes().title.is_empty(), figure.title.is_empty()) {
+            (false, _) => self.axes().title.clone(),
+            (true, false) => format!("{}, panel {}", figure.title, k + 1),
+            (true, true) => format!("panel {}", k + 1),
+        }
+    }
+}
+
+impl Curve {
+    /// A solid curve through `points`, labelled `label` in the legend.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Curve {
+        Curve {
+            label: label.into(),
+            points,
+            dashed: false,
+        }
+    }
+
+    /// The same curve, dashed when `dashed`.
+    pub fn dashed(self, dashed: bool) -> Curve {
+        Curve { dashed, ..self }
+    }
+}
+
+impl Marker {
+    /// A point at `(x, y)` labelled `label`.
+    pub fn new(label: impl Into<String>, x: f64, y: f64) -> Marker {
+        Marker {
             label: label.into(),
             x,
             y,
-        };
-        Heatmap {
-            axes: PanelAxes::new(
-                "Field of view of an SLM at its eye-box distance",
-                "pixel pitch (um)",
-                "SLM width (mm)",
-            )
-            .log_x(log_x),
-            z_label: "field of view (deg)".into(),
-            x,
-            y,
-            z,
-            log_z: false,
-            contours: (1..=14).map(|k| 10.0 * f64::from(k)).collect(),
-            curves: vec![divider],
-            markers: vec![
-                marker("PLUTO 8 um", 8.0, 15.36),
-                marker("GAEA 3.74 um", 3.74, 15.36),
-                marker("LETO 6.4 um", 6.4, 12.29),
-                marker("Meadowlark 9.2 um", 9.2, 17.6),
-                marker("4K LCoS 3.74 um", 3.74, 14.3),
-            ],
         }
     }
+}
 
-    fn loglog() -> Lines {
-        let depths = linspace(-1.0, 1.3, 80)
-            .into_iter()
-            .map(|t| 10f64.powf(t))
-            .collect::<Vec<_>>();
-        let curves = [1.0, 2.0, 3.74, 4.5, 6.4, 8.0]
-            .iter()
-            .enumerate()
-            .map(|(k, &pitch)| Curve {
-                label: format!("pitch {pitch} um"),
-                points: depths
-                    .iter()
-                    .map(|&d| {
-                        // A gap in one curve: points with a non-finite value break it.
-                        if k == 2 && (1.0..1.6).contains(&d) {
-                            (d, f64::NAN)
-                        } else {
-                            (
-                                d,
-                                pitch * 0.02 * d.powf(1.0 + 0.1 * k as f64) + 1e-3 * pitch,
-                            )
-                        }
-                    })
-                    .collect(),
-                dashed: k == 5,
-            })
-            .collect();
-        Lines {
-            axes: PanelAxes::new(
-                "Spot size against focus depth",
-                "focus depth (m)",
-                "spot size (mm)",
-            )
-            .log_x(true)
-            .log_y(true),
-            curves,
-            vlines: vec![
-                Marker {
-                    label: "depth of field".into(),
-                    x: 0.5,
-                    y: 0.0,
-                },
-                Marker {
-                    label: "hyperfocal".into(),
-                    x: 6.0,
-                    y: 0.0,
-                },
-            ],
-            markers: vec![Marker {
-                label: "design point".into(),
-                x: 2.0,
-                y: 0.2,
-            }],
+impl Series {
+    /// A series of `points` labelled `label` in the legend.
+    pub fn new(label: impl Into<String>, points: Vec<(f64, f64)>) -> Series {
+        Series {
+            label: label.into(),
+            points,
         }
     }
+}
 
-    /// Fig. 16 down to pitches below half the wavelength, where no angle exists.
-    fn missing() -> Heatmap {
-        let x: Vec<f64> = linspace(-0.8, 1.0, 90)
-            .into_iter()
-            .map(|t| 10f64.powf(t))
-            .collect();
-        let y = linspace(5.0, 100.0, 60);
-        let z = y
-            .iter()
-            .map(|&w| x.iter().map(|&p| fov_deg(p, w)).collect())
-            .collect();
-        let base = fig16(2, false);
-        Heatmap {
-            axes: PanelAxes {
-                title: "Field of view, pitch below λ/2 has none".into(),
-                log_x: true,
-                ..base.axes
-            },
-            x,
-            y,
-            z,
-            markers: vec![Marker {
-                label: "edge marker 9.9 um".into(),
-                x: 9.9,
-                y: 60.0,
-            }],
-            curves: vec![],
-            ..base
+/// Checks shared by the panels: every coordinate can go on its axes.
+pub(crate) mod check {
+    use super::{Curve, Marker};
+
+    /// Largest coordinate magnitude accepted: the axis arithmetic (padding, cell edges)
+    /// stays far from overflow.
+    pub const MAX_ABS: f64 = 1e150;
+
+    /// Every finite point of `curve` can go on the axes.
+    pub fn curve(curve: &Curve, log_x: bool, log_y: bool) -> Result<(), String> {
+        for (k, &(x, y)) in curve.points.iter().enumerate() {
+            let name = format!("curve '{}' point {k}", curve.label);
+            point(&name, (x, y), log_x, Some(log_y))?;
         }
+        Ok(())
     }
 
-    /// Twelve curves on linear axes, one with a gap, a vline at the right edge.
-    fn twelve() -> Lines {
-        let x = linspace(0.0, 10.0, 50);
-        Lines {
-            axes: PanelAxes::new("Twelve curves", "eye relief (mm)", "eye box (mm)"),
-            curves: (0..12)
-                .map(|k| Curve {
-                    label: format!("design {k}"),
-                    points: x
-                        .iter()
-                        .map(|&x| (x, (x * 0.4 + k as f64 * 0.3).sin() + 0.25 * k as f64))
-                        .collect(),
-                    dashed: false,
-                })
-                .collect(),
-            vlines: vec![Marker {
-                label: "limit".into(),
-                x: 9.8,
-                y: 0.0,
-            }],
-            markers: vec![Marker {
-                label: "right edge".into(),
-                x: 10.0,
-                y: 1.0,
-            }],
+    /// A marker's position is finite and fits the axes (`log_y: None` for a vertical line,
+    /// whose y is not used).
+    pub fn marker(what: &str, m: &Marker, log_x: bool, log_y: Option<bool>) -> Result<(), String> {
+        let name = format!("{what} '{}'", m.label);
+        if !m.x.is_finite() || (log_y.is_some() && !m.y.is_finite()) {
+            return Err(format!(
+                "{name} is at ({}, {}): a marker needs a finite position",
+                m.x, m.y
+            ));
         }
+        point(&name, (m.x, m.y), log_x, log_y)
     }
 
-    fn figure(panels: Vec<Panel>) -> Figure {
-        Figure {
-            title: String::new(),
-            panels,
-            panel_width: 800,
-            height: 600,
-        }
-    }
-
-    /// Decodes `png` and returns its size and the number of distinct colours.
-    fn decode(png: &[u8]) -> (u32, u32, usize) {
-        let img = image::load_from_memory_with_format(png, image::ImageFormat::Png)
-            .expect("render_png returns a valid PNG")
-            .to_rgb8();
-        let colours: std::collections::HashSet<[u8; 3]> = img.pixels().map(|p| p.0).collect();
-        (img.width(), img.height(), colours.len())
-    }
-
-    #[test]
-    fn heatmap_renders_to_a_png_of_the_right_size() {
-        let png = render_png(&figure(vec![Panel::Heatmap(fig16(40, false))])).unwrap();
-        let (w, h, colours) = decode(&png);
-        assert_eq!((w, h), (800, 600));
-        assert!(
-            colours > 200,
-            "only {colours} colours: the heatmap looks blank"
-        );
-    }
-
-    #[test]
-    fn line_chart_renders_to_a_png_of_the_right_size() {
-        let png = render_png(&figure(vec![Panel::Lines(loglog())])).unwrap();
-        let (w, h, colours) = decode(&png);
-        assert_eq!((w, h), (800, 600));
-        assert!(
-            colours > 50,
-            "only {colours} colours: the chart looks blank"
-        );
-    }
-
-    #[test]
-    fn panels_sit_side_by_side_under_the_figure_title() {
-        let mut fig = figure(vec![
-            Panel::Heatmap(fig16(20, true)),
-            Panel::Lines(loglog()),
-        ]);
-        fig.title = "Two panels".into();
-        fig.panel_width = 500;
-        fig.height = 400;
-        let (w, h, colours) = decode(&render_png(&fig).unwrap());
-        assert_eq!((w, h), (1000, 400));
-        assert!(colours > 100);
-    }
-
-    fn data_error(fig: &Figure) -> String {
-        match render_png(fig) {
-            Err(PlotError::Data { reason, .. }) => reason,
-            other => panic!("expected a data error, got {other:?}"),
-        }
-    }
-
-    #[test]
-    fn bad_data_is_a_data_error_not_a_panic() {
-        assert!(data_error(&figure(vec![])).contains("no panels"));
-
-        let mut h = fig16(10, false);
-        h.z.pop();
-        assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("rows"));
-
-        let mut h = fig16(10, false);
-        h.z[3].pop();
-        assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("z row 3"));
-
-        let mut h = fig16(10, false);
-        h.x.clear();
-        assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("x is empty"));
-
-        let mut h = fig16(10, false);
-        h.z = vec![vec![None; 10]; 10];
-        assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("no finite value"));
-
-        let mut h = fig16(10, false);
-        h.axes.log_y = true;
-        h.y[0] = 0.0;
-        assert!(data_error(&figure(vec![Panel::Heatmap(h)])).contains("logarithmic"));
-
-        let mut l = loglog();
-        l.curves[1].points[4].1 = -2.0;
-        let reason = data_error(&figure(vec![Panel::Lines(l)]));
-        assert!(
-            reason.contains("pitch 2 um") && reason.contains("logarithmic"),
-            "{reason}"
-        );
-
-        let mut l = loglog();
-        l.vlines[0].x = 0.0;
-        assert!(data_error(&figure(vec![Panel::Lines(l)])).contains("vertical line"));
-
-        let mut l = loglog();
-        l.curves.clear();
-        assert!(data_error(&figure(vec![Panel::Lines(l)])).contains("no curves"));
-
-        let mut l = loglog();
-        for c in &mut l.curves {
-            c.points = vec![(f64::NAN, 1.0)];
-        }
-        assert!(data_error(&figure(vec![Panel::Lines(l)])).contains("nothing to draw"));
-
-        let mut l = loglog();
-        l.markers[0].x = 1e200;
-        assert!(data_error(&figure(vec![Panel::Lines(l)])).contains("too large"));
-
-        let mut h = fig16(10, false);
-        h.axes.title.clear();
-        h.x.reverse();
-        match render_png(&figure(vec![Panel::Lines(loglog()), Panel::Heatmap(h)])) {
-            Err(PlotError::Data { chart, reason }) => {
-                assert_eq!(chart, "panel 2");
-                assert!(reason.contains("x must increase"), "{reason}");
+    fn point(
+        name: &str,
+        (x, y): (f64, f64),
+        log_x: bool,
+        log_y: Option<bool>,
+    ) -> Result<(), String> {
+        let values = [("x", x, Some(log_x)), ("y", y, log_y)];
+        for (axis, v, log) in values.into_iter().filter(|v| v.2.is_some()) {
+            if v.is_finite() && v.abs() > MAX_ABS {
+                return Err(format!(
+                    "{name} has {axis} = {v}, too large to plot (at most {MAX_ABS:e} in magnitude)"
+                ));
             }
-            other => panic!("expected a data error, got {other:?}"),
-        }
-
-        let mut fig = figure(vec![Panel::Lines(loglog())]);
-        fig.panel_width = 10;
-        assert!(data_error(&fig).contains("too small"));
-    }
-
-    #[test]
-    fn degenerate_but_valid_data_renders() {
-        // One cell, a constant field, one point per curve.
-        let h = Heatmap {
-            axes: PanelAxes::new("", "x", "y").log_x(true),
-            z_label: "z".into(),
-            x: vec![1.0],
-            y: vec![2.0],
-            z: vec![vec![Some(3.0)]],
-            log_z: false,
-            contours: vec![3.0],
-            curves: vec![],
-            markers: vec![],
-        };
-        let l = Lines {
-            axes: PanelAxes::new("flat", "x", "y"),
-            curves: vec![Curve {
-                label: "one point".into(),
-                points: vec![(1.0, 1.0)],
-                dashed: false,
-            }],
-            vlines: vec![],
-            markers: vec![],
-        };
-        let mut fig = figure(vec![Panel::Heatmap(h), Panel::Lines(l)]);
-        fig.panel_width = 300;
-        fig.height = 200;
-        let (w, h, _) = decode(&render_png(&fig).unwrap());
-        assert_eq!((w, h), (600, 200));
-    }
-
-    /// Writes the sample charts to /tmp for looking at them:
-    /// `cargo test --release --lib plot::tests::write_samples -- --ignored --nocapture`.
-    #[test]
-    #[ignore = "writes PNGs to /tmp for inspection"]
-    fn write_samples() {
-        let samples = [
-            ("fig16", figure(vec![Panel::Heatmap(fig16(200, false))])),
-            ("fig16_logx", figure(vec![Panel::Heatmap(fig16(60, true))])),
-            ("loglog", figure(vec![Panel::Lines(loglog())])),
-            ("missing", figure(vec![Panel::Heatmap(missing())])),
-            ("twelve", figure(vec![Panel::Lines(twelve())])),
-            (
-                "large_logy",
-                Figure {
-                    title: String::new(),
-                    panels: vec![Panel::Heatmap({
-                        let mut h = fig16(120, true);
-                        h.axes.log_y = true;
-                        h
-                    })],
-                    panel_width: 1600,
-                    height: 1200,
-                },
-            ),
-            (
-                "two_panels",
-                Figure {
-                    title: "Design space at 532 nm".into(),
-                    panels: vec![Panel::Heatmap(fig16(80, false)), Panel::Lines(loglog())],
-                    panel_width: 640,
-                    height: 480,
-                },
-            ),
-        ];
-        for (name, fig) in samples {
-            let start = std::time::Instant::now();
-            let png = render_png(&fig).unwrap();
-            println!("{name}: {:?}", start.elapsed());
-            std::fs::write(
-                std::env::temp_dir().join(format!("holodesign_{name}.png")),
-                &png,
-            )
-            .unwrap();
-            if name == "fig16" {
-                // Text rendering up close: marker labels, ticks.
-                let img = image::load_from_memory(&png).unwrap().to_rgb8();
-                for (k, (x, y)) in [(130, 440), (0, 30), (640, 30), (480, 440)]
-                    .into_iter()
-                    .enumerate()
-                {
-                    let crop = image::imageops::crop_imm(&img, x, y, 320, 160).to_image();
-                    let zoom = image::imageops::resize(
-                        &crop,
-                        960,
-                        480,
-                        image::imageops::FilterType::Nearest,
-                    );
-                    zoom.save(std::env::temp_dir().join(format!("holodesign_fig16_zoom{k}.png")))
-                        .unwrap();
-                }
+            if log == Some(true) && v.is_finite() && v <= 0.0 {
+                return Err(format!(
+                    "{name} has {axis} = {v}, but the {axis} axis is logarithmic: values must be positive"
+                ));
             }
         }
+        Ok(())
+    }
+
+    /// Grid coordinates: finite, fitting, increasing, positive on a log axis.
+    pub fn grid(name: &str, v: &[f64], log: bool) -> Result<(), String> {
+        if v.is_empty() {
+            return Err(format!(
+                "{name} is empty: the grid needs at least one {name} value"
+            ));
+        }
+        for (k, &value) in v.iter().enumerate() {
+            if !value.is_finite() {
+                return Err(format!("{name}[{k}] = {value} is not a finite number"));
+            }
+            if value.abs() > MAX_ABS {
+                return Err(format!("{name}[{k}] = {value} is too large to plot"));
+            }
+            if log && value <= 0.0 {
+                return Err(format!(
+                    "{name}[{k}] = {value}, but the {name} axis is logarithmic: values must be positive"
+                ));
+            }
+            if k > 0 && value <= v[k - 1] {
+                return Err(format!(
+                    "{name} must increase: {name}[{k}] = {value} is not above {name}[{}] = {}",
+                    k - 1,
+                    v[k - 1]
+                ));
+            }
+        }
+        Ok(())
     }
 }

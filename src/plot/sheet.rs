@@ -5,8 +5,7 @@
 use plotters::prelude::*;
 
 use super::PlotError;
-use super::draw::backend;
-use super::font::{self, Direction};
+use super::canvas::{self, Canvas, style, text_width};
 
 /// Tile side, pixels.
 const TILE: u32 = 200;
@@ -47,12 +46,12 @@ pub fn contact_sheet(
             captions.len()
         )));
     }
-    font::ensure_registered()?;
+    canvas::ensure_font(title)?;
     let line = (TEXT * 1.3).ceil() as u32;
     let top = (TITLE * 1.8).ceil() as u32 + 2 * line + GAP;
     let cols = captions.len() as u32;
-    let width = (LABEL_W + cols * (TILE + GAP) + GAP)
-        .max(font::width(title, TITLE).max(0) as u32 + 2 * GAP);
+    let width =
+        (LABEL_W + cols * (TILE + GAP) + GAP).max(text_width(title, TITLE).max(0) as u32 + 2 * GAP);
     let height = top + rows.len() as u32 * (TILE + GAP) + GAP;
     let mut buffer = vec![255u8; width as usize * height as usize * 3];
     for (r, (_, images)) in rows.iter().enumerate() {
@@ -63,11 +62,17 @@ pub fn contact_sheet(
             blit(&mut buffer, width, image, (x0, y0));
         }
     }
-    let be = backend(title);
+    let be = |e: canvas::DrawError| PlotError::Backend {
+        chart: title.to_string(),
+        reason: e.to_string(),
+    };
     {
-        let root = BitMapBackend::with_buffer(&mut buffer, (width, height)).into_drawing_area();
+        let root = Canvas::area(&mut buffer, (width, height));
+        // Ink from 0.16 · size above `at.1`: the line's top (the font's ascent) is another
+        // 0.15 · size above that.
         let text = |s: &str, size: f64, at: (i32, i32)| {
-            font::draw_text(&root, s, size, BLACK, at, Direction::Right)
+            let top = at.1 - (0.31 * size).round() as i32;
+            root.draw(&Text::new(s, (at.0, top), style(size, BLACK)))
         };
         text(title, TITLE, (GAP as i32, (TITLE * 0.4) as i32)).map_err(&be)?;
         for (c, caption) in captions.iter().enumerate() {
@@ -111,32 +116,5 @@ fn blit(buffer: &mut [u8], width: u32, image: &image::RgbImage, at: (u32, u32)) 
             let k = (((at.1 + y) * width + at.0 + x) * 3) as usize;
             buffer[k..k + 3].copy_from_slice(&p);
         }
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn a_sheet_places_each_image_in_its_cell_and_refuses_ragged_rows() {
-        let red = image::RgbImage::from_pixel(4, 4, image::Rgb([255, 0, 0]));
-        let png = contact_sheet(
-            "t",
-            &["a".into(), "b".into()],
-            &[("row".into(), vec![Some(red.clone()), None])],
-        )
-        .unwrap();
-        let sheet = image::load_from_memory(&png).unwrap().to_rgb8();
-        let top = (TITLE * 1.8).ceil() as u32 + 2 * (TEXT * 1.3).ceil() as u32 + GAP;
-        // The first cell's centre is red, the empty second cell white.
-        let y = top + TILE / 2;
-        assert_eq!(sheet.get_pixel(LABEL_W + TILE / 2, y).0, [255, 0, 0]);
-        assert_eq!(
-            sheet.get_pixel(LABEL_W + TILE + GAP + TILE / 2, y).0,
-            [255, 255, 255]
-        );
-        let ragged = contact_sheet("t", &["a".into()], &[("row".into(), vec![None, None])]);
-        assert!(matches!(ragged, Err(PlotError::Data { .. })));
     }
 }

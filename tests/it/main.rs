@@ -18,6 +18,7 @@ mod metrics;
 mod olas;
 mod optimize;
 mod paper_numbers;
+mod plot;
 mod propagate_cli;
 mod propagation;
 mod properties;
