@@ -3,7 +3,7 @@
 //! blocks, each reconstructed and scored against the complex hologram's reconstruction.
 
 use num_complex::Complex64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{level, marker, solid};
 use super::scene::{SceneConfig, score};
@@ -54,7 +54,7 @@ pub fn low_resolution_amplitude(h: &Hologram, block: u32) -> Hologram {
 }
 
 /// One row of Fig. 10.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EncodingRow {
     /// "complex", "phase-only" or "phase + amplitude NxN".
     pub encoding: String,
@@ -69,6 +69,14 @@ pub struct EncodingRow {
 impl Study for Fig10Config {
     type Row = EncodingRow;
     const NAME: &'static str = "fig10";
+    const ABOUT: &'static str = "Fig. 10 (sec. 7.3): encodings. The scene of `fig18` (256×256 \
+        pixels of 8 um, three grids of 20×20 points with random phases at 12, 20 and 28 mm, \
+        532 nm) as the complex hologram, its phase-only encoding, and phase-only times the \
+        amplitude box-averaged over 2×2, 4×4 and 8×8 pixels, each reconstructed as a focal \
+        stack at the three depths and scored (PSNR and SSIM, one least-squares gain) against \
+        the complex hologram's. PSNR uses the stack's peak, so sparse point scenes give high \
+        absolute figures: compare them with one another, not with the paper's image-based \
+        numbers.";
 
     /// One row per encoding; a note after each.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<EncodingRow>, StudyError> {
@@ -146,5 +154,23 @@ impl Study for Fig10Config {
             panel_width: 640,
             height: 520,
         }
+    }
+
+    /// Each encoding's PSNR and SSIM.
+    fn findings(&self, rows: &[EncodingRow]) -> Vec<String> {
+        rows.iter()
+            .map(|r| {
+                let psnr = if r.psnr_db == f64::INFINITY {
+                    "inf (identical)".to_string()
+                } else {
+                    format!("{} dB", crate::format::db(r.psnr_db))
+                };
+                format!(
+                    "{}: PSNR {psnr}, SSIM {} against the complex hologram's reconstruction.",
+                    r.encoding,
+                    crate::format::fixed(r.ssim, 4)
+                )
+            })
+            .collect()
     }
 }

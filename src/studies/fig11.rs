@@ -29,9 +29,10 @@
 
 use nalgebra::{Point3, Vector4};
 use rayon::prelude::*;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, runs, series, solid, vline};
+use super::readme::{max, pct, pcts, sig};
 use super::{PlaneWaveCrop, Study, StudyError, check_pitch, check_positive, config, span};
 use crate::cgh::{Kernel, KernelOptions, SlmGrid, Walk};
 use crate::display::metrics::layout_wavelength;
@@ -147,7 +148,7 @@ impl Fig11Config {
 }
 
 /// One method at one depth.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fig11Row {
     /// `light-field` (offset camera, window, angle test), `center-camera` (no window, angle
     /// test: the tool's centre-camera kernel) or `center-camera/no-angle-test` (Zhang et al.
@@ -417,6 +418,14 @@ fn label(method: &str) -> &str {
 impl Study for Fig11Config {
     type Row = Fig11Row;
     const NAME: &'static str = "fig11";
+    const ABOUT: &'static str = "Eq. 10, Fig. 11 (sec. 5.1): the centre camera of Zhang et al. \
+        2015 (with the angle test, as the tool's centre-camera kernel, and without, as \
+        published) against the paper's offset camera, with a plane facing the SLM at \
+        0.5–3·d_min. The SLM is 480×480 pixels of 8 um in 4×4 hogels of 120 px, plane wave, \
+        532 nm, d_min taken from the hogel layout. Measured as geometry, on the interior \
+        hogels: the fraction of the surface that no pixel receives (clipping), against eq. \
+        10's 1 − (d/d_min)² for the centre camera, and the fraction of the surface in each \
+        pixel's own diffraction cone that the pixel receives.";
 
     /// For each depth and method, the clipped fraction, the per-pixel coverage and the
     /// over-sampling of a plane facing the SLM; a note after each.
@@ -538,5 +547,76 @@ impl Study for Fig11Config {
             panel_width: 560,
             height: 520,
         }
+    }
+
+    /// The centre camera's clipping against eq. 10 and its pixels' coverage; the offset
+    /// camera's.
+    fn findings(&self, rows: &[Fig11Row]) -> Vec<String> {
+        const CENTRE: &str = "center-camera";
+        let offset = Kernel::LightField.name();
+        let of = |method: &str| -> Vec<&Fig11Row> {
+            rows.iter().filter(|r| r.method == method).collect()
+        };
+        let (centre, paper) = (of(CENTRE), of(offset));
+        let mut out = Vec::new();
+        if let Some(r) = rows.first() {
+            out.push(format!(
+                "d_min (eq. 10, from the hogel layout) is {} mm.",
+                sig(r.d_min_m / 1e-3, 3)
+            ));
+        }
+        let below: Vec<&&Fig11Row> = centre.iter().filter(|r| r.depth_over_d_min < 1.0).collect();
+        if let (Some(a), Some(b)) = (below.first(), below.last()) {
+            let gap = max(rows
+                .iter()
+                .filter(|r| r.method.starts_with(CENTRE))
+                .map(|r| (r.clipped_fraction - r.clipped_eq10).abs()));
+            out.push(format!(
+                "The centre camera clips {} of the surface at {}·d_min and {} at {}·d_min, where \
+                 eq. 10's 1 − (d/d_min)² gives {} and {}; with or without the angle test it \
+                 lies within {} of eq. 10 at every depth.",
+                sig(a.clipped_fraction, 3),
+                a.depth_over_d_min,
+                sig(b.clipped_fraction, 3),
+                b.depth_over_d_min,
+                sig(a.clipped_eq10, 3),
+                sig(b.clipped_eq10, 3),
+                sig(gap.unwrap_or(0.0), 2),
+            ));
+        }
+        let beyond = centre.iter().filter(|r| r.depth_over_d_min >= 1.0);
+        if let Some(clipped) = max(beyond.map(|r| r.clipped_fraction)) {
+            out.push(format!(
+                "From d_min on it clips {}.",
+                if clipped == 0.0 {
+                    "nothing".to_string()
+                } else {
+                    format!("at most {}", sig(clipped, 2))
+                }
+            ));
+        }
+        if let (Some(near), Some(far)) = (centre.first(), centre.last()) {
+            out.push(format!(
+                "Its pixels receive on average {} of the surface in their own cone at {}·d_min \
+                 and {} at {}·d_min.",
+                pct(near.pixel_coverage_mean, 2),
+                near.depth_over_d_min,
+                pct(far.pixel_coverage_mean, 2),
+                far.depth_over_d_min,
+            ));
+        }
+        if let (Some(clipped), Some(coverage), Some(worst)) = (
+            max(paper.iter().map(|r| r.clipped_fraction)),
+            pcts(paper.iter().map(|r| r.pixel_coverage_mean), 3),
+            paper.iter().map(|r| r.pixel_coverage_min).reduce(f64::min),
+        ) {
+            out.push(format!(
+                "The offset camera clips at most {} of the surface at any depth, and its pixels \
+                 receive on average {coverage} of their cone ({} at worst).",
+                pct(clipped, 2),
+                pct(worst, 3),
+            ));
+        }
+        out
     }
 }

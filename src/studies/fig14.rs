@@ -7,9 +7,10 @@
 //! in the rows are the paper's (uncropped) depths; the crop's are beside them.
 
 use nalgebra::Point3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, runs, solid, vline};
+use super::readme::{and_list, depth, max, pct, pcts, range, sig};
 use super::{Study, StudyError, WAVELENGTH_M, check_depths, config, log_space};
 use super::{whole, width_eye_relief_m};
 use crate::cgh::{self, Emitter, SlmGrid};
@@ -51,7 +52,7 @@ impl Default for Fig14Config {
 }
 
 /// One point of Fig. 14.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SpotRow {
     /// The uncropped SLM, e.g. "1920x1080 8um".
     pub slm: String,
@@ -80,6 +81,14 @@ pub struct SpotRow {
 impl Study for Fig14Config {
     type Row = SpotRow;
     const NAME: &'static str = "fig14";
+    const ABOUT: &'static str = "Sec. 7.5, Fig. 14: a point's spot over depth. A unit point on \
+        the axis at 12 depths log-spaced from 25 mm to 2 m, plane wave, 532 nm, the eye focused \
+        on it, for 1920×1080 at 8 um and 3840×2160 at 4 um (the same 15.36 mm width). \
+        **Proportional crop ÷16** (120×68 and 240×135, every depth ÷16, as in \
+        `tests/it/reconstruct.rs`), which keeps z0/DoF, Δp and z0·λ/w_s; the depths are the \
+        paper's. The measured main lobe (peak to first null, along x) is compared with eqs. \
+        25/26, max(Δp, z0·λ/w_s), and inside the depth of field (eq. 22, w_s·Δp/λ) with the \
+        Airy lobe of the cone's disc, 1.22·Δp·cos θ.";
 
     /// A unit point on the axis (on a pixel centre) at each depth for the 1920×1080, 8 um and
     /// the 3840×2160, 4 um SLMs (the same 15.36 mm width), plane wave, 532 nm, the eye at the
@@ -199,5 +208,86 @@ impl Study for Fig14Config {
             panel_width: 900,
             height: 600,
         }
+    }
+
+    /// Per SLM: the lobe against eqs. 25/26 beyond 2.5 DoF and just past the DoF, and the
+    /// Airy lobe well inside it.
+    fn findings(&self, rows: &[SpotRow]) -> Vec<String> {
+        let slms: Vec<Vec<&SpotRow>> = runs(rows, |r| r.slm.as_str())
+            .into_iter()
+            .map(|name| rows.iter().filter(|r| r.slm == name).collect())
+            .collect();
+        let off = |r: &SpotRow, to_um: f64| (r.measured_x_um - to_um).abs() / to_um;
+        let off_formula = |keep: fn(&SpotRow) -> bool| {
+            max(rows
+                .iter()
+                .filter(|r| keep(r))
+                .map(|r| off(r, r.formula_um)))
+        };
+        let mut out = Vec::new();
+        let far = |r: &SpotRow| r.depth_m >= 2.5 * r.dof_m;
+        if let Some(error) = off_formula(far) {
+            let each = |f: &dyn Fn(&SpotRow) -> String, of: &[&SpotRow]| {
+                let mut items: Vec<String> = of.iter().map(|r| f(r)).collect();
+                items.dedup();
+                and_list(&items)
+            };
+            let firsts: Vec<&SpotRow> = slms
+                .iter()
+                .filter_map(|of| of.iter().copied().find(|r| far(r)))
+                .collect();
+            let deepest: Vec<&SpotRow> = slms
+                .iter()
+                .filter_map(|of| {
+                    let by_depth = |a: &&SpotRow, b: &&SpotRow| a.depth_m.total_cmp(&b.depth_m);
+                    of.iter().copied().max_by(by_depth)
+                })
+                .collect();
+            out.push(format!(
+                "Beyond 2.5 DoF (DoF {}) the main lobe is within {} of eqs. 25/26's \
+                 max(Δp, z0·λ/w_s), from {} on: {} um at {} against {} um.",
+                each(&|r| format!("{} on the {}", depth(r.dof_m), r.slm), &firsts),
+                pct(error, 2),
+                each(&|r| depth(r.depth_m), &firsts),
+                each(&|r| sig(r.measured_x_um, 3), &deepest),
+                each(&|r| depth(r.depth_m), &deepest),
+                each(&|r| sig(r.formula_um, 3), &deepest),
+            ));
+        }
+        if let Some(error) = off_formula(|r| r.depth_m > r.dof_m && r.depth_m < 2.5 * r.dof_m) {
+            out.push(format!(
+                "Between the DoF and 2.5 DoF it differs from eqs. 25/26 by up to {}.",
+                pct(error, 2)
+            ));
+        }
+        // Well inside the DoF the whole cone draws the point: the Airy lobe of its disc.
+        let inside: Vec<String> = slms
+            .iter()
+            .filter_map(|of| {
+                let near: Vec<&SpotRow> = of
+                    .iter()
+                    .copied()
+                    .filter(|r| r.depth_m < 0.5 * r.dof_m)
+                    .collect();
+                let r = near.first()?;
+                let theta = (WAVELENGTH_M / (2.0 * r.pitch_um * 1e-6)).asin();
+                let airy_um = 1.22 * r.pitch_um * theta.cos();
+                Some(format!(
+                    "{} um on the {} against {} um (off by {})",
+                    range(near.iter().map(|r| r.measured_x_um), |v| sig(v, 3))?,
+                    r.slm,
+                    sig(airy_um, 3),
+                    pcts(near.iter().map(|r| off(r, airy_um)), 2)?
+                ))
+            })
+            .collect();
+        if !inside.is_empty() {
+            out.push(format!(
+                "Nearer than half the DoF the spot is the Airy lobe of the cone's disc, \
+                 1.22·Δp·cos θ, not Δp: {}.",
+                and_list(&inside)
+            ));
+        }
+        out
     }
 }

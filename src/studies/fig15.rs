@@ -36,9 +36,10 @@
 //! period whose modulation reaches [`VISIBLE_MODULATION`], as an angle from the camera and
 //! from the simulated eye.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, level, marker, solid, vline};
+use super::readme::{and_list, max, num, sig};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depth_range, check_pitch, check_positive};
 use crate::cgh::{Method, PhaseModel, SlmGrid};
@@ -100,7 +101,7 @@ impl Default for Fig15Config {
 }
 
 /// One angular sampling of Fig. 15.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fig15Row {
     /// Target angular sampling (px/deg).
     pub sampling_ppd: f64,
@@ -364,6 +365,16 @@ const PAPER_THRESHOLD_PPD: f64 = 30.0;
 impl Study for Fig15Config {
     type Row = Fig15Row;
     const NAME: &'static str = "fig15";
+    const ABOUT: &'static str = "Fig. 15 (sec. 7.6): the elemental images' sampling grid at 6, \
+        18, 30 and 45 px/deg. Each hogel's camera samples the scene at the design's angular \
+        sampling, so its points form a grid of period s = (z + d_cz)·w_h/(d_cz·P_w1) on a \
+        surface at depth z. The scene is a uniform zero-phase plane at 20 mm behind 360×360 px \
+        of 8 um in 3×3 hogels of 120 px (the paper's 1080p hogels), plane wave, 532 nm, the \
+        paper's method, seen through a 4 mm pupil focused on the plane. Measured over the \
+        central half of the image: the contrast std/mean, the modulation at the grid's \
+        predicted frequencies, the image's strongest frequency, and the coarsest period whose \
+        modulation reaches 3 %, seen from the camera (the coarsest any eye at or beyond the \
+        camera distance sees it).";
 
     /// One row per angular sampling; a note after each.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<Fig15Row>, StudyError> {
@@ -567,5 +578,83 @@ impl Study for Fig15Config {
             panel_width: 760,
             height: 580,
         }
+    }
+
+    /// The grid's contrast per sampling, its period against the prediction, and its coarsest
+    /// visible period against 20/20 acuity.
+    fn findings(&self, rows: &[Fig15Row]) -> Vec<String> {
+        if rows.is_empty() {
+            return Vec::new();
+        }
+        let each =
+            |f: &dyn Fn(&Fig15Row) -> String| and_list(&rows.iter().map(f).collect::<Vec<_>>());
+        let samplings = each(&|r| num(r.sampling_ppd, 3));
+        let mut out = vec![format!(
+            "The grid's contrast (std/mean) is {} at {samplings} px/deg.",
+            each(&|r| sig(r.contrast, 3))
+        )];
+        if let Some(offset) = max(rows.iter().map(|r| r.peak_offset_from_grid_per_mm)) {
+            let resolution = max(rows.iter().map(|r| 1.0 / r.measured_side_mm)).unwrap_or(0.0);
+            out.push(format!(
+                "The image's strongest frequency lies on the predicted grid (m/s, n/s), \
+                 s = {} um, at most {} cycles/mm from it, against the measured square's \
+                 resolution 1/L = {} cycles/mm.",
+                each(&|r| sig(r.predicted_period_um, 3)),
+                sig(offset, 2),
+                sig(resolution, 2)
+            ));
+        }
+        let acuity = ACUITY_PERIOD_RAD / ARCMIN;
+        let arcmin = |a: f64| format!("{}′", sig(a, 3));
+        out.push(format!(
+            "The coarsest visible period (modulation ≥ {} %) seen from the camera is {} at \
+             {samplings} px/deg.",
+            num(VISIBLE_MODULATION * 100.0, 2),
+            each(&|r| r
+                .coarsest_visible_from_camera_arcmin
+                .map_or_else(|| "none".into(), arcmin)),
+        ));
+        let finer: Vec<String> = rows
+            .iter()
+            .filter_map(|r| {
+                let a = r
+                    .coarsest_visible_from_camera_arcmin
+                    .filter(|&a| a < acuity)?;
+                Some(format!(
+                    "{} px/deg (a {} period)",
+                    num(r.sampling_ppd, 3),
+                    arcmin(a)
+                ))
+            })
+            .collect();
+        if !finer.is_empty() {
+            out.push(format!(
+                "The simulated diffraction-limited eye still resolves the grid at {}, finer than \
+                 20/20 acuity's {} period: the human eye's acuity, not the optics, is where the \
+                 paper's threshold of {} px/deg comes from.",
+                and_list(&finer),
+                arcmin(acuity),
+                num(PAPER_THRESHOLD_PPD, 2)
+            ));
+        }
+        let outside: Vec<String> = rows
+            .iter()
+            .filter(|r| !r.within_slm_band)
+            .map(|r| {
+                format!(
+                    "{} px/deg ({} um)",
+                    num(r.sampling_ppd, 3),
+                    sig(r.predicted_period_um, 3)
+                )
+            })
+            .collect();
+        if !outside.is_empty() {
+            out.push(format!(
+                "At {} the grid is finer than 2Δp: its first order lies outside the SLM's \
+                 diffraction cone, and what the cone leaves of it shows at its alias 1/Δp − 1/s.",
+                and_list(&outside)
+            ));
+        }
+        out
     }
 }

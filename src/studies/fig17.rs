@@ -20,9 +20,10 @@
 //! SLM pixels sum the point and which fraction of them lie outside their own cone.
 
 use nalgebra::Point3;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, marker, series, solid};
+use super::readme::{depth, depths, max, pct, pcts, range, sig};
 use super::{PlaneWaveCrop, Study, StudyError, WAVELENGTH_M, config, span, width_eye_relief_m};
 use super::{check_depths, check_pitch, check_positive};
 use crate::cgh::{self, Kernel, KernelOptions, PhaseModel, SlmGrid, Walk};
@@ -139,7 +140,7 @@ impl Fig17Config {
 }
 
 /// One method, hogel size and depth.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Fig17Row {
     /// `no-window/no-angle-test` or `light-field` (the paper's window and angle test).
     pub method: String,
@@ -269,6 +270,14 @@ fn short(method: &str) -> &'static str {
 impl Study for Fig17Config {
     type Row = Fig17Row;
     const NAME: &'static str = "fig17";
+    const ABOUT: &'static str = "Sec. 7.4, Fig. 17: a point sampled outside the pixels' \
+        diffraction cone aliases. An SLM of 240×120 pixels of 8 um, plane wave, 532 nm, one \
+        point at x = 0.2 mm and depths of 6–14 mm, hogels of 8 to 120 px; its hologram with no \
+        sliding window and no angle test (every pixel of a hogel sums every point of its \
+        elemental image) against the paper's kernel (window and angle test), reconstructed \
+        through a 4 mm pupil focused on the point. Measured: the energy outside ±Δs/2 of the \
+        point (the aliased copies), and the spacing of the peaks along its row against sec. \
+        7.4's Δs = z0·λ/Δp.";
 
     /// For each hogel size and depth, the point's hologram without the window and the angle
     /// test and with them, reconstructed and measured for aliased copies; a note after each
@@ -450,5 +459,66 @@ impl Study for Fig17Config {
             panel_width: 620,
             height: 560,
         }
+    }
+
+    /// The copies' energy and spacing without the window and the angle test; what is left
+    /// with them.
+    fn findings(&self, rows: &[Fig17Row]) -> Vec<String> {
+        let paper = Kernel::LightField.name();
+        let aliased: Vec<&Fig17Row> = rows.iter().filter(|r| r.method != paper).collect();
+        let clean: Vec<&Fig17Row> = rows.iter().filter(|r| r.method == paper).collect();
+        let mut out = Vec::new();
+        if let (Some(energy), Some(hogels), Some(depths)) = (
+            pcts(aliased.iter().map(|r| r.copy_energy_fraction), 2),
+            range(aliased.iter().map(|r| f64::from(r.hogel_px)), |v| {
+                format!("{v}")
+            }),
+            depths(aliased.iter().map(|r| r.depth_m)),
+        ) {
+            out.push(format!(
+                "Without the window and the angle test the copies hold {energy} of the image's \
+                 energy (hogels of {hogels} px, points at {depths})."
+            ));
+        }
+        // Spacing, where two or more peaks were found on the point's row.
+        let spaced: Vec<(&Fig17Row, f64)> = aliased
+            .iter()
+            .filter_map(|r| Some((*r, r.measured_spacing_m?)))
+            .collect();
+        let error = max(spaced
+            .iter()
+            .map(|(r, s)| (s - r.spacing_formula_m).abs() / r.spacing_formula_m));
+        let largest = spaced.iter().map(|(r, _)| r.hogel_px).max();
+        let example = spaced
+            .iter()
+            .filter(|(r, _)| Some(r.hogel_px) == largest)
+            .collect::<Vec<_>>();
+        if let (Some(error), Some((r, s))) = (error, example.get(example.len() / 2)) {
+            out.push(format!(
+                "Where two or more peaks lie on the point's row ({} of {} cases) they are \
+                 spaced z0·λ/Δp to within {} ({} mm against {} at {} with {}-px hogels).",
+                spaced.len(),
+                aliased.len(),
+                pct(error, 2),
+                sig(s / 1e-3, 4),
+                sig(r.spacing_formula_m / 1e-3, 4),
+                depth(r.depth_m),
+                r.hogel_px
+            ));
+        }
+        if let (Some(energy), Some(copies)) = (
+            pcts(clean.iter().map(|r| r.copy_energy_fraction), 2),
+            clean.iter().map(|r| r.copies_on_row).max(),
+        ) {
+            let copies = match copies {
+                0 => "there are no copies".to_string(),
+                n => format!("up to {n} peaks stand away from the point"),
+            };
+            out.push(format!(
+                "With the window and the angle test {energy} of the energy lies outside \
+                 ±Δs/2 of the point, and {copies} on its row."
+            ));
+        }
+        out
     }
 }

@@ -37,16 +37,16 @@
 //! The sweep runs from the axis to the largest angle at which every pixel of the tile still
 //! sees the point inside its cone (eq. 2), so both kernels sum it everywhere.
 //!
-//! **Measured** (the default configuration, `holodesign study fresnel`): the Fresnel kernel
-//! crosses the tolerance at 3.82°, 2.19° and 1.23° at 1, 10 and 100 mm (closed form 3.89°,
-//! 2.19°, 1.23°), a quarter of the cone or less; past it the error oscillates about 1 (a random
-//! phase). The exact kernel's error is f64 rounding, at most 1.2·10⁻¹⁰, at every angle.
+//! **Measured**: `results/fresnel/README.md`, written by `holodesign study fresnel` from the
+//! rows ([`Study::findings`]). Past the crossing the error oscillates about 1 (a random
+//! phase); the exact kernel's error is f64 rounding.
 
 use nalgebra::{Matrix4, Point3};
 use num_complex::Complex64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, level, marker, runs, solid, vline};
+use super::readme::{and_list, depth, max, num, sig};
 use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, whole};
 use super::{Tile, check_depths, check_field_error};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid};
@@ -131,7 +131,7 @@ pub fn closed_form_crossing_rad(z_m: f64, tolerance: f64) -> f64 {
 }
 
 /// One (depth, angle) of the study.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct FresnelRow {
     /// The point's depth behind the SLM (m).
     pub depth_m: f64,
@@ -205,6 +205,13 @@ pub(super) fn relative_rms(a: &[Complex64], b: &[Complex64]) -> f64 {
 impl Study for FresnelConfig {
     type Row = FresnelRow;
     const NAME: &'static str = "fresnel";
+    const ABOUT: &'static str = "The Fresnel distance against the exact one, over the off-axis \
+        angle (a failure study of issue 7). One unit point at 1, 10 and 100 mm behind a 16×16 \
+        tile of 1 um pixels, from the axis to the largest angle at which every pixel still \
+        sees it inside its cone, summed by the light-field kernel with the paraxial distance \
+        z + ρ²/(2z) and with the exact r, each against eq. 1 in f64: the relative RMS field \
+        error over the tile. The tolerance is a 30 dB field signal-to-error ratio; the closed \
+        form of the crossing is the phase error δ = k·z·tan⁴θ/8 reaching 2·asin(ε/2).";
 
     /// Per depth, the angles from the axis to the tile's cone limit; per angle, the exact
     /// and the Fresnel kernel's relative RMS field error against eq. 1, the closed form, and
@@ -346,5 +353,50 @@ impl Study for FresnelConfig {
             panel_width: 1100,
             height: 700,
         }
+    }
+
+    /// The Fresnel kernel's crossing per depth against the closed form, and the exact
+    /// kernel's largest error.
+    fn findings(&self, rows: &[FresnelRow]) -> Vec<String> {
+        let Some(first) = rows.first() else {
+            return Vec::new();
+        };
+        let depths: Vec<&FresnelRow> = runs(rows, |r| r.depth_m)
+            .into_iter()
+            .filter_map(|z| rows.iter().find(|r| r.depth_m == z))
+            .collect();
+        let deg = |a: Option<f64>| a.map_or_else(|| "never".into(), |a| format!("{}°", sig(a, 3)));
+        let list = |f: &dyn Fn(&FresnelRow) -> String| {
+            and_list(&depths.iter().map(|r| f(r)).collect::<Vec<_>>())
+        };
+        let snr_db = -20.0 * first.tolerance.log10();
+        let mut out = vec![
+            format!(
+                "The Fresnel field error crosses the tolerance ({}, a {} dB signal-to-error \
+                 ratio) at {} for points at {}.",
+                sig(first.tolerance, 3),
+                num(snr_db, 3),
+                list(&|r| deg(r.fresnel_crossing_deg)),
+                list(&|r| depth(r.depth_m)),
+            ),
+            format!(
+                "The closed form δ = k·z·tan⁴θ/8 gives {}.",
+                list(&|r| deg(Some(r.closed_form_crossing_deg)))
+            ),
+        ];
+        if let Some(widest) = max(rows.iter().filter_map(|r| r.fresnel_crossing_deg)) {
+            out.push(format!(
+                "The widest crossing is {} of the cone's half-angle ({}°).",
+                sig(widest / first.cone_half_angle_deg, 2),
+                sig(first.cone_half_angle_deg, 3)
+            ));
+        }
+        if let Some(exact) = max(rows.iter().map(|r| r.exact_error)) {
+            out.push(format!(
+                "The exact distance's error is at most {} at every angle.",
+                sig(exact, 2)
+            ));
+        }
+        out
     }
 }

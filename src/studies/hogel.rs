@@ -6,8 +6,9 @@
 //! the cost model that meets the tolerance. Measured seconds on a shared machine move by 2×
 //! between runs, so they are reported, not ranked on.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::readme::{num, sig};
 use super::{Study, StudyError};
 use crate::cgh::Method;
 use crate::display::{Design, DesignSpec, evaluate};
@@ -51,7 +52,7 @@ impl Default for HogelStudy {
 }
 
 /// One hogel-size candidate, predicted and measured.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct HogelRow {
     /// The grid, `COLUMNSxROWS`.
     pub hogels: String,
@@ -198,6 +199,14 @@ fn spots(design: &Design, report: &Report) -> (f64, f64) {
 impl Study for HogelStudy {
     type Row = HogelRow;
     const NAME: &'static str = "hogel";
+    const ABOUT: &'static str = "Picking a hogel size: the prototype and the bunny at its own \
+        16x9 hogels and two finer grids, each predicted (eq. 16's error-free fraction; the \
+        sub-aperture spot λ/w_h of a light-field sample that radiates only through its own \
+        hogel, against the pupil's λ/footprint; the cost model's point-pixel pairs per frame) \
+        and measured (the paper's method validated against one reference, made once from the \
+        scene, on pixels every grid shares). The recommendation is the cheapest grid by the \
+        cost model that meets the tolerance. Measured seconds on a shared machine move by 2× \
+        between runs, so they are reported, not ranked on.";
 
     /// Predict and measure every grid.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<HogelRow>, StudyError> {
@@ -280,6 +289,40 @@ impl Study for HogelStudy {
             panel_width: 560,
             height: 440,
         }
+    }
+
+    /// Each grid predicted and measured, and the recommendation.
+    fn findings(&self, rows: &[HogelRow]) -> Vec<String> {
+        let tolerance = num(self.tolerance_db, 3);
+        let mut out: Vec<String> = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} ({} mm hogels): worst PSNR {} dB (SSIM {}), {} the {tolerance} dB \
+                     tolerance; eq. 16's error-free fraction {}, {} point-pixel pairs per frame, \
+                     a sample's sub-aperture spot {}′ against the pupil footprint's {}′.",
+                    r.hogels,
+                    sig(r.hogel_mm, 3),
+                    sig(r.worst_psnr_db, 3),
+                    sig(r.worst_ssim, 3),
+                    if r.passed { "meeting" } else { "missing" },
+                    sig(r.error_free_fraction, 3),
+                    num(r.pairs_per_frame as f64, 3),
+                    sig(r.subaperture_arcmin, 2),
+                    sig(r.footprint_arcmin, 2),
+                )
+            })
+            .collect();
+        if !rows.is_empty() {
+            out.push(match recommend(rows) {
+                Some(i) => format!(
+                    "The cheapest grid by the cost model that meets the tolerance is {}.",
+                    rows[i].hogels
+                ),
+                None => format!("No grid meets the {tolerance} dB tolerance."),
+            });
+        }
+        out
     }
 }
 

@@ -5,7 +5,9 @@
 //!
 //! Every study has one shape, [`Study`]: its configuration type carries the defaults the
 //! shipped results use, [`Study::run`] computes the serde rows of its `data.csv` and
-//! [`Study::chart`] draws them. Nothing here writes files; `holodesign study NAME` does.
+//! [`Study::chart`] draws them, [`Study::findings`] says what they measured and [`readme`]
+//! makes the page that goes beside them. Nothing here writes files; `holodesign study NAME`
+//! does.
 //! Every study works at the studies' wavelength, [`WAVELENGTH_M`], under a plane wave.
 
 mod chart;
@@ -20,12 +22,14 @@ pub mod hogel;
 pub mod occlusion;
 pub mod phase_models;
 pub mod precision;
+mod readme;
 mod scene;
 pub mod search;
 
 pub use fig10::{EncodingRow, Fig10Config, low_resolution_amplitude};
 pub use fig14::{Fig14Config, SpotRow};
 pub use fig18::{BitsRow, Fig18Config};
+pub use readme::{parse_rows, readme};
 pub use scene::SceneConfig;
 
 use crate::cgh::SlmGrid;
@@ -37,16 +41,24 @@ use crate::reconstruct::ReconstructError;
 /// The studies' wavelength (green, the paper's 532 nm).
 pub const WAVELENGTH_M: f64 = 532e-9;
 
-/// A study: its configuration (with the defaults the shipped results use), its rows, its chart.
+/// A study: its configuration (with the defaults the shipped results use), its rows, its
+/// chart and what the rows show.
 pub trait Study: Default {
-    /// One row of `data.csv`.
-    type Row: serde::Serialize;
-    /// The folder under `results/` (and the name on the command line).
+    /// One row of `data.csv`, written and read back.
+    type Row: serde::Serialize + serde::de::DeserializeOwned;
+    /// The folder under `results/`.
     const NAME: &'static str;
+    /// The name on the command line (`holodesign study COMMAND`).
+    const COMMAND: &'static str = Self::NAME;
+    /// What the study measures and on what set-up, a markdown paragraph without the measured
+    /// figures (those are [`Study::findings`]).
+    const ABOUT: &'static str;
     /// Compute the rows; `progress` receives a short note after each step.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<Self::Row>, StudyError>;
     /// The chart of `rows`.
     fn chart(&self, rows: &[Self::Row]) -> crate::plot::Figure;
+    /// What `rows` measured: one sentence each, every number in it computed from `rows`.
+    fn findings(&self, rows: &[Self::Row]) -> Vec<String>;
 }
 
 /// A study that could not run.
@@ -72,6 +84,9 @@ pub enum StudyError {
     /// A journal could not be kept (the file and the reason).
     #[error("journal: {0}")]
     Journal(String),
+    /// A `data.csv` row does not parse (the csv reader's message names its line and field).
+    #[error("{0}; run the study again to rewrite it")]
+    Rows(String),
 }
 
 fn config(field: &'static str, reason: impl Into<String>) -> StudyError {

@@ -46,9 +46,10 @@ use std::collections::HashMap;
 use std::collections::hash_map::Entry;
 
 use nalgebra::{Point3, Vector3, Vector4};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 use super::chart::{dashed, solid};
+use super::readme::{and_list, num, pct, range, sig};
 use super::{PlaneWaveCrop, Study, StudyError, check_depth_range, check_pitch, check_positive};
 use super::{config, span};
 use crate::cgh::{KernelOptions, SlmGrid, Walk};
@@ -91,7 +92,7 @@ impl Default for OcclusionConfig {
 }
 
 /// One hogel size.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OcclusionRow {
     /// Pixels per hogel side.
     pub hogel_px: u32,
@@ -340,6 +341,14 @@ fn compare_pixel(
 impl Study for OcclusionConfig {
     type Row = OcclusionRow;
     const NAME: &'static str = "occlusion";
+    const ABOUT: &'static str = "Eq. 16 (secs. 5.1, 7.6): hogel size against occlusion error. \
+        The hogel approximation gives each SLM pixel the surface its hogel's camera sees, not \
+        the surface the pixel sees itself. On the occluders scene, 240×240 px of 8 um, \
+        30 px/deg, for hogels of 1 to 240 px, 256 pixels spread over the SLM compare their own \
+        view with what the light-field kernel gives them (the sliding window and the cone \
+        test), geometrically (no waves): the share of their cone's directions whose visible \
+        surface differs (holes plus leaks), against eq. 16's ambiguous share of the window, \
+        1 − w3/w2, with the scene's own depths for [d1, d2].";
 
     /// One row per hogel size; a note after each.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<OcclusionRow>, StudyError> {
@@ -501,5 +510,48 @@ impl Study for OcclusionConfig {
             panel_width: 1100,
             height: 680,
         }
+    }
+
+    /// The occlusion error per hogel size and its ratio to eq. 16 at the scene's depths.
+    fn findings(&self, rows: &[OcclusionRow]) -> Vec<String> {
+        let Some(first) = rows.first() else {
+            return Vec::new();
+        };
+        let shares: Vec<String> = rows
+            .iter()
+            .map(|r| {
+                format!(
+                    "{} for {} px",
+                    pct(r.occlusion_error_of_surface, 2),
+                    r.hogel_px
+                )
+            })
+            .collect();
+        let mut out = vec![format!(
+            "The share of the directions that see a surface where the kernel's surface differs \
+             from the pixel's own (holes plus leaks) is {}.",
+            and_list(&shares)
+        )];
+        let ratios: Vec<f64> = rows
+            .iter()
+            .filter(|r| r.eq16_scene_ambiguous_1d > 0.0 && r.occlusion_error_of_surface > 0.0)
+            .map(|r| r.occlusion_error_of_surface / r.eq16_scene_ambiguous_1d)
+            .collect();
+        if let Some(ratio) = range(ratios.iter().copied(), |v| sig(v, 2)) {
+            let mut sorted = ratios.clone();
+            sorted.sort_by(f64::total_cmp);
+            let grows = rows
+                .windows(2)
+                .all(|w| w[1].occlusion_error_of_surface >= w[0].occlusion_error_of_surface);
+            out.push(format!(
+                "It {} with the hogel at {ratio} (median {}) of eq. 16's 1 − w3/w2 for the \
+                 scene's depths, {}–{} mm.",
+                if grows { "grows" } else { "varies" },
+                sig(sorted[sorted.len() / 2], 2),
+                num(first.scene_near_mm, 3),
+                num(first.scene_far_mm, 3)
+            ));
+        }
+        out
     }
 }

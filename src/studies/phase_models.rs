@@ -7,8 +7,10 @@
 //! Trimmed like the speed-against-accuracy sweep to fit two cores: the prototype's optics per
 //! pixel at one wavelength (515 nm), a 2 mm pupil, the centre site, one timed run.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
+use super::chart::runs;
+use super::readme::{and_list, range, sig};
 use super::{Study, StudyError};
 use crate::cgh::Method;
 use crate::cgh::method::PhaseSetting;
@@ -60,7 +62,7 @@ impl Default for PhaseModelsStudy {
 }
 
 /// One method under one phase model at one hogel grid on one scene.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PhaseRow {
     /// The scene.
     pub scene: String,
@@ -133,6 +135,17 @@ impl PhaseModelsStudy {
 impl Study for PhaseModelsStudy {
     type Row = PhaseRow;
     const NAME: &'static str = "phase_models";
+    const COMMAND: &'static str = "phase-models";
+    const ABOUT: &'static str = "What a light-field sample's phase does to each method (issue \
+        19): the paper's kernel (`light-field/f32`), both stereograms and OLAS (its default \
+        hop, a quarter of the hogel), each under `phase:sample` (independent phases per \
+        light-field sample, the paper's) and `phase:surface` (one phase per surface cell, \
+        shared by every view that sees it), at 16x9, 32x18 and 64x36 hogels on the bunny and \
+        the occluders. Each is validated against one reference per scene, made from the scene \
+        alone, on pixels every grid shares: the prototype at 515 nm, a 2 mm pupil, the centre \
+        site. Each method ran once, so `frame_s` is noisy; the FFT methods' frames are measured \
+        whole at one wavelength and scaled to RGB. Read with [methods.md, \"Phase \
+        models\"](../../docs/methods.md#phase-models-what-a-light-field-samples-phase-is).";
 
     /// Validate every grid on every scene against the scene's one reference.
     fn run(&self, progress: &mut dyn FnMut(&str)) -> Result<Vec<PhaseRow>, StudyError> {
@@ -239,4 +252,144 @@ impl Study for PhaseModelsStudy {
             height: 560,
         }
     }
+
+    /// Per scene each method's range under independent phases; what shared phases cost the
+    /// paper's kernel and OLAS; the stereograms over hogel size; how well the expected
+    /// intensities are known.
+    fn findings(&self, rows: &[PhaseRow]) -> Vec<String> {
+        let (sample, surface) = (PhaseSetting::Sample.name(), PhaseSetting::Surface.name());
+        let paper = Method::paper().label();
+        let [stereogram, compensated, olas] = ["stereogram", "stereogram/compensated", "olas"];
+        let psnr = |scene: &str, hogels: &str, method: &str, phase: &str| {
+            rows.iter()
+                .find(|r| {
+                    r.scene == scene && r.hogels == hogels && r.method == method && r.phase == phase
+                })
+                .map(|r| r.worst_psnr_db)
+        };
+        let scenes = runs(rows, |r| r.scene.as_str());
+        let by_size = |a: &&PhaseRow, b: &&PhaseRow| a.hogel_mm.total_cmp(&b.hogel_mm);
+        let (Some(smallest), Some(largest)) =
+            (rows.iter().min_by(by_size), rows.iter().max_by(by_size))
+        else {
+            return Vec::new();
+        };
+        let mm = |r: &PhaseRow| format!("{} mm", sig(r.hogel_mm, 3));
+        let sizes = format!("{}–{}", sig(smallest.hogel_mm, 3), mm(largest));
+        let mut out = Vec::new();
+        for scene in &scenes {
+            let methods: Vec<String> = self
+                .methods
+                .iter()
+                .filter_map(|m| {
+                    let m = m.label();
+                    let of = rows
+                        .iter()
+                        .filter(|r| r.scene == *scene && r.method == m && r.phase == sample);
+                    Some(format!("{m} {}", db_range(of.map(|r| r.worst_psnr_db))?))
+                })
+                .collect();
+            out.push(format!(
+                "On the {scene} with independent phases (`phase:{sample}`), over hogels of {sizes}: {}.",
+                and_list(&methods)
+            ));
+        }
+        let loss = rows
+            .iter()
+            .filter(|r| r.method == paper && r.phase == sample)
+            .filter_map(|r| Some(r.worst_psnr_db - psnr(&r.scene, &r.hogels, &paper, surface)?));
+        if let Some(loss) = range(loss, db) {
+            out.push(format!(
+                "With one phase per surface cell (`phase:{surface}`) the paper's kernel loses {loss} dB."
+            ));
+        }
+        let stereograms = |size: &PhaseRow| {
+            db_range(
+                rows.iter()
+                    .filter(|r| r.hogels == size.hogels && r.phase == sample)
+                    .filter(|r| r.method == stereogram || r.method == compensated)
+                    .map(|r| r.worst_psnr_db),
+            )
+        };
+        if let (Some(small), Some(large)) = (stereograms(smallest), stereograms(largest)) {
+            out.push(format!(
+                "With independent phases both stereograms score {small} on the smallest hogels \
+                 ({}) and {large} on the largest ({}).",
+                mm(smallest),
+                mm(largest)
+            ));
+        }
+        let shared = db_range(
+            rows.iter()
+                .filter(|r| r.method == olas && r.phase == surface && r.hogels != largest.hogels)
+                .map(|r| r.worst_psnr_db),
+        );
+        let at_largest = |phase: &str| {
+            let of: Vec<String> = scenes
+                .iter()
+                .filter_map(|s| psnr(s, &largest.hogels, olas, phase))
+                .map(db)
+                .collect();
+            and_list(&of)
+        };
+        if let Some(shared) = shared {
+            out.push(format!(
+                "With shared phases OLAS scores {shared} on the smaller hogels, and {} dB on the \
+                 largest ({}) against {} with independent phases ({}).",
+                at_largest(surface),
+                mm(largest),
+                at_largest(sample),
+                and_list(&scenes.iter().map(|s| s.to_string()).collect::<Vec<_>>())
+            ));
+        }
+        let gap = rows
+            .iter()
+            .filter(|r| r.phase == sample)
+            .filter_map(|r| {
+                Some((
+                    (r.worst_psnr_db - psnr(&r.scene, &r.hogels, &r.method, surface)?).abs(),
+                    r,
+                ))
+            })
+            .max_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((gap, r)) = gap {
+            out.push(format!(
+                "The two phase models differ by up to {} dB for one method, grid and reference \
+                 ({} on the {}, {}).",
+                db(gap),
+                r.method,
+                r.scene,
+                r.hogels
+            ));
+        }
+        let classes = |phase: &str| {
+            range(
+                rows.iter()
+                    .filter(|r| r.phase == phase)
+                    .map(|r| f64::from(r.subsets)),
+                |v| format!("{v}"),
+            )
+        };
+        if let (Some(known), Some(independent), Some(cells)) = (
+            db_range(rows.iter().map(|r| r.subsets_agree_db)),
+            classes(sample),
+            classes(surface),
+        ) {
+            out.push(format!(
+                "The expected intensities are known to {known} (`subsets_agree_db`), from \
+                 {independent} classes with independent phases and {cells} with shared ones."
+            ));
+        }
+        out
+    }
+}
+
+/// A PSNR for prose: three significant digits.
+fn db(v: f64) -> String {
+    sig(v, 3)
+}
+
+/// PSNRs as a range, `lo–hi dB`; `None` when there are none.
+fn db_range(values: impl IntoIterator<Item = f64>) -> Option<String> {
+    range(values, db).map(|r| format!("{r} dB"))
 }

@@ -35,20 +35,18 @@
 //! `validate` asks of a PSNR) marks the failure; 10⁻⁴ marks a careful path, which should be
 //! limited by the f32 sine and amplitude (10⁻⁷ to 10⁻⁶), not by the size of the phase.
 //!
-//! **Measured** (the default configuration, `holodesign study precision`): the naive path
-//! crosses 10⁻² at 5.4 mm on the axis and 5.2 mm off it (between r*/5.5 and r*) and errs
-//! by order 1 (a random phase) from about 1 m; the slow kernel's f32 stays below 10⁻⁵ at
-//! every distance. The fast kernel stays below 10⁻⁵ on the axis, but at 0.9 of the cone its
-//! error follows 2π·u·ρ²/(2λΔz) (about 3× it): above 10⁻⁴ from 91 mm, 10⁻² at 10 m. It
-//! keeps Δz/λ out of f32 but not the lateral term, which an expansion about the distance to
-//! the hogel's centre (as `term_f32` does) would also remove.
+//! **Measured**: `results/precision/README.md`, written by `holodesign study precision` from
+//! the rows ([`Study::findings`]). The fast kernel keeps Δz/λ out of f32 but not the lateral
+//! term, which an expansion about the distance to the hogel's centre (as `term_f32` does)
+//! would also remove.
 
 use nalgebra::Point3;
 use num_complex::Complex64;
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
-use super::chart::{dashed, level, marker, solid, vline};
+use super::chart::{dashed, level, marker, runs, solid, vline};
 use super::fresnel::points_light_field;
+use super::readme::{and_list, depth, max, num, sig};
 use super::{Scale, Study, StudyError, WAVELENGTH_M, config, crossing, span, whole};
 use super::{Tile, check_field_error};
 use crate::cgh::{self, Distance, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, fast};
@@ -174,7 +172,7 @@ impl Path {
 }
 
 /// One (distance, angle, path) of the study.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct PrecisionRow {
     /// "naive f32", "slow kernel f32" or "fast kernel f32".
     pub path: String,
@@ -220,6 +218,15 @@ fn distance(m: f64) -> String {
 impl Study for PrecisionConfig {
     type Row = PrecisionRow;
     const NAME: &'static str = "precision";
+    const ABOUT: &'static str = "f32 against f64 over distance (a failure study of issue 7). One \
+        unit point from 1 mm to 10 m from a 16×16 tile of 8 um pixels, on the axis and at 0.9 \
+        of the diffraction cone, summed by three single-precision paths: the naive phase \
+        2π·r/λ in f32; the slow kernel's f32, the distance to the hogel's centre reduced in f64 \
+        plus the small difference in f32; and the fast kernel's, the depth Δz/λ reduced in f64 \
+        plus the lateral expansion in f32. Each is compared with the f64 direct sum: \
+        max |E − E64| / rms |E64| over the tile, against a failure tolerance of 10⁻² and a \
+        careful one of 10⁻⁴. A path that holds T turns of phase in f32 errs by about \
+        2π·u·T (u = 2⁻²⁴), so the naive one crosses τ at r* = τ·λ/(2π·u).";
 
     /// Per angle and distance, each f32 path's field and phase error against the f64 direct
     /// sum, with the closed form; a note after each distance.
@@ -367,6 +374,84 @@ impl Study for PrecisionConfig {
             panel_width: 760,
             height: 640,
         }
+    }
+
+    /// The naive path's crossing against r*, the slow and the fast kernels' largest errors
+    /// per angle and the fast kernel's crossing of the careful tolerance off the axis.
+    fn findings(&self, rows: &[PrecisionRow]) -> Vec<String> {
+        let Some(first) = rows.first() else {
+            return Vec::new();
+        };
+        let fractions = runs(rows, |r| r.cone_fraction);
+        let of = |path: Path, fraction: f64| -> Vec<&PrecisionRow> {
+            rows.iter()
+                .filter(|r| r.path == path.name() && r.cone_fraction == fraction)
+                .collect()
+        };
+        let at = |r: &PrecisionRow| {
+            if r.cone_fraction == 0.0 {
+                "on the axis".to_string()
+            } else {
+                format!(
+                    "at {} of the cone ({}°)",
+                    r.cone_fraction,
+                    sig(r.angle_deg, 3)
+                )
+            }
+        };
+        let mut out = Vec::new();
+        let naive: Vec<String> = fractions
+            .iter()
+            .filter_map(|&f| {
+                let r = *of(Path::Naive, f).first()?;
+                let from = r
+                    .fail_crossing_m
+                    .map_or_else(|| "never".into(), |m| format!("from {}", depth(m)));
+                Some(format!("{from} {}", at(r)))
+            })
+            .collect();
+        out.push(format!(
+            "The naive f32 phase's field error exceeds {} {}; its closed form predicts \
+             r* = {}.",
+            num(first.fail_tolerance, 2),
+            and_list(&naive),
+            depth(first.naive_crossing_m)
+        ));
+        let slow = rows.iter().filter(|r| r.path == Path::SlowF32.name());
+        if let Some(slow) = max(slow.map(|r| r.max_field_error)) {
+            out.push(format!(
+                "The slow kernel's f32 (phase about the hogel's centre) stays at or below {} at \
+                 every distance and angle.",
+                sig(slow, 2)
+            ));
+        }
+        for &f in &fractions {
+            let fast = of(Path::FastF32, f);
+            let (Some(worst), Some(far)) = (
+                max(fast.iter().map(|r| r.max_field_error)),
+                fast.iter()
+                    .max_by(|a, b| a.distance_m.total_cmp(&b.distance_m)),
+            ) else {
+                continue;
+            };
+            let careful = num(far.careful_tolerance, 2);
+            out.push(match far.careful_crossing_m {
+                None => format!(
+                    "The fast kernel's error {} stays at or below {}, under {careful}.",
+                    at(far),
+                    sig(worst, 2),
+                ),
+                Some(m) => format!(
+                    "The fast kernel's error {} is above {careful} from {} and reaches {} at {}: \
+                     it keeps the lateral term ρ²/(2λΔz) in f32.",
+                    at(far),
+                    depth(m),
+                    sig(far.max_field_error, 2),
+                    depth(far.distance_m)
+                ),
+            });
+        }
+        out
     }
 }
 
