@@ -12,7 +12,8 @@ use plotters::style::text_anchor::{HPos, Pos, VPos};
 use super::axis::{Axis, from_scale, short_number, to_scale};
 use super::canvas::{Area, DrawError, Sizes, style, text_width};
 use super::contour::contour;
-use super::panel::{self, Frame, INK, MISSING, Overlays, Pen, Placer, Swatch};
+use super::overlay::{self, Overlays, Placer, Swatch};
+use super::panel::{self, Frame, INK, MISSING, Pen};
 use super::{Heatmap, check};
 
 /// Colours of curves drawn over the field: bright, each with a dark halo.
@@ -236,7 +237,7 @@ fn draw_contours(
                 .map(|(x, y)| (x.round() as i32, y.round() as i32));
             plot.draw(&PathElement::new(pts.collect::<Vec<_>>(), style))?;
         }
-        let label = panel::Label::new(&short_number(level), sizes.note * 0.95);
+        let label = overlay::Label::new(&short_number(level), sizes.note * 0.95);
         lines.sort_by(|a, b| b.length().total_cmp(&a.length()));
         let long = lines
             .iter()

@@ -7,7 +7,8 @@
 
 use super::axis::Axis;
 use super::canvas::{Area, DrawError, Sizes};
-use super::panel::{self, INK, Overlays, PALETTE, Pen, Placer};
+use super::overlay::{Overlays, Placer};
+use super::panel::{self, INK, PALETTE, Pen};
 use super::{Lines, PanelAxes, Scatter, check};
 
 /// Why `l` cannot be drawn, if it cannot.

@@ -15,6 +15,7 @@ mod canvas;
 mod contour;
 mod heatmap;
 mod lines;
+mod overlay;
 mod panel;
 mod sheet;
 
