@@ -29,6 +29,7 @@ mod stereogram;
 mod studies;
 mod sweep_cli;
 mod sweep_validate;
+mod twins;
 mod util;
 mod validate_cli;
 mod validation;

@@ -3,7 +3,7 @@
 //! (eq. 25), energy outside a known rectangle, the spacing of a comb of aliased copies
 //! (Δs = z0·λ/Δp, sec. 7.4); the separable SSIM against its direct twin; bad input.
 
-use crate::util::{Rng, rel};
+use crate::util::{Rng, check_twin, rel};
 use holodesign::metrics::{
     CompareOptions, FocalSlice, FocalStack, Gain, Image, PeakValue, PixelRect,
     compare_focal_stacks, energy_outside_mask, energy_outside_rect, find_peaks, find_peaks_1d,
@@ -149,7 +149,8 @@ fn ssim_of_an_inverted_image_is_negative() {
 #[test]
 fn separable_ssim_matches_the_direct_twin() {
     let shapes = [(11, 11), (12, 30), (40, 23), (64, 64)];
-    for (k, &(w, h)) in shapes.iter().enumerate() {
+    let images = |k: usize| {
+        let (w, h) = shapes[k];
         let r = random_image(w, h, 100 + k as u64);
         let noise = random_image(w, h, 200 + k as u64);
         let t = Image::new(
@@ -162,14 +163,25 @@ fn separable_ssim_matches_the_direct_twin() {
                 .collect(),
         )
         .unwrap();
-        let r = add(&r, 1000.0);
-        for peak in [PeakValue::ReferenceMax, PeakValue::Explicit(2.0)] {
-            let fast = ssim(&t, &r, peak).unwrap();
-            let slow = ssim_direct(&t, &r, peak).unwrap();
-            // Sums of 121 terms in different orders; seen ≤ 1e-15 with the 1e3 offset.
-            assert!((fast - slow).abs() < 1e-12, "{w}x{h}: {fast} vs {slow}");
-        }
-    }
+        (t, add(&r, 1000.0))
+    };
+    let cases = (0..shapes.len()).flat_map(|k| {
+        [PeakValue::ReferenceMax, PeakValue::Explicit(2.0)].map(|peak| (shapes[k], k, peak))
+    });
+    // Sums of 121 terms in different orders; seen ≤ 1e-15 with the 1e3 offset. SSIM is one
+    // number at most 1, so 1e-12 of it is no looser than 1e-12 absolute.
+    check_twin(
+        |&(_, k, peak)| {
+            let (t, r) = images(k);
+            vec![ssim(&t, &r, peak).unwrap()]
+        },
+        |&(_, k, peak)| {
+            let (t, r) = images(k);
+            vec![ssim_direct(&t, &r, peak).unwrap()]
+        },
+        cases,
+        1e-12,
+    );
 }
 
 #[test]

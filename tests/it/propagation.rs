@@ -6,7 +6,7 @@
 
 use std::f64::consts::PI;
 
-use crate::util::{Rng, rel_rms};
+use crate::util::{Rng, check_twin, check_twin_rms, rel_rms};
 use holodesign::propagation::{
     self, AngularSpectrum, Fresnel, Grid, Padding, Propagation, PropagationError, Propagator,
     Pupil, ThinLens, direct, energy,
@@ -180,7 +180,7 @@ fn naive_asm(p: &Propagation, padding: Padding, u: &[Complex64]) -> Vec<Complex6
 /// naive sums lose ~1e-13.
 #[test]
 fn angular_spectrum_matches_its_naive_twin_on_odd_grids() {
-    for (nx, ny, padding, z) in [
+    let cases = [
         (13, 7, Padding::Double, 3.0 * MM),
         (21, 10, Padding::None, -2.0 * MM),
         (9, 17, Padding::None, 40.0 * MM),
@@ -189,61 +189,80 @@ fn angular_spectrum_matches_its_naive_twin_on_odd_grids() {
         // An odd number of strips of columns (40 columns), and a single strip.
         (20, 6, Padding::Double, 5.0 * MM),
         (8, 9, Padding::None, 1.0 * MM),
-    ] {
+    ];
+    let setup_of = |&(nx, ny, _, z): &(usize, usize, Padding, f64)| {
         let grid = Grid {
             nx,
             ny,
             pitch_m: 8.0 * UM,
         };
-        let p = setup(grid, 532.0 * NM, z);
-        let u = random_field(&grid, (nx * ny) as u64);
-        let fast = AngularSpectrum::new(&p, padding)
-            .unwrap()
-            .propagate(&u)
-            .unwrap();
-        let err = rel_rms(&fast, &naive_asm(&p, padding, &u));
-        assert!(err < 1e-10, "{nx}x{ny} {padding:?} z = {z}: {err:e}");
-    }
+        (
+            setup(grid, 532.0 * NM, z),
+            random_field(&grid, (nx * ny) as u64),
+        )
+    };
+    check_twin_rms(
+        |case| {
+            let (p, u) = setup_of(case);
+            AngularSpectrum::new(&p, case.2)
+                .unwrap()
+                .propagate(&u)
+                .unwrap()
+        },
+        |case| {
+            let (p, u) = setup_of(case);
+            naive_asm(&p, case.2, &u)
+        },
+        cases,
+        1e-10,
+    );
 }
 
 /// The Fresnel transform against its formula summed directly (Goodman's eq. 4-17 on the
 /// centred grids), on odd and even, square and rectangular grids, both signs. Tolerance 1e-10.
 #[test]
 fn fresnel_matches_its_formula_summed_directly() {
-    for (nx, ny, z) in [(15, 9, 20.0 * MM), (8, 8, -5.0 * MM), (6, 11, 7.0 * MM)] {
+    let setup_of = |&(nx, ny, z): &(usize, usize, f64)| {
         let grid = Grid {
             nx,
             ny,
             pitch_m: 8.0 * UM,
         };
-        let p = setup(grid, 633.0 * NM, z);
-        let fresnel = Fresnel::new(&p).unwrap();
-        let out = fresnel.output_grid();
-        let u = random_field(&grid, 11);
-        let fast = fresnel.transform(&u).unwrap();
-        let (lambda, k) = (p.wavelength_m, 2.0 * PI / p.wavelength_m);
-        let direct: Vec<Complex64> = (0..out.len())
-            .map(|o| {
-                let (x, y) = (out.x_m(o % out.nx), out.y_m(o / out.nx));
-                let sum: Complex64 = u
-                    .iter()
-                    .enumerate()
-                    .map(|(q, v)| {
-                        let (xi, eta) = (grid.x_m(q % nx), grid.y_m(q / nx));
-                        let phase = PI * (xi * xi + eta * eta) / (lambda * z)
-                            - 2.0 * PI * (x * xi + y * eta) / (lambda * z);
-                        v * Complex64::from_polar(1.0, phase)
-                    })
-                    .sum();
-                sum * Complex64::from_polar(1.0, k * z + PI * (x * x + y * y) / (lambda * z))
-                    / Complex64::new(0.0, lambda * z)
-                    * grid.pitch_m
-                    * grid.pitch_m
-            })
-            .collect();
-        let err = rel_rms(&fast, &direct);
-        assert!(err < 1e-10, "{nx}x{ny} z = {z}: {err:e}");
-    }
+        (setup(grid, 633.0 * NM, z), random_field(&grid, 11))
+    };
+    check_twin_rms(
+        |case| {
+            let (p, u) = setup_of(case);
+            Fresnel::new(&p).unwrap().transform(&u).unwrap()
+        },
+        |case| {
+            let (p, u) = setup_of(case);
+            let (grid, z) = (p.grid, p.distance_m);
+            let out = Fresnel::new(&p).unwrap().output_grid();
+            let (lambda, k) = (p.wavelength_m, 2.0 * PI / p.wavelength_m);
+            (0..out.len())
+                .map(|o| {
+                    let (x, y) = (out.x_m(o % out.nx), out.y_m(o / out.nx));
+                    let sum: Complex64 = u
+                        .iter()
+                        .enumerate()
+                        .map(|(q, v)| {
+                            let (xi, eta) = (grid.x_m(q % grid.nx), grid.y_m(q / grid.nx));
+                            let phase = PI * (xi * xi + eta * eta) / (lambda * z)
+                                - 2.0 * PI * (x * xi + y * eta) / (lambda * z);
+                            v * Complex64::from_polar(1.0, phase)
+                        })
+                        .sum();
+                    sum * Complex64::from_polar(1.0, k * z + PI * (x * x + y * y) / (lambda * z))
+                        / Complex64::new(0.0, lambda * z)
+                        * grid.pitch_m
+                        * grid.pitch_m
+                })
+                .collect()
+        },
+        [(15, 9, 20.0 * MM), (8, 8, -5.0 * MM), (6, 11, 7.0 * MM)],
+        1e-10,
+    );
 }
 
 /// The scratch forms give the same result as the allocating form, whatever their split, and a
@@ -256,32 +275,42 @@ fn scratch_forms_agree_with_the_allocating_form() {
         pitch_m: 6.4 * UM,
     };
     let u = random_field(&grid, 7);
-    for padding in [Padding::None, Padding::Double] {
-        let plan = AngularSpectrum::new(&setup(grid, 515.0 * NM, 2.0 * MM), padding).unwrap();
-        let reference = plan.propagate(&u).unwrap();
-        let other = AngularSpectrum::new(
-            &setup(
-                Grid {
-                    nx: 16,
-                    ny: 8,
-                    pitch_m: 1.0 * UM,
-                },
-                515.0 * NM,
-                1.0 * MM,
-            ),
-            Padding::None,
-        )
-        .unwrap();
-        for mut scratch in [
-            plan.scratch(),
-            plan.scratch_single_thread(),
-            other.scratch(),
-        ] {
+    let plan = |padding| AngularSpectrum::new(&setup(grid, 515.0 * NM, 2.0 * MM), padding).unwrap();
+    let other = AngularSpectrum::new(
+        &setup(
+            Grid {
+                nx: 16,
+                ny: 8,
+                pitch_m: 1.0 * UM,
+            },
+            515.0 * NM,
+            1.0 * MM,
+        ),
+        Padding::None,
+    )
+    .unwrap();
+    let cases = [Padding::None, Padding::Double]
+        .into_iter()
+        .flat_map(|padding| {
+            ["scratch", "single-thread scratch", "another plan's scratch"].map(|s| (padding, s))
+        });
+    // Bit for bit: tolerance zero.
+    check_twin(
+        |&(padding, scratch)| {
+            let plan = plan(padding);
+            let mut scratch = match scratch {
+                "scratch" => plan.scratch(),
+                "single-thread scratch" => plan.scratch_single_thread(),
+                _ => other.scratch(),
+            };
             let mut v = u.clone();
             plan.propagate_with_scratch(&mut v, &mut scratch).unwrap();
-            assert_eq!(v, reference, "{padding:?}");
-        }
-    }
+            v
+        },
+        |&(padding, _)| plan(padding).propagate(&u).unwrap(),
+        cases,
+        0.0,
+    );
 }
 
 /// Energy Σ|u|²Δx² is conserved for a field whose spectrum lies inside the band limit
@@ -391,16 +420,17 @@ fn angular_spectrum_agrees_with_direct_rayleigh_sommerfeld() {
         pitch_m: 1.0 * UM,
     };
     let u = gaussian(&grid, 4.0 * UM, 3.0 * UM, -2.0 * UM);
-    for z in [120.0 * UM, -150.0 * UM] {
-        let p = setup(grid, 500.0 * NM, z);
-        let rs = direct::rayleigh_sommerfeld(&p, &u).unwrap();
-        let asm = AngularSpectrum::new(&p, Padding::Double)
-            .unwrap()
-            .propagate(&u)
-            .unwrap();
-        let err = rel_rms(&asm, &rs);
-        assert!(err < 1e-9, "z = {z}: ASM vs RS {err:e}");
-    }
+    check_twin_rms(
+        |&z| {
+            AngularSpectrum::new(&setup(grid, 500.0 * NM, z), Padding::Double)
+                .unwrap()
+                .propagate(&u)
+                .unwrap()
+        },
+        |&z| direct::rayleigh_sommerfeld(&setup(grid, 500.0 * NM, z), &u).unwrap(),
+        [120.0 * UM, -150.0 * UM],
+        1e-9,
+    );
 }
 
 /// A Gaussian beam's 1/e² radius after z matches w(z) = w0·sqrt(1 + (z/zR)²), forward and

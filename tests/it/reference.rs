@@ -14,8 +14,8 @@
 //! per-pixel views of a whole tile render in seconds while each hogel keeps the cone and
 //! camera geometry of the full panel.
 
-use crate::util::max_rel_peak;
-use holodesign::cgh::{self, KernelOptions, PhaseModel, Precision, SlmGrid, reference};
+use crate::util::{check_twin, check_twin_rms, rel_rms};
+use holodesign::cgh::{self, Hologram, KernelOptions, PhaseModel, Precision, SlmGrid, reference};
 use holodesign::display::{Design, DesignSpec};
 use holodesign::lightfield::{self, CameraLayout, HogelRect, LightField};
 use holodesign::scene::{PlaneSpec, Scene, SceneParams, occluders, plane};
@@ -68,6 +68,15 @@ fn wide_plane(d: &Design, depth_m: f64) -> Scene {
     )
 }
 
+/// The central 20×20 pixels (50..70 on both axes) of a field over hogel (1, 1) of a 3×3
+/// design, pixels 40..80.
+fn centre_of(kernel: &Hologram) -> Vec<Complex64> {
+    (50..70)
+        .flat_map(|j| (50..70).map(move |i| (i, j)))
+        .map(|(i, j)| kernel.field[(j - 40) * 40 + (i - 40)])
+        .collect()
+}
+
 fn unoccluded_plane_equals_the_windowless_kernel(spherical: bool) {
     let d = design(spherical, "3x3");
     let grid = SlmGrid::of(&d);
@@ -91,16 +100,26 @@ fn unoccluded_plane_equals_the_windowless_kernel(spherical: bool) {
     };
     let pixels = pixel_views(&d, &scene, px);
     let phases = PhaseModel::Smooth { seed: 2 };
-    let (fields, pairs) = reference::reference(&samples, &pixels, &grid, &d.wavelengths_m, phases)
-        .expect("the pixels lie in the hogel");
-    let kernel = cgh::light_field(&samples, &grid, d.wavelengths_m[0], phases, exact());
-    assert!(pairs > 0);
-    let crop: Vec<Complex64> = (50..70)
-        .flat_map(|j| (50..70).map(move |i| (i, j)))
-        .map(|(i, j)| kernel.field[(j - 40) * 40 + (i - 40)])
-        .collect();
-    let e = max_rel_peak(&fields[0], &crop);
-    assert!(e < 1e-9, "spherical {spherical}: {e}");
+    check_twin(
+        |_| {
+            let (mut fields, pairs) =
+                reference::reference(&samples, &pixels, &grid, &d.wavelengths_m, phases)
+                    .expect("the pixels lie in the hogel");
+            assert!(pairs > 0);
+            fields.remove(0)
+        },
+        |_| {
+            centre_of(&cgh::light_field(
+                &samples,
+                &grid,
+                d.wavelengths_m[0],
+                phases,
+                exact(),
+            ))
+        },
+        [format!("spherical {spherical}")],
+        1e-9,
+    );
 }
 
 #[test]
@@ -124,11 +143,17 @@ fn with_one_pixel_hogels_the_reference_is_the_per_pixel_kernel() {
     };
     let pixels = pixel_views(&d, &scene, px);
     let phases = PhaseModel::Smooth { seed: 3 };
-    let (fields, _) = reference::reference(&pixels, &pixels, &grid, &d.wavelengths_m, phases)
-        .expect("the pixels are their own hogels");
-    let kernel = cgh::light_field(&pixels, &grid, d.wavelengths_m[0], phases, exact());
-    let e = max_rel_peak(&fields[0], &kernel.field);
-    assert!(e < 1e-9, "{e}");
+    check_twin(
+        |_| {
+            reference::reference(&pixels, &pixels, &grid, &d.wavelengths_m, phases)
+                .expect("the pixels are their own hogels")
+                .0
+                .remove(0)
+        },
+        |_| cgh::light_field(&pixels, &grid, d.wavelengths_m[0], phases, exact()).field,
+        ["one-pixel hogels, occluders"],
+        1e-9,
+    );
 }
 
 /// On the occluders scene the hogel's samples are right for the pixels at its centre, where
@@ -199,24 +224,32 @@ fn the_reference_restores_what_the_centre_camera_clips() {
     };
     let pixels = pixel_views(&d, &scene, px);
     let phases = PhaseModel::Smooth { seed: 5 };
-    let err = |layout: CameraLayout| {
-        let samples =
-            lightfield::render(&scene, lightfield::views(&d, layout, Some(tile)).unwrap());
-        let (fields, _) =
-            reference::reference(&samples, &pixels, &grid, &d.wavelengths_m, phases).unwrap();
-        let kernel = cgh::light_field(&samples, &grid, d.wavelengths_m[0], phases, exact());
-        let crop = (50..70)
-            .flat_map(|j| (50..70).map(move |i| (i, j)))
-            .map(|(i, j)| kernel.field[(j - 40) * 40 + (i - 40)]);
-        let (num, den) = fields[0]
-            .iter()
-            .zip(crop)
-            .fold((0.0, 0.0), |(n, m), (r, k)| {
-                (n + (r - k).norm_sqr(), m + r.norm_sqr())
-            });
-        (num / den).sqrt()
+    let samples =
+        |layout| lightfield::render(&scene, lightfield::views(&d, layout, Some(tile)).unwrap());
+    let by_reference = |layout| {
+        reference::reference(&samples(layout), &pixels, &grid, &d.wavelengths_m, phases)
+            .unwrap()
+            .0
+            .remove(0)
     };
-    let (centre, offset) = (err(CameraLayout::CenterCamera), err(CameraLayout::Offset));
-    assert!(offset < 1e-9, "offset {offset}");
+    let by_kernel = |layout| {
+        centre_of(&cgh::light_field(
+            &samples(layout),
+            &grid,
+            d.wavelengths_m[0],
+            phases,
+            exact(),
+        ))
+    };
+    check_twin_rms(
+        |&layout| by_kernel(layout),
+        |&layout| by_reference(layout),
+        [CameraLayout::Offset],
+        1e-9,
+    );
+    let centre = rel_rms(
+        &by_kernel(CameraLayout::CenterCamera),
+        &by_reference(CameraLayout::CenterCamera),
+    );
     assert!(centre > 0.1, "centre camera {centre}");
 }

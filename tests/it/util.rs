@@ -1,9 +1,11 @@
-//! What the test modules share: the built binary, a seeded generator, and the comparisons a
-//! fast form is checked against its slow twin with.
+//! What the test modules share: the built binary, a seeded generator, and the checker a fast
+//! form is compared with its slow twin by.
+
+use std::fmt::Debug;
 
 use assert_cmd::Command;
 use holodesign::cgh::Hologram;
-use num_complex::Complex64;
+use num_complex::{Complex32, Complex64};
 
 /// The built `holodesign` binary, ready for arguments.
 pub fn holodesign() -> Command {
@@ -50,32 +52,176 @@ pub fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
 
-/// The RMS of a − b over the RMS of b.
-pub fn rel_rms(a: &[Complex64], b: &[Complex64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let num: f64 = a.iter().zip(b).map(|(x, y)| (x - y).norm_sqr()).sum();
-    let den: f64 = b.iter().map(|y| y.norm_sqr()).sum();
-    (num / den).sqrt()
+/// One sample of a field or an image, as the twin checkers measure it.
+pub trait Sample {
+    /// |self|.
+    fn magnitude(&self) -> f64;
+    /// |self − other|.
+    fn distance(&self, other: &Self) -> f64;
+}
+
+impl Sample for Complex64 {
+    fn magnitude(&self) -> f64 {
+        self.norm()
+    }
+    fn distance(&self, other: &Self) -> f64 {
+        (self - other).norm()
+    }
+}
+
+impl Sample for Complex32 {
+    fn magnitude(&self) -> f64 {
+        wide(self).norm()
+    }
+    fn distance(&self, other: &Self) -> f64 {
+        (wide(self) - wide(other)).norm()
+    }
+}
+
+/// A complex f32 in f64, so that a difference of two loses nothing.
+fn wide(z: &Complex32) -> Complex64 {
+    Complex64::new(z.re.into(), z.im.into())
+}
+
+impl Sample for f64 {
+    fn magnitude(&self) -> f64 {
+        self.abs()
+    }
+    fn distance(&self, other: &Self) -> f64 {
+        (self - other).abs()
+    }
+}
+
+impl Sample for f32 {
+    fn magnitude(&self) -> f64 {
+        f64::from(*self).abs()
+    }
+    fn distance(&self, other: &Self) -> f64 {
+        (f64::from(*self) - f64::from(*other)).abs()
+    }
 }
 
 /// The largest |a − b| over the peak of |b|: the error of a fast form against its twin, as a
-/// fraction of the field's peak.
-pub fn max_rel_peak(a: &[Complex64], b: &[Complex64]) -> f64 {
-    assert_eq!(a.len(), b.len());
-    let peak = b.iter().map(|v| v.norm()).fold(0.0, f64::max);
+/// fraction of the twin's peak (NaN if any sample is NaN). A `b` that is zero everywhere is an
+/// error: a twin that says nothing cannot judge.
+pub fn peak_error<T: Sample>(a: &[T], b: &[T]) -> f64 {
+    assert_eq!(
+        a.len(),
+        b.len(),
+        "the two forms give different numbers of samples"
+    );
+    let peak = b.iter().map(Sample::magnitude).fold(0.0, f64::max);
     assert!(peak > 0.0, "the twin is zero everywhere");
-    a.iter()
-        .zip(b)
-        .map(|(x, y)| (x - y).norm())
-        .fold(0.0, f64::max)
-        / peak
+    a.iter().zip(b).map(|(x, y)| x.distance(y)).fold(0.0, worse) / peak
 }
 
-/// [`max_rel_peak`] of two holograms over the same pixels.
+/// [`peak_error`] of two holograms over the same pixels.
 pub fn max_relative_difference(a: &Hologram, b: &Hologram) -> f64 {
     assert_eq!(
         (a.x0, a.y0, a.width, a.height),
         (b.x0, b.y0, b.width, b.height)
     );
-    max_rel_peak(&a.field, &b.field)
+    peak_error(&a.field, &b.field)
+}
+
+/// The RMS of a − b over the RMS of b.
+pub fn rel_rms<T: Sample>(a: &[T], b: &[T]) -> f64 {
+    assert_eq!(a.len(), b.len());
+    let num: f64 = a.iter().zip(b).map(|(x, y)| x.distance(y).powi(2)).sum();
+    let den: f64 = b.iter().map(|y| y.magnitude().powi(2)).sum();
+    (num / den).sqrt()
+}
+
+/// The larger of two errors, NaN if either is: `f64::max` would drop a NaN.
+fn worse(a: f64, b: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        f64::NAN
+    } else {
+        a.max(b)
+    }
+}
+
+/// The shared fast-against-slow checker: runs `fast` and `slow` on every case and requires,
+/// of every sample, |fast − slow| ≤ `tol` × the peak of |slow| over that case's output. So
+/// `tol` is a fraction of the slow form's peak, the same at every sample: 1e-9 means the fast
+/// form is off by at most a billionth of the strongest sample anywhere (weak samples are not
+/// judged by their own size). The outputs must have the same length, a NaN counts as over,
+/// and a slow output that is zero everywhere is an error. A failure names the case, how many
+/// samples are over and the worst error as a fraction of the peak. Each case's worst error
+/// goes to standard error (shown with `--nocapture`); the worst over all cases is returned, so
+/// that a test can also require twins that round differently not to be identical.
+pub fn check_twin<C: Debug, T: Sample>(
+    fast: impl Fn(&C) -> Vec<T>,
+    slow: impl Fn(&C) -> Vec<T>,
+    cases: impl IntoIterator<Item = C>,
+    tol: f64,
+) -> f64 {
+    each_twin(fast, slow, cases, |case, a, b, peak| {
+        let errors: Vec<f64> = a.iter().zip(b).map(|(x, y)| x.distance(y)).collect();
+        let over = errors
+            .iter()
+            .filter(|&&e| e.is_nan() || e > tol * peak)
+            .count();
+        let worst = errors.iter().copied().fold(0.0, worse) / peak;
+        assert!(
+            over == 0,
+            "{case:?}: {over} of {} samples over {tol:e} of the slow form's peak, worst {worst:e} of the peak",
+            errors.len()
+        );
+        eprintln!("{case:?}: worst {worst:.2e} of the peak");
+        worst
+    })
+}
+
+/// [`check_twin`] for a test whose tolerance is a relative RMS: for every case, the RMS of
+/// fast − slow over the RMS of slow is at most `tol` (a NaN fails; a slow output that is zero
+/// everywhere is an error). For twins whose stated bound is on the field's energy rather than
+/// on each sample. Returns the largest relative RMS over all cases.
+pub fn check_twin_rms<C: Debug, T: Sample>(
+    fast: impl Fn(&C) -> Vec<T>,
+    slow: impl Fn(&C) -> Vec<T>,
+    cases: impl IntoIterator<Item = C>,
+    tol: f64,
+) -> f64 {
+    each_twin(fast, slow, cases, |case, a, b, _| {
+        let error = rel_rms(a, b);
+        assert!(
+            error <= tol,
+            "{case:?}: relative RMS {error:e} over {tol:e}"
+        );
+        eprintln!("{case:?}: relative RMS {error:.2e}");
+        error
+    })
+}
+
+/// Run both forms on every case, check that their outputs can be compared (the same length,
+/// a slow output that is not zero everywhere) and `judge` each pair, given the slow output's
+/// peak: the largest of the judgements.
+fn each_twin<C: Debug, T: Sample>(
+    fast: impl Fn(&C) -> Vec<T>,
+    slow: impl Fn(&C) -> Vec<T>,
+    cases: impl IntoIterator<Item = C>,
+    judge: impl Fn(&C, &[T], &[T], f64) -> f64,
+) -> f64 {
+    let mut worst = 0.0f64;
+    let mut count = 0;
+    for case in cases {
+        let (a, b) = (fast(&case), slow(&case));
+        assert_eq!(
+            a.len(),
+            b.len(),
+            "{case:?}: the fast form gives {} samples, the slow one {}",
+            a.len(),
+            b.len()
+        );
+        let peak = b.iter().map(Sample::magnitude).fold(0.0, f64::max);
+        assert!(
+            peak > 0.0,
+            "{case:?}: the slow form is zero everywhere and cannot judge"
+        );
+        worst = worst.max(judge(&case, &a, &b, peak));
+        count += 1;
+    }
+    assert!(count > 0, "no cases to check");
+    worst
 }
