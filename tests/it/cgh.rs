@@ -5,30 +5,20 @@
 //! 8 um) with a coarse elemental sampling, so that the one-pixel-hogel light field stays small;
 //! the geometry per pixel is the paper's.
 
-use crate::util::max_relative_difference;
+use crate::util::{CONVERGING, check_twin, crop_design, peak_error};
 use holodesign::cgh::{self, Emitter, KernelOptions, PhaseModel, SlmGrid};
-use holodesign::display::{Design, DesignSpec};
+use holodesign::display::{Design, Illumination};
 use holodesign::lightfield::{self, CameraLayout, HogelRect};
 use holodesign::scene::{PointSource, Scene};
 use nalgebra::Point3;
 
-fn design(spherical: bool) -> Design {
-    Design::from_spec(&DesignSpec {
-        pitch_um: Some(8.0),
-        resolution: Some("64x48".into()),
-        wavelength_nm: Some(vec![532.0]),
-        illumination: Some(if spherical { "spherical" } else { "plane" }.into()),
-        focal_length_mm: spherical.then_some(100.0),
-        hogels: Some("4x3".into()),
-        depth_range_mm: Some(vec![5.0, 100.0]),
-        angular_sampling_ppd: Some(6.0),
-        ..DesignSpec::default()
-    })
-    .unwrap()
+/// The crop every test here runs on: 64×48 pixels in 4×3 hogels of 16×16.
+fn design(illumination: Illumination) -> Design {
+    crop_design("64x48", "4x3", illumination)
 }
 
-fn one_point(spherical: bool) {
-    let d = design(spherical);
+fn one_point(illumination: Illumination) {
+    let d = design(illumination);
     let grid = SlmGrid::of(&d);
     let q = Point3::new(30e-6, -20e-6, -20e-3);
     let scene = Scene {
@@ -45,6 +35,7 @@ fn one_point(spherical: bool) {
         angle_test: false,
         ..KernelOptions::default()
     };
+    let l = 532e-9;
     let offset = lightfield::render(
         &scene,
         lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
@@ -53,9 +44,6 @@ fn one_point(spherical: bool) {
         &scene,
         lightfield::views(&d, CameraLayout::PixelHogels, None).unwrap(),
     );
-    let l = 532e-9;
-    let lf = cgh::light_field(&offset, &grid, l, phases, all);
-    let reference = cgh::light_field(&pixels, &grid, l, phases, all);
     // The point source's id in the light field is the number of triangles (none) + 0.
     let emitter = Emitter {
         position: q,
@@ -68,24 +56,35 @@ fn one_point(spherical: bool) {
         width: 64,
         height: 48,
     };
-    let direct = cgh::direct(&[emitter], &grid, rect, l, false);
     // Every pixel's view saw the point exactly once.
     assert_eq!(
         pixels.depth.iter().filter(|z| z.is_finite()).count(),
         64 * 48
     );
-    assert!(max_relative_difference(&lf, &direct) < 1e-9);
-    assert!(max_relative_difference(&reference, &direct) < 1e-9);
+    // The light-field kernel (offset cameras) and the reference kernel (one camera per pixel)
+    // against the direct sum.
+    check_twin(
+        |&layout| {
+            let lf = match layout {
+                CameraLayout::PixelHogels => &pixels,
+                _ => &offset,
+            };
+            cgh::light_field(lf, &grid, l, phases, all).field
+        },
+        |_| cgh::direct(&[emitter], &grid, rect, l, false).field,
+        [CameraLayout::Offset, CameraLayout::PixelHogels],
+        1e-9,
+    );
 }
 
 #[test]
 fn one_point_light_field_reference_and_direct_agree_plane_wave() {
-    one_point(false);
+    one_point(Illumination::Plane);
 }
 
 #[test]
 fn one_point_light_field_reference_and_direct_agree_spherical_wave() {
-    one_point(true);
+    one_point(CONVERGING);
 }
 
 /// The cone test keeps a point 0.1 % inside the maximum deflection angle and drops one 0.1 %
@@ -93,8 +92,8 @@ fn one_point_light_field_reference_and_direct_agree_spherical_wave() {
 /// off-axis pixel whose central ray points away from the focus.
 #[test]
 fn the_angle_test_keeps_exactly_the_points_inside_the_cone() {
-    for spherical in [false, true] {
-        let grid = SlmGrid::of(&design(spherical));
+    for illumination in [Illumination::Plane, CONVERGING] {
+        let grid = SlmGrid::of(&design(illumination));
         let l = 532e-9;
         let theta = (l / (2.0 * grid.pitch_m)).asin();
         for (i, j) in [(32, 24), (3, 40)] {
@@ -132,7 +131,7 @@ fn the_angle_test_keeps_exactly_the_points_inside_the_cone() {
 /// the same field as the same pixels of the whole SLM.
 #[test]
 fn a_tile_equals_the_same_region_of_the_whole() {
-    let d = design(true);
+    let d = design(CONVERGING);
     let grid = SlmGrid::of(&d);
     let points = (0..40)
         .map(|k| {
@@ -222,45 +221,30 @@ fn cone_cloud(grid: &SlmGrid, z: f64, n: usize) -> Vec<Emitter> {
 /// 2π·r/λ loses the field at 500 mm (an error of order one; 5e-3 already at 10 mm).
 #[test]
 fn f32_with_reduced_phase_holds_and_naive_f32_fails() {
-    let grid = SlmGrid::of(&design(false));
+    let grid = SlmGrid::of(&design(Illumination::Plane));
     let rect = HogelRect {
         x0: 24,
         y0: 16,
         width: 16,
         height: 16,
     };
-    for (z, naive_fails) in [(10e-3, false), (500e-3, true)] {
+    let field = |z: f64, precision| {
         let cloud = cone_cloud(&grid, z, 12);
-        let exact = cgh::direct_with(
-            &cloud,
-            &grid,
-            rect,
-            532e-9,
-            cgh::Distance::Exact,
-            cgh::Precision::F64,
+        cgh::direct_with(&cloud, &grid, rect, 532e-9, cgh::Distance::Exact, precision).field
+    };
+    let good = check_twin(
+        |&z| field(z, cgh::Precision::F32),
+        |&z| field(z, cgh::Precision::F64),
+        [10e-3, 500e-3],
+        5e-6,
+    );
+    eprintln!("reduced-phase f32: {good:.2e}");
+    for (z, naive_fails) in [(10e-3, false), (500e-3, true)] {
+        let bad = peak_error(
+            &field(z, cgh::Precision::F32Naive),
+            &field(z, cgh::Precision::F64),
         );
-        let f32 = cgh::direct_with(
-            &cloud,
-            &grid,
-            rect,
-            532e-9,
-            cgh::Distance::Exact,
-            cgh::Precision::F32,
-        );
-        let naive = cgh::direct_with(
-            &cloud,
-            &grid,
-            rect,
-            532e-9,
-            cgh::Distance::Exact,
-            cgh::Precision::F32Naive,
-        );
-        let (good, bad) = (
-            max_relative_difference(&f32, &exact),
-            max_relative_difference(&naive, &exact),
-        );
-        eprintln!("z = {} mm: f32 {good:.2e}, naive f32 {bad:.2e}", z * 1e3);
-        assert!(good < 5e-6, "reduced-phase f32 at {z} m: {good}");
+        eprintln!("z = {} mm: naive f32 {bad:.2e}", z * 1e3);
         if naive_fails {
             assert!(bad > 0.1, "naive f32 should lose the field at {z} m: {bad}");
         }
@@ -271,7 +255,7 @@ fn f32_with_reduced_phase_holds_and_naive_f32_fails() {
 /// its phase error ρ⁴/(8z³)·2π/λ grows as the fourth power of the lateral distance ρ.
 #[test]
 fn the_fresnel_distance_fails_off_axis() {
-    let grid = SlmGrid::of(&design(false));
+    let grid = SlmGrid::of(&design(Illumination::Plane));
     let rect = HogelRect {
         x0: 32,
         y0: 24,
@@ -324,7 +308,7 @@ fn the_fresnel_distance_fails_off_axis() {
 /// the field's peak, as the direct sum above.
 #[test]
 fn the_light_field_kernel_in_f32_matches_f64() {
-    let d = design(true);
+    let d = design(CONVERGING);
     let grid = SlmGrid::of(&d);
     let points = (0..60)
         .map(|k| {
@@ -349,30 +333,29 @@ fn the_light_field_kernel_in_f32_matches_f64() {
         lightfield::views(&d, CameraLayout::Offset, None).unwrap(),
     );
     let phases = PhaseModel::Random { seed: 11 };
-    let f64 = cgh::light_field(&lf, &grid, 532e-9, phases, KernelOptions::default());
-    let f32 = cgh::light_field(
-        &lf,
-        &grid,
-        532e-9,
-        phases,
-        KernelOptions {
-            precision: cgh::Precision::F32,
+    let kernel = |precision| {
+        let options = KernelOptions {
+            precision,
             ..KernelOptions::default()
-        },
+        };
+        cgh::light_field(&lf, &grid, 532e-9, phases, options).field
+    };
+    check_twin(
+        |_| kernel(cgh::Precision::F32),
+        |_| kernel(cgh::Precision::F64),
+        ["light field, offset cameras, window and cone test"],
+        5e-6,
     );
-    let error = max_relative_difference(&f32, &f64);
-    assert!(error < 5e-6, "{error}");
-    assert!(f64.field.iter().any(|z| z.norm() > 0.0));
 }
 
-/// The shared checker: the fast kernel (f32, SoA, the CPU's widest SIMD, and every narrower
-/// one) against the slow scalar kernel in f64, on seeded random point clouds, plane and
-/// spherical, with the window and the cone test on and off. The stated error is 2e-5 of the
-/// field's peak at every pixel: f32's reduced phase and the series (the kernel's budget is
-/// 3e-6 turns, about 2e-5 rad, at the worst pair), the polynomial sin/cos (7e-7 per term),
-/// summed over up to a few thousand terms with random phases. The cone test must decide as
-/// f64 does: the fast kernel settles pairs within f32's rounding of a cone boundary in f64, so
-/// no pixel may differ by a whole term.
+/// The fast kernel (f32, SoA, the CPU's widest SIMD, and every narrower one) against the slow
+/// scalar kernel in f64, through the shared checker (`util::check_twin`), on seeded random
+/// point clouds, plane and spherical, with the window and the cone test on and off. The
+/// stated error is 2e-5 of the field's peak at every pixel: f32's reduced phase and the
+/// series (the kernel's budget is 3e-6 turns, about 2e-5 rad, at the worst pair), the
+/// polynomial sin/cos (7e-7 per term), summed over up to a few thousand terms with random
+/// phases. The cone test must decide as f64 does: the fast kernel settles pairs within f32's
+/// rounding of a cone boundary in f64, so no pixel may differ by a whole term.
 #[test]
 fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
     use holodesign::cgh::fast::{self, Simd};
@@ -384,8 +367,13 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
                 || (s == Simd::Avx2 && fast::simd() == Simd::Avx512)
         })
         .collect();
-    for (seed, spherical) in [(1u64, false), (2, true), (3, true)] {
-        let d = design(spherical);
+    let mut worst = 0.0f64;
+    for (seed, illumination) in [
+        (1u64, Illumination::Plane),
+        (2, CONVERGING),
+        (3, CONVERGING),
+    ] {
+        let d = design(illumination);
         let grid = SlmGrid::of(&d);
         let mut state = seed;
         let mut uniform = || {
@@ -435,33 +423,24 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
                     angle_test,
                     ..KernelOptions::default()
                 };
-                let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options);
-                let peak = slow.field.iter().map(|z| z.norm()).fold(0.0, f64::max);
-                for &simd in &simds {
-                    let fast = fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd);
-                    let differences: Vec<f64> = fast
-                        .field
-                        .iter()
-                        .zip(&slow.field)
-                        .map(|(a, b)| (a - b).norm())
-                        .collect();
-                    let over: Vec<f64> = differences
-                        .iter()
-                        .copied()
-                        // NaN counts as over.
-                        .filter(|&e| e.is_nan() || e > 2e-5 * peak)
-                        .collect();
-                    let what = format!(
-                        "seed {seed}, {layout:?}, {simd:?}, window {window}, angle test {angle_test}, thinned {thin}"
-                    );
-                    assert!(
-                        over.is_empty(),
-                        "{what}: {} pixels over, worst {:e} of the peak",
-                        over.len(),
-                        differences.iter().fold(0.0f64, |m, &e| m.max(e)) / peak
-                    );
-                }
+                // The slow kernel once per light field, against every instruction set.
+                let slow = cgh::light_field(&lf, &grid, 532e-9, phases, options).field;
+                let what = format!(
+                    "seed {seed}, {layout:?}, window {window}, angle test {angle_test}, thinned {thin}"
+                );
+                let cases = simds.iter().map(|&simd| (what.as_str(), simd));
+                worst = worst.max(check_twin(
+                    |&(_, simd)| {
+                        fast::light_field_fast(&lf, &grid, 532e-9, phases, options, simd).field
+                    },
+                    |_| slow.clone(),
+                    cases,
+                    2e-5,
+                ));
             }
         }
     }
+    // The fast kernel rounds as f32 does: were it the slow one, this would be zero.
+    eprintln!("worst {worst:.2e} of the peak");
+    assert!(worst > 0.0, "the fast kernel is the slow one");
 }

@@ -4,11 +4,11 @@
 //! reconstructed where it is. Designs are small crops (64×48 pixels, 16-pixel hogels) with
 //! coarse elemental sampling so that each test takes seconds in a debug build.
 
-use crate::util::max_relative_difference;
+use crate::util::{CONVERGING, check_twin, crop_design, peak_error, prototype_crop};
 use holodesign::cgh::method::Hop;
 use holodesign::cgh::olas;
 use holodesign::cgh::{Method, PhaseModel, SlmGrid};
-use holodesign::display::{Design, DesignSpec};
+use holodesign::display::{Design, Illumination};
 use holodesign::lightfield::HogelRect;
 use holodesign::metrics::Image;
 use holodesign::pipeline;
@@ -17,19 +17,8 @@ use holodesign::scene::{Colours, Mesh, PointSource, Scene};
 use nalgebra::{Matrix4, Point3};
 
 /// 64×48 pixels of 8 um in 4×3 hogels of 16×16, at 532 nm.
-fn small(spherical: bool) -> Design {
-    Design::from_spec(&DesignSpec {
-        pitch_um: Some(8.0),
-        resolution: Some("64x48".into()),
-        wavelength_nm: Some(vec![532.0]),
-        illumination: Some(if spherical { "spherical" } else { "plane" }.into()),
-        focal_length_mm: spherical.then_some(100.0),
-        hogels: Some("4x3".into()),
-        depth_range_mm: Some(vec![5.0, 100.0]),
-        angular_sampling_ppd: Some(6.0),
-        ..DesignSpec::default()
-    })
-    .unwrap()
+fn small(illumination: Illumination) -> Design {
+    crop_design("64x48", "4x3", illumination)
 }
 
 /// A tilted plane, a nearer triangle partly covering it, and a point.
@@ -71,8 +60,8 @@ fn the_fft_olas_equals_its_direct_sum() {
         width: 30,
         height: 20,
     };
-    for spherical in [false, true] {
-        let d = small(spherical);
+    for illumination in [Illumination::Plane, CONVERGING] {
+        let d = small(illumination);
         let grid = SlmGrid::of(&d);
         for label in ["olas/hop:4", "olas/hop:8"] {
             let method: Method = label.parse().unwrap();
@@ -80,15 +69,19 @@ fn the_fft_olas_equals_its_direct_sum() {
             let lf = &rendered.light_field;
             assert_eq!(Some(Hop::Px(lf.views.hogel_px.x)), method.hop);
             let phases = PhaseModel::Random { seed: 11 };
-            for (within, scaled) in [(None, false), (Some(tile), false), (Some(tile), true)] {
-                let fft = olas::olas(lf, &grid, 532e-9, phases, (16, 16), within, scaled);
-                let direct = olas::olas_direct(lf, &grid, 532e-9, phases, (16, 16), within, scaled);
-                let err = max_relative_difference(&fft, &direct);
-                assert!(
-                    err < 1e-10,
-                    "{label}, spherical {spherical}, {within:?}, depth-scaled {scaled}: {err:e}"
-                );
-            }
+            // (method, illumination, tile, depth-scaled)
+            let cases = [(None, false), (Some(tile), false), (Some(tile), true)]
+                .map(|(within, scaled)| (label, illumination, within, scaled));
+            check_twin(
+                |&(_, _, within, scaled)| {
+                    olas::olas(lf, &grid, 532e-9, phases, (16, 16), within, scaled).field
+                },
+                |&(_, _, within, scaled)| {
+                    olas::olas_direct(lf, &grid, 532e-9, phases, (16, 16), within, scaled).field
+                },
+                cases,
+                1e-10,
+            );
         }
     }
 }
@@ -97,21 +90,25 @@ fn the_fft_olas_equals_its_direct_sum() {
 /// normalisation divides out: OLAS is the stereogram, to rounding.
 #[test]
 fn olas_with_one_window_per_pixel_is_the_stereogram() {
-    for spherical in [false, true] {
-        let d = small(spherical);
-        let phases = PhaseModel::Random { seed: 2 };
-        let run = |label: &str| {
-            let m: Method = label.parse().unwrap();
-            pipeline::holograms(&d, &scene(), &m, phases, None)
-                .unwrap()
-                .holograms
-                .remove(0)
-        };
-        let err = max_relative_difference(&run("olas/hop:16"), &run("stereogram"));
-        assert!(err < 1e-12, "spherical {spherical}: {err:e}");
+    let phases = PhaseModel::Random { seed: 2 };
+    let run = |illumination: Illumination, label: &str| {
+        let m: Method = label.parse().unwrap();
+        pipeline::holograms(&small(illumination), &scene(), &m, phases, None)
+            .unwrap()
+            .holograms
+            .remove(0)
+    };
+    check_twin(
+        |&illumination| run(illumination, "olas/hop:16").field,
+        |&illumination| run(illumination, "stereogram").field,
+        [Illumination::Plane, CONVERGING],
+        1e-12,
+    );
+    for illumination in [Illumination::Plane, CONVERGING] {
+        let run = |label: &str| run(illumination, label);
         // And it is not the stereogram with overlapping windows.
-        let err = max_relative_difference(&run("olas/hop:4"), &run("stereogram"));
-        assert!(err > 0.1, "spherical {spherical}: {err:e}");
+        let err = peak_error(&run("olas/hop:4").field, &run("stereogram").field);
+        assert!(err > 0.1, "{illumination:?}: {err:e}");
         // A hop as a fraction of the 16-px hogel is that many pixels, bit for bit.
         assert_eq!(run("olas/hop:w/4").field, run("olas/hop:4").field);
         assert_eq!(run("olas/hop:w/1").field, run("olas/hop:16").field);
@@ -123,7 +120,7 @@ fn olas_with_one_window_per_pixel_is_the_stereogram() {
 /// normalisation is the whole SLM's.
 #[test]
 fn a_tile_of_olas_is_the_same_pixels_of_the_whole() {
-    let d = small(true);
+    let d = small(CONVERGING);
     let tile = HogelRect {
         x0: 10,
         y0: 20,
@@ -149,7 +146,7 @@ fn a_tile_of_olas_is_the_same_pixels_of_the_whole() {
 /// render the cells whose windows reach into them, the stereogram's only their own hogels.
 #[test]
 fn a_frame_streamed_in_strips_is_the_frame_computed_whole() {
-    let d = small(true);
+    let d = small(CONVERGING);
     let phases = PhaseModel::Random { seed: 4 };
     for label in ["olas/hop:4", "stereogram", "light-field/f32"] {
         let m: Method = label.parse().unwrap();
@@ -174,7 +171,7 @@ fn a_frame_streamed_in_strips_is_the_frame_computed_whole() {
 /// A hop that does not fit the hogel is refused with the hop and the hogel named.
 #[test]
 fn a_hop_that_does_not_fit_the_hogel_is_refused() {
-    let d = small(false);
+    let d = small(Illumination::Plane);
     // 5 and 32 do not divide 16; 1 does, but 16 − 1 is odd: a window of 16 pixels cannot be
     // centred on a one-pixel cell.
     for label in ["olas/hop:5", "olas/hop:32", "olas/hop:1"] {
@@ -210,7 +207,7 @@ fn a_hop_that_does_not_fit_the_hogel_is_refused() {
 /// (measured 2.3× at hop 2 with the point in the scene).
 #[test]
 fn olas_is_as_bright_as_the_stereogram_at_every_hop() {
-    let d = small(false);
+    let d = small(Illumination::Plane);
     let phases = PhaseModel::Random { seed: 9 };
     let surfaces = Scene {
         points: Vec::new(),
@@ -254,18 +251,7 @@ fn centroid(image: &Image) -> ((f64, f64), f64) {
 /// window's offset from the axis, spreading the spot over the SLM's width.
 #[test]
 fn a_point_by_olas_lands_where_it_is() {
-    let design = Design::from_spec(&DesignSpec {
-        pitch_um: Some(11.22),
-        resolution: Some("256x256".into()),
-        wavelength_nm: Some(vec![515.0]),
-        illumination: Some("spherical".into()),
-        focal_length_mm: Some(225.0),
-        hogels: Some("16x16".into()),
-        depth_range_mm: Some(vec![5.0, 400.0]),
-        angular_sampling_ppd: Some(6.0),
-        ..DesignSpec::default()
-    })
-    .unwrap();
+    let design = prototype_crop();
     let setup = Setup::new(SlmGrid::of(&design), None);
     let q = Point3::new(150e-6, -100e-6, -0.3);
     let scene = Scene {

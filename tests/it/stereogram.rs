@@ -5,10 +5,10 @@
 //! plane. Designs are small crops with coarse elemental sampling so that each test takes
 //! seconds in a debug build.
 
-use crate::util::max_relative_difference;
+use crate::util::{CONVERGING, check_twin, crop_design, peak_error, prototype_crop};
 use holodesign::cgh::stereogram::{self, Compensation};
 use holodesign::cgh::{Method, PhaseModel, SlmGrid};
-use holodesign::display::{Design, DesignSpec};
+use holodesign::display::{Design, DesignSpec, Illumination};
 use holodesign::lightfield::{self, CameraLayout, radiometry};
 use holodesign::metrics::Image;
 use holodesign::pipeline;
@@ -17,19 +17,8 @@ use holodesign::scene::{PointSource, Scene, Triangle};
 use nalgebra::Point3;
 
 /// 64×48 pixels of 8 um in 4×3 hogels of 16×16, at 532 nm.
-fn small(spherical: bool) -> Design {
-    Design::from_spec(&DesignSpec {
-        pitch_um: Some(8.0),
-        resolution: Some("64x48".into()),
-        wavelength_nm: Some(vec![532.0]),
-        illumination: Some(if spherical { "spherical" } else { "plane" }.into()),
-        focal_length_mm: spherical.then_some(100.0),
-        hogels: Some("4x3".into()),
-        depth_range_mm: Some(vec![5.0, 100.0]),
-        angular_sampling_ppd: Some(6.0),
-        ..DesignSpec::default()
-    })
-    .unwrap()
+fn small(illumination: Illumination) -> Design {
+    crop_design("64x48", "4x3", illumination)
 }
 
 fn triangle(corners: [[f64; 3]; 3], colour: f32, id: u32) -> Triangle {
@@ -46,8 +35,8 @@ fn triangle(corners: [[f64; 3]; 3], colour: f32, id: u32) -> Triangle {
 /// compensations, under a plane and a converging wave.
 #[test]
 fn the_fft_stereogram_equals_its_direct_sum() {
-    for spherical in [false, true] {
-        let d = small(spherical);
+    for illumination in [Illumination::Plane, CONVERGING] {
+        let d = small(illumination);
         let grid = SlmGrid::of(&d);
         let triangles = [
             triangle(
@@ -79,20 +68,19 @@ fn the_fft_stereogram_equals_its_direct_sum() {
         let hit = lf.depth.iter().filter(|z| z.is_finite()).count();
         assert!(hit > lf.len() / 2, "{hit} of {}", lf.len());
         let phases = PhaseModel::Random { seed: 11 };
-        let mut fields = Vec::new();
-        for compensation in [Compensation::Plain, Compensation::Depth] {
-            let fft = stereogram::stereogram(&lf, &grid, 532e-9, phases, compensation);
-            let direct = stereogram::stereogram_direct(&lf, &grid, 532e-9, phases, compensation);
-            assert_eq!((fft.width, fft.height), (64, 48));
-            let err = max_relative_difference(&fft, &direct);
-            assert!(
-                err < 1e-10,
-                "{compensation:?}, spherical {spherical}: {err:e}"
-            );
-            fields.push(fft);
-        }
+        let fft = |compensation| stereogram::stereogram(&lf, &grid, 532e-9, phases, compensation);
+        let plain = fft(Compensation::Plain);
+        assert_eq!((plain.width, plain.height), (64, 48));
+        check_twin(
+            |&(_, compensation)| fft(compensation).field,
+            |&(_, compensation)| {
+                stereogram::stereogram_direct(&lf, &grid, 532e-9, phases, compensation).field
+            },
+            [Compensation::Plain, Compensation::Depth].map(|c| (illumination, c)),
+            1e-10,
+        );
         // The compensation changes the field (else the test above could not tell them apart).
-        assert!(max_relative_difference(&fields[0], &fields[1]) > 0.1);
+        assert!(peak_error(&plain.field, &fft(Compensation::Depth).field) > 0.1);
     }
 }
 
@@ -100,7 +88,7 @@ fn the_fft_stereogram_equals_its_direct_sum() {
 /// pixels of the whole SLM's stereogram: each hogel is transformed on its own.
 #[test]
 fn a_tile_of_the_stereogram_is_the_same_pixels_of_the_whole() {
-    let d = small(true);
+    let d = small(CONVERGING);
     let scene = Scene {
         name: "points".into(),
         meshes: Vec::new(),
@@ -138,7 +126,7 @@ fn a_tile_of_the_stereogram_is_the_same_pixels_of_the_whole() {
 /// The chief ray is the band's centre, and the band's edges are its first and last bins.
 #[test]
 fn the_chief_ray_is_the_centre_of_the_band() {
-    let grid = SlmGrid::of(&small(true));
+    let grid = SlmGrid::of(&small(CONVERGING));
     let l = 532e-9;
     let frame = stereogram::HogelFrame::new(&grid, (48, 0), (16, 16), (16, 16), l);
     // Toward F from the top-right hogel's centre.
@@ -262,18 +250,7 @@ fn a_point_by_the_compensated_stereogram_focuses_where_it_is_plane_wave() {
 /// spot is λz/2.3 mm = 67 um; plain, a hogel's beam alone diffracts to λz/w_h = 0.9 mm.
 #[test]
 fn a_point_by_the_compensated_stereogram_focuses_where_it_is_converging_wave() {
-    let design = Design::from_spec(&DesignSpec {
-        pitch_um: Some(11.22),
-        resolution: Some("256x256".into()),
-        wavelength_nm: Some(vec![515.0]),
-        illumination: Some("spherical".into()),
-        focal_length_mm: Some(225.0),
-        hogels: Some("16x16".into()),
-        depth_range_mm: Some(vec![5.0, 400.0]),
-        angular_sampling_ppd: Some(6.0),
-        ..DesignSpec::default()
-    })
-    .unwrap();
+    let design = prototype_crop();
     let setup = Setup::new(SlmGrid::of(&design), None);
     let q = Point3::new(150e-6, -100e-6, -0.3);
     check(&one_point(&design, q, setup, 0.1), "converging wave");

@@ -1,10 +1,10 @@
-//! What the test modules share: the built binary, a seeded generator, and the checker a fast
-//! form is compared with its slow twin by.
+//! What the test modules share: the built binary, a seeded generator, the small crop designs
+//! the kernel tests run on, and the checker a fast form is compared with its slow twin by.
 
 use std::fmt::Debug;
 
 use assert_cmd::Command;
-use holodesign::cgh::Hologram;
+use holodesign::display::{Design, DesignSpec, Illumination};
 use num_complex::{Complex32, Complex64};
 
 /// The built `holodesign` binary, ready for arguments.
@@ -32,6 +32,55 @@ pub const SMALL_DESIGN: [&str; 8] = [
     "--angular-sampling-ppd",
     "5",
 ];
+
+/// The converging wave of the [`crop_design`] crops: d_F = 100 mm, at the far end of their
+/// 5–100 mm scenes.
+pub const CONVERGING: Illumination = Illumination::Spherical {
+    focal_length_m: 0.1,
+};
+
+/// A cropped SLM for the kernel tests: `pixels` ("WxH") of 8 um in `hogels` ("MxN"), at
+/// 532 nm, scenes 5–100 mm from the SLM, elemental images sampled at 6 px/deg. Only the
+/// number of pixels is cut: the pitch, and with it the diffraction cone, the hogels' camera
+/// geometry and every pixel's view, are those of the full 8 um panel; the coarse angular
+/// sampling keeps the light fields (and the one-pixel-hogel ones) small.
+pub fn crop_design(pixels: &str, hogels: &str, illumination: Illumination) -> Design {
+    let (illumination, focal_length_mm) = match illumination {
+        Illumination::Plane => ("plane", None),
+        Illumination::Spherical { focal_length_m } => ("spherical", Some(focal_length_m * 1e3)),
+    };
+    Design::from_spec(&DesignSpec {
+        pitch_um: Some(8.0),
+        resolution: Some(pixels.into()),
+        wavelength_nm: Some(vec![532.0]),
+        illumination: Some(illumination.into()),
+        focal_length_mm,
+        hogels: Some(hogels.into()),
+        depth_range_mm: Some(vec![5.0, 100.0]),
+        angular_sampling_ppd: Some(6.0),
+        ..DesignSpec::default()
+    })
+    .expect("the crop is a valid design")
+}
+
+/// The prototype's optics (11.22 um pixels, 515 nm, a wave converging at d_F = 225 mm, scenes
+/// 5–400 mm) on a crop of 256×256 pixels in 16×16 hogels of 180 um, sampled at 6 px/deg: the
+/// cone, the converging wave's angles and each hogel's geometry are the full panel's, on an
+/// SLM small enough to reconstruct through the eye in seconds.
+pub fn prototype_crop() -> Design {
+    Design::from_spec(&DesignSpec {
+        pitch_um: Some(11.22),
+        resolution: Some("256x256".into()),
+        wavelength_nm: Some(vec![515.0]),
+        illumination: Some("spherical".into()),
+        focal_length_mm: Some(225.0),
+        hogels: Some("16x16".into()),
+        depth_range_mm: Some(vec![5.0, 400.0]),
+        angular_sampling_ppd: Some(6.0),
+        ..DesignSpec::default()
+    })
+    .expect("the crop is a valid design")
+}
 
 /// SplitMix64: seeded, repeatable uniform numbers in [0, 1).
 pub struct Rng(pub u64);
@@ -113,15 +162,6 @@ pub fn peak_error<T: Sample>(a: &[T], b: &[T]) -> f64 {
     let peak = b.iter().map(Sample::magnitude).fold(0.0, f64::max);
     assert!(peak > 0.0, "the twin is zero everywhere");
     a.iter().zip(b).map(|(x, y)| x.distance(y)).fold(0.0, worse) / peak
-}
-
-/// [`peak_error`] of two holograms over the same pixels.
-pub fn max_relative_difference(a: &Hologram, b: &Hologram) -> f64 {
-    assert_eq!(
-        (a.x0, a.y0, a.width, a.height),
-        (b.x0, b.y0, b.width, b.height)
-    );
-    peak_error(&a.field, &b.field)
 }
 
 /// The RMS of a − b over the RMS of b.
