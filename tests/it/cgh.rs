@@ -5,7 +5,7 @@
 //! 8 um) with a coarse elemental sampling, so that the one-pixel-hogel light field stays small;
 //! the geometry per pixel is the paper's.
 
-use crate::util::{CONVERGING, check_twin, crop_design, peak_error};
+use crate::util::{CONVERGING, Rng, check_twin, crop_design, peak_error};
 use holodesign::cgh::{self, Emitter, KernelOptions, PhaseModel, SlmGrid};
 use holodesign::display::{Design, Illumination};
 use holodesign::lightfield::{self, CameraLayout, HogelRect};
@@ -193,13 +193,7 @@ fn a_tile_equals_the_same_region_of_the_whole() {
 /// peer builds it (`shared/peers/numpy_pointsum.py`): depth `z`, seeded amplitudes and phases.
 fn cone_cloud(grid: &SlmGrid, z: f64, n: usize) -> Vec<Emitter> {
     let t = (532e-9 / (2.0 * grid.pitch_m)).asin().tan();
-    let mut state = 12345u64;
-    let mut uniform = || {
-        state = state
-            .wrapping_mul(6364136223846793005)
-            .wrapping_add(1442695040888963407);
-        (state >> 11) as f64 / (1u64 << 53) as f64
-    };
+    let mut rng = Rng(12345);
     (0..n * n)
         .map(|k| {
             let (u, v) = (
@@ -208,8 +202,8 @@ fn cone_cloud(grid: &SlmGrid, z: f64, n: usize) -> Vec<Emitter> {
             );
             Emitter {
                 position: Point3::new(u * t * z * 0.7, v * t * z * 0.7, -z),
-                amplitude: 0.2 + 0.8 * uniform(),
-                phase: std::f64::consts::TAU * uniform(),
+                amplitude: 0.2 + 0.8 * rng.next(),
+                phase: std::f64::consts::TAU * rng.next(),
             }
         })
         .collect()
@@ -375,21 +369,15 @@ fn the_fast_kernel_matches_the_slow_one_on_seeded_scenes() {
     ] {
         let d = design(illumination);
         let grid = SlmGrid::of(&d);
-        let mut state = seed;
-        let mut uniform = || {
-            state = state
-                .wrapping_mul(6364136223846793005)
-                .wrapping_add(1442695040888963407);
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut rng = Rng(seed);
         let points = (0..300)
             .map(|_| PointSource {
                 position: Point3::new(
-                    (uniform() - 0.5) * 1.5e-3,
-                    (uniform() - 0.5) * 1.2e-3,
-                    -(6e-3 + 90e-3 * uniform()),
+                    (rng.next() - 0.5) * 1.5e-3,
+                    (rng.next() - 0.5) * 1.2e-3,
+                    -(6e-3 + 90e-3 * rng.next()),
                 ),
-                colour: [uniform() as f32; 3],
+                colour: [rng.next() as f32; 3],
             })
             .collect();
         let scene = Scene {
