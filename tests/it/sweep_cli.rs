@@ -12,6 +12,8 @@ use std::time::{Duration, Instant};
 use assert_cmd::Command;
 use assert_cmd::cargo::CommandCargoExt;
 
+use crate::util::holodesign_in_temp;
+
 const SPEC: &str = r#"
 title = "test sweep"
 record = ["fov_max_deg", "eye_relief_min_mm", "regime", "pitch_bound_width_mm"]
@@ -276,13 +278,11 @@ fn shards_of_a_slurm_array_or_an_indexed_job_merge_into_the_single_run_file() {
         assert_eq!(data(dir.path()), expected, "--shard {flag}");
     }
     // Without a scheduler's variables, auto is refused by name.
-    let dir = tempfile::tempdir().unwrap();
+    let (dir, mut cmd) = holodesign_in_temp();
     write_spec(dir.path(), SPEC);
-    let out = Command::cargo_bin("holodesign")
-        .unwrap()
+    let out = cmd
         .env_remove("SLURM_ARRAY_TASK_ID")
         .env_remove("JOB_COMPLETION_INDEX")
-        .current_dir(dir.path())
         .args(["sweep", "t.toml", "--results", "out", "--shard", "auto"])
         .assert()
         .code(2);

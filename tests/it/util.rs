@@ -1,5 +1,6 @@
-//! What the test modules share: the built binary, a seeded generator, the small crop designs
-//! the kernel tests run on, and the checker a fast form is compared with its slow twin by.
+//! What the test modules share: the built binary (and a temporary folder to run it in), a
+//! seeded generator, the small crop designs the kernel tests run on, and the checker a fast
+//! form is compared with its slow twin by.
 
 use std::fmt::Debug;
 
@@ -10,6 +11,15 @@ use num_complex::{Complex32, Complex64};
 /// The built `holodesign` binary, ready for arguments.
 pub fn holodesign() -> Command {
     Command::cargo_bin("holodesign").expect("the holodesign binary is built")
+}
+
+/// A fresh temporary folder and the built binary set to run in it: relative paths in its
+/// arguments name files in the folder, which lives as long as the returned `TempDir`.
+pub fn holodesign_in_temp() -> (tempfile::TempDir, Command) {
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let mut cmd = holodesign();
+    cmd.current_dir(dir.path());
+    (dir, cmd)
 }
 
 /// Run `cmd`, which must refuse its input (exit status 2): its standard error.

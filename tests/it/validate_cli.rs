@@ -3,7 +3,7 @@
 //! reference kernel's one-view-per-pixel tiles render in seconds; the physics per pixel is
 //! the full design's.
 
-use crate::util::{SMALL_DESIGN, holodesign};
+use crate::util::{SMALL_DESIGN, holodesign, holodesign_in_temp};
 use serde_json::Value;
 
 /// The tolerance the tests pass at. Against the reference made from the scene alone, compared
@@ -205,10 +205,9 @@ fn bad_methods_are_refused_by_name() {
 
 #[test]
 fn hogel_predicts_measures_and_recommends_the_cheapest_that_passes() {
-    let dir = tempfile::tempdir().unwrap();
-    holodesign()
-        .args(["hogel", "--scene", "occluders", "-q", "-o"])
-        .arg(dir.path())
+    let (dir, mut hogel) = holodesign_in_temp();
+    hogel
+        .args(["hogel", "--scene", "occluders", "-q", "-o", "."])
         .args([
             "--pitch-um",
             "8",
