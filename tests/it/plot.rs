@@ -179,8 +179,18 @@ fn bad_data_is_a_data_error_not_a_panic() {
         change(&mut h);
         data_error(&figure(vec![Panel::Heatmap(h)]))
     };
-    assert!(heatmap(&|h| drop(h.z.pop())).contains("rows"));
-    assert!(heatmap(&|h| drop(h.z[3].pop())).contains("z row 3"));
+    assert!(
+        heatmap(&|h| {
+            h.z.pop();
+        })
+        .contains("rows")
+    );
+    assert!(
+        heatmap(&|h| {
+            h.z[3].pop();
+        })
+        .contains("z row 3")
+    );
     assert!(heatmap(&|h| h.x.clear()).contains("x is empty"));
     assert!(heatmap(&|h| h.z = vec![vec![None; 10]; 10]).contains("no finite value"));
     assert!(heatmap(&|h| (h.axes.log_y, h.y[0]) = (true, 0.0)).contains("logarithmic"));
