@@ -157,16 +157,19 @@ fn explore_recommends_one_that_passes_and_every_cheaper_neighbour_fails() {
         .output()
         .unwrap();
     assert_eq!(resumed.status.code(), Some(0));
+    // The same rows, matched by configuration: their order follows the cost model, which is
+    // calibrated on timings, so two configurations predicted nearly alike may swap places.
     let again = self::rows(&out.join("configurations.csv"));
-    for (a, b) in rows.iter().zip(&again) {
-        for column in [
-            "label",
-            "hogels",
-            "worst_psnr_db",
-            "passed",
-            "recommended",
-            "validated",
-        ] {
+    assert_eq!(again.len(), rows.len());
+    let key = |r: &HashMap<String, String>| {
+        ["label", "hogels", "ppd", "precision", "encoding", "phase"].map(|c| r[c].clone())
+    };
+    for a in &rows {
+        let b = again
+            .iter()
+            .find(|b| key(b) == key(a))
+            .expect("the row is there again");
+        for column in ["worst_psnr_db", "passed", "recommended", "validated"] {
             assert_eq!(a[column], b[column], "{column}: {a:?} then {b:?}");
         }
     }
