@@ -192,13 +192,10 @@ fn linear_step(lo: f64, hi: f64, max: usize) -> f64 {
 /// Mantissa (1, 2, 2.5 or 5) and decimal exponent of a step from [`linear_step`].
 fn split_step(step: f64) -> (f64, i32) {
     let e = step.log10().floor();
+    let mantissa = step / 10f64.powf(e);
     let m = [1.0, 2.0, 2.5, 5.0, 10.0]
         .into_iter()
-        .min_by(|a, b| {
-            (a - step / 10f64.powf(e))
-                .abs()
-                .total_cmp(&(b - step / 10f64.powf(e)).abs())
-        })
+        .min_by(|a, b| (a - mantissa).abs().total_cmp(&(b - mantissa).abs()))
         .unwrap_or(1.0);
     if m == 10.0 {
         (1.0, e as i32 + 1)
