@@ -1,10 +1,9 @@
 //! One chart axis, linear or logarithmic (base 10), as a plotters coordinate.
 //!
-//! One concrete type for both scales keeps one chart type for every combination of `log_x`
-//! and `log_y`, and gives log axes 1-2-5 ticks: plotters' `LogCoord` labels only powers of
-//! ten below a few decades. Overlays are placed with [`Axis::px`], the mapping plotters uses
-//! for the ticks through [`Ranged::map`]. Log ticks fall back to decades when 1-2-5 is too
-//! dense, and to every 1..9 (or plain decimal ticks) when the axis spans about a decade.
+//! One type for both scales keeps one chart type for every combination of `log_x` and
+//! `log_y`, and gives log axes 1-2-5 ticks: plotters' `LogCoord` labels only powers of ten
+//! below a few decades. Log ticks fall back to decades when 1-2-5 is too dense, and to
+//! every digit (or plain decimal ticks) when the axis spans about a decade or less.
 
 use std::ops::Range;
 
@@ -12,12 +11,12 @@ use plotters::coord::ranged1d::{KeyPointHint, NoDefaultFormatting, Ranged, Value
 
 use crate::format::trim_zeros;
 
-/// A value range on a linear or a base-10 logarithmic scale.
+/// The range `lo..hi` on a linear or a base-10 logarithmic scale.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(crate) struct Axis {
-    lo: f64,
-    hi: f64,
-    log: bool,
+    pub lo: f64,
+    pub hi: f64,
+    pub log: bool,
 }
 
 /// `v` in a scale's own units (log10 on a log scale), and back.
@@ -32,8 +31,7 @@ pub(crate) fn from_scale(s: f64, log: bool) -> f64 {
 const DIGITS: [f64; 9] = [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 9.0];
 
 impl Axis {
-    /// The axis `lo..hi`; the caller guarantees `lo < hi`, both finite, and both positive
-    /// when `log`.
+    /// The caller guarantees `lo < hi`, both finite, and both positive when `log`.
     pub fn new(lo: f64, hi: f64, log: bool) -> Axis {
         debug_assert!(lo < hi && lo.is_finite() && hi.is_finite() && (!log || lo > 0.0));
         Axis { lo, hi, log }
@@ -56,14 +54,6 @@ impl Axis {
         )
     }
 
-    pub fn lo(&self) -> f64 {
-        self.lo
-    }
-
-    pub fn hi(&self) -> f64 {
-        self.hi
-    }
-
     /// Position of `v` along the axis, 0 at `lo` and 1 at `hi`.
     pub fn frac(&self, v: f64) -> f64 {
         let (a, b) = (to_scale(self.lo, self.log), to_scale(self.hi, self.log));
@@ -84,30 +74,25 @@ impl Axis {
     /// At most `max` labelled tick values inside the axis.
     pub fn major_ticks(&self, max: usize) -> Vec<f64> {
         let max = max.max(2);
+        let linear = || linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max).0);
         if !self.log {
-            return linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max));
+            return linear();
         }
-        let one_two_five = self.log_with(&[1.0, 2.0, 5.0], 1);
-        let all = self.log_with(&DIGITS, 1);
-        match one_two_five.len() {
-            n if n >= 5 && n <= max => one_two_five,
-            // About a decade: every digit reads better if it fits.
-            n if n >= 3 && n <= max => {
-                if all.len() <= max {
-                    all
-                } else {
-                    one_two_five
-                }
-            }
-            n if n < 3 && all.len() >= 2 && all.len() <= max => all,
-            // Less than a factor of two: plain decimal ticks read better.
-            n if n < 3 && all.len() < 2 => {
-                linear_ticks(self.lo, self.hi, linear_step(self.lo, self.hi, max))
-            }
-            _ => (1..=64)
-                .map(|every| self.log_with(&[1.0], every))
-                .find(|decades| decades.len() <= max)
-                .unwrap_or_default(),
+        let (one_two_five, all) = (
+            self.log_with(&[1.0, 2.0, 5.0], 1),
+            self.log_with(&DIGITS, 1),
+        );
+        let n = one_two_five.len();
+        // About a decade: every digit if it fits; less than a factor of two: decimal ticks.
+        if n < 5 && (2..=max).contains(&all.len()) {
+            all
+        } else if (3..=max).contains(&n) {
+            one_two_five
+        } else if all.len() < 2 {
+            linear()
+        } else {
+            let mut decades = (1..=64).map(|every| self.log_with(&[1.0], every));
+            decades.find(|d| d.len() <= max).unwrap_or_default()
         }
     }
 
@@ -116,8 +101,8 @@ impl Axis {
         let minor = if self.log {
             self.log_with(&DIGITS, 1)
         } else {
-            let step = linear_step(self.lo, self.hi, major_max.max(2));
-            let parts = if split_step(step).0 == 2.0 { 4.0 } else { 5.0 };
+            let (step, mantissa, _) = linear_step(self.lo, self.hi, major_max.max(2));
+            let parts = if mantissa == 2.0 { 4.0 } else { 5.0 };
             linear_ticks(self.lo, self.hi, step / parts)
         };
         if minor.len() <= max {
@@ -129,23 +114,30 @@ impl Axis {
 
     /// The tick label for `v`, as precise as the tick spacing needs.
     pub fn label(&self, v: f64) -> String {
-        let magnitude = self.lo.abs().max(self.hi.abs());
-        if self.log {
-            // Major log ticks are m·10^e with a one-digit m, except the linear fallback.
-            let e = v.abs().log10().floor();
-            let m = v / 10f64.powf(e);
-            if (m - m.round()).abs() < 1e-6 {
-                let (m, e) = (m.round(), e as i32);
-                let (m, e) = if m >= 10.0 { (m / 10.0, e + 1) } else { (m, e) };
-                return if (-4..=5).contains(&e) {
-                    format!("{:.*}", (-e).max(0) as usize, m * 10f64.powi(e))
-                } else {
-                    format!("{m}e{e}")
-                };
-            }
-            return linear_label(v, linear_step(self.lo, self.hi, 6), magnitude);
+        let e = v.abs().log10().floor();
+        let m = v / 10f64.powf(e);
+        // Major log ticks are m·10^e with a one-digit m, except the linear fallback.
+        if self.log && (m - m.round()).abs() < 1e-6 {
+            let (m, e) = match m.round() {
+                m if m >= 10.0 => (m / 10.0, e as i32 + 1),
+                m => (m, e as i32),
+            };
+            return if (-4..=5).contains(&e) {
+                format!("{:.*}", (-e).max(0) as usize, m * 10f64.powi(e))
+            } else {
+                format!("{m}e{e}")
+            };
         }
-        linear_label(v, linear_step(self.lo, self.hi, 10), magnitude)
+        let (_, _, exponent) = linear_step(self.lo, self.hi, if self.log { 6 } else { 10 });
+        let magnitude = self.lo.abs().max(self.hi.abs());
+        if v == 0.0 || v.abs() < 10f64.powi(exponent) * 1e-6 {
+            "0".into()
+        } else if !(1e-3..1e5).contains(&magnitude) {
+            scientific(v)
+        } else {
+            // One decimal more than the spacing needs, then trimmed: 0.25 keeps two, 0.2 one.
+            trim_zeros(&format!("{v:.*}", ((-exponent).max(0) + 1) as usize))
+        }
     }
 
     /// Values `m · 10^e` inside the axis for the mantissas given, every `every`-th decade.
@@ -160,47 +152,34 @@ impl Axis {
     }
 }
 
-/// A contour or legend number: integers as such, others to four significant digits.
+/// A contour number: integers as such, others to four significant digits.
 pub(crate) fn short_number(v: f64) -> String {
     if v == v.round() && v.abs() < 1e9 {
-        return format!("{v:.0}");
+        format!("{v:.0}")
+    } else if v.abs() >= 1e5 || v.abs() < 1e-3 {
+        scientific(v)
+    } else {
+        let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
+        trim_zeros(&format!("{v:.decimals$}"))
     }
-    if v.abs() >= 1e5 || v.abs() < 1e-3 {
-        return exponent(v);
-    }
-    let decimals = (3 - v.abs().log10().floor() as i32).max(0) as usize;
-    trim_zeros(&format!("{v:.decimals$}"))
 }
 
 /// `v` as `1.25e6`: four significant digits, zeros trimmed.
-fn exponent(v: f64) -> String {
+fn scientific(v: f64) -> String {
     let text = format!("{v:.3e}");
     let (mantissa, exponent) = text.split_once('e').unwrap_or((&text, "0"));
     format!("{}e{exponent}", trim_zeros(mantissa))
 }
 
-/// The 1-2-2.5-5 step that puts at most `max` ticks in `lo..hi`.
-fn linear_step(lo: f64, hi: f64, max: usize) -> f64 {
-    let magnitude = 10f64.powf(((hi - lo) / max.max(2) as f64).log10().floor());
-    [1.0, 2.0, 2.5, 5.0, 10.0]
-        .map(|m| m * magnitude)
-        .into_iter()
-        .find(|&step| linear_ticks(lo, hi, step).len() <= max)
-        .unwrap_or(20.0 * magnitude)
-}
-
-/// Mantissa (1, 2, 2.5 or 5) and decimal exponent of a step from [`linear_step`].
-fn split_step(step: f64) -> (f64, i32) {
-    let e = step.log10().floor();
-    let mantissa = step / 10f64.powf(e);
-    let m = [1.0, 2.0, 2.5, 5.0, 10.0]
-        .into_iter()
-        .min_by(|a, b| (a - mantissa).abs().total_cmp(&(b - mantissa).abs()))
-        .unwrap_or(1.0);
-    if m == 10.0 {
-        (1.0, e as i32 + 1)
-    } else {
-        (m, e as i32)
+/// The 1-2-2.5-5 step that puts at most `max` ticks in `lo..hi`: the step, its mantissa
+/// and its decimal exponent.
+fn linear_step(lo: f64, hi: f64, max: usize) -> (f64, f64, i32) {
+    let e = ((hi - lo) / max.max(2) as f64).log10().floor();
+    let fits = |m: f64| linear_ticks(lo, hi, m * 10f64.powf(e)).len() <= max;
+    match [1.0, 2.0, 2.5, 5.0, 10.0].into_iter().find(|&m| fits(m)) {
+        Some(10.0) => (10f64.powf(e + 1.0), 1.0, e as i32 + 1),
+        Some(m) => (m * 10f64.powf(e), m, e as i32),
+        None => (2.0 * 10f64.powf(e + 1.0), 2.0, e as i32 + 1),
     }
 }
 
@@ -214,18 +193,6 @@ fn linear_ticks(lo: f64, hi: f64, step: f64) -> Vec<f64> {
         return Vec::new();
     }
     (first..=last).map(|k| k as f64 * step).collect()
-}
-
-fn linear_label(v: f64, step: f64, magnitude: f64) -> String {
-    if v == 0.0 || v.abs() < step * 1e-6 {
-        return "0".into();
-    }
-    if !(1e-3..1e5).contains(&magnitude) {
-        return exponent(v);
-    }
-    // One decimal more than the spacing needs, then trimmed: 0.25 keeps two, 0.2 one.
-    let decimals = ((-split_step(step).1).max(0) + 1) as usize;
-    trim_zeros(&format!("{v:.decimals$}"))
 }
 
 impl Ranged for Axis {
@@ -273,10 +240,8 @@ mod tests {
 
     #[test]
     fn linear_ticks_are_round_and_labelled_as_precisely_as_their_spacing() {
-        assert_eq!(
-            labels(Axis::new(0.55, 10.45, false), 8),
-            ["2", "4", "6", "8", "10"]
-        );
+        let ten = Axis::new(0.55, 10.45, false);
+        assert_eq!(labels(ten, 8), ["2", "4", "6", "8", "10"]);
         let fine = Axis::new(0.0, 1.0, false);
         assert_eq!(labels(fine, 6), ["0", "0.2", "0.4", "0.6", "0.8", "1"]);
         assert_eq!(fine.label(0.25), "0.25");
@@ -294,8 +259,7 @@ mod tests {
             (eight.label(1e-6), eight.label(0.001)),
             ("1e-6".into(), "0.001".into())
         );
-        let narrow = Axis::new(1.1, 1.9, true);
-        let ticks = narrow.major_ticks(6);
+        let ticks = Axis::new(1.1, 1.9, true).major_ticks(6);
         assert!(ticks.len() >= 2 && ticks.iter().all(|t| (1.1..=1.9).contains(t)));
     }
 
@@ -305,7 +269,7 @@ mod tests {
         assert!((Axis::new(-1.0, 1.0, false).px(0.0, (300, 100)) - 200.0).abs() < 1e-9);
         for (v, log) in [(5.0, false), (0.0, false), (3.0, true)] {
             let axis = Axis::padded(v, v, log, 0.05);
-            assert!(axis.lo() < v && axis.hi() > v && (!log || axis.lo() > 0.0));
+            assert!(axis.lo < v && axis.hi > v && (!log || axis.lo > 0.0));
         }
     }
 }

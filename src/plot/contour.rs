@@ -8,52 +8,43 @@
 
 use std::collections::HashMap;
 
-/// A contour polyline; `closed` when it returns to its start (its first point is not
+/// A contour polyline; `closed` when it returns to its start (the first point is not
 /// repeated at the end).
 #[derive(Debug, Clone, PartialEq)]
 pub(crate) struct Polyline {
-    /// Points in order.
     pub points: Vec<(f64, f64)>,
-    /// Whether the last point joins the first.
     pub closed: bool,
 }
 
 impl Polyline {
-    /// Length along the points (including the closing segment when closed).
-    pub fn length(&self) -> f64 {
-        let mut total: f64 = self.points.windows(2).map(|w| distance(w[0], w[1])).sum();
-        if self.closed && self.points.len() > 2 {
-            total += distance(self.points[self.points.len() - 1], self.points[0]);
-        }
-        total
+    /// The points, the first repeated at the end when closed.
+    pub fn path(&self) -> impl Iterator<Item = (f64, f64)> + '_ {
+        let closing = (self.closed && self.points.len() > 2).then(|| self.points[0]);
+        self.points.iter().copied().chain(closing)
     }
 
-    /// The point at `fraction` (0..=1) of the length, and the direction there (radians).
-    pub fn point_at(&self, fraction: f64) -> Option<((f64, f64), f64)> {
-        let mut pts = self.points.clone();
-        if self.closed && pts.len() > 2 {
-            pts.push(pts[0]);
-        }
-        let target = self.length() * fraction.clamp(0.0, 1.0);
-        let mut walked = 0.0;
-        for w in pts.windows(2) {
-            let d = distance(w[0], w[1]);
-            if d > 0.0 && walked + d >= target {
-                let t = (target - walked) / d;
-                let p = (
-                    w[0].0 + t * (w[1].0 - w[0].0),
-                    w[0].1 + t * (w[1].1 - w[0].1),
-                );
-                return Some((p, (w[1].1 - w[0].1).atan2(w[1].0 - w[0].0)));
+    fn steps(&self) -> impl Iterator<Item = ((f64, f64), (f64, f64), f64)> + '_ {
+        let ends = self.path().zip(self.path().skip(1));
+        ends.map(|(a, b)| (a, b, (b.0 - a.0).hypot(b.1 - a.1)))
+    }
+
+    /// Length along the points (including the closing segment when closed).
+    pub fn length(&self) -> f64 {
+        self.steps().map(|s| s.2).sum()
+    }
+
+    /// The point at `fraction` (0..=1) of the length.
+    pub fn point_at(&self, fraction: f64) -> Option<(f64, f64)> {
+        let mut left = self.length() * fraction.clamp(0.0, 1.0);
+        for (a, b, d) in self.steps() {
+            if d > 0.0 && left <= d {
+                let t = left / d;
+                return Some((a.0 + t * (b.0 - a.0), a.1 + t * (b.1 - a.1)));
             }
-            walked += d;
+            left -= d;
         }
         None
     }
-}
-
-fn distance(a: (f64, f64), b: (f64, f64)) -> f64 {
-    (a.0 - b.0).hypot(a.1 - b.1)
 }
 
 /// An edge of the node grid: horizontal from node (i, j) to (i + 1, j), or vertical from
@@ -64,55 +55,48 @@ enum Edge {
     Vertical(usize, usize),
 }
 
-/// One marching-squares segment: the two edges it joins and its end points.
-#[derive(Debug, Clone, Copy)]
-struct Segment {
-    edges: [Edge; 2],
-    points: [(f64, f64); 2],
+impl Edge {
+    fn nodes(self) -> ((usize, usize), (usize, usize)) {
+        match self {
+            Edge::Horizontal(i, j) => ((i, j), (i + 1, j)),
+            Edge::Vertical(i, j) => ((i, j), (i, j + 1)),
+        }
+    }
 }
+
+/// One marching-squares segment: the two edges it joins and its end points.
+type Segment = ([Edge; 2], [(f64, f64); 2]);
 
 /// The segments of the `level` contour, each crossing one cell, unjoined.
 fn segments(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64) -> Vec<Segment> {
-    let mut out = Vec::new();
-    if xs.len() < 2 || ys.len() < 2 {
-        return out;
-    }
-    let value = |i: usize, j: usize| z[j][i].filter(|v| v.is_finite());
-    let crossing = |edge: Edge| -> (f64, f64) {
-        let ((i0, j0), (i1, j1)) = match edge {
-            Edge::Horizontal(i, j) => ((i, j), (i + 1, j)),
-            Edge::Vertical(i, j) => ((i, j), (i, j + 1)),
-        };
+    let value = |(i, j): (usize, usize)| z[j][i].filter(|v| v.is_finite());
+    let crossing = |edge: Edge| {
+        let (a, b) = edge.nodes();
         // Both corners exist when a segment ends on this edge.
-        let (za, zb) = (value(i0, j0).unwrap_or(0.0), value(i1, j1).unwrap_or(0.0));
+        let (za, zb) = (value(a).unwrap_or(0.0), value(b).unwrap_or(0.0));
         let t = if za == zb {
             0.5
         } else {
             ((level - za) / (zb - za)).clamp(0.0, 1.0)
         };
         (
-            xs[i0] + t * (xs[i1] - xs[i0]),
-            ys[j0] + t * (ys[j1] - ys[j0]),
+            xs[a.0] + t * (xs[b.0] - xs[a.0]),
+            ys[a.1] + t * (ys[b.1] - ys[a.1]),
         )
     };
-    for j in 0..ys.len() - 1 {
-        for i in 0..xs.len() - 1 {
-            let (Some(bl), Some(br), Some(tr), Some(tl)) = (
-                value(i, j),
-                value(i + 1, j),
-                value(i + 1, j + 1),
-                value(i, j + 1),
-            ) else {
+    let mut out = Vec::new();
+    for j in 0..ys.len().saturating_sub(1) {
+        for i in 0..xs.len().saturating_sub(1) {
+            let corners = [(i, j), (i + 1, j), (i + 1, j + 1), (i, j + 1)].map(value);
+            let [Some(bl), Some(br), Some(tr), Some(tl)] = corners else {
                 continue;
             };
-            let case = usize::from(bl >= level)
-                | usize::from(br >= level) << 1
-                | usize::from(tr >= level) << 2
-                | usize::from(tl >= level) << 3;
-            let bottom = Edge::Horizontal(i, j);
-            let top = Edge::Horizontal(i, j + 1);
-            let left = Edge::Vertical(i, j);
-            let right = Edge::Vertical(i + 1, j);
+            let case = [bl, br, tr, tl]
+                .iter()
+                .rev()
+                .fold(0, |c, &v| c << 1 | usize::from(v >= level));
+            let (bottom, top) = (Edge::Horizontal(i, j), Edge::Horizontal(i, j + 1));
+            let (left, right) = (Edge::Vertical(i, j), Edge::Vertical(i + 1, j));
             let centre_above = (bl + br + tr + tl) / 4.0 >= level;
             let pairs: &[(Edge, Edge)] = match case {
                 0 | 15 => &[],
@@ -127,15 +111,13 @@ fn segments(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64) -> Vec<S
                 5 => &[(left, bottom), (right, top)],
                 // br and tl above.
                 10 if centre_above => &[(left, bottom), (right, top)],
-                10 => &[(bottom, right), (left, top)],
-                _ => unreachable!("a four-bit case"),
+                _ => &[(bottom, right), (left, top)],
             };
-            for &(a, b) in pairs {
-                out.push(Segment {
-                    edges: [a, b],
-                    points: [crossing(a), crossing(b)],
-                });
-            }
+            out.extend(
+                pairs
+                    .iter()
+                    .map(|&(a, b)| ([a, b], [crossing(a), crossing(b)])),
+            );
         }
     }
     out
@@ -144,71 +126,51 @@ fn segments(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64) -> Vec<S
 /// The `level` contour of `z` over the nodes `xs` × `ys`, as polylines.
 pub(crate) fn contour(xs: &[f64], ys: &[f64], z: &[Vec<Option<f64>>], level: f64) -> Vec<Polyline> {
     let segs = segments(xs, ys, z, level);
-    // Each interior edge is shared by at most two segments (one per adjacent cell).
+    // Each edge is shared by at most two segments (one per adjacent cell).
     let mut by_edge: HashMap<Edge, Vec<usize>> = HashMap::with_capacity(segs.len() * 2);
-    for (k, s) in segs.iter().enumerate() {
-        for e in s.edges {
-            by_edge.entry(e).or_default().push(k);
-        }
+    for (k, (edges, _)) in segs.iter().enumerate() {
+        edges
+            .iter()
+            .for_each(|&e| by_edge.entry(e).or_default().push(k));
     }
-    let mut used = vec![false; segs.len()];
-    let mut lines = Vec::new();
-    let other = |k: usize, e: Edge| -> Option<usize> {
-        by_edge
-            .get(&e)
-            .and_then(|ks| ks.iter().copied().find(|&m| m != k))
-    };
+    let across = |k: usize, e: Edge| by_edge[&e].iter().copied().find(|&m| m != k);
     // From segment `start` across `edge`, segment to segment until the line ends, meets a
-    // segment already used, or comes back to `start`: the far point of each segment crossed
-    // (each marked used), and whether it came back (a closed line).
-    let walk = |used: &mut [bool], start: usize, mut edge: Edge| -> (Vec<(f64, f64)>, bool) {
-        let mut points = Vec::new();
-        let mut current = start;
-        while let Some(next) = other(current, edge) {
+    // used segment or comes back to `start`: the far point of each segment crossed (each
+    // marked used), and whether it came back (a closed line).
+    let walk = |used: &mut [bool], start: usize, mut edge: Edge| {
+        let (mut points, mut current) = (Vec::new(), start);
+        while let Some(next) = across(current, edge) {
             if next == start {
                 return (points, true);
             }
-            if used[next] {
+            if std::mem::replace(&mut used[next], true) {
                 break;
             }
-            used[next] = true;
-            let s = segs[next];
-            let (far_edge, far_point) = if s.edges[0] == edge {
-                (s.edges[1], s.points[1])
-            } else {
-                (s.edges[0], s.points[0])
-            };
-            points.push(far_point);
-            edge = far_edge;
-            current = next;
+            let (edges, ends) = segs[next];
+            let far = usize::from(edges[0] == edge);
+            (edge, current) = (edges[far], next);
+            points.push(ends[far]);
         }
         (points, false)
     };
+    let mut used = vec![false; segs.len()];
+    let mut lines = Vec::new();
     for start in 0..segs.len() {
-        if used[start] {
+        if std::mem::replace(&mut used[start], true) {
             continue;
         }
-        used[start] = true;
-        // Walk forward from the segment's second edge, then backward from its first.
-        let mut forward = vec![segs[start].points[0], segs[start].points[1]];
-        let (ahead, closed) = walk(&mut used, start, segs[start].edges[1]);
-        forward.extend(ahead);
+        let (edges, ends) = segs[start];
+        // Forward from the segment's second edge, then backward from its first.
+        let (ahead, closed) = walk(&mut used, start, edges[1]);
+        let mut points: Vec<_> = ends.into_iter().chain(ahead).collect();
         if closed {
-            forward.pop();
-            lines.push(Polyline {
-                points: forward,
-                closed: true,
-            });
-            continue;
+            points.pop();
+        } else {
+            let (mut behind, _) = walk(&mut used, start, edges[0]);
+            behind.reverse();
+            points = behind.into_iter().chain(points).collect();
         }
-        // Backward, coming back to `start` just ends the walk (it is used).
-        let (mut backward, _) = walk(&mut used, start, segs[start].edges[0]);
-        backward.reverse();
-        backward.extend(forward);
-        lines.push(Polyline {
-            points: backward,
-            closed: false,
-        });
+        lines.push(Polyline { points, closed });
     }
     lines
 }
@@ -232,13 +194,11 @@ mod tests {
     /// A linear field is interpolated exactly: every contour point lies on the level line.
     #[test]
     fn a_plane_gives_exact_straight_contours() {
-        let xs = grid(21, 0.0, 10.0);
-        let ys = grid(17, -3.0, 5.0);
+        let (xs, ys) = (grid(21, 0.0, 10.0), grid(17, -3.0, 5.0));
         let z = field(&xs, &ys, |x, y| 2.0 * x + y);
         for level in [1.0, 7.3, 18.0] {
             let lines = contour(&xs, &ys, &z, level);
-            assert_eq!(lines.len(), 1, "level {level}");
-            assert!(!lines[0].closed);
+            assert!(lines.len() == 1 && !lines[0].closed, "level {level}");
             for &(x, y) in &lines[0].points {
                 assert!((2.0 * x + y - level).abs() < 1e-9, "({x}, {y}) at {level}");
             }
@@ -249,61 +209,48 @@ mod tests {
     #[test]
     fn a_cone_gives_one_closed_ring() {
         let xs = grid(41, -2.0, 2.0);
-        let ys = grid(41, -2.0, 2.0);
-        let z = field(&xs, &ys, |x, y| x.hypot(y));
-        let lines = contour(&xs, &ys, &z, 1.0);
-        assert_eq!(lines.len(), 1);
-        assert!(lines[0].closed);
-        for &(x, y) in &lines[0].points {
-            // Linear interpolation of a cone along an edge errs by less than a spacing.
-            assert!((x.hypot(y) - 1.0).abs() < 0.1, "({x}, {y})");
-        }
-        let circumference = lines[0].length();
-        assert!((circumference - std::f64::consts::TAU).abs() < 0.1);
+        let lines = contour(&xs, &xs, &field(&xs, &xs, |x, y| x.hypot(y)), 1.0);
+        assert!(lines.len() == 1 && lines[0].closed);
+        // Linear interpolation of a cone along an edge errs by less than a spacing.
+        assert!(
+            lines[0]
+                .points
+                .iter()
+                .all(|&(x, y)| (x.hypot(y) - 1.0).abs() < 0.1)
+        );
+        assert!((lines[0].length() - std::f64::consts::TAU).abs() < 0.1);
+        let quarter = lines[0].point_at(0.25).unwrap();
+        assert!((quarter.0.hypot(quarter.1) - 1.0).abs() < 0.1);
     }
 
     /// Missing cells stop the contour; levels outside the field give nothing.
     #[test]
     fn missing_cells_and_far_levels() {
         let xs = grid(11, 0.0, 10.0);
-        let ys = grid(11, 0.0, 10.0);
-        let mut z = field(&xs, &ys, |x, _| x);
-        for row in z.iter_mut() {
-            row[5] = None;
-        }
-        let lines = contour(&xs, &ys, &z, 5.0);
-        assert!(lines.is_empty(), "{lines:?}");
-        let lines = contour(&xs, &ys, &z, 2.5);
-        assert_eq!(lines.len(), 1);
-        assert!(contour(&xs, &ys, &z, 99.0).is_empty());
+        let mut z = field(&xs, &xs, |x, _| x);
+        z.iter_mut().for_each(|row| row[5] = None);
+        assert!(contour(&xs, &xs, &z, 5.0).is_empty());
+        assert_eq!(contour(&xs, &xs, &z, 2.5).len(), 1);
+        assert!(contour(&xs, &xs, &z, 99.0).is_empty());
     }
 
-    /// Each segment's end points interpolate the level on their edge (the naive check).
+    /// Each segment's end points interpolate the level on their edge (the naive check), and
+    /// joining keeps every segment.
     #[test]
     fn segment_points_sit_on_their_edges_at_the_level() {
-        let xs = grid(13, 0.0, 1.0);
-        let ys = grid(9, 0.0, 1.0);
+        let (xs, ys, level) = (grid(13, 0.0, 1.0), grid(9, 0.0, 1.0), 0.2);
         let f = |x: f64, y: f64| (6.0 * x).sin() * (5.0 * y).cos();
-        let z = field(&xs, &ys, f);
-        let level = 0.2;
-        let segs = segments(&xs, &ys, &z, level);
+        let segs = segments(&xs, &ys, &field(&xs, &ys, f), level);
         assert!(!segs.is_empty());
-        for s in &segs {
-            for (edge, p) in s.edges.iter().zip(s.points) {
-                let ((i0, j0), (i1, j1)) = match *edge {
-                    Edge::Horizontal(i, j) => ((i, j), (i + 1, j)),
-                    Edge::Vertical(i, j) => ((i, j), (i, j + 1)),
-                };
-                let (za, zb) = (f(xs[i0], ys[j0]), f(xs[i1], ys[j1]));
-                assert!((za >= level) != (zb >= level), "edge does not cross");
-                let span = (xs[i1] - xs[i0]) + (ys[j1] - ys[j0]);
-                let t = ((p.0 - xs[i0]) + (p.1 - ys[j0])) / span;
-                assert!((za + t * (zb - za) - level).abs() < 1e-9);
-            }
+        for (edge, p) in segs.iter().flat_map(|(edges, ends)| edges.iter().zip(ends)) {
+            let ((i0, j0), (i1, j1)) = edge.nodes();
+            let (za, zb) = (f(xs[i0], ys[j0]), f(xs[i1], ys[j1]));
+            assert!((za >= level) != (zb >= level), "edge does not cross");
+            let t = ((p.0 - xs[i0]) + (p.1 - ys[j0])) / ((xs[i1] - xs[i0]) + (ys[j1] - ys[j0]));
+            assert!((za + t * (zb - za) - level).abs() < 1e-9);
         }
-        // Joining keeps every segment: the polylines have one point more than their
-        // segments when open, as many when closed.
-        let lines = contour(&xs, &ys, &z, level);
+        // Open polylines have one point more than their segments, closed ones as many.
+        let lines = contour(&xs, &ys, &field(&xs, &ys, f), level);
         let points: usize = lines
             .iter()
             .map(|l| l.points.len() - usize::from(!l.closed))

@@ -31,17 +31,21 @@ pub const MAX_SIDE: u32 = 16_384;
 pub fn render_png(figure: &Figure) -> Result<Vec<u8>, PlotError> {
     let (width, height) = check_figure(figure)?;
     canvas::ensure_font(&figure.title)?;
-    let mut buffer = vec![255u8; width as usize * height as usize * 3];
-    draw_figure(figure, &mut buffer, (width, height)).map_err(|(chart, e)| PlotError::Backend {
-        chart,
-        reason: e.to_string(),
-    })?;
+    let (buffer, root) = Canvas::area((width, height));
+    draw_figure(figure, root).map_err(|(chart, e)| backend(&chart, e))?;
+    encode(&figure.title, width, height, buffer.take())
+}
+
+fn backend(chart: &str, e: impl std::fmt::Display) -> PlotError {
+    let (chart, reason) = (chart.to_string(), e.to_string());
+    PlotError::Backend { chart, reason }
+}
+
+/// The RGB `buffer` of `width` × `height` pixels as PNG bytes.
+fn encode(chart: &str, width: u32, height: u32, buffer: Vec<u8>) -> Result<Vec<u8>, PlotError> {
     let image = image::RgbImage::from_raw(width, height, buffer)
         .expect("the buffer holds width x height RGB pixels");
-    encode_png(&image.into()).map_err(|e| PlotError::Backend {
-        chart: figure.title.clone(),
-        reason: format!("PNG encoding failed: {e}"),
-    })
+    encode_png(&image.into()).map_err(|e| backend(chart, format!("PNG encoding failed: {e}")))
 }
 
 /// An image as PNG bytes (the `image` crate's encoder at its default compression and
@@ -59,52 +63,50 @@ fn check_figure(figure: &Figure) -> Result<(u32, u32), PlotError> {
         chart: figure.title.clone(),
         reason,
     };
-    if figure.panels.is_empty() {
+    let (n, w, h) = (figure.panels.len(), figure.panel_width, figure.height);
+    if n == 0 {
         return Err(data("the figure has no panels".into()));
     }
-    if figure.panel_width < MIN_PANEL.0 || figure.height < MIN_PANEL.1 {
+    if w < MIN_PANEL.0 || h < MIN_PANEL.1 {
+        let (a, b) = MIN_PANEL;
         return Err(data(format!(
-            "panels of {} x {} px are too small to label: use at least {} x {} px",
-            figure.panel_width, figure.height, MIN_PANEL.0, MIN_PANEL.1
+            "panels of {w} x {h} px are too small to label: use at least {a} x {b} px"
         )));
     }
-    let width = u32::try_from(figure.panels.len())
-        .ok()
-        .and_then(|n| n.checked_mul(figure.panel_width))
-        .filter(|&w| w <= MAX_SIDE && figure.height <= MAX_SIDE)
-        .ok_or_else(|| {
-            data(format!(
-                "{} panels of {} x {} px exceed the largest figure, {MAX_SIDE} px a side",
-                figure.panels.len(),
-                figure.panel_width,
-                figure.height
-            ))
-        })?;
+    let width = u32::try_from(n).ok().and_then(|n| n.checked_mul(w));
+    let Some(width) = width.filter(|&width| width <= MAX_SIDE && h <= MAX_SIDE) else {
+        return Err(data(format!(
+            "{n} panels of {w} x {h} px exceed the largest figure, {MAX_SIDE} px a side"
+        )));
+    };
     for (k, panel) in figure.panels.iter().enumerate() {
-        panel.check().map_err(|reason| PlotError::Data {
+        let checked = match panel {
+            Panel::Heatmap(h) => heatmap::check_heatmap(h),
+            Panel::Lines(l) => lines::check_lines(l),
+            Panel::Scatter(s) => lines::check_scatter(s),
+        };
+        checked.map_err(|reason| PlotError::Data {
             chart: panel.name(figure, k),
             reason,
         })?;
     }
-    Ok((width, figure.height))
+    Ok((width, h))
 }
 
-/// Draws the checked `figure` into an RGB buffer of `size` pixels; a failure names the
-/// panel it happened in.
-fn draw_figure(
-    figure: &Figure,
-    buffer: &mut [u8],
-    size: (u32, u32),
-) -> Result<(), (String, canvas::DrawError)> {
-    let root = Canvas::area(buffer, size);
-    let at_figure = |e| (figure.title.clone(), e);
+/// Draws the checked `figure` on `root`; a failure names the panel it happened in.
+fn draw_figure(figure: &Figure, root: canvas::Area) -> Result<(), (String, canvas::DrawError)> {
     let sizes = Sizes::for_panel(figure.panel_width, figure.height);
-    let body = if figure.title.is_empty() {
-        root.clone()
-    } else {
-        let size = fitted(&figure.title, sizes.title * 1.15, size.0 as i32 - 16);
-        root.titled(&figure.title, style(size, panel::INK))
-            .map_err(at_figure)?
+    let body = match figure.title.is_empty() {
+        true => root,
+        false => {
+            let size = fitted(
+                &figure.title,
+                sizes.title * 1.15,
+                root.dim_in_pixel().0 as i32 - 16,
+            );
+            let titled = root.titled(&figure.title, style(size, panel::INK));
+            titled.map_err(|e| (figure.title.clone(), e))?
+        }
     };
     let areas = body.split_evenly((1, figure.panels.len()));
     for (k, (panel, area)) in figure.panels.iter().zip(&areas).enumerate() {
@@ -115,19 +117,16 @@ fn draw_figure(
         };
         drawn.map_err(|e| (panel.name(figure, k), e))?;
     }
-    root.present().map_err(at_figure)
+    Ok(())
 }
 
-/// One PNG: panels laid out left to right.
+/// One PNG: panels of `panel_width` × `height` pixels laid out left to right under `title`
+/// (which may be empty).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Figure {
-    /// Printed above the panels (may be empty).
     pub title: String,
-    /// The panels, left to right.
     pub panels: Vec<Panel>,
-    /// Width of one panel, pixels.
     pub panel_width: u32,
-    /// Height, pixels.
     pub height: u32,
 }
 
@@ -142,154 +141,92 @@ pub enum Panel {
     Scatter(Scatter),
 }
 
-/// What every panel has: a title, axis labels and the scale of each axis.
+/// What every panel has: a title (may be empty), axis labels with units, and whether each
+/// axis is logarithmic.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct PanelAxes {
-    /// Panel title (may be empty).
     pub title: String,
-    /// Axis label along x, with units.
     pub x_label: String,
-    /// Axis label along y, with units.
     pub y_label: String,
-    /// Logarithmic x axis.
     pub log_x: bool,
-    /// Logarithmic y axis.
     pub log_y: bool,
 }
 
-impl PanelAxes {
-    /// A panel titled `title` with linear axes labelled `x_label` and `y_label`.
-    pub fn new(
-        title: impl Into<String>,
-        x_label: impl Into<String>,
-        y_label: impl Into<String>,
-    ) -> PanelAxes {
-        PanelAxes {
-            title: title.into(),
-            x_label: x_label.into(),
-            y_label: y_label.into(),
-            log_x: false,
-            log_y: false,
-        }
-    }
-
-    /// The same panel with a logarithmic x axis when `log`.
-    pub fn log_x(self, log: bool) -> PanelAxes {
-        PanelAxes { log_x: log, ..self }
-    }
-
-    /// The same panel with a logarithmic y axis when `log`.
-    pub fn log_y(self, log: bool) -> PanelAxes {
-        PanelAxes { log_y: log, ..self }
-    }
-}
-
 /// Points in series (each its own colour and shape, in the legend), curves drawn over them
-/// (for example a Pareto front) and labelled, highlighted points.
+/// (for example a Pareto front; black, in the legend), labelled markers (the text placed
+/// clear of other labels) and highlights: points ringed and labelled in bold colour (for
+/// example an operating point). A point with a non-finite coordinate is left out.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Scatter {
-    /// Title, axis labels and axis scales.
     pub axes: PanelAxes,
-    /// The series of points; a point with a non-finite coordinate is left out.
     pub series: Vec<Series>,
-    /// Curves over the points, in the legend (black, dashed or solid).
     pub curves: Vec<Curve>,
-    /// Labelled points drawn over the series (the text placed clear of other labels).
     pub markers: Vec<Marker>,
-    /// Points ringed and labelled in bold colour (for example an operating point), in the
-    /// legend by their label.
     pub highlights: Vec<Marker>,
 }
 
-/// One series of points.
+/// One series of points, with its legend label.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Series {
-    /// Legend label.
     pub label: String,
-    /// The points.
     pub points: Vec<(f64, f64)>,
 }
 
-/// A scalar field z(x, y) on a grid, drawn as coloured cells with a colour bar, optional
-/// contour lines, overlaid curves and labelled markers.
+/// A scalar field `z[row][column]` on the grid `x` (columns) × `y` (rows), both increasing,
+/// drawn as coloured cells with a colour bar labelled `z_label` (logarithmic with `log_z`,
+/// where cells with z ≤ 0 are missing); `None` cells are drawn as a neutral grey, said so in
+/// the legend. Contour `contours` levels are drawn and labelled; `curves` (for example a
+/// boundary between regimes) and labelled `markers` (products from a catalogue) go over it.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Heatmap {
-    /// Title, axis labels and axis scales.
     pub axes: PanelAxes,
-    /// Colour bar label, with units.
     pub z_label: String,
-    /// Grid coordinates along x (increasing), one per column.
     pub x: Vec<f64>,
-    /// Grid coordinates along y (increasing), one per row.
     pub y: Vec<f64>,
-    /// z[row][column]; `None` where the value does not exist (drawn as a neutral grey and
-    /// said so in the legend).
     pub z: Vec<Vec<Option<f64>>>,
-    /// Logarithmic colour scale (cells with z ≤ 0 are then drawn as missing).
     pub log_z: bool,
-    /// Contour levels to draw and label (empty: none).
     pub contours: Vec<f64>,
-    /// Curves drawn over the field (for example a boundary between regimes).
     pub curves: Vec<Curve>,
-    /// Labelled points (for example products from a catalogue).
     pub markers: Vec<Marker>,
 }
 
-/// Curves y(x) with a legend.
+/// Curves y(x), each its own colour with a legend entry; labelled vertical reference lines
+/// (`vlines`, at each marker's x: for example a depth of field) and labelled points.
 #[derive(Debug, Clone, Default, PartialEq)]
 pub struct Lines {
-    /// Title, axis labels and axis scales.
     pub axes: PanelAxes,
-    /// The curves; each gets its own colour and a legend entry.
     pub curves: Vec<Curve>,
-    /// Vertical reference lines at x, labelled (for example a depth of field).
     pub vlines: Vec<Marker>,
-    /// Labelled points.
     pub markers: Vec<Marker>,
 }
 
-/// A polyline with a legend label. Points with a non-finite coordinate break the line.
+/// A polyline with a legend label, solid or dashed. Points with a non-finite coordinate
+/// break the line.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
-    /// Legend label.
     pub label: String,
-    /// Points in drawing order.
     pub points: Vec<(f64, f64)>,
-    /// Dashed instead of solid.
     pub dashed: bool,
 }
 
-/// A labelled point (or, for `Lines::vlines`, a labelled x position; `y` is ignored).
+/// A labelled point (for [`Lines::vlines`], a labelled x position; `y` is ignored).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Marker {
-    /// Text beside it.
     pub label: String,
-    /// Position.
     pub x: f64,
-    /// Position.
     pub y: f64,
 }
 
-/// A chart that could not be drawn.
+/// A chart that could not be drawn, with the panel or figure title.
 #[derive(Debug, thiserror::Error)]
 pub enum PlotError {
     /// The data cannot be drawn as asked (empty, mismatched sizes, non-positive values on a
     /// log axis); the message says which.
     #[error("chart '{chart}': {reason}")]
-    Data {
-        /// The panel or figure title.
-        chart: String,
-        /// What is wrong.
-        reason: String,
-    },
+    Data { chart: String, reason: String },
     /// The drawing backend failed.
     #[error("chart '{chart}': drawing failed: {reason}")]
-    Backend {
-        /// The panel or figure title.
-        chart: String,
-        /// The backend's message.
-        reason: String,
-    },
+    Backend { chart: String, reason: String },
 }
 
 impl Figure {
@@ -308,28 +245,44 @@ impl Figure {
     }
 }
 
+impl PanelAxes {
+    /// A panel titled `title` with linear axes labelled `x_label` and `y_label`.
+    pub fn new(
+        title: impl Into<String>,
+        x_label: impl Into<String>,
+        y_label: impl Into<String>,
+    ) -> PanelAxes {
+        let (title, x_label, y_label) = (title.into(), x_label.into(), y_label.into());
+        PanelAxes {
+            title,
+            x_label,
+            y_label,
+            log_x: false,
+            log_y: false,
+        }
+    }
+
+    /// The same panel with a logarithmic x axis when `log`.
+    pub fn log_x(self, log: bool) -> PanelAxes {
+        PanelAxes { log_x: log, ..self }
+    }
+
+    /// The same panel with a logarithmic y axis when `log`.
+    pub fn log_y(self, log: bool) -> PanelAxes {
+        PanelAxes { log_y: log, ..self }
+    }
+}
+
 impl Panel {
-    fn axes(&self) -> &PanelAxes {
-        match self {
-            Panel::Heatmap(h) => &h.axes,
-            Panel::Lines(l) => &l.axes,
-            Panel::Scatter(s) => &s.axes,
-        }
-    }
-
-    /// Why the panel cannot be drawn, if it cannot.
-    fn check(&self) -> Result<(), String> {
-        match self {
-            Panel::Heatmap(h) => heatmap::check_heatmap(h),
-            Panel::Lines(l) => lines::check_lines(l),
-            Panel::Scatter(s) => lines::check_scatter(s),
-        }
-    }
-
     /// The panel's title, or its place in `figure` (panel `k`) when it has none.
     fn name(&self, figure: &Figure, k: usize) -> String {
-        match (self.axes().title.is_empty(), figure.title.is_empty()) {
-            (false, _) => self.axes().title.clone(),
+        let title = match self {
+            Panel::Heatmap(h) => &h.axes.title,
+            Panel::Lines(l) => &l.axes.title,
+            Panel::Scatter(s) => &s.axes.title,
+        };
+        match (title.is_empty(), figure.title.is_empty()) {
+            (false, _) => title.clone(),
             (true, false) => format!("{}, panel {}", figure.title, k + 1),
             (true, true) => format!("panel {}", k + 1),
         }
@@ -385,7 +338,8 @@ pub(crate) mod check {
     pub fn curve(curve: &Curve, log_x: bool, log_y: bool) -> Result<(), String> {
         for (k, &(x, y)) in curve.points.iter().enumerate() {
             let name = format!("curve '{}' point {k}", curve.label);
-            point(&name, (x, y), log_x, Some(log_y))?;
+            value(&name, "x", x, log_x)?;
+            value(&name, "y", y, log_y)?;
         }
         Ok(())
     }
@@ -395,32 +349,27 @@ pub(crate) mod check {
     pub fn marker(what: &str, m: &Marker, log_x: bool, log_y: Option<bool>) -> Result<(), String> {
         let name = format!("{what} '{}'", m.label);
         if !m.x.is_finite() || (log_y.is_some() && !m.y.is_finite()) {
+            let (x, y) = (m.x, m.y);
             return Err(format!(
-                "{name} is at ({}, {}): a marker needs a finite position",
-                m.x, m.y
+                "{name} is at ({x}, {y}): a marker needs a finite position"
             ));
         }
-        point(&name, (m.x, m.y), log_x, log_y)
+        value(&name, "x", m.x, log_x)?;
+        log_y.map_or(Ok(()), |log_y| value(&name, "y", m.y, log_y))
     }
 
-    fn point(
-        name: &str,
-        (x, y): (f64, f64),
-        log_x: bool,
-        log_y: Option<bool>,
-    ) -> Result<(), String> {
-        let values = [("x", x, Some(log_x)), ("y", y, log_y)];
-        for (axis, v, log) in values.into_iter().filter(|v| v.2.is_some()) {
-            if v.is_finite() && v.abs() > MAX_ABS {
-                return Err(format!(
-                    "{name} has {axis} = {v}, too large to plot (at most {MAX_ABS:e} in magnitude)"
-                ));
-            }
-            if log == Some(true) && v.is_finite() && v <= 0.0 {
-                return Err(format!(
-                    "{name} has {axis} = {v}, but the {axis} axis is logarithmic: values must be positive"
-                ));
-            }
+    /// A finite `v` fits the axis and, on a log axis, is positive (non-finite values break
+    /// curves and are refused where they may not).
+    fn value(name: &str, axis: &str, v: f64, log: bool) -> Result<(), String> {
+        if v.is_finite() && v.abs() > MAX_ABS {
+            return Err(format!(
+                "{name} has {axis} = {v}, too large to plot (at most {MAX_ABS:e} in magnitude)"
+            ));
+        }
+        if log && v.is_finite() && v <= 0.0 {
+            return Err(format!(
+                "{name} has {axis} = {v}, but the {axis} axis is logarithmic: values must be positive"
+            ));
         }
         Ok(())
     }
@@ -445,10 +394,9 @@ pub(crate) mod check {
                 ));
             }
             if k > 0 && value <= v[k - 1] {
+                let (j, before) = (k - 1, v[k - 1]);
                 return Err(format!(
-                    "{name} must increase: {name}[{k}] = {value} is not above {name}[{}] = {}",
-                    k - 1,
-                    v[k - 1]
+                    "{name} must increase: {name}[{k}] = {value} is not above {name}[{j}] = {before}"
                 ));
             }
         }

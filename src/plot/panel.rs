@@ -1,6 +1,5 @@
-//! What every panel shares: the panel itself (title, axis lines, ticks, grid, tick labels
-//! and axis labels, all by plotters' `ChartBuilder` and mesh), the data-to-pixel frame, and
-//! clipped curves, solid or dashed. What goes over the data is in [`super::overlay`].
+//! What every panel shares: the panel itself (title, axes, ticks, grid, tick and axis labels,
+//! all by plotters' `ChartBuilder` and mesh), the data-to-pixel frame, and clipped curves.
 //!
 //! plotters maps a point outside the chart onto pixels outside it without clipping, which
 //! would smear a curve that leaves the chart across the frame; curves are therefore clipped
@@ -10,17 +9,15 @@ use plotters::coord::cartesian::Cartesian2d;
 use plotters::element::DashedPathElement;
 use plotters::prelude::*;
 
+use super::PanelAxes;
 use super::axis::Axis;
 use super::canvas::{Area, Canvas, DrawError, Sizes, fitted, style, text_width};
-use super::{Curve, PanelAxes};
 
 /// A chart on a canvas with [`Axis`] coordinates.
-pub(crate) type Chart<'a, 'b> = ChartContext<'a, Canvas<'b>, Cartesian2d<Axis, Axis>>;
+pub(crate) type Chart<'a> = ChartContext<'a, Canvas, Cartesian2d<Axis, Axis>>;
 
 /// Text and outlines.
 pub(crate) const INK: RGBColor = RGBColor(20, 20, 20);
-/// Cells without a value.
-pub(crate) const MISSING: RGBColor = RGBColor(210, 210, 210);
 /// Curve and series colours: Tableau 10, then black and goldenrod.
 pub(crate) const PALETTE: [RGBColor; 12] = [
     RGBColor(31, 119, 180),
@@ -39,47 +36,43 @@ pub(crate) const PALETTE: [RGBColor; 12] = [
 
 /// Opens a panel on `area` (its title, then axes spanning `x` and `y` with their ticks,
 /// labels and, when `grid`, grid lines), leaving `right` extra pixels free at the right.
-pub(crate) fn open<'a, 'b>(
-    area: &'a Area<'b>,
+pub(crate) fn open<'a>(
+    area: &'a Area,
     axes: &PanelAxes,
     (x, y): (Axis, Axis),
     sizes: &Sizes,
     (right, grid): (i32, bool),
-) -> Result<(Chart<'a, 'b>, Frame), DrawError> {
+) -> Result<(Chart<'a>, Frame), DrawError> {
     let (w, h) = area.dim_in_pixel();
     let (w, h) = (w as i32, h as i32);
-    let (tick, gap) = (sizes.px(5.0), sizes.px(5.0));
+    let (tick, gap, label) = (sizes.px(5.0), sizes.px(5.0), sizes.label.ceil() as i32);
     let (top, left, right) = (sizes.px(10.0), sizes.px(8.0), sizes.px(18.0) + right);
     let title = fitted(&axes.title, sizes.title, w - 2 * left);
-    let caption = if axes.title.is_empty() {
-        0
-    } else {
-        title.ceil() as i32 + 10
-    };
     // The title centred over the whole panel (a heatmap's colour bar included).
-    let body = match axes.title.is_empty() {
-        true => area.clone(),
-        false => area.titled(&axes.title, style(title, INK))?,
+    let (body, caption) = match axes.title.is_empty() {
+        true => (area.clone(), 0),
+        false => (
+            area.titled(&axes.title, style(title, INK))?,
+            title.ceil() as i32 + 10,
+        ),
     };
-    let x_area = 2 * tick + sizes.tick.ceil() as i32 + gap + sizes.label.ceil() as i32;
-    let plot_h = h - top - caption - x_area;
-    let ny = ((f64::from(plot_h) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
+    let x_area = 2 * tick + sizes.tick.ceil() as i32 + gap + label;
+    let ny = ((f64::from(h - top - caption - x_area) / (3.2 * sizes.tick)) as usize).clamp(2, 10);
     let widest = |axis: &Axis, n: usize| {
         let ticks = axis.major_ticks(n);
         let w = ticks
             .iter()
-            .map(|&v| text_width(&axis.label(v), sizes.tick))
-            .max();
-        (ticks, w.unwrap_or(0))
+            .map(|&v| text_width(&axis.label(v), sizes.tick));
+        (w.max().unwrap_or(0), ticks)
     };
-    let y_area = 2 * tick + widest(&y, ny).1 + 2 * gap + sizes.label.ceil() as i32;
-    let plot_w = w - left - y_area - right;
-    let mut nx = ((f64::from(plot_w) / (5.0 * sizes.tick)) as usize).clamp(2, 12);
+    let y_area = 2 * tick + widest(&y, ny).0 + 2 * gap + label;
+    let plot_w = f64::from(w - left - y_area - right);
+    let mut nx = ((plot_w / (5.0 * sizes.tick)) as usize).clamp(2, 12);
     // Fewer ticks until their labels have room between them.
     while nx > 2 {
-        let (ticks, widest) = widest(&x, nx);
+        let (widest, ticks) = widest(&x, nx);
         let spacing = match ticks.as_slice() {
-            [a, b, ..] => f64::from(plot_w) * (x.frac(*b) - x.frac(*a)).abs(),
+            [a, b, ..] => plot_w * (x.frac(*b) - x.frac(*a)).abs(),
             _ => f64::INFINITY,
         };
         if spacing >= f64::from(widest) + 2.0 * sizes.tick {
@@ -87,14 +80,13 @@ pub(crate) fn open<'a, 'b>(
         }
         nx -= 1;
     }
-    let mut builder = ChartBuilder::on(&body);
-    builder
+    let mut chart = ChartBuilder::on(&body)
         .margin_top(top)
         .margin_left(left)
         .margin_right(right)
         .x_label_area_size(x_area)
-        .y_label_area_size(y_area);
-    let mut chart = builder.build_cartesian_2d(x, y)?;
+        .y_label_area_size(y_area)
+        .build_cartesian_2d(x, y)?;
     let mut mesh = chart.configure_mesh();
     mesh.x_labels(nx)
         .y_labels(ny)
@@ -111,37 +103,29 @@ pub(crate) fn open<'a, 'b>(
         mesh.disable_mesh();
     }
     mesh.draw()?;
-    let frame = Frame::of(&chart, x, y);
-    Ok((chart, frame))
+    let (base, lo, hi) = (
+        chart.plotting_area().get_base_pixel(),
+        chart.backend_coord(&(x.lo, y.lo)),
+        chart.backend_coord(&(x.hi, y.hi)),
+    );
+    let (x_px, y_px) = (
+        (lo.0 - base.0, hi.0 - base.0),
+        (lo.1 - base.1, hi.1 - base.1),
+    );
+    Ok((chart, Frame { x, y, x_px, y_px }))
 }
 
-/// Maps data to canvas pixels as plotters maps its ticks.
+/// Maps data to pixels from the plotting area's top-left corner, as plotters maps its ticks:
+/// `x_px` and `y_px` are the pixels of each axis' low and high ends.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Frame {
-    /// Horizontal axis.
     pub x: Axis,
-    /// Vertical axis.
     pub y: Axis,
-    /// Pixel x of the axis' low and high ends.
     x_px: (i32, i32),
-    /// Pixel y of the axis' low and high ends.
     y_px: (i32, i32),
 }
 
 impl Frame {
-    /// The frame of `chart`, in pixels from its plotting area's top-left corner.
-    fn of(chart: &Chart, x: Axis, y: Axis) -> Frame {
-        let (bx, by) = chart.plotting_area().get_base_pixel();
-        let lo = chart.backend_coord(&(x.lo(), y.lo()));
-        let hi = chart.backend_coord(&(x.hi(), y.hi()));
-        Frame {
-            x,
-            y,
-            x_px: (lo.0 - bx, hi.0 - bx),
-            y_px: (lo.1 - by, hi.1 - by),
-        }
-    }
-
     /// Pixel position of a data point.
     pub fn px(&self, (x, y): (f64, f64)) -> (f64, f64) {
         (self.x.px(x, self.x_px), self.y.px(y, self.y_px))
@@ -160,11 +144,10 @@ impl Frame {
     /// A curve in pixels, broken at non-finite points and clipped to the plotting area.
     pub fn runs(&self, points: &[(f64, f64)]) -> Vec<Vec<(f64, f64)>> {
         let [x0, y0, x1, y1] = self.bounds().map(f64::from);
-        let rect = (x0, y0, x1 - 1.0, y1 - 1.0);
-        points
-            .split(|(x, y)| !(x.is_finite() && y.is_finite()))
-            .filter(|run| !run.is_empty())
-            .flat_map(|run| clip(&run.iter().map(|&p| self.px(p)).collect::<Vec<_>>(), rect))
+        let parts = points.split(|(x, y)| !(x.is_finite() && y.is_finite()));
+        let pixels = parts.map(|run| run.iter().map(|&p| self.px(p)).collect::<Vec<_>>());
+        pixels
+            .flat_map(|run| clip(&run, (x0, y0, x1 - 1.0, y1 - 1.0)))
             .collect()
     }
 }
@@ -176,13 +159,15 @@ fn clip(points: &[(f64, f64)], (x0, y0, x1, y1): (f64, f64, f64, f64)) -> Vec<Ve
     if let [p] = points {
         return if inside(*p) { vec![vec![*p]] } else { vec![] };
     }
-    let mut out: Vec<Vec<(f64, f64)>> = Vec::new();
-    let mut current: Vec<(f64, f64)> = Vec::new();
+    let (mut out, mut current) = (Vec::new(), Vec::new());
+    let mut end = |current: &mut Vec<(f64, f64)>| {
+        let run = std::mem::take(current);
+        out.extend((run.len() > 1).then_some(run));
+    };
     for w in points.windows(2) {
         let (a, b) = (w[0], w[1]);
         let (dx, dy) = (b.0 - a.0, b.1 - a.1);
-        let (mut t0, mut t1) = (0.0f64, 1.0f64);
-        let mut visible = true;
+        let (mut t0, mut t1, mut visible) = (0.0f64, 1.0f64, true);
         for (p, q) in [
             (-dx, a.0 - x0),
             (dx, x1 - a.0),
@@ -199,21 +184,20 @@ fn clip(points: &[(f64, f64)], (x0, y0, x1, y1): (f64, f64, f64, f64)) -> Vec<Ve
         }
         // A segment that only grazes a corner (t0 = t1) draws nothing.
         if !visible || t0 >= t1 {
-            out.extend((current.len() > 1).then(|| std::mem::take(&mut current)));
-            current.clear();
+            end(&mut current);
             continue;
         }
         let at = |t: f64| (a.0 + t * dx, a.1 + t * dy);
         if current.is_empty() || t0 > 0.0 {
-            out.extend((current.len() > 1).then(|| std::mem::take(&mut current)));
-            current = vec![at(t0)];
+            end(&mut current);
+            current.push(at(t0));
         }
         current.push(at(t1));
         if t1 < 1.0 {
-            out.push(std::mem::take(&mut current));
+            end(&mut current);
         }
     }
-    out.extend((current.len() > 1).then_some(current));
+    end(&mut current);
     out
 }
 
@@ -235,31 +219,21 @@ pub(crate) fn holds(b: &PxBox, (x, y): (f64, f64)) -> bool {
     x >= x0 && x < x1 && y >= y0 && y < y1
 }
 
-/// How a curve is drawn.
+/// How a curve is drawn: its colour, width in pixels, dashed or solid, and whether a dark,
+/// wider line goes under it (so that it reads over a coloured field).
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Pen {
-    /// Line colour.
     pub color: RGBColor,
-    /// Width, pixels.
     pub width: u32,
-    /// Dashed instead of solid.
     pub dashed: bool,
-    /// A dark, wider line under it, so that it reads over a coloured field.
     pub halo: bool,
 }
 
-impl Pen {
-    /// A 2 px pen in `color`, dashed when the curve is.
-    pub fn of(curve: &Curve, color: RGBColor, halo: bool, sizes: &Sizes) -> Pen {
-        Pen {
-            color,
-            width: sizes.px(2.0) as u32,
-            dashed: curve.dashed,
-            halo,
-        }
-    }
+/// The dark line under a haloed pen.
+pub(crate) const HALO: RGBAColor = RGBAColor(0, 0, 0, 0.55);
 
-    /// Strokes pixel runs (from [`Frame::runs`]).
+impl Pen {
+    /// Strokes pixel runs (from [`Frame::runs`]), dashed 9 on, 6 off.
     pub fn stroke(
         &self,
         area: &Area,
@@ -267,22 +241,22 @@ impl Pen {
         sizes: &Sizes,
     ) -> Result<(), DrawError> {
         let layers = [
-            (self.halo, RGBColor(0, 0, 0).mix(0.55), self.width + 2),
+            (self.halo, HALO, self.width + 2),
             (true, self.color.to_rgba(), self.width),
         ];
-        for (_, color, width) in layers.into_iter().filter(|l| l.0) {
+        for (_, color, stroke_width) in layers.into_iter().filter(|l| l.0) {
             let style = ShapeStyle {
                 color,
                 filled: false,
-                stroke_width: width,
+                stroke_width,
             };
             for run in runs.iter().filter(|r| r.len() > 1) {
                 let pts = run
                     .iter()
                     .map(|&(x, y)| (x.round() as i32, y.round() as i32));
                 if self.dashed {
-                    let (on_px, off_px) = (sizes.px(9.0), sizes.px(6.0));
-                    area.draw(&DashedPathElement::new(pts, on_px, off_px, style))?;
+                    let (on, off) = (sizes.px(9.0), sizes.px(6.0));
+                    area.draw(&DashedPathElement::new(pts, on, off, style))?;
                 } else {
                     area.draw(&PathElement::new(pts.collect::<Vec<_>>(), style))?;
                 }
@@ -303,20 +277,18 @@ mod tests {
         let runs = clip(&[(5.0, 5.0), (15.0, 5.0), (5.0, -5.0), (5.0, 2.0)], rect);
         assert_eq!(
             runs,
-            vec![vec![(5.0, 5.0), (10.0, 5.0)], vec![(5.0, 0.0), (5.0, 2.0)]]
+            [vec![(5.0, 5.0), (10.0, 5.0)], vec![(5.0, 0.0), (5.0, 2.0)]]
         );
-        // Out through the top and back in: two pieces.
+        // Out through the bottom and back in: two pieces.
         let runs = clip(&[(2.0, 2.0), (2.0, 20.0), (8.0, 20.0), (8.0, 2.0)], rect);
         assert_eq!(
             runs,
-            vec![vec![(2.0, 2.0), (2.0, 10.0)], vec![(8.0, 10.0), (8.0, 2.0)]]
+            [vec![(2.0, 2.0), (2.0, 10.0)], vec![(8.0, 10.0), (8.0, 2.0)]]
         );
         // A segment crossing the whole box is cut at both ends.
-        assert_eq!(
-            clip(&[(-5.0, 5.0), (15.0, 5.0)], rect),
-            vec![vec![(0.0, 5.0), (10.0, 5.0)]]
-        );
+        let across = clip(&[(-5.0, 5.0), (15.0, 5.0)], rect);
+        assert_eq!(across, [vec![(0.0, 5.0), (10.0, 5.0)]]);
         assert!(clip(&[(20.0, 20.0), (30.0, 30.0)], rect).is_empty());
-        assert_eq!(clip(&[(1.0, 1.0)], rect), vec![vec![(1.0, 1.0)]]);
+        assert_eq!(clip(&[(1.0, 1.0)], rect), [vec![(1.0, 1.0)]]);
     }
 }

@@ -53,47 +53,45 @@ pub fn contact_sheet(
     let width =
         (LABEL_W + cols * (TILE + GAP) + GAP).max(text_width(title, TITLE).max(0) as u32 + 2 * GAP);
     let height = top + rows.len() as u32 * (TILE + GAP) + GAP;
-    let mut buffer = vec![255u8; width as usize * height as usize * 3];
+    let (buffer, root) = Canvas::area((width, height));
     for (r, (_, images)) in rows.iter().enumerate() {
         for (c, image) in images.iter().enumerate() {
             let Some(image) = image else { continue };
             let x0 = LABEL_W + c as u32 * (TILE + GAP);
             let y0 = top + r as u32 * (TILE + GAP);
-            blit(&mut buffer, width, image, (x0, y0));
+            blit(&mut buffer.borrow_mut(), width, image, (x0, y0));
         }
     }
-    let be = |e: canvas::DrawError| PlotError::Backend {
-        chart: title.to_string(),
-        reason: e.to_string(),
+    let be = |e: canvas::DrawError| super::backend(title, e);
+    // Ink from 0.16 · size above `at.1`: the line's top (the font's ascent) is another
+    // 0.15 · size above that.
+    let text = |s: &str, size: f64, (x, y): (i32, i32)| {
+        let top = y - (0.31 * size).round() as i32;
+        root.draw(&Text::new(s, (x, top), style(size, BLACK)))
+            .map_err(be)
     };
-    {
-        let root = Canvas::area(&mut buffer, (width, height));
-        // Ink from 0.16 · size above `at.1`: the line's top (the font's ascent) is another
-        // 0.15 · size above that.
-        let text = |s: &str, size: f64, at: (i32, i32)| {
-            let top = at.1 - (0.31 * size).round() as i32;
-            root.draw(&Text::new(s, (at.0, top), style(size, BLACK)))
-        };
-        text(title, TITLE, (GAP as i32, (TITLE * 0.4) as i32)).map_err(&be)?;
-        for (c, caption) in captions.iter().enumerate() {
-            let x = (LABEL_W + c as u32 * (TILE + GAP)) as i32;
-            let y0 = (TITLE * 1.8) as i32;
-            for (k, part) in caption.split('\n').take(2).enumerate() {
-                text(part, TEXT, (x, y0 + (k as u32 * line) as i32)).map_err(&be)?;
-            }
+    text(title, TITLE, (GAP as i32, (TITLE * 0.4) as i32))?;
+    for (c, caption) in captions.iter().enumerate() {
+        let x = (LABEL_W + c as u32 * (TILE + GAP)) as i32;
+        for (k, part) in caption.split('\n').take(2).enumerate() {
+            text(
+                part,
+                TEXT,
+                (x, (TITLE * 1.8) as i32 + (k as u32 * line) as i32),
+            )?;
         }
-        for (r, (label, _)) in rows.iter().enumerate() {
-            let y = (top + r as u32 * (TILE + GAP) + TILE / 2) as i32;
-            text(label, TEXT, (GAP as i32, y)).map_err(&be)?;
-        }
-        root.present().map_err(&be)?;
     }
-    let image = image::RgbImage::from_raw(width, height, buffer)
-        .expect("the buffer holds width x height RGB pixels");
-    super::encode_png(&image.into()).map_err(|e| PlotError::Backend {
-        chart: title.to_string(),
-        reason: format!("PNG encoding failed: {e}"),
-    })
+    for (r, (label, _)) in rows.iter().enumerate() {
+        text(
+            label,
+            TEXT,
+            (
+                GAP as i32,
+                (top + r as u32 * (TILE + GAP) + TILE / 2) as i32,
+            ),
+        )?;
+    }
+    super::encode(title, width, height, buffer.take())
 }
 
 /// `image` scaled to fit a tile (nearest neighbour, aspect kept), drawn with its top-left
