@@ -83,12 +83,13 @@ impl Axis {
             self.log_with(&DIGITS, 1),
         );
         let n = one_two_five.len();
-        // About a decade: every digit if it fits; less than a factor of two: decimal ticks.
-        if n < 5 && (2..=max).contains(&all.len()) {
+        // About a decade: every digit if at least three fit; less than a decade with too few
+        // of either: decimal ticks (1.5, 2, 2.5, 3 on 1.1..3.5).
+        if n < 5 && (3..=max).contains(&all.len()) {
             all
         } else if (3..=max).contains(&n) {
             one_two_five
-        } else if all.len() < 2 {
+        } else if self.hi < 10.0 * self.lo {
             linear()
         } else {
             let mut decades = (1..=64).map(|every| self.log_with(&[1.0], every));
@@ -261,6 +262,12 @@ mod tests {
         );
         let ticks = Axis::new(1.1, 1.9, true).major_ticks(6);
         assert!(ticks.len() >= 2 && ticks.iter().all(|t| (1.1..=1.9).contains(t)));
+        // Two digits in a third of a decade: decimal ticks; the same with room for 3 only.
+        assert_eq!(
+            labels(Axis::new(1.1, 3.5, true), 8),
+            ["1.5", "2", "2.5", "3", "3.5"]
+        );
+        assert_eq!(labels(Axis::new(0.85, 3.8, true), 3), ["1", "2", "3"]);
     }
 
     #[test]
