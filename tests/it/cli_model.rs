@@ -3,7 +3,6 @@
 
 use std::path::{Path, PathBuf};
 
-use assert_cmd::Command;
 use serde_json::Value;
 
 // ---------------------------------------------------------------------------------------------
@@ -56,8 +55,7 @@ impl Run {
 }
 
 fn holodesign(args: &[&str]) -> Run {
-    let output = Command::cargo_bin("holodesign")
-        .expect("the holodesign binary is built")
+    let output = crate::util::holodesign()
         .args(args)
         .output()
         .expect("the binary runs");

@@ -5,7 +5,6 @@
 
 use std::path::Path;
 
-use assert_cmd::Command;
 use holodesign::catalogue::Slm;
 use holodesign::display::metrics::{Regime, ZoneStatus};
 use holodesign::display::{Design, DesignSpec, evaluate};
@@ -538,8 +537,7 @@ struct Run {
 }
 
 fn holodesign(args: &[&str]) -> Run {
-    let out = Command::cargo_bin("holodesign")
-        .expect("the binary is built")
+    let out = crate::util::holodesign()
         .args(args)
         .output()
         .expect("the binary runs");

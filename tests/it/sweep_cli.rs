@@ -9,10 +9,9 @@ use std::path::{Path, PathBuf};
 use std::process::Stdio;
 use std::time::{Duration, Instant};
 
-use assert_cmd::Command;
 use assert_cmd::cargo::CommandCargoExt;
 
-use crate::util::holodesign_in_temp;
+use crate::util::{holodesign, holodesign_in_temp};
 
 const SPEC: &str = r#"
 title = "test sweep"
@@ -59,8 +58,7 @@ fn write_spec(dir: &Path, text: &str) -> PathBuf {
 
 fn sweep(dir: &Path, extra: &[&str]) -> assert_cmd::assert::Assert {
     let spec = dir.join("t.toml");
-    Command::cargo_bin("holodesign")
-        .unwrap()
+    holodesign()
         .current_dir(dir)
         .arg("sweep")
         .arg(&spec)
@@ -208,8 +206,7 @@ fn shards_merge_into_exactly_the_single_run_file() {
         );
     }
     assert!(!dir.path().join("out/t/data.csv").exists());
-    Command::cargo_bin("holodesign")
-        .unwrap()
+    holodesign()
         .current_dir(dir.path())
         .args(["merge", "t.toml", "--results", "out", "--no-charts"])
         .assert()
@@ -240,7 +237,7 @@ fn shards_of_a_slurm_array_or_an_indexed_job_merge_into_the_single_run_file() {
         let dir = tempfile::tempdir().unwrap();
         write_spec(dir.path(), SPEC);
         for k in 0..3 {
-            let mut cmd = Command::cargo_bin("holodesign").unwrap();
+            let mut cmd = holodesign();
             for v in [
                 "SLURM_ARRAY_TASK_ID",
                 "SLURM_ARRAY_TASK_MIN",
@@ -269,8 +266,7 @@ fn shards_of_a_slurm_array_or_an_indexed_job_merge_into_the_single_run_file() {
                     .exists()
             );
         }
-        Command::cargo_bin("holodesign")
-            .unwrap()
+        holodesign()
             .current_dir(dir.path())
             .args(["merge", "t.toml", "--results", "out", "--no-charts"])
             .assert()
@@ -299,8 +295,7 @@ fn merge_refuses_missing_or_foreign_shards() {
     write_spec(dir.path(), SPEC);
     sweep(dir.path(), &["--quiet", "--shard", "0/2"]).success();
     let merge = || {
-        Command::cargo_bin("holodesign")
-            .unwrap()
+        holodesign()
             .current_dir(dir.path())
             .args(["merge", "t.toml", "--results", "out", "--no-charts"])
             .assert()

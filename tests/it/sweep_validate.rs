@@ -6,7 +6,7 @@
 use std::fs;
 use std::path::Path;
 
-use assert_cmd::Command;
+use crate::util::holodesign;
 use holodesign::optimize::non_dominated;
 
 const SPEC: &str = r#"
@@ -50,8 +50,7 @@ highlight_label = "paper"
 "#;
 
 fn sweep(dir: &Path) -> assert_cmd::assert::Assert {
-    Command::cargo_bin("holodesign")
-        .unwrap()
+    holodesign()
         .current_dir(dir)
         .args(["sweep", "t.toml", "--results", "out"])
         .assert()
